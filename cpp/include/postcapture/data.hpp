@@ -1,0 +1,42 @@
+// Per-evaluation workspace for a Model: sized once, reused by every algorithm so
+// that evaluations do not allocate.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "postcapture/model.hpp"
+
+namespace postcapture {
+
+using Mat6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// Kinematics of one frame relative to the orbital frame, all expressed in the
+// orbital frame: pose, velocity of the origin and angular velocity, the 6 x nv
+// Jacobian (rows: linear, angular) and the bias acceleration (the acceleration
+// when the generalized accelerations are zero).
+struct FrameState {
+  Mat3 rotation = Mat3::Identity();
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 omega = Vec3::Zero();
+  Mat6X jacobian;
+  Vec6 bias = Vec6::Zero();
+  void resize(int nv) { jacobian.setZero(6, nv); }
+};
+
+struct Data {
+  explicit Data(const Model& model);
+
+  std::vector<FrameState> body;         // body frame (after the joint) of each body
+  FrameState scratch;                   // one element or mount frame at a time
+  MatX mass_matrix;                     // nv x nv
+  VecX bias_force;                      // c(q, v)
+  VecX acceleration;                    // forward dynamics result
+  Eigen::LLT<MatX> llt;                 // factor of mass_matrix
+  VecX generalized_force;               // c + f, scratch of forward dynamics
+};
+
+}  // namespace postcapture

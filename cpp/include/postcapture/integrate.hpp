@@ -1,0 +1,58 @@
+// Time integration of M v_dot = c + f with CVODE (Adams or BDF) or fixed-step RK4.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/data.hpp"
+#include "postcapture/model.hpp"
+
+namespace postcapture {
+
+// Generalized applied forces f(t, q, v) (size nv): base force in orbital axes,
+// base torque in body axes, joint torques, modal forces. Must not throw across
+// CVODE: exceptions are caught and reported as an integration failure.
+using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX& f)>;
+
+enum class Method { Adams, BDF, RK4 };
+
+struct IntegratorOptions {
+  Method method = Method::Adams;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  double max_step = 0.0;       // 0: no limit (CVODE)
+  double step = 1e-3;          // RK4 step, s
+  long max_steps = 500000;     // CVODE steps between two outputs
+};
+
+struct Trajectory {
+  VecX t;                      // output times
+  MatX q, v;                   // rows: times
+};
+
+// Failure with the time reached and the integrator's reason.
+class IntegrationError : public std::runtime_error {
+ public:
+  IntegrationError(double t, const std::string& reason);
+  double time;
+};
+
+// Integrates from (t_out[0], q0, v0) and records the state at every t_out
+// (increasing). `force` may be empty (no applied forces). `progress`, if set, is
+// called after each output with the fraction done.
+Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                    const IntegratorOptions& options, const ForceLaw& force = {},
+                    const std::function<void(double)>& progress = {});
+
+// One classical RK4 step of size dt in place (no allocation after the first call
+// with a given workspace). The quaternion is renormalized after the step.
+struct Rk4Workspace {
+  explicit Rk4Workspace(const Model& model);
+  Data data;
+  VecX f, q1, k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v, qt, vt;
+};
+void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt,
+              const ForceLaw& force);
+
+}  // namespace postcapture

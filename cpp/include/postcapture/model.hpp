@@ -1,0 +1,135 @@
+// The constant description of a spacecraft-manipulator-payload system: a tree of
+// rigid and flexible (assumed-mode Euler-Bernoulli beam) bodies on a free-floating
+// base in a circular reference orbit. Algorithms read a Model and write a Data.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace postcapture {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using VecX = Eigen::VectorXd;
+using MatX = Eigen::MatrixXd;
+
+// How a body is attached to its parent. The root is Free (6 DoF) or Fixed.
+enum class JointType { Free, Revolute, Fixed };
+
+// Mass properties of a rigid body, in its body frame.
+struct RigidProperties {
+  double mass = 0.0;
+  Vec3 com = Vec3::Zero();              // centre of mass
+  Mat3 inertia = Mat3::Zero();          // about the centre of mass
+};
+
+// A uniform beam clamped at its body frame origin and extending along +x.
+// Deflection along local y and z and twist about x are each described by
+// clamped-free eigenfunctions normalized to a unit tip value, so a modal
+// amplitude reads as a tip deflection (m) or tip twist (rad).
+struct BeamProperties {
+  double length = 0.0;                  // m
+  double mass = 0.0;                    // kg, total (uniform line density mass/length)
+  double ei_y = 0.0;                    // N m^2, stiffness of deflection along y
+  double ei_z = 0.0;                    // N m^2, stiffness of deflection along z
+  double gj = 0.0;                      // N m^2, torsional stiffness
+  double polar_inertia = 0.0;           // kg m, polar mass inertia per unit length
+  int modes_y = 0;
+  int modes_z = 0;
+  int modes_torsion = 0;
+  double damping_ratio = 0.0;           // modal (structural) damping ratio
+  double tip_mass = 0.0;                // optional rigid tip body, kg
+  Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
+};
+
+// A frame fixed to a material point of a body: for a flexible body it follows the
+// deformed beam at `station` (position with deflection, orientation with slopes
+// and twist), then the constant `offset`/`rotation` in that deformed frame.
+struct FrameRef {
+  int body = 0;
+  double station = 0.0;                 // m along a beam; ignored for a rigid body
+  Vec3 offset = Vec3::Zero();
+  Mat3 rotation = Mat3::Identity();
+};
+
+struct Body {
+  std::string name;
+  int parent = -1;                      // index of the parent body, -1 for the root
+  JointType joint = JointType::Fixed;
+  Vec3 axis = Vec3::UnitZ();            // revolute axis, unit, in the joint frame
+  FrameRef mount;                       // joint frame on the parent (mount.body = parent)
+  bool flexible = false;
+  RigidProperties rigid;                // used when !flexible
+  BeamProperties beam;                  // used when flexible
+
+  // Filled by finalize(): where this body's coordinates sit in q and v.
+  int idx_q = -1, idx_v = -1;           // joint coordinates (Free: 7 in q, 6 in v)
+  int nq_joint = 0, nv_joint = 0;
+  int idx_modes_q = -1, idx_modes_v = -1;  // first modal coordinate in q and in v;
+  int n_modes = 0;                      // modes follow all joint coordinates, order y, z, torsion
+};
+
+// Mode values at one station of a beam (per unit modal amplitude): deflections
+// and slopes of both bending planes, and twist.
+struct StationModes {
+  double station = 0.0;
+  VecX wy, dwy, wz, dwz, twist;
+};
+
+// Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
+struct BeamDiscretization {
+  // Per quadrature point k: station, weight (kg), and mode values in the body frame.
+  VecX station, mass;                   // size nk
+  MatX shape_y, shape_z, shape_t;       // nk x modes_*: w_y, w_z, twist per unit amplitude
+  StationModes tip;                     // mode values at the tip
+  MatX stiffness;                       // n_modes x n_modes (block diagonal y, z, torsion)
+  MatX damping;                         // n_modes x n_modes
+  VecX root_curvature_y, root_curvature_z;  // w''(0) per unit amplitude
+  VecX root_twist_rate;                 // phi'(0) per unit amplitude
+};
+
+struct Orbit {
+  double rate = 0.0;                    // rad/s; 0 means free space (no gravity)
+  double radius = 6.778e6;              // m, reference orbit radius (400 km altitude)
+  double mu() const { return rate * rate * radius * radius * radius; }
+};
+
+struct Model {
+  std::vector<Body> bodies;             // parents before children
+  std::vector<BeamDiscretization> beams;  // beams[i] for body i (empty if rigid)
+  std::vector<StationModes> mount_modes;  // [i]: body i's mount station on a flexible parent
+  Orbit orbit;
+  int nq = 0, nv = 0;
+  bool finalized = false;
+
+  int body_index(const std::string& name) const;  // throws if absent
+};
+
+// Builder: each call validates its arguments and throws std::invalid_argument
+// naming the field and the value. Returns the new body's index.
+int add_root(Model& model, const std::string& name, JointType joint, const RigidProperties& rigid);
+int add_rigid_body(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+                   const Vec3& axis, const RigidProperties& rigid);
+int add_beam(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+             const Vec3& axis, const BeamProperties& beam);
+void set_orbit(Model& model, const Orbit& orbit);
+
+// Index coordinates and precompute beam quadrature and modal matrices. Called by
+// every algorithm's entry point if needed; idempotent.
+void finalize(Model& model);
+
+// Neutral configuration: base at the orbital frame origin, identity attitude,
+// zero joint angles and modal amplitudes.
+VecX neutral_configuration(const Model& model);
+
+// Mode values of a flexible body at a station.
+StationModes station_modes(const Body& body, double station);
+
+// Total mass of the system (bodies, beams and tip masses).
+double total_mass(const Model& model);
+
+// Throws std::invalid_argument if q or v has the wrong size or a non-finite entry.
+void check_state(const Model& model, const VecX& q, const VecX& v);
+
+}  // namespace postcapture

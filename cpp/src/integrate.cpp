@@ -1,0 +1,231 @@
+#include "postcapture/integrate.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <sstream>
+
+#include "postcapture/dynamics.hpp"
+#include "postcapture/kinematics.hpp"
+
+namespace postcapture {
+
+namespace {
+
+std::string describe(double t, const std::string& reason) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "integration failed at t = " << t << " s: " << reason;
+  return os.str();
+}
+
+// Drift of |quat| is pulled back at this rate (1/s) inside CVODE's right-hand side;
+// outputs are renormalized exactly.
+constexpr double kQuaternionStabilization = 10.0;
+
+struct Rhs {
+  const Model& model;
+  const ForceLaw& force;
+  Data data;
+  VecX q, v, f, qdot;
+  std::exception_ptr error;
+  std::string cvode_message;
+  Rhs(const Model& m, const ForceLaw& fl) : model(m), force(fl), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq) {}
+
+  int eval(double t, const double* y, double* ydot) {
+    try {
+      q = Eigen::Map<const VecX>(y, model.nq);
+      v = Eigen::Map<const VecX>(y + model.nq, model.nv);
+      configuration_rate(model, q, v, qdot, kQuaternionStabilization);
+      normalize_configuration(model, q);
+      f.setZero();
+      if (force) force(t, q, v, f);
+      const VecX& a = forward_dynamics(model, data, q, v, f);
+      for (int i = 0; i < model.nv; ++i)
+        if (!std::isfinite(a[i])) throw std::runtime_error("non-finite acceleration v_dot[" + std::to_string(i) + "]");
+      Eigen::Map<VecX>(ydot, model.nq) = qdot;
+      Eigen::Map<VecX>(ydot + model.nq, model.nv) = a;
+      return 0;
+    } catch (...) {
+      error = std::current_exception();
+      return -1;  // unrecoverable
+    }
+  }
+};
+
+int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  return static_cast<Rhs*>(user)->eval(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+void cvode_error(int, const char*, const char* function, char* msg, void* user) {
+  static_cast<Rhs*>(user)->cvode_message = std::string(function) + ": " + msg;
+}
+
+// Owns the SUNDIALS objects of one integration.
+struct Cvode {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix a = nullptr;
+  SUNLinearSolver ls = nullptr;
+  SUNNonlinearSolver nls = nullptr;
+  void* mem = nullptr;
+  ~Cvode() {
+    if (mem) CVodeFree(&mem);
+    if (nls) SUNNonlinSolFree(nls);
+    if (ls) SUNLinSolFree(ls);
+    if (a) SUNMatDestroy(a);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+void check_flag(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE set-up failed in ") + call + ": " + CVodeGetReturnFlagName(flag));
+}
+
+void check_options(const IntegratorOptions& o) {
+  auto bad = [](const std::string& field, double value, const std::string& why) {
+    std::ostringstream os;
+    os << "integrator option " << field << " = " << value << " " << why;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(o.rtol > 0.0) || !std::isfinite(o.rtol)) bad("rtol", o.rtol, "must be positive");
+  if (!(o.atol > 0.0) || !std::isfinite(o.atol)) bad("atol", o.atol, "must be positive");
+  if (!(o.max_step >= 0.0)) bad("max_step", o.max_step, "must be >= 0");
+  if (o.method == Method::RK4 && !(o.step > 0.0 && std::isfinite(o.step))) bad("step", o.step, "must be positive");
+  if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
+}
+
+Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                        const IntegratorOptions& o, const ForceLaw& force,
+                        const std::function<void(double)>& progress) {
+  Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
+  Rk4Workspace ws(model);
+  VecX q = q0, v = v0;
+  normalize_configuration(model, q);
+  double t = t_out[0];
+  tr.q.row(0) = q.transpose();
+  tr.v.row(0) = v.transpose();
+  for (int k = 1; k < t_out.size(); ++k) {
+    // Whole steps of o.step, the last one shortened to land on the output time.
+    const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
+    const double h = (t_out[k] - t) / n;
+    for (long i = 0; i < n; ++i) {
+      rk4_step(model, ws, t, q, v, h, force);
+      t += h;
+    }
+    t = t_out[k];
+    for (int i = 0; i < model.nv; ++i)
+      if (!std::isfinite(v[i])) throw IntegrationError(t, "state became non-finite (step too large?)");
+    tr.q.row(k) = q.transpose();
+    tr.v.row(k) = v.transpose();
+    if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+  }
+  return tr;
+}
+
+}  // namespace
+
+IntegrationError::IntegrationError(double t, const std::string& reason)
+    : std::runtime_error(describe(t, reason)), time(t) {}
+
+Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                    const IntegratorOptions& o, const ForceLaw& force,
+                    const std::function<void(double)>& progress) {
+  if (!model.finalized) throw std::logic_error("simulate: model not finalized");
+  check_state(model, q0, v0);
+  check_options(o);
+  if (t_out.size() < 1) throw std::invalid_argument("t_out must hold at least one time");
+  for (int k = 0; k < t_out.size(); ++k) {
+    if (!std::isfinite(t_out[k])) throw std::invalid_argument("t_out[" + std::to_string(k) + "] is not finite");
+    if (k > 0 && !(t_out[k] > t_out[k - 1]))
+      throw std::invalid_argument("t_out must be strictly increasing (t_out[" + std::to_string(k) + "])");
+  }
+  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress);
+
+  Rhs rhs(model, force);
+  Cvode cv;
+  const int n = model.nq + model.nv;
+  check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
+  cv.y = N_VNew_Serial(n, cv.ctx);
+  Eigen::Map<VecX> y(N_VGetArrayPointer(cv.y), n);
+  y.head(model.nq) = q0;
+  y.tail(model.nv) = v0;
+  cv.mem = CVodeCreate(o.method == Method::Adams ? CV_ADAMS : CV_BDF, cv.ctx);
+  check_flag(CVodeInit(cv.mem, cvode_rhs, t_out[0], cv.y), "CVodeInit");
+  check_flag(CVodeSetUserData(cv.mem, &rhs), "CVodeSetUserData");
+  check_flag(CVodeSetErrHandlerFn(cv.mem, cvode_error, &rhs), "CVodeSetErrHandlerFn");
+  check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
+  check_flag(CVodeSetMaxNumSteps(cv.mem, o.max_steps), "CVodeSetMaxNumSteps");
+  if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
+  if (o.method == Method::Adams) {
+    cv.nls = SUNNonlinSol_FixedPoint(cv.y, 0, cv.ctx);
+    check_flag(CVodeSetNonlinearSolver(cv.mem, cv.nls), "CVodeSetNonlinearSolver");
+  } else {
+    cv.a = SUNDenseMatrix(n, n, cv.ctx);
+    cv.ls = SUNLinSol_Dense(cv.y, cv.a, cv.ctx);
+    check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
+  }
+
+  Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
+  VecX q = q0;
+  normalize_configuration(model, q);
+  tr.q.row(0) = q.transpose();
+  tr.v.row(0) = v0.transpose();
+  for (int k = 1; k < t_out.size(); ++k) {
+    double t = t_out[0];
+    const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_NORMAL);
+    if (flag < 0) {
+      if (rhs.error) {
+        try {
+          std::rethrow_exception(rhs.error);
+        } catch (const std::exception& e) {
+          throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
+        }
+      }
+      throw IntegrationError(t, std::string(CVodeGetReturnFlagName(flag)) +
+                                    (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
+    }
+    q = y.head(model.nq);
+    normalize_configuration(model, q);
+    tr.q.row(k) = q.transpose();
+    tr.v.row(k) = y.tail(model.nv).transpose();
+    if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+  }
+  return tr;
+}
+
+Rk4Workspace::Rk4Workspace(const Model& model)
+    : data(model), f(VecX::Zero(model.nv)), q1(model.nq), k1q(model.nq), k1v(model.nv), k2q(model.nq),
+      k2v(model.nv), k3q(model.nq), k3v(model.nv), k4q(model.nq), k4v(model.nv), qt(model.nq), vt(model.nv) {}
+
+void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force) {
+  auto stage = [&](double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
+    configuration_rate(model, qs, vs, kq);
+    ws.f.setZero();
+    if (force) force(ts, qs, vs, ws.f);
+    kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
+  };
+  stage(t, q, v, ws.k1q, ws.k1v);
+  ws.qt = q + 0.5 * dt * ws.k1q;
+  ws.vt = v + 0.5 * dt * ws.k1v;
+  stage(t + 0.5 * dt, ws.qt, ws.vt, ws.k2q, ws.k2v);
+  ws.qt = q + 0.5 * dt * ws.k2q;
+  ws.vt = v + 0.5 * dt * ws.k2v;
+  stage(t + 0.5 * dt, ws.qt, ws.vt, ws.k3q, ws.k3v);
+  ws.qt = q + dt * ws.k3q;
+  ws.vt = v + dt * ws.k3v;
+  stage(t + dt, ws.qt, ws.vt, ws.k4q, ws.k4v);
+  q += dt / 6.0 * (ws.k1q + 2.0 * ws.k2q + 2.0 * ws.k3q + ws.k4q);
+  v += dt / 6.0 * (ws.k1v + 2.0 * ws.k2v + 2.0 * ws.k3v + ws.k4v);
+  normalize_configuration(model, q);
+}
+
+}  // namespace postcapture

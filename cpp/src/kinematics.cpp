@@ -1,0 +1,184 @@
+#include "postcapture/kinematics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "spatial.hpp"
+#include "station.hpp"
+
+namespace postcapture {
+
+namespace detail {
+
+void station_kinematics(const Model& model, int body, const StationModes& modes, const VecX& q,
+                        const VecX& v, StationKinematics& out) {
+  const Body& b = model.bodies[body];
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  const auto eta = q.segment(b.idx_modes_q, b.n_modes);
+  const auto rate = v.segment(b.idx_modes_v, b.n_modes);
+  // Deflections, slopes and twist, and their rates.
+  const double wy = modes.wy.dot(eta.head(ny)), sy = modes.dwy.dot(eta.head(ny));
+  const double wz = modes.wz.dot(eta.segment(ny, nz)), sz = modes.dwz.dot(eta.segment(ny, nz));
+  const double tw = modes.twist.dot(eta.tail(nt));
+  const double wyd = modes.wy.dot(rate.head(ny)), syd = modes.dwy.dot(rate.head(ny));
+  const double wzd = modes.wz.dot(rate.segment(ny, nz)), szd = modes.dwz.dot(rate.segment(ny, nz));
+  const double twd = modes.twist.dot(rate.tail(nt));
+  const Mat3 rz = rot_z(sy), rzy = rz * rot_y(-sz);
+  const Vec3 ey = rz.col(1), ex = rzy.col(0);
+  out.sv.setZero(3, b.n_modes);
+  out.sw.setZero(3, b.n_modes);
+  out.sv.block(1, 0, 1, ny) = modes.wy.transpose();
+  out.sw.block(2, 0, 1, ny) = modes.dwy.transpose();
+  out.sv.block(2, ny, 1, nz) = modes.wz.transpose();
+  out.sw.block(0, ny, 3, nz) = -ey * modes.dwz.transpose();
+  out.sw.block(0, ny + nz, 3, nt) = ex * modes.twist.transpose();
+  out.position = Vec3(modes.station, wy, wz);
+  out.rotation = rzy * rot_x(tw);
+  out.velocity = Vec3(0.0, wyd, wzd);
+  const Vec3 omega_zy = syd * Vec3::UnitZ() - szd * ey;
+  out.omega = omega_zy + twd * ex;
+  out.alpha_bias = (syd * Vec3::UnitZ()).cross(-szd * ey) + omega_zy.cross(twd * ex);
+}
+
+void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out) {
+  const Vec3 r = parent.rotation * p_rel;
+  out.rotation = parent.rotation * r_rel;
+  out.position = parent.position + r;
+  out.omega = parent.omega;
+  out.velocity = parent.velocity + parent.omega.cross(r);
+  out.jacobian.template bottomRows<3>() = parent.jacobian.template bottomRows<3>();
+  out.jacobian.template topRows<3>() = parent.jacobian.template topRows<3>();
+  // J_v -= [r]x J_w, column by column (cross product with each angular column).
+  for (int j = 0; j < out.jacobian.cols(); ++j)
+    out.jacobian.col(j).template head<3>() -= r.cross(parent.jacobian.col(j).template tail<3>());
+  out.bias.template head<3>() = parent.bias.template head<3>() + parent.bias.template tail<3>().cross(r) +
+                                parent.omega.cross(parent.omega.cross(r));
+  out.bias.template tail<3>() = parent.bias.template tail<3>();
+}
+
+void compose_station(const Model& model, int body, const FrameState& root, const StationKinematics& s,
+                     FrameState& out) {
+  compose_offset(root, s.position, s.rotation, out);
+  const Body& b = model.bodies[body];
+  const Mat3& r = root.rotation;
+  const Vec3 vel_rel = r * s.velocity, omega_rel = r * s.omega;
+  out.velocity += vel_rel;
+  out.omega += omega_rel;
+  out.jacobian.block(0, b.idx_modes_v, 3, b.n_modes) += r * s.sv;
+  out.jacobian.block(3, b.idx_modes_v, 3, b.n_modes) += r * s.sw;
+  out.bias.template head<3>() += 2.0 * root.omega.cross(vel_rel);
+  out.bias.template tail<3>() += root.omega.cross(omega_rel) + r * s.alpha_bias;
+}
+
+}  // namespace detail
+
+void forward_kinematics(const Model& model, Data& data, const VecX& q, const VecX& v) {
+  using namespace detail;
+  if (!model.finalized) throw std::logic_error("forward_kinematics: model not finalized");
+  StationKinematics st;
+  FrameState& joint = data.scratch;
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    FrameState& out = data.body[i];
+    if (b.parent < 0) {
+      out.jacobian.setZero();
+      out.bias.setZero();
+      out.position.setZero();
+      out.rotation.setIdentity();
+      out.velocity.setZero();
+      out.omega.setZero();
+      if (b.joint == JointType::Free) {
+        out.position = q.segment<3>(0);
+        out.rotation = base_quaternion(q).toRotationMatrix();
+        out.velocity = v.segment<3>(0);
+        out.omega = out.rotation * v.segment<3>(3);
+        out.jacobian.block<3, 3>(0, 0).setIdentity();
+        out.jacobian.block<3, 3>(3, 3) = out.rotation;
+      }
+      continue;
+    }
+    // Joint frame: the parent's (deformed) mount point, then the constant mount offset.
+    const FrameState& parent = data.body[b.parent];
+    if (model.bodies[b.parent].flexible) {
+      station_kinematics(model, b.parent, model.mount_modes[i], q, v, st);
+      compose_station(model, b.parent, parent, st, joint);
+      compose_offset(joint, b.mount.offset, b.mount.rotation, out);
+    } else {
+      compose_offset(parent, b.mount.offset, b.mount.rotation, out);
+    }
+    if (b.joint == JointType::Revolute) {
+      const Vec3 axis = out.rotation * b.axis;
+      const double rate = v[b.idx_v];
+      out.bias.template tail<3>() += out.omega.cross(axis * rate);
+      out.omega += axis * rate;
+      out.jacobian.block<3, 1>(3, b.idx_v) += axis;
+      out.rotation = out.rotation * Eigen::AngleAxisd(q[b.idx_q], b.axis).toRotationMatrix();
+    }
+  }
+}
+
+void frame_kinematics(const Model& model, const Data& data, const FrameRef& frame, const VecX& q,
+                      const VecX& v, FrameState& out) {
+  using namespace detail;
+  if (frame.body < 0 || frame.body >= static_cast<int>(model.bodies.size()))
+    throw std::invalid_argument("frame body index " + std::to_string(frame.body) + " does not exist");
+  out.resize(model.nv);
+  const FrameState& root = data.body[frame.body];
+  if (model.bodies[frame.body].flexible) {
+    StationKinematics st;
+    FrameState tmp;
+    tmp.resize(model.nv);
+    station_kinematics(model, frame.body, station_modes(model.bodies[frame.body], frame.station), q, v, st);
+    compose_station(model, frame.body, root, st, tmp);
+    compose_offset(tmp, frame.offset, frame.rotation, out);
+  } else {
+    compose_offset(root, frame.offset, frame.rotation, out);
+  }
+}
+
+Mat6X frame_jacobian(const Model& model, Data& data, const VecX& q, const FrameRef& frame) {
+  const VecX v = VecX::Zero(model.nv);
+  forward_kinematics(model, data, q, v);
+  FrameState fs;
+  frame_kinematics(model, data, frame, q, v, fs);
+  return fs.jacobian;
+}
+
+void configuration_rate(const Model& model, const VecX& q, const VecX& v, VecX& qdot, double stabilization) {
+  qdot.resize(model.nq);
+  const int shift = model.nq - model.nv;
+  if (model.bodies[0].joint == JointType::Free) {
+    qdot.segment<3>(0) = v.segment<3>(0);
+    // q_dot = 1/2 q (x) (0, w_body), quaternion stored (x, y, z, w).
+    const Vec3 qv = q.segment<3>(3), w = v.segment<3>(3);
+    const double qw = q[6];
+    const double err = 1.0 - q.segment<4>(3).squaredNorm();
+    qdot.segment<3>(3) = 0.5 * (qw * w + qv.cross(w)) + stabilization * err * qv;
+    qdot[6] = -0.5 * qv.dot(w) + stabilization * err * qw;
+    qdot.tail(model.nq - 7) = v.tail(model.nv - 6);
+  } else {
+    qdot = v;
+  }
+  (void)shift;
+}
+
+VecX integrate_configuration(const Model& model, const VecX& q, const VecX& v, double dt) {
+  VecX out = q;
+  if (model.bodies[0].joint == JointType::Free) {
+    out.segment<3>(0) += dt * v.segment<3>(0);
+    const Vec3 w = v.segment<3>(3) * dt;
+    const Eigen::Quaterniond dq(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Vec3::UnitX()));
+    const Eigen::Quaterniond qn = (detail::base_quaternion(q) * dq).normalized();
+    out.segment<4>(3) << qn.x(), qn.y(), qn.z(), qn.w();
+    out.tail(model.nq - 7) += dt * v.tail(model.nv - 6);
+  } else {
+    out += dt * v;
+  }
+  return out;
+}
+
+void normalize_configuration(const Model& model, VecX& q) {
+  if (model.bodies[0].joint == JointType::Free) q.segment<4>(3).normalize();
+}
+
+}  // namespace postcapture

@@ -1,0 +1,307 @@
+#include "postcapture/model.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "postcapture/beam_modes.hpp"
+
+namespace postcapture {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& where, const std::string& field, double value,
+                      const std::string& why) {
+  std::ostringstream os;
+  os << where << ": " << field << " = " << value << " " << why;
+  throw std::invalid_argument(os.str());
+}
+
+void require_positive(const std::string& where, const std::string& field, double value) {
+  if (!std::isfinite(value) || value <= 0.0) bad(where, field, value, "must be positive and finite");
+}
+
+void require_nonnegative(const std::string& where, const std::string& field, double value) {
+  if (!std::isfinite(value) || value < 0.0) bad(where, field, value, "must be >= 0 and finite");
+}
+
+void require_finite(const std::string& where, const std::string& field, const Eigen::MatrixXd& m) {
+  for (int i = 0; i < m.size(); ++i)
+    if (!std::isfinite(m.data()[i])) bad(where, field, m.data()[i], "must be finite");
+}
+
+// Symmetric and positive definite (semi-definite if allow_zero), with the
+// triangle inequality that physical inertia tensors satisfy.
+void require_inertia(const std::string& where, const std::string& field, const Mat3& inertia,
+                     bool allow_zero) {
+  require_finite(where, field, inertia);
+  if ((inertia - inertia.transpose()).norm() > 1e-12 * (1.0 + inertia.norm()))
+    bad(where, field + " asymmetry", (inertia - inertia.transpose()).norm(), "must be 0 (symmetric)");
+  if (allow_zero && inertia.isZero(0.0)) return;
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia);
+  const Vec3 d = eig.eigenvalues();
+  const double tol = 1e-12 * std::max(1.0, d.maxCoeff());
+  if (d.minCoeff() <= (allow_zero ? -tol : 0.0))
+    bad(where, field + " smallest principal moment", d.minCoeff(), "must be positive (inertia must be positive definite)");
+  if (d[0] + d[1] < d[2] - tol)
+    bad(where, field + " principal moments", d[2], "violate the triangle inequality I1 + I2 >= I3");
+}
+
+void check_frame(const Model& model, const std::string& where, const FrameRef& f) {
+  if (f.body < 0 || f.body >= static_cast<int>(model.bodies.size()))
+    bad(where, "mount body index", f.body, "does not name an existing body");
+  require_finite(where, "mount offset", f.offset);
+  require_finite(where, "mount rotation", f.rotation);
+  if ((f.rotation.transpose() * f.rotation - Mat3::Identity()).norm() > 1e-9 ||
+      f.rotation.determinant() < 0.0)
+    bad(where, "mount rotation orthogonality error", (f.rotation.transpose() * f.rotation - Mat3::Identity()).norm(),
+        "must be a proper rotation matrix");
+  const Body& parent = model.bodies[f.body];
+  if (parent.flexible) {
+    if (!std::isfinite(f.station) || f.station < 0.0 || f.station > parent.beam.length)
+      bad(where, "mount station", f.station, "must lie on the parent beam [0, " + std::to_string(parent.beam.length) + "]");
+  }
+}
+
+int push_body(Model& model, Body body) {
+  for (const Body& b : model.bodies)
+    if (b.name == body.name) throw std::invalid_argument("body name '" + body.name + "' is already used");
+  if (body.name.empty()) throw std::invalid_argument("body name must not be empty");
+  model.bodies.push_back(std::move(body));
+  model.finalized = false;
+  return static_cast<int>(model.bodies.size()) - 1;
+}
+
+Body joint_body(const Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+                const Vec3& axis) {
+  const std::string where = "body '" + name + "'";
+  if (model.bodies.empty()) throw std::invalid_argument(where + ": add the root body first");
+  if (joint == JointType::Free)
+    throw std::invalid_argument(where + ": only the root may have a free joint");
+  check_frame(model, where, mount);
+  require_finite(where, "axis", axis);
+  Body b;
+  b.name = name;
+  b.parent = mount.body;
+  b.joint = joint;
+  b.mount = mount;
+  if (joint == JointType::Revolute) {
+    if (axis.norm() < 1e-12) bad(where, "axis norm", axis.norm(), "must be nonzero");
+    b.axis = axis.normalized();
+  }
+  return b;
+}
+
+void check_rigid(const std::string& where, const RigidProperties& r) {
+  require_positive(where, "mass", r.mass);
+  require_finite(where, "com", r.com);
+  require_inertia(where, "inertia", r.inertia, false);
+}
+
+void check_beam(const std::string& where, const BeamProperties& b) {
+  require_positive(where, "length", b.length);
+  require_positive(where, "mass", b.mass);
+  if (b.modes_y < 0) bad(where, "modes_y", b.modes_y, "must be >= 0");
+  if (b.modes_z < 0) bad(where, "modes_z", b.modes_z, "must be >= 0");
+  if (b.modes_torsion < 0) bad(where, "modes_torsion", b.modes_torsion, "must be >= 0");
+  if (b.modes_y + b.modes_z + b.modes_torsion == 0)
+    bad(where, "modes_y + modes_z + modes_torsion", 0, "must be >= 1 for a flexible body (use a rigid body instead)");
+  if (b.modes_y > 0) require_positive(where, "ei_y", b.ei_y);
+  if (b.modes_z > 0) require_positive(where, "ei_z", b.ei_z);
+  if (b.modes_torsion > 0) {
+    require_positive(where, "gj", b.gj);
+    require_positive(where, "polar_inertia", b.polar_inertia);
+  } else {
+    require_nonnegative(where, "polar_inertia", b.polar_inertia);
+  }
+  if (b.modes_y > 12 || b.modes_z > 12 || b.modes_torsion > 12)
+    bad(where, "modes per direction", std::max({b.modes_y, b.modes_z, b.modes_torsion}), "must be <= 12");
+  require_nonnegative(where, "damping_ratio", b.damping_ratio);
+  require_nonnegative(where, "tip_mass", b.tip_mass);
+  require_inertia(where, "tip_inertia", b.tip_inertia, true);
+}
+
+// Quadrature points: enough for the products of the highest modes to be
+// integrated to ~1e-14 (the integrands are entire functions of wavenumber <= 2 beta).
+void discretize(const Body& body, BeamDiscretization& d) {
+  const BeamProperties& b = body.beam;
+  const int nmax = std::max({b.modes_y, b.modes_z, b.modes_torsion});
+  const double beta_max = std::max(cantilever_beta(std::max(nmax, 1)), (2.0 * nmax - 1.0) * M_PI / 2.0);
+  const int nk = 12 + static_cast<int>(std::ceil(2.0 * beta_max));
+  Eigen::VectorXd w;
+  gauss_legendre(nk, 0.0, b.length, d.station, w);
+  const double rho = b.mass / b.length;
+  d.mass = rho * w;
+  d.shape_y.resize(nk, b.modes_y);
+  d.shape_z.resize(nk, b.modes_z);
+  d.shape_t.resize(nk, b.modes_torsion);
+  const int n = body.n_modes;
+  d.stiffness.setZero(n, n);
+  d.damping.setZero(n, n);
+  d.tip = station_modes(body, b.length);
+  d.root_curvature_y.resize(b.modes_y);
+  d.root_curvature_z.resize(b.modes_z);
+  d.root_twist_rate.resize(b.modes_torsion);
+  // Bending block for one plane: K_ij = EI int phi_i'' phi_j'', modal mass for damping.
+  auto bending = [&](int count, double ei, int offset, MatX& shape, VecX& curv) {
+    MatX d2(nk, count);
+    for (int k = 0; k < nk; ++k)
+      for (int i = 0; i < count; ++i) {
+        const ModeValue m = bending_mode(i + 1, d.station[k], b.length);
+        shape(k, i) = m.w;
+        d2(k, i) = m.d2w;
+      }
+    for (int i = 0; i < count; ++i) curv[i] = bending_mode(i + 1, 0.0, b.length).d2w;
+    d.stiffness.block(offset, offset, count, count) = ei * d2.transpose() * w.asDiagonal() * d2;
+    const MatX modal_mass = shape.transpose() * d.mass.asDiagonal() * shape;
+    for (int i = 0; i < count; ++i)
+      d.damping(offset + i, offset + i) =
+          2.0 * b.damping_ratio * std::sqrt(d.stiffness(offset + i, offset + i) * modal_mass(i, i));
+  };
+  bending(b.modes_y, b.ei_y, 0, d.shape_y, d.root_curvature_y);
+  bending(b.modes_z, b.ei_z, b.modes_y, d.shape_z, d.root_curvature_z);
+  const int ot = b.modes_y + b.modes_z;
+  MatX d1(nk, b.modes_torsion);
+  for (int k = 0; k < nk; ++k)
+    for (int i = 0; i < b.modes_torsion; ++i) {
+      const ModeValue m = torsion_mode(i + 1, d.station[k], b.length);
+      d.shape_t(k, i) = m.w;
+      d1(k, i) = m.dw;
+    }
+  for (int i = 0; i < b.modes_torsion; ++i) d.root_twist_rate[i] = torsion_mode(i + 1, 0.0, b.length).dw;
+  if (b.modes_torsion > 0) {
+    d.stiffness.block(ot, ot, b.modes_torsion, b.modes_torsion) = b.gj * d1.transpose() * w.asDiagonal() * d1;
+    const MatX polar = b.polar_inertia * d.shape_t.transpose() * w.asDiagonal() * d.shape_t;
+    for (int i = 0; i < b.modes_torsion; ++i)
+      d.damping(ot + i, ot + i) = 2.0 * b.damping_ratio * std::sqrt(d.stiffness(ot + i, ot + i) * polar(i, i));
+  }
+}
+
+}  // namespace
+
+int Model::body_index(const std::string& name) const {
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == name) return static_cast<int>(i);
+  throw std::invalid_argument("no body named '" + name + "'");
+}
+
+int add_root(Model& model, const std::string& name, JointType joint, const RigidProperties& rigid) {
+  if (!model.bodies.empty()) throw std::invalid_argument("body '" + name + "': the model already has a root");
+  if (joint == JointType::Revolute) throw std::invalid_argument("body '" + name + "': the root joint must be free or fixed");
+  check_rigid("body '" + name + "'", rigid);
+  Body b;
+  b.name = name;
+  b.joint = joint;
+  b.rigid = rigid;
+  return push_body(model, b);
+}
+
+int add_rigid_body(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+                   const Vec3& axis, const RigidProperties& rigid) {
+  Body b = joint_body(model, name, mount, joint, axis);
+  check_rigid("body '" + name + "'", rigid);
+  b.rigid = rigid;
+  return push_body(model, b);
+}
+
+int add_beam(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+             const Vec3& axis, const BeamProperties& beam) {
+  Body b = joint_body(model, name, mount, joint, axis);
+  check_beam("body '" + name + "'", beam);
+  b.flexible = true;
+  b.beam = beam;
+  return push_body(model, b);
+}
+
+void set_orbit(Model& model, const Orbit& orbit) {
+  require_nonnegative("orbit", "rate", orbit.rate);
+  require_positive("orbit", "radius", orbit.radius);
+  model.orbit = orbit;
+  model.finalized = false;
+}
+
+void finalize(Model& model) {
+  if (model.finalized) return;
+  if (model.bodies.empty()) throw std::invalid_argument("model has no bodies");
+  int iq = 0, iv = 0;
+  model.beams.assign(model.bodies.size(), BeamDiscretization{});
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    Body& b = model.bodies[i];
+    b.nq_joint = b.joint == JointType::Free ? 7 : b.joint == JointType::Revolute ? 1 : 0;
+    b.nv_joint = b.joint == JointType::Free ? 6 : b.joint == JointType::Revolute ? 1 : 0;
+    b.idx_q = iq;
+    b.idx_v = iv;
+    iq += b.nq_joint;
+    iv += b.nv_joint;
+    b.n_modes = b.flexible ? b.beam.modes_y + b.beam.modes_z + b.beam.modes_torsion : 0;
+    b.idx_modes_q = b.idx_modes_v = -1;
+  }
+  // Modal coordinates after all joint coordinates (the paper's elastic block b).
+  const int shift = iq - iv;
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    Body& b = model.bodies[i];
+    if (!b.flexible) continue;
+    b.idx_modes_v = iv;
+    b.idx_modes_q = iv + shift;
+    iv += b.n_modes;
+    discretize(b, model.beams[i]);
+  }
+  model.mount_modes.assign(model.bodies.size(), StationModes{});
+  for (size_t i = 1; i < model.bodies.size(); ++i) {
+    const Body& parent = model.bodies[model.bodies[i].parent];
+    if (parent.flexible) model.mount_modes[i] = station_modes(parent, model.bodies[i].mount.station);
+  }
+  model.nv = iv;
+  model.nq = iv + shift;
+  model.finalized = true;
+}
+
+VecX neutral_configuration(const Model& model) {
+  if (!model.finalized) throw std::logic_error("neutral_configuration: model not finalized");
+  VecX q = VecX::Zero(model.nq);
+  if (model.bodies[0].joint == JointType::Free) q[6] = 1.0;  // quaternion (x, y, z, w)
+  return q;
+}
+
+StationModes station_modes(const Body& body, double station) {
+  const BeamProperties& b = body.beam;
+  StationModes s;
+  s.station = station;
+  s.wy.resize(b.modes_y); s.dwy.resize(b.modes_y);
+  s.wz.resize(b.modes_z); s.dwz.resize(b.modes_z);
+  s.twist.resize(b.modes_torsion);
+  for (int i = 0; i < b.modes_y; ++i) {
+    const ModeValue m = bending_mode(i + 1, station, b.length);
+    s.wy[i] = m.w; s.dwy[i] = m.dw;
+  }
+  for (int i = 0; i < b.modes_z; ++i) {
+    const ModeValue m = bending_mode(i + 1, station, b.length);
+    s.wz[i] = m.w; s.dwz[i] = m.dw;
+  }
+  for (int i = 0; i < b.modes_torsion; ++i) s.twist[i] = torsion_mode(i + 1, station, b.length).w;
+  return s;
+}
+
+double total_mass(const Model& model) {
+  double m = 0.0;
+  for (const Body& b : model.bodies) m += b.flexible ? b.beam.mass + b.beam.tip_mass : b.rigid.mass;
+  return m;
+}
+
+void check_state(const Model& model, const VecX& q, const VecX& v) {
+  if (q.size() != model.nq)
+    throw std::invalid_argument("q has size " + std::to_string(q.size()) + ", expected nq = " + std::to_string(model.nq));
+  if (v.size() != model.nv)
+    throw std::invalid_argument("v has size " + std::to_string(v.size()) + ", expected nv = " + std::to_string(model.nv));
+  for (int i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) bad("state", "q[" + std::to_string(i) + "]", q[i], "must be finite");
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) bad("state", "v[" + std::to_string(i) + "]", v[i], "must be finite");
+  if (model.bodies[0].joint == JointType::Free) {
+    const double n = q.segment<4>(3).norm();
+    if (std::abs(n - 1.0) > 1e-6) bad("state", "|base quaternion q[3:7]|", n, "must be 1");
+  }
+}
+
+}  // namespace postcapture

@@ -1,0 +1,32 @@
+// Kinematics of a station of a beam relative to the beam's root frame.
+#pragma once
+
+#include "postcapture/data.hpp"
+#include "postcapture/model.hpp"
+
+namespace postcapture::detail {
+
+// Pose of the deformed cross-section at a station, in the root frame, with the
+// relative motion subspace (columns: the body's modes) and the bias angular
+// acceleration. Orientation R = Rz(w_y') Ry(-w_z') Rx(twist): an exact rotation, so
+// the model stays consistent (energy conserving) at any deflection.
+struct StationKinematics {
+  static constexpr int kMaxModes = 36;
+  using Cols = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxModes>;
+  Vec3 position;
+  Mat3 rotation;
+  Cols sv, sw;       // d(position)/d(eta_dot), d(omega)/d(eta_dot), root frame
+  Vec3 velocity, omega, alpha_bias;  // root frame
+};
+
+void station_kinematics(const Model& model, int body, const StationModes& modes, const VecX& q,
+                        const VecX& v, StationKinematics& out);
+
+// out = parent composed with a constant offset (p_rel, R_rel in the parent frame).
+void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out);
+
+// out = root frame of `body` composed with a station's relative motion.
+void compose_station(const Model& model, int body, const FrameState& root, const StationKinematics& s,
+                     FrameState& out);
+
+}  // namespace postcapture::detail

@@ -1,0 +1,107 @@
+// Integrals of motion over long simulations of a 3D tree with bending and torsion.
+#include <gtest/gtest.h>
+
+#include "postcapture/energy.hpp"
+#include "postcapture/integrate.hpp"
+#include "postcapture/outputs.hpp"
+#include "test_support.hpp"
+
+using namespace postcapture;
+
+namespace {
+
+Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n_out, double rtol = 1e-12) {
+  IntegratorOptions o;
+  o.method = Method::Adams;
+  o.rtol = rtol;
+  o.atol = 1e-13;
+  return simulate(m, q, v, VecX::LinSpaced(n_out, 0.0, t_end), o);
+}
+
+}  // namespace
+
+TEST(Conservation, FreeSpaceEnergyAndMomentum) {
+  std::mt19937 rng(11);
+  Model m = test::random_tree(rng);
+  Data d(m);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  const Trajectory tr = run(m, q, v, 100.0, 11);
+  const Energies e0 = energies(m, d, q, v);
+  const Momentum h0 = momentum(m, d, q, v);
+  for (int k = 1; k < tr.t.size(); ++k) {
+    const VecX qk = tr.q.row(k).transpose(), vk = tr.v.row(k).transpose();
+    const Energies e = energies(m, d, qk, vk);
+    const Momentum h = momentum(m, d, qk, vk);
+    EXPECT_LT(std::abs(e.jacobi - e0.jacobi) / e0.jacobi, 1e-8) << "t = " << tr.t[k];
+    EXPECT_LT((h.linear - h0.linear).norm() / h0.linear.norm(), 1e-8) << "t = " << tr.t[k];
+    EXPECT_LT((h.angular - h0.angular).norm() / h0.angular.norm(), 1e-8) << "t = " << tr.t[k];
+  }
+  // The motion is not trivial: the elastic energy exchanged is a sizeable share.
+  EXPECT_GT(energies(m, d, tr.q.row(5).transpose(), tr.v.row(5).transpose()).elastic, 1e-3 * e0.jacobi);
+}
+
+TEST(Conservation, OrbitJacobiIntegral) {
+  std::mt19937 rng(12);
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3);
+  Data d(m);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  const Trajectory tr = run(m, q, v, 100.0, 11);
+  const double h0 = energies(m, d, q, v).jacobi;
+  const double scale = energies(m, d, q, v).kinetic;
+  for (int k = 1; k < tr.t.size(); ++k) {
+    const double h = energies(m, d, tr.q.row(k).transpose(), tr.v.row(k).transpose()).jacobi;
+    EXPECT_LT(std::abs(h - h0) / scale, 1e-8) << "t = " << tr.t[k];
+  }
+}
+
+TEST(Conservation, DampingNeverIncreasesEnergy) {
+  std::mt19937 rng(13);
+  Model m = test::random_tree(rng, JointType::Free, 0.05, 1.1e-3);
+  Data d(m);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  const Trajectory tr = run(m, q, v, 50.0, 201, 1e-11);
+  double previous = energies(m, d, q, v).jacobi;
+  const double first = previous;
+  for (int k = 1; k < tr.t.size(); ++k) {
+    const double h = energies(m, d, tr.q.row(k).transpose(), tr.v.row(k).transpose()).jacobi;
+    EXPECT_LE(h, previous + 1e-9 * std::abs(first)) << "t = " << tr.t[k];
+    previous = h;
+  }
+  EXPECT_LT(previous, first - 1e-3 * std::abs(first));
+}
+
+// A rigid body near the local-vertical equilibrium librates in pitch at
+// Omega sqrt(3 (Ix - Iz) / Iy) (x along-track, y orbit normal, z radial).
+TEST(Orbit, PitchLibrationFrequency) {
+  const double rate = 1.1e-3, ix = 900.0, iy = 1000.0, iz = 300.0;
+  Model m;
+  add_root(m, "body", JointType::Free, RigidProperties{1000.0, Vec3::Zero(), Vec3(ix, iy, iz).asDiagonal()});
+  set_orbit(m, Orbit{rate, 6.778e6});
+  finalize(m);
+  VecX q = neutral_configuration(m), v = VecX::Zero(m.nv);
+  const double amplitude = 1e-3;
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(amplitude, Vec3::UnitY()));
+  q.segment<4>(3) << q0.x(), q0.y(), q0.z(), q0.w();
+  const double expected = rate * std::sqrt(3.0 * (ix - iz) / iy);
+  const double period = 2.0 * M_PI / expected;
+  // Find the time of the first return to maximum pitch by sampling densely around one period.
+  IntegratorOptions o;
+  o.rtol = 1e-11;
+  o.atol = 1e-14;
+  const VecX t = VecX::LinSpaced(2001, 0.0, 1.2 * period);
+  const Trajectory tr = simulate(m, q, v, t, o);
+  // Zero crossings of the pitch angle (downward and the next downward one) give the period.
+  std::vector<double> crossings;
+  for (int k = 1; k < t.size(); ++k) {
+    const double a = base_pitch_roll_yaw(m, tr.q.row(k - 1).transpose())[0];
+    const double b = base_pitch_roll_yaw(m, tr.q.row(k).transpose())[0];
+    if (a > 0 && b <= 0) crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * a / (a - b));
+  }
+  ASSERT_GE(crossings.size(), 1u);
+  // First downward crossing is at a quarter period from the maximum.
+  EXPECT_NEAR(crossings[0] / (0.25 * period), 1.0, 5e-3);
+  if (crossings.size() >= 2) EXPECT_NEAR((crossings[1] - crossings[0]) / period, 1.0, 5e-3);
+}

@@ -1,0 +1,78 @@
+// Random 3D trees of rigid and flexible bodies for property tests.
+#pragma once
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "postcapture/model.hpp"
+
+namespace postcapture::test {
+
+inline Mat3 random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+}
+
+inline Vec3 random_vec(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return Vec3(u(rng), u(rng), u(rng));
+}
+
+inline Mat3 random_inertia(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(0.8, 1.2);  // satisfies the triangle inequality
+  const Mat3 r = random_rotation(rng);
+  const Vec3 d(u(rng), u(rng), u(rng));
+  return scale * r * d.asDiagonal() * r.transpose();
+}
+
+inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, int modes_t, double damping = 0.0) {
+  std::uniform_real_distribution<double> u(0.7, 1.3);
+  BeamProperties b;
+  b.length = 3.0 * u(rng);
+  b.mass = 10.0 * u(rng);
+  b.ei_y = 200.0 * u(rng);
+  b.ei_z = 300.0 * u(rng);
+  b.gj = 150.0 * u(rng);
+  b.polar_inertia = 0.2 * u(rng);
+  b.modes_y = modes_y;
+  b.modes_z = modes_z;
+  b.modes_torsion = modes_t;
+  b.damping_ratio = damping;
+  b.tip_mass = 2.0 * u(rng);
+  b.tip_inertia = random_inertia(rng, 0.3);
+  return b;
+}
+
+// Base, a flexible link, a rigid link on the beam's mid-span, a flexible link on the
+// first beam's tip, and a rigid payload on that beam's tip: every coupling path.
+inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, double damping = 0.0,
+                         double orbit_rate = 0.0) {
+  Model m;
+  add_root(m, "base", root, RigidProperties{500.0, random_vec(rng, 0.3), random_inertia(rng, 300.0)});
+  auto axis = [&] { return random_vec(rng, 1.0).normalized(); };
+  const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, random_vec(rng, 1.0), random_rotation(rng)},
+                          JointType::Revolute, axis(), random_beam(rng, 2, 2, 1, damping));
+  add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)}, JointType::Revolute,
+                 axis(), RigidProperties{5.0, random_vec(rng, 0.3), random_inertia(rng, 1.0)});
+  const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, random_vec(rng, 0.1), random_rotation(rng)},
+                          JointType::Revolute, axis(), random_beam(rng, 1, 2, 2, damping));
+  add_rigid_body(m, "payload", FrameRef{l2, m.bodies[l2].beam.length, random_vec(rng, 0.3), random_rotation(rng)},
+                 JointType::Fixed, Vec3::UnitZ(), RigidProperties{50.0, random_vec(rng, 0.5), random_inertia(rng, 20.0)});
+  set_orbit(m, Orbit{orbit_rate, 6.778e6});
+  finalize(m);
+  return m;
+}
+
+inline void random_state(const Model& m, std::mt19937& rng, VecX& q, VecX& v, double scale = 0.3) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  q = neutral_configuration(m);
+  for (int i = 0; i < m.nq; ++i) q[i] += u(rng);
+  if (m.bodies[0].joint == JointType::Free) q.segment<4>(3).normalize();
+  // Modal amplitudes of a few centimetres.
+  for (const Body& b : m.bodies)
+    if (b.flexible) for (int i = 0; i < b.n_modes; ++i) q[b.idx_modes_q + i] *= 0.2;
+  v = VecX(m.nv);
+  for (int i = 0; i < m.nv; ++i) v[i] = u(rng);
+}
+
+}  // namespace postcapture::test
