@@ -1,0 +1,35 @@
+# make demo: reproduce the paper's study into out/.  make test: ctest + pytest.
+# Both install what they need first; the build folder build/py is reused.
+PYTHON ?= python3
+PIP := $(PYTHON) -m pip
+BUILD := build/py
+APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
+PY_PACKAGES := numpy matplotlib pytest pin scikit-build-core pybind11 cmake ninja
+
+.PHONY: deps build test demo bench clean
+
+deps: build/.deps
+build/.deps:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  SUDO=$$(command -v sudo >/dev/null && [ "$$(id -u)" != 0 ] && echo sudo); \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	$(PIP) install -q $(PY_PACKAGES)
+	@mkdir -p build && touch $@
+
+build: deps
+	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j2
+	cd tests/python && $(PYTHON) -m pytest -q
+
+demo: build
+	$(PYTHON) -m postcapture reproduce --out out
+
+bench: build
+	$(PYTHON) bench/bench_dynamics.py
+
+clean:
+	rm -rf build out

@@ -1,0 +1,92 @@
+// Time integration and time histories; the GIL is released while C++ integrates.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "postcapture/history.hpp"
+#include "postcapture/integrate.hpp"
+
+namespace py = pybind11;
+using namespace postcapture;
+
+void bind_integrate(py::module_& m) {
+  py::enum_<Method>(m, "Method")
+      .value("ADAMS", Method::Adams)
+      .value("BDF", Method::BDF)
+      .value("RK4", Method::RK4);
+
+  py::class_<IntegratorOptions>(m, "IntegratorOptions")
+      .def(py::init([](Method method, double rtol, double atol, double max_step, double step, long max_steps) {
+             return IntegratorOptions{method, rtol, atol, max_step, step, max_steps};
+           }),
+           py::arg("method") = Method::Adams, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
+           py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000)
+      .def_readwrite("method", &IntegratorOptions::method)
+      .def_readwrite("rtol", &IntegratorOptions::rtol)
+      .def_readwrite("atol", &IntegratorOptions::atol)
+      .def_readwrite("max_step", &IntegratorOptions::max_step)
+      .def_readwrite("step", &IntegratorOptions::step)
+      .def_readwrite("max_steps", &IntegratorOptions::max_steps);
+
+  static py::exception<IntegrationError> integration_error(m, "IntegrationError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const IntegrationError& e) {
+      py::set_error(integration_error, e.what());
+    }
+  });
+
+  m.def("simulate",
+        [](Model& md, const VecX& q0, const VecX& v0, const VecX& t_out, const IntegratorOptions& options,
+           std::optional<py::function> force, std::optional<py::function> progress) {
+          finalize(md);
+          ForceLaw law;
+          if (force) {
+            // A Python force law runs with the GIL; its result is checked for size and finiteness.
+            law = [fn = *force, &md](double t, const VecX& q, const VecX& v, VecX& f) {
+              py::gil_scoped_acquire gil;
+              const VecX out = fn(t, q, v).cast<VecX>();
+              if (out.size() != md.nv)
+                throw std::invalid_argument("force law returned size " + std::to_string(out.size()) + ", expected nv = " + std::to_string(md.nv));
+              if (!out.allFinite()) throw std::invalid_argument("force law returned a non-finite value at t = " + std::to_string(t));
+              f = out;
+            };
+          }
+          std::function<void(double)> report;
+          if (progress) report = [fn = *progress](double x) { py::gil_scoped_acquire gil; fn(x); };
+          Trajectory tr;
+          {
+            py::gil_scoped_release release;
+            tr = simulate(md, q0, v0, t_out, options, law, report);
+          }
+          return py::make_tuple(tr.t, tr.q, tr.v);
+        },
+        py::arg("model"), py::arg("q0"), py::arg("v0"), py::arg("t_out"), py::arg("options") = IntegratorOptions{},
+        py::arg("force") = py::none(), py::arg("progress") = py::none(),
+        "Integrate from (t_out[0], q0, v0); returns (t, q, v) with one row per output time.\n"
+        "force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.");
+
+  m.def("derive_history",
+        [](Model& md, const VecX& t, const MatX& q, const MatX& v) {
+          finalize(md);
+          if (q.rows() != t.size() || v.rows() != t.size() || q.cols() != md.nq || v.cols() != md.nv)
+            throw std::invalid_argument("derive_history: expected q (len(t) x nq) and v (len(t) x nv)");
+          const History h = derive_history(md, Trajectory{t, q, v});
+          py::dict d;
+          d["kinetic"] = h.kinetic;
+          d["elastic"] = h.elastic;
+          d["gravitational"] = h.gravitational;
+          d["jacobi"] = h.jacobi;
+          d["linear_momentum"] = h.linear_momentum;
+          d["angular_momentum"] = h.angular_momentum;
+          d["attitude"] = h.attitude;
+          d["flexible_bodies"] = h.flexible_bodies;
+          d["tip_deflection"] = h.tip_deflection;
+          d["root_moment"] = h.root_moment;
+          return d;
+        },
+        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"),
+        "Energies, momenta, base attitude, tip deflections and root moments along a trajectory.");
+}

@@ -1,0 +1,88 @@
+// Model description and builder.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "postcapture/model.hpp"
+
+namespace py = pybind11;
+using namespace postcapture;
+
+void bind_model(py::module_& m) {
+  py::enum_<JointType>(m, "JointType")
+      .value("FREE", JointType::Free)
+      .value("REVOLUTE", JointType::Revolute)
+      .value("FIXED", JointType::Fixed);
+
+  py::class_<RigidProperties>(m, "RigidProperties", "Mass, centre of mass and inertia (about the centre of mass) in the body frame.")
+      .def(py::init([](double mass, const Vec3& com, const Mat3& inertia) { return RigidProperties{mass, com, inertia}; }),
+           py::arg("mass"), py::arg("com") = Vec3::Zero(), py::arg("inertia"))
+      .def_readwrite("mass", &RigidProperties::mass)
+      .def_readwrite("com", &RigidProperties::com)
+      .def_readwrite("inertia", &RigidProperties::inertia);
+
+  py::class_<BeamProperties>(m, "BeamProperties",
+                             "Uniform Euler-Bernoulli beam along local +x, clamped at the body frame origin.")
+      .def(py::init<>())
+      .def_readwrite("length", &BeamProperties::length)
+      .def_readwrite("mass", &BeamProperties::mass)
+      .def_readwrite("ei_y", &BeamProperties::ei_y)
+      .def_readwrite("ei_z", &BeamProperties::ei_z)
+      .def_readwrite("gj", &BeamProperties::gj)
+      .def_readwrite("polar_inertia", &BeamProperties::polar_inertia)
+      .def_readwrite("modes_y", &BeamProperties::modes_y)
+      .def_readwrite("modes_z", &BeamProperties::modes_z)
+      .def_readwrite("modes_torsion", &BeamProperties::modes_torsion)
+      .def_readwrite("damping_ratio", &BeamProperties::damping_ratio)
+      .def_readwrite("tip_mass", &BeamProperties::tip_mass)
+      .def_readwrite("tip_inertia", &BeamProperties::tip_inertia);
+
+  py::class_<FrameRef>(m, "FrameRef", "A frame on a body: at `station` along a beam (deformed), then offset/rotation.")
+      .def(py::init([](int body, double station, const Vec3& offset, const Mat3& rotation) {
+             return FrameRef{body, station, offset, rotation};
+           }),
+           py::arg("body"), py::arg("station") = 0.0, py::arg("offset") = Vec3::Zero(),
+           py::arg("rotation") = Mat3::Identity())
+      .def_readwrite("body", &FrameRef::body)
+      .def_readwrite("station", &FrameRef::station)
+      .def_readwrite("offset", &FrameRef::offset)
+      .def_readwrite("rotation", &FrameRef::rotation);
+
+  py::class_<Orbit>(m, "Orbit", "Circular reference orbit: rate (rad/s, 0 = free space) and radius (m).")
+      .def(py::init([](double rate, double radius) { return Orbit{rate, radius}; }), py::arg("rate") = 0.0,
+           py::arg("radius") = 6.778e6)
+      .def_readwrite("rate", &Orbit::rate)
+      .def_readwrite("radius", &Orbit::radius)
+      .def_property_readonly("mu", &Orbit::mu);
+
+  py::class_<Body>(m, "Body")
+      .def_readonly("name", &Body::name)
+      .def_readonly("parent", &Body::parent)
+      .def_readonly("joint", &Body::joint)
+      .def_readonly("axis", &Body::axis)
+      .def_readonly("mount", &Body::mount)
+      .def_readonly("flexible", &Body::flexible)
+      .def_readonly("rigid", &Body::rigid)
+      .def_readonly("beam", &Body::beam)
+      .def_readonly("idx_q", &Body::idx_q)
+      .def_readonly("idx_v", &Body::idx_v)
+      .def_readonly("idx_modes_q", &Body::idx_modes_q)
+      .def_readonly("idx_modes_v", &Body::idx_modes_v)
+      .def_readonly("n_modes", &Body::n_modes);
+
+  py::class_<Model>(m, "Model", "Constant description of the multibody system.")
+      .def(py::init<>())
+      .def_property_readonly("bodies", [](const Model& md) { return md.bodies; })
+      .def_readonly("orbit", &Model::orbit)
+      .def_property_readonly("nq", [](Model& md) { finalize(md); return md.nq; })
+      .def_property_readonly("nv", [](Model& md) { finalize(md); return md.nv; })
+      .def("body_index", &Model::body_index, py::arg("name"))
+      .def("finalize", [](Model& md) { finalize(md); })
+      .def("neutral_configuration", [](Model& md) { finalize(md); return neutral_configuration(md); })
+      .def("total_mass", [](const Model& md) { return total_mass(md); })
+      .def("add_root", &add_root, py::arg("name"), py::arg("joint"), py::arg("rigid"))
+      .def("add_rigid_body", &add_rigid_body, py::arg("name"), py::arg("mount"), py::arg("joint"), py::arg("axis"),
+           py::arg("rigid"))
+      .def("add_beam", &add_beam, py::arg("name"), py::arg("mount"), py::arg("joint"), py::arg("axis"), py::arg("beam"))
+      .def("set_orbit", &set_orbit, py::arg("orbit"));
+}

@@ -1,0 +1,40 @@
+"""postcapture: dynamics of a spacecraft, its flexible manipulator and a captured payload.
+
+The C++ core (``postcapture._core``) holds the model and the algorithms; this package
+adds convenience constructors, simulation results as numpy arrays, scenarios,
+control helpers and plotting.
+
+Coordinates: ``q = [base position (3), base quaternion (x, y, z, w), joint angles,
+modal amplitudes]`` and ``v = [base velocity (orbital axes), base angular velocity
+(body axes), joint rates, modal rates]``. The orbital frame has x along-track,
+y along the orbit normal and z radial (outward).
+"""
+
+from ._core import (  # noqa: F401
+    Body,
+    BeamProperties,
+    FrameRef,
+    IntegrationError,
+    IntegratorOptions,
+    JointType,
+    Method,
+    Model,
+    Orbit,
+    RigidProperties,
+    __version__,
+    base_pitch_roll_yaw,
+    bias_force,
+    body_states,
+    configuration_rate,
+    energies,
+    forward_dynamics,
+    frame_jacobian,
+    frame_state,
+    integrate_configuration,
+    mass_matrix,
+    momentum,
+    root_moment,
+    tip_deflection,
+)
+from .model import beam, frame, rigid  # noqa: F401
+from .simulation import SimulationResult, simulate  # noqa: F401

@@ -1,0 +1,50 @@
+"""Keyword constructors for the properties the C++ builder takes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._core import BeamProperties, FrameRef, RigidProperties
+
+_BEAM_FIELDS = (
+    "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
+    "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia",
+)
+
+
+def rigid(mass: float, inertia, com=(0.0, 0.0, 0.0)) -> RigidProperties:
+    """Rigid body: mass (kg), inertia about the centre of mass (3x3 or 3 principal
+    moments, kg m^2, body axes) and centre of mass (m, body frame)."""
+    inertia = np.asarray(inertia, dtype=float)
+    if inertia.shape == (3,):
+        inertia = np.diag(inertia)
+    if inertia.shape != (3, 3):
+        raise ValueError(f"inertia must be 3 principal moments or a 3x3 matrix, got shape {inertia.shape}")
+    return RigidProperties(mass=float(mass), com=np.asarray(com, dtype=float), inertia=inertia)
+
+
+def beam(**fields) -> BeamProperties:
+    """Uniform Euler-Bernoulli beam along local +x, clamped at its body frame.
+
+    Fields: length (m), mass (kg), ei_y / ei_z (N m^2, stiffness of deflection along
+    local y / z), gj (N m^2), polar_inertia (kg m), modes_y / modes_z / modes_torsion
+    (number of clamped-free modes), damping_ratio, tip_mass (kg), tip_inertia (3x3).
+    Values are validated when the beam is added to a model.
+    """
+    unknown = sorted(set(fields) - set(_BEAM_FIELDS))
+    if unknown:
+        raise ValueError(f"unknown beam field(s) {unknown}; expected some of {list(_BEAM_FIELDS)}")
+    b = BeamProperties()
+    for key, value in fields.items():
+        if key == "tip_inertia":
+            value = np.asarray(value, dtype=float)
+            value = np.diag(value) if value.shape == (3,) else value
+        setattr(b, key, value)
+    return b
+
+
+def frame(body: int, station: float = 0.0, offset=(0.0, 0.0, 0.0), rotation=None) -> FrameRef:
+    """A frame on `body`: at `station` along a beam (following its deflection), then
+    a constant offset (m) and rotation in that frame."""
+    rot = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
+    return FrameRef(body=body, station=float(station), offset=np.asarray(offset, dtype=float), rotation=rot)

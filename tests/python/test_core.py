@@ -1,0 +1,104 @@
+"""The Python surface of the core: validation, simulation results, releasing the GIL."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import postcapture as pc
+
+
+def arm(modes=1, damping=0.0):
+    m = pc.Model()
+    m.add_root("base", pc.JointType.FREE, pc.rigid(1000.0, [400.0, 500.0, 300.0]))
+    link = pc.beam(length=5.0, mass=10.0, ei_y=500.0, ei_z=500.0, modes_z=modes, damping_ratio=damping)
+    m.add_beam("link", pc.frame(0, offset=[1.0, 0, 0]), pc.JointType.REVOLUTE, [0, 1, 0], link)
+    m.add_rigid_body("tip", pc.frame(1, station=5.0), pc.JointType.FIXED, [0, 0, 1], pc.rigid(20.0, [1.0, 1.0, 1.0]))
+    m.finalize()
+    return m
+
+
+@pytest.mark.parametrize(
+    "call, field",
+    [
+        (lambda m: m.add_rigid_body("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.rigid(-1.0, [1, 1, 1])), "mass"),
+        (lambda m: m.add_rigid_body("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.rigid(1.0, [1, -1, 1])), "inertia"),
+        (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=0.0, mass=1.0, ei_z=1.0, modes_z=1)), "length"),
+        (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=1.0, mass=1.0, ei_z=0.0, modes_z=1)), "ei_z"),
+        (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=1.0, mass=1.0, ei_z=1.0)), "modes"),
+        (lambda m: m.add_rigid_body("x", pc.frame(7), pc.JointType.REVOLUTE, [0, 0, 1], pc.rigid(1.0, [1, 1, 1])), "mount body"),
+        (lambda m: m.add_rigid_body("x", pc.frame(0), pc.JointType.REVOLUTE, [np.nan, 0, 1], pc.rigid(1.0, [1, 1, 1])), "axis"),
+        (lambda m: m.add_rigid_body("x", pc.frame(1, station=9.0), pc.JointType.FIXED, [0, 0, 1], pc.rigid(1.0, [1, 1, 1])), "station"),
+    ],
+)
+def test_bad_input_names_the_field(call, field):
+    m = arm()
+    with pytest.raises(ValueError, match=field):
+        call(m)
+
+
+def test_bad_state_is_a_value_error():
+    m = arm()
+    q = m.neutral_configuration()
+    v = np.zeros(m.nv)
+    with pytest.raises(ValueError, match="size"):
+        pc.mass_matrix(m, q[:-1])
+    q_nan = q.copy()
+    q_nan[8] = np.nan
+    with pytest.raises(ValueError, match=r"q\[8\]"):
+        pc.bias_force(m, q_nan, v)
+    with pytest.raises(ValueError, match="t_end"):
+        pc.simulate(m, q, v, -1.0)
+    with pytest.raises(ValueError, match="method"):
+        pc.simulate(m, q, v, 1.0, method="euler")
+
+
+def test_simulation_result_conserves_energy_and_momentum():
+    m = arm(modes=2)
+    q = m.neutral_configuration()
+    v = np.zeros(m.nv)
+    v[5] = 0.01
+    v[6] = -0.05
+    r = pc.simulate(m, q, v, 20.0, dt_out=1.0, rtol=1e-11, atol=1e-13)
+    assert r.q.shape == (21, m.nq) and r.jacobi.shape == (21,)
+    assert np.ptp(r.jacobi) < 1e-8 * r.jacobi[0]
+    assert np.abs(r.angular_momentum - r.angular_momentum[0]).max() < 1e-8 * np.linalg.norm(r.angular_momentum[0])
+    assert set(r.tip_deflection) == {"link"} and r.tip_deflection["link"].shape == (21, 3)
+    # The joint rate excites the in-plane (z) mode; its root moment is EI w''(0).
+    assert np.abs(r.root_moment["link"][:, 1]).max() > 0.0
+
+
+def test_python_force_law_and_errors_from_it():
+    m = arm()
+    q, v = m.neutral_configuration(), np.zeros(m.nv)
+
+    def torque(t, q, v):
+        f = np.zeros(m.nv)
+        f[6] = 1.0
+        return f
+
+    r = pc.simulate(m, q, v, 1.0, dt_out=0.5, force=torque)
+    assert r.v[-1, 6] > 0.0
+    with pytest.raises(RuntimeError, match="size"):
+        pc.simulate(m, q, v, 1.0, force=lambda t, q, v: np.zeros(3))
+
+
+def test_gil_is_released_while_integrating():
+    m = arm(modes=3)
+    q, v = m.neutral_configuration(), np.zeros(m.nv)
+    v[6] = 0.1
+    ticks = []
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=counter)
+    thread.start()
+    pc.simulate(m, q, v, 200.0, dt_out=50.0, rtol=1e-12, atol=1e-14)
+    stop.set()
+    thread.join()
+    assert len(ticks) > 5
