@@ -13,6 +13,7 @@ Data::Data(const Model& model) : llt(model.nv) {
   bias_force.setZero(model.nv);
   acceleration.setZero(model.nv);
   generalized_force.setZero(model.nv);
+  zero_velocity.setZero(model.nv);
 }
 
 }  // namespace postcapture

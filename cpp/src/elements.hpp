@@ -2,6 +2,11 @@
 // point of a beam (a point mass carrying the polar inertia of its slice, which
 // twists with the beam), and each beam's tip mass. M, c, energies and momenta
 // are sums over them, so they are consistent with one another by construction.
+//
+// An element's velocity is L u, with u = (root velocity, root angular velocity,
+// the body's modal rates) and L its 6 x (6 + n_modes) local Jacobian; the root's
+// own Jacobian maps v to u. Sums over a body's elements are therefore formed in
+// the small local space and mapped to v once per body.
 #pragma once
 
 #include "postcapture/data.hpp"
@@ -11,58 +16,95 @@
 
 namespace postcapture::detail {
 
+constexpr int kMaxLocal = 6 + StationKinematics::kMaxModes;
+using LocalJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxLocal>;
+using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLocal, kMaxLocal>;
+using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxLocal, 1>;
+
 struct Element {
-  double mass;
+  double mass = 0.0;
   Mat3 inertia;          // about the element's centre of mass, orbital axes
-  bool rotates;          // false: a point mass (inertia is zero)
-  const FrameState* frame;
+  bool rotates = false;  // false: a point mass (inertia is zero)
+  Vec3 position, velocity, omega;
+  Vec6 bias;             // acceleration (linear; angular) when v_dot = 0
+  LocalJacobian local;   // rows: linear; angular
 };
 
-// Calls visit(const Element&) for every element; forward_kinematics must have run.
+// Motion of a point at r (orbital axes, from the root origin) moving relative to
+// the root with velocity vel_rel, and of a frame there turning relative to the
+// root with omega_rel (bias alpha_rel when the accelerations are zero).
+inline void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& omega_rel,
+                            const Vec3& alpha_rel, Element& e) {
+  e.position = root.position + r;
+  e.velocity = root.velocity + root.omega.cross(r) + vel_rel;
+  e.omega = root.omega + omega_rel;
+  e.bias.head<3>() = root.bias.head<3>() + root.bias.tail<3>().cross(r) + root.omega.cross(root.omega.cross(r)) +
+                     2.0 * root.omega.cross(vel_rel);
+  e.bias.tail<3>() = root.bias.tail<3>() + root.omega.cross(omega_rel) + alpha_rel;
+}
+
+// Rigid part of the local Jacobian: d(v)/d(root v, root w) = [I, -[r]x], d(w)/d(root w) = I.
+inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
+  l.setZero(6, 6 + n_modes);
+  l.block<3, 3>(0, 0).setIdentity();
+  l.block<3, 3>(0, 3) = -skew(r);
+  l.block<3, 3>(3, 3).setIdentity();
+}
+
+// Calls visit(const Element&) for every element of body i; forward_kinematics
+// must have run at (q, v).
 template <class Visit>
-void for_each_element(const Model& model, Data& data, const VecX& q, const VecX& v, Visit&& visit) {
-  FrameState& e = data.scratch;
-  for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& b = model.bodies[i];
-    const FrameState& root = data.body[i];
-    if (!b.flexible) {
-      compose_offset(root, b.rigid.com, Mat3::Identity(), e);
-      visit(Element{b.rigid.mass, root.rotation * b.rigid.inertia * root.rotation.transpose(), true, &e});
-      continue;
-    }
-    const BeamDiscretization& d = model.beams[i];
-    const BeamProperties& beam = b.beam;
-    const int ny = beam.modes_y, nz = beam.modes_z, nt = beam.modes_torsion;
-    const auto eta = q.segment(b.idx_modes_q, b.n_modes);
-    const auto rate = v.segment(b.idx_modes_v, b.n_modes);
-    const Mat3& r = root.rotation;
-    const Vec3 ax = r.col(0), ay = r.col(1), az = r.col(2);
-    const double rho = beam.mass / beam.length;
-    for (int k = 0; k < d.station.size(); ++k) {
-      const double wy = d.shape_y.row(k).dot(eta.head(ny)), wz = d.shape_z.row(k).dot(eta.segment(ny, nz));
-      compose_offset(root, Vec3(d.station[k], wy, wz), Mat3::Identity(), e);
-      const Vec3 vel_rel = ay * d.shape_y.row(k).dot(rate.head(ny)) + az * d.shape_z.row(k).dot(rate.segment(ny, nz));
-      e.velocity += vel_rel;
-      e.bias.head<3>() += 2.0 * root.omega.cross(vel_rel);
-      e.jacobian.block(0, b.idx_modes_v, 3, ny) += ay * d.shape_y.row(k);
-      e.jacobian.block(0, b.idx_modes_v + ny, 3, nz) += az * d.shape_z.row(k);
-      if (beam.polar_inertia > 0.0) {
-        const double twist_rate = d.shape_t.row(k).dot(rate.tail(nt));
-        e.omega += ax * twist_rate;
-        e.bias.tail<3>() += root.omega.cross(ax * twist_rate);
-        e.jacobian.block(3, b.idx_modes_v + ny + nz, 3, nt) += ax * d.shape_t.row(k);
-        const double polar = beam.polar_inertia * d.mass[k] / rho;
-        visit(Element{d.mass[k], polar * ax * ax.transpose(), true, &e});
-      } else {
-        visit(Element{d.mass[k], Mat3::Zero(), false, &e});
-      }
-    }
-    if (beam.tip_mass > 0.0) {
-      StationKinematics st;
-      station_kinematics(model, static_cast<int>(i), d.tip, q, v, st);
-      compose_station(model, static_cast<int>(i), root, st, e);
-      visit(Element{beam.tip_mass, e.rotation * beam.tip_inertia * e.rotation.transpose(), true, &e});
-    }
+void body_elements(const Model& model, const Data& data, int i, const VecX& q, const VecX& v, Visit&& visit) {
+  const Body& b = model.bodies[i];
+  const FrameState& root = data.body[i];
+  const Mat3& rot = root.rotation;
+  Element e;
+  if (!b.flexible) {
+    const Vec3 r = rot * b.rigid.com;
+    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    rigid_local(r, 0, e.local);
+    e.mass = b.rigid.mass;
+    e.inertia = rot * b.rigid.inertia * rot.transpose();
+    e.rotates = true;
+    visit(e);
+    return;
+  }
+  const BeamDiscretization& d = model.beams[i];
+  const BeamProperties& beam = b.beam;
+  const int ny = beam.modes_y, nz = beam.modes_z, nt = beam.modes_torsion, nm = b.n_modes;
+  const auto eta = q.segment(b.idx_modes_q, nm);
+  const auto rate = v.segment(b.idx_modes_v, nm);
+  const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
+  const double rho = beam.mass / beam.length;
+  e.rotates = beam.polar_inertia > 0.0;
+  for (int k = 0; k < d.station.size(); ++k) {
+    const double wy = d.shape_y.row(k).dot(eta.head(ny)), wz = d.shape_z.row(k).dot(eta.segment(ny, nz));
+    const Vec3 r = rot * Vec3(d.station[k], wy, wz);
+    const Vec3 vel_rel = ay * d.shape_y.row(k).dot(rate.head(ny)) + az * d.shape_z.row(k).dot(rate.segment(ny, nz));
+    // The slice turns with the twist about the (undeformed) beam axis only.
+    const Vec3 omega_rel = ax * d.shape_t.row(k).dot(rate.tail(nt));
+    relative_motion(root, r, vel_rel, omega_rel, Vec3::Zero(), e);
+    rigid_local(r, nm, e.local);
+    e.local.block(0, 6, 3, ny) = ay * d.shape_y.row(k);
+    e.local.block(0, 6 + ny, 3, nz) = az * d.shape_z.row(k);
+    e.local.block(3, 6 + ny + nz, 3, nt) = ax * d.shape_t.row(k);
+    e.mass = d.mass[k];
+    e.inertia = (beam.polar_inertia * d.mass[k] / rho) * ax * ax.transpose();
+    visit(e);
+  }
+  if (beam.tip_mass > 0.0) {
+    StationKinematics st;
+    station_kinematics(model, i, d.tip, q, v, st);
+    const Vec3 r = rot * st.position;
+    relative_motion(root, r, rot * st.velocity, rot * st.omega, rot * st.alpha_bias, e);
+    rigid_local(r, nm, e.local);
+    e.local.block(0, 6, 3, nm) = rot * st.sv;
+    e.local.block(3, 6, 3, nm) = rot * st.sw;
+    const Mat3 tip_rot = rot * st.rotation;
+    e.mass = beam.tip_mass;
+    e.inertia = tip_rot * beam.tip_inertia * tip_rot.transpose();
+    e.rotates = true;
+    visit(e);
   }
 }
 

@@ -6,19 +6,25 @@
 
 namespace postcapture {
 
+namespace {
+template <class Visit>
+void for_each_element(const Model& model, Data& data, const VecX& q, const VecX& v, Visit&& visit) {
+  forward_kinematics(model, data, q, v);
+  for (size_t i = 0; i < model.bodies.size(); ++i) detail::body_elements(model, data, static_cast<int>(i), q, v, visit);
+}
+}  // namespace
+
 Energies energies(const Model& model, Data& data, const VecX& q, const VecX& v) {
   check_state(model, q, v);
-  forward_kinematics(model, data, q, v);
   Energies e;
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
-  detail::for_each_element(model, data, q, v, [&](const detail::Element& el) {
-    const FrameState& f = *el.frame;
-    e.kinetic += 0.5 * el.mass * f.velocity.squaredNorm();
-    e.gravitational += el.mass * detail::tidal_potential(model.orbit, f.position);
+  for_each_element(model, data, q, v, [&](const detail::Element& el) {
+    e.kinetic += 0.5 * el.mass * el.velocity.squaredNorm();
+    e.gravitational += el.mass * detail::tidal_potential(model.orbit, el.position);
     if (el.rotates) {
-      e.kinetic += 0.5 * f.omega.dot(el.inertia * f.omega);
+      e.kinetic += 0.5 * el.omega.dot(el.inertia * el.omega);
       // The rotational part of the centrifugal potential, -1/2 W^T I W.
-      e.gravitational += detail::gravity_gradient(model.orbit, f.position, el.inertia).potential -
+      e.gravitational += detail::gravity_gradient(model.orbit, el.position, el.inertia).potential -
                          0.5 * big_omega.dot(el.inertia * big_omega);
     }
   });
@@ -34,14 +40,12 @@ Energies energies(const Model& model, Data& data, const VecX& q, const VecX& v) 
 
 Momentum momentum(const Model& model, Data& data, const VecX& q, const VecX& v) {
   check_state(model, q, v);
-  forward_kinematics(model, data, q, v);
   Momentum h;
-  detail::for_each_element(model, data, q, v, [&](const detail::Element& el) {
-    const FrameState& f = *el.frame;
-    const Vec3 p = el.mass * f.velocity;
+  for_each_element(model, data, q, v, [&](const detail::Element& el) {
+    const Vec3 p = el.mass * el.velocity;
     h.linear += p;
-    h.angular += f.position.cross(p);
-    if (el.rotates) h.angular += el.inertia * f.omega;
+    h.angular += el.position.cross(p);
+    if (el.rotates) h.angular += el.inertia * el.omega;
   });
   return h;
 }

@@ -46,9 +46,8 @@ void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_r
   out.position = parent.position + r;
   out.omega = parent.omega;
   out.velocity = parent.velocity + parent.omega.cross(r);
-  out.jacobian.template bottomRows<3>() = parent.jacobian.template bottomRows<3>();
-  out.jacobian.template topRows<3>() = parent.jacobian.template topRows<3>();
-  // J_v -= [r]x J_w, column by column (cross product with each angular column).
+  out.jacobian = parent.jacobian;
+  // J_v -= [r]x J_w, column by column.
   for (int j = 0; j < out.jacobian.cols(); ++j)
     out.jacobian.col(j).template head<3>() -= r.cross(parent.jacobian.col(j).template tail<3>());
   out.bias.template head<3>() = parent.bias.template head<3>() + parent.bias.template tail<3>().cross(r) +

@@ -31,12 +31,13 @@ struct Data {
   explicit Data(const Model& model);
 
   std::vector<FrameState> body;         // body frame (after the joint) of each body
-  FrameState scratch;                   // one element or mount frame at a time
+  FrameState scratch;                   // joint frame on a flexible parent, during kinematics
   MatX mass_matrix;                     // nv x nv
   VecX bias_force;                      // c(q, v)
   VecX acceleration;                    // forward dynamics result
   Eigen::LLT<MatX> llt;                 // factor of mass_matrix
   VecX generalized_force;               // c + f, scratch of forward dynamics
+  VecX zero_velocity;                   // v = 0, for evaluations that do not depend on v
 };
 
 }  // namespace postcapture
