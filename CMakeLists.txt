@@ -13,15 +13,33 @@ option(POSTCAPTURE_PYTHON "Build the Python extension" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode)
+find_package(tomlplusplus REQUIRED)
 
 # The core: one static library that every front end (Python, CLI, C API) links.
 file(GLOB POSTCAPTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
 add_library(postcapture_core STATIC ${POSTCAPTURE_SOURCES})
 target_include_directories(postcapture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
-target_link_libraries(postcapture_core PUBLIC Eigen3::Eigen SUNDIALS::cvode)
+target_link_libraries(postcapture_core PUBLIC Eigen3::Eigen SUNDIALS::cvode PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(postcapture_core PRIVATE -Wall -Wextra)
 target_compile_definitions(postcapture_core PUBLIC POSTCAPTURE_VERSION="${PROJECT_VERSION}")
+
+# Command-line front end: reads a scenario file, writes the CSV of the run.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(postcapture-sim ${CMAKE_CURRENT_SOURCE_DIR}/cpp/app/postcapture_sim.cpp)
+target_link_libraries(postcapture-sim PRIVATE postcapture_core CLI11::CLI11)
+# pip installs it beside the Python scripts (on PATH); a plain CMake install into bin/.
+if(SKBUILD)
+  install(TARGETS postcapture-sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+else()
+  install(TARGETS postcapture-sim RUNTIME DESTINATION bin)
+endif()
+
+# Fixed-step C API benchmark (steps per second for scenarios 1 and 3).
+add_executable(bench_capi ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_capi.cpp)
+target_link_libraries(bench_capi PRIVATE postcapture_core)
+target_compile_definitions(bench_capi PRIVATE
+  POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
 
 if(POSTCAPTURE_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
@@ -39,6 +57,25 @@ if(POSTCAPTURE_TESTS)
   add_executable(postcapture_tests ${TEST_SOURCES})
   target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
   target_link_libraries(postcapture_tests PRIVATE postcapture_core GTest::gtest_main)
+  target_compile_definitions(postcapture_tests PRIVATE
+    POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios"
+    POSTCAPTURE_SIM_EXE="$<TARGET_FILE:postcapture-sim>")
+  add_dependencies(postcapture_tests postcapture-sim)
   include(GoogleTest)
   gtest_discover_tests(postcapture_tests DISCOVERY_TIMEOUT 60)
+
+  # pc_step must not allocate: counted by malloc/operator new replacements that
+  # would disturb other tests, hence its own binary.
+  add_executable(capi_no_alloc ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/capi_no_alloc.cpp)
+  target_link_libraries(capi_no_alloc PRIVATE postcapture_core)
+  add_test(NAME capi_no_alloc COMMAND capi_no_alloc
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario1.toml
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario2.toml)
+
+  # The C example: an external PD loop at 100 Hz through the C API.
+  add_executable(pd_loop ${CMAKE_CURRENT_SOURCE_DIR}/examples/pd_loop.c)
+  target_link_libraries(pd_loop PRIVATE postcapture_core m)
+  set_target_properties(pd_loop PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME example_pd_loop COMMAND pd_loop
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario1.toml 30)
 endif()

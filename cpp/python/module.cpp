@@ -6,6 +6,9 @@ namespace py = pybind11;
 void bind_model(py::module_& m);
 void bind_dynamics(py::module_& m);
 void bind_integrate(py::module_& m);
+void bind_impact(py::module_& m);
+void bind_control(py::module_& m);
+void bind_scenario(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "postcapture C++ core: flexible multibody dynamics of spacecraft-manipulator-payload systems";
@@ -13,4 +16,7 @@ PYBIND11_MODULE(_core, m) {
   bind_model(m);
   bind_dynamics(m);
   bind_integrate(m);
+  bind_impact(m);
+  bind_control(m);
+  bind_scenario(m);
 }

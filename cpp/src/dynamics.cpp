@@ -23,32 +23,89 @@ void local_mass(const Element& e, LocalMatrix& m) {
   }
 }
 
+// Sum of m L^T L over a beam's Gauss points (point masses and twisting slices),
+// from the beam integrals: u = (root velocity, root angular velocity, modal rates).
+void beam_local_mass(const Body& b, const BeamDiscretization& d, const FrameState& root, const VecX& q,
+                     LocalMatrix& m) {
+  const BeamIntegrals& in = d.integrals;
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
+  const Mat3& rot = root.rotation;
+  // First and second moments of the deformed beam in its body frame.
+  const Vec3 p1(in.sx, in.ay.dot(ey), in.az.dot(ez));
+  const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
+  // Fixed-capacity temporaries (at most 12 modes per direction): no heap allocation.
+  using ModeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
+  const ModeVector myy_ey = in.myy * ey, mzz_ez = in.mzz * ez, myz_ez = in.myz * ez;
+  const ModeVector mzy_ey = in.myz.transpose() * ey;
+  const double syy = ey.dot(myy_ey), szz = ez.dot(mzz_ez), syz = ey.dot(myz_ez);
+  Mat3 p2;
+  p2 << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  const Vec3 ax = rot.col(0);
+  m.block<3, 3>(0, 0) += in.mass * Mat3::Identity();
+  const Mat3 vw = -detail::skew(rot * p1);
+  m.block<3, 3>(0, 3) += vw;
+  m.block<3, 3>(3, 0) += vw.transpose();
+  m.block<3, 3>(3, 3) += rot * (p2.trace() * Mat3::Identity() - p2) * rot.transpose() + in.polar * ax * ax.transpose();
+  for (int j = 0; j < ny; ++j) {
+    const Vec3 lin = rot.col(1) * in.ay[j], ang = rot * Vec3(-myz_ez[j], 0.0, in.by[j]);
+    m.block<3, 1>(0, 6 + j) += lin;
+    m.block<3, 1>(3, 6 + j) += ang;
+  }
+  for (int j = 0; j < nz; ++j) {
+    const Vec3 lin = rot.col(2) * in.az[j], ang = rot * Vec3(mzy_ey[j], -in.bz[j], 0.0);
+    m.block<3, 1>(0, 6 + ny + j) += lin;
+    m.block<3, 1>(3, 6 + ny + j) += ang;
+  }
+  for (int j = 0; j < nt; ++j) m.block<3, 1>(3, 6 + ny + nz + j) += ax * in.ct[j];
+  m.bottomLeftCorner(ny + nz + nt, 6) = m.topRightCorner(6, ny + nz + nt).transpose();
+  m.block(6, 6, ny, ny) += in.myy;
+  m.block(6 + ny, 6 + ny, nz, nz) += in.mzz;
+  m.block(6 + ny + nz, 6 + ny + nz, nt, nt) += in.ctt;
+}
+
 // Kane's method: generalized active minus inertia forces of one element, with the
 // inertial acceleration a_rel + 2 W x v_rel (the centrifugal and gravity parts are
 // the tidal field) and the angular acceleration alpha_rel + W x omega_rel.
-void local_bias(const Model& model, const Element& e, LocalVector& c) {
+void local_bias(const Model& model, const Body& b, const BeamDiscretization& d, const FrameState& root,
+                const Element& e, LocalVector& c) {
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
   Vec3 force = e.mass * (detail::tidal_acceleration(model.orbit, e.position) - e.bias.head<3>() -
                          2.0 * big_omega.cross(e.velocity));
-  c.noalias() += e.local.topRows<3>().transpose() * force;
+  Vec3 moment = Vec3::Zero();
   if (e.rotates) {
     const Vec3 w_inertial = big_omega + e.omega;
     const detail::GravityGradient gg = detail::gravity_gradient(model.orbit, e.position, e.inertia);
-    const Vec3 moment = gg.torque - e.inertia * (e.bias.tail<3>() + big_omega.cross(e.omega)) -
-                        w_inertial.cross(e.inertia * w_inertial);
-    c.noalias() += e.local.topRows<3>().transpose() * gg.force + e.local.bottomRows<3>().transpose() * moment;
+    force += gg.force;
+    moment = gg.torque - e.inertia * (e.bias.tail<3>() + big_omega.cross(e.omega)) -
+             w_inertial.cross(e.inertia * w_inertial);
   }
+  if (e.beam_point < 0) {
+    c.noalias() += e.local.topRows<3>().transpose() * force + e.local.bottomRows<3>().transpose() * moment;
+    return;
+  }
+  // A Gauss point: J^T (force, moment) from the shape functions at the point.
+  const int k = e.beam_point, ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  const Mat3& rot = root.rotation;
+  c.head<3>() += force;
+  c.segment<3>(3) += (e.position - root.position).cross(force) + moment;
+  c.segment(6, ny) += d.shape_y.row(k).transpose() * rot.col(1).dot(force);
+  c.segment(6 + ny, nz) += d.shape_z.row(k).transpose() * rot.col(2).dot(force);
+  c.segment(6 + ny + nz, nt) += d.shape_t.row(k).transpose() * rot.col(0).dot(moment);
 }
 
 // Maps a body's local sums to v: u = G v with G = [root Jacobian; mode selection].
-void assemble(const Body& b, const FrameState& root, const LocalMatrix* ml, const LocalVector* cl, MatX* m, VecX* c) {
+// `work` is a 6 x nv scratch matrix.
+void assemble(const Body& b, const FrameState& root, const LocalMatrix* ml, const LocalVector* cl, Mat6X& work,
+              MatX* m, VecX* c) {
   const int nm = b.n_modes, iv = b.idx_modes_v;
   const auto& j = root.jacobian;
   if (m) {
-    m->noalias() += j.transpose() * (ml->topLeftCorner<6, 6>() * j);
+    work.noalias() = ml->topLeftCorner<6, 6>().lazyProduct(j);
+    m->noalias() += j.transpose().lazyProduct(work);
     if (nm > 0) {
-      m->middleCols(iv, nm).noalias() += j.transpose() * ml->topRightCorner(6, nm);
-      m->middleRows(iv, nm).noalias() += ml->bottomLeftCorner(nm, 6) * j;
+      m->middleCols(iv, nm).noalias() += j.transpose().lazyProduct(ml->topRightCorner(6, nm));
+      m->middleRows(iv, nm).noalias() += ml->bottomLeftCorner(nm, 6).lazyProduct(j);
       m->block(iv, iv, nm, nm) += ml->bottomRightCorner(nm, nm);
     }
   }
@@ -63,8 +120,8 @@ void add_elastic_forces(const Model& model, const VecX& q, const VecX& v, VecX& 
     const Body& b = model.bodies[i];
     if (!b.flexible) continue;
     const BeamDiscretization& d = model.beams[i];
-    c.segment(b.idx_modes_v, b.n_modes).noalias() -=
-        d.stiffness * q.segment(b.idx_modes_q, b.n_modes) + d.damping * v.segment(b.idx_modes_v, b.n_modes);
+    c.segment(b.idx_modes_v, b.n_modes).noalias() -= d.stiffness * q.segment(b.idx_modes_q, b.n_modes);
+    c.segment(b.idx_modes_v, b.n_modes).noalias() -= d.damping * v.segment(b.idx_modes_v, b.n_modes);
   }
 }
 
@@ -85,11 +142,13 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
     const int n = 6 + b.n_modes;
     ml.setZero(n, n);
     cl.setZero(n);
+    const BeamDiscretization& d = model.beams[i];
+    if (m && b.flexible) beam_local_mass(b, d, data.body[i], q, ml);
     detail::body_elements(model, data, static_cast<int>(i), q, v, [&](const Element& e) {
-      if (m) local_mass(e, ml);
-      if (c) local_bias(model, e, cl);
+      if (m && e.beam_point < 0) local_mass(e, ml);
+      if (c) local_bias(model, b, d, data.body[i], e, cl);
     });
-    assemble(b, data.body[i], &ml, &cl, m, c);
+    assemble(b, data.body[i], &ml, &cl, data.scratch.jacobian, m, c);
   }
   if (c) add_elastic_forces(model, q, v, *c);
 }

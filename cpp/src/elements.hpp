@@ -27,7 +27,11 @@ struct Element {
   bool rotates = false;  // false: a point mass (inertia is zero)
   Vec3 position, velocity, omega;
   Vec6 bias;             // acceleration (linear; angular) when v_dot = 0
-  LocalJacobian local;   // rows: linear; angular
+  // Rigid bodies and tip masses: the local Jacobian (rows: linear; angular). Beam
+  // Gauss points (beam_point = k >= 0) leave it empty: their Jacobian is the shape
+  // functions at point k, and their mass sums are the beam's integrals.
+  LocalJacobian local;
+  int beam_point = -1;
 };
 
 // Motion of a point at r (orbital axes, from the root origin) moving relative to
@@ -77,6 +81,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
   const double rho = beam.mass / beam.length;
   e.rotates = beam.polar_inertia > 0.0;
+  e.local.resize(6, 0);
   for (int k = 0; k < d.station.size(); ++k) {
     const double wy = d.shape_y.row(k).dot(eta.head(ny)), wz = d.shape_z.row(k).dot(eta.segment(ny, nz));
     const Vec3 r = rot * Vec3(d.station[k], wy, wz);
@@ -84,14 +89,12 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     // The slice turns with the twist about the (undeformed) beam axis only.
     const Vec3 omega_rel = ax * d.shape_t.row(k).dot(rate.tail(nt));
     relative_motion(root, r, vel_rel, omega_rel, Vec3::Zero(), e);
-    rigid_local(r, nm, e.local);
-    e.local.block(0, 6, 3, ny) = ay * d.shape_y.row(k);
-    e.local.block(0, 6 + ny, 3, nz) = az * d.shape_z.row(k);
-    e.local.block(3, 6 + ny + nz, 3, nt) = ax * d.shape_t.row(k);
+    e.beam_point = k;
     e.mass = d.mass[k];
     e.inertia = (beam.polar_inertia * d.mass[k] / rho) * ax * ax.transpose();
     visit(e);
   }
+  e.beam_point = -1;
   if (beam.tip_mass > 0.0) {
     StationKinematics st;
     station_kinematics(model, i, d.tip, q, v, st);

@@ -27,11 +27,16 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   const Vec3 ey = rz.col(1), ex = rzy.col(0);
   out.sv.setZero(3, b.n_modes);
   out.sw.setZero(3, b.n_modes);
-  out.sv.block(1, 0, 1, ny) = modes.wy.transpose();
-  out.sw.block(2, 0, 1, ny) = modes.dwy.transpose();
-  out.sv.block(2, ny, 1, nz) = modes.wz.transpose();
-  out.sw.block(0, ny, 3, nz) = -ey * modes.dwz.transpose();
-  out.sw.block(0, ny + nz, 3, nt) = ex * modes.twist.transpose();
+  // Column by column: Eigen's outer products would allocate a temporary here.
+  for (int i = 0; i < ny; ++i) {
+    out.sv(1, i) = modes.wy[i];
+    out.sw(2, i) = modes.dwy[i];
+  }
+  for (int i = 0; i < nz; ++i) {
+    out.sv(2, ny + i) = modes.wz[i];
+    out.sw.col(ny + i) = -modes.dwz[i] * ey;
+  }
+  for (int i = 0; i < nt; ++i) out.sw.col(ny + nz + i) = modes.twist[i] * ex;
   out.position = Vec3(modes.station, wy, wz);
   out.rotation = rzy * rot_x(tw);
   out.velocity = Vec3(0.0, wyd, wzd);

@@ -176,6 +176,23 @@ void discretize(const Body& body, BeamDiscretization& d) {
     for (int i = 0; i < b.modes_torsion; ++i)
       d.damping(ot + i, ot + i) = 2.0 * b.damping_ratio * std::sqrt(d.stiffness(ot + i, ot + i) * polar(i, i));
   }
+  BeamIntegrals& in = d.integrals;
+  const VecX& m = d.mass;
+  const VecX mx = m.cwiseProduct(d.station);
+  in.mass = m.sum();
+  in.sx = mx.sum();
+  in.sxx = mx.dot(d.station);
+  in.ay = d.shape_y.transpose() * m;
+  in.az = d.shape_z.transpose() * m;
+  in.by = d.shape_y.transpose() * mx;
+  in.bz = d.shape_z.transpose() * mx;
+  in.myy = d.shape_y.transpose() * m.asDiagonal() * d.shape_y;
+  in.mzz = d.shape_z.transpose() * m.asDiagonal() * d.shape_z;
+  in.myz = d.shape_y.transpose() * m.asDiagonal() * d.shape_z;
+  const VecX ip = b.polar_inertia * w;
+  in.polar = ip.sum();
+  in.ct = d.shape_t.transpose() * ip;
+  in.ctt = d.shape_t.transpose() * ip.asDiagonal() * d.shape_t;
 }
 
 }  // namespace

@@ -77,6 +77,17 @@ struct StationModes {
   VecX wy, dwy, wz, dwz, twist;
 };
 
+// Mass integrals of a beam's Gauss points in its body frame (x along the beam):
+// with them the beam's mass matrix is a polynomial in the modal amplitudes.
+struct BeamIntegrals {
+  double mass = 0.0, sx = 0.0, sxx = 0.0;  // sum m, sum m x, sum m x^2
+  VecX ay, az, by, bz;                      // sum m phi, sum m x phi (y and z modes)
+  MatX myy, mzz, myz;                       // sum m phi phi^T
+  double polar = 0.0;                       // sum of the slices' polar inertia
+  VecX ct;                                  // sum i_p dx t (torsion modes)
+  MatX ctt;                                 // sum i_p dx t t^T
+};
+
 // Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
 struct BeamDiscretization {
   // Per quadrature point k: station, weight (kg), and mode values in the body frame.
@@ -87,6 +98,7 @@ struct BeamDiscretization {
   MatX damping;                         // n_modes x n_modes
   VecX root_curvature_y, root_curvature_z;  // w''(0) per unit amplitude
   VecX root_twist_rate;                 // phi'(0) per unit amplitude
+  BeamIntegrals integrals;
 };
 
 struct Orbit {

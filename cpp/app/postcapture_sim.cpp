@@ -1,0 +1,60 @@
+// postcapture-sim: runs one capture scenario and writes its time histories as CSV
+// (the columns are documented in postcapture/pipeline.hpp).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/pipeline.hpp"
+#include "postcapture/scenario.hpp"
+
+namespace pc = postcapture;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Post-capture dynamics of a spacecraft-manipulator-payload system: runs a scenario file "
+               "(impact, capture, post-capture simulation) and writes the time histories as CSV.",
+               "postcapture-sim"};
+  app.set_version_flag("--version", std::string("postcapture-sim ") + POSTCAPTURE_VERSION);
+  std::string scenario_path, out = "-";
+  std::optional<double> t_end, output_rate, step;
+  std::optional<std::string> integrator, impact, impact_model, control;
+  app.add_option("scenario", scenario_path, "Scenario TOML file")->required();
+  app.add_option("-o,--out", out, "CSV output file ('-' for standard output)");
+  app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
+  app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
+  app.add_option("--integrator", integrator, "Integrator (default: the file's)")
+      ->check(CLI::IsMember({"cvode-adams", "cvode-bdf", "rk4"}));
+  app.add_option("--step", step, "RK4 step, s (default: the file's)")->check(CLI::PositiveNumber);
+  app.add_option("--impact", impact, "Pre-impact variant (default: the file's)")->check(CLI::IsMember({"soft", "hard"}));
+  app.add_option("--impact-model", impact_model, "Arm model during the impact (default: the file's)")
+      ->check(CLI::IsMember({"flexible", "rigid"}));
+  app.add_option("--control", control, "Feedback-linearization control (default: the file's)")
+      ->check(CLI::IsMember({"on", "off"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    const pc::Scenario s = pc::load_scenario(scenario_path);
+    pc::RunOptions o;
+    o.t_end = t_end;
+    o.output_rate = output_rate;
+    o.step = step;
+    o.impact = impact;
+    o.impact_model = impact_model;
+    if (control) o.control = *control == "on";
+    if (integrator) o.method = pc::parse_method(*integrator);
+    const pc::RunResult r = pc::run_scenario(s, o);
+    if (out == "-")
+      pc::write_csv(r, std::cout);
+    else
+      pc::write_csv(r, out);
+  } catch (const std::exception& e) {
+    std::cerr << "postcapture-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

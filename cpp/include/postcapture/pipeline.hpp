@@ -1,0 +1,68 @@
+// The capture study of one scenario: pre-impact states -> impact map -> combined
+// system -> post-capture simulation -> time histories, and their CSV form.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "postcapture/history.hpp"
+#include "postcapture/impact.hpp"
+#include "postcapture/integrate.hpp"
+#include "postcapture/scenario.hpp"
+
+namespace postcapture {
+
+// Choices that override the scenario file (unset: the file's value).
+struct RunOptions {
+  std::optional<std::string> impact;        // "soft" or "hard"
+  std::optional<std::string> impact_model;  // "flexible" or "rigid"
+  std::optional<bool> control;
+  std::optional<double> t_end;              // s
+  std::optional<double> output_rate;        // Hz
+  std::optional<Method> method;
+  std::optional<double> step;               // RK4 step, s
+};
+
+// The two systems just before contact, with the velocities the scenario asks for:
+// the payload spinning, the end effector moving as the approach variant says,
+// the chaser's other rates from its base condition (zero momentum or base at
+// rest), elastic rates zero. Throws std::invalid_argument if the end-effector
+// motion cannot be produced by the chaser's joints (singular arm).
+struct PreImpact {
+  ImpactBody chaser, payload;
+};
+PreImpact pre_impact_state(const Scenario& scenario, const std::string& impact);
+
+struct RunResult {
+  std::string impact, impact_model;         // the variant run
+  bool control = false;
+  ImpactResult impact_result;
+  CapturedSystem system;                    // combined model and its post-impact state
+  Trajectory trajectory;                    // of system.model, t from 0 at capture
+  History history;                          // attitude, energies, momenta, tips, root moments
+  std::vector<int> joints;                  // revolute bodies of system.model
+  MatX joint_angles, joint_rates;           // N x joints, rad, rad/s
+  MatX base_torque;                         // N x 3, applied to the base, body axes, N m
+  MatX joint_torque;                        // N x joints, N m (zero on passive joints)
+};
+
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
+
+// CSV of a run: one row per output time, SI units, angles in rad. Columns:
+//   t                                   s, from capture
+//   pitch, roll, yaw                    base attitude relative to the orbital frame
+//   theta_<body>, rate_<body>           each revolute joint: angle, rate
+//   tip_y_<body>, tip_z_<body>, tip_twist_<body>     each flexible body: tip deflection
+//   moment_y_<body>, moment_z_<body>, torsion_<body> root bending moments EI w''(0), GJ phi'(0)
+//   kinetic, elastic, gravitational, jacobi           energies, J
+//   p_x, p_y, p_z, h_x, h_y, h_z        linear momentum, angular momentum about the orbital origin
+//   tau_base_x, tau_base_y, tau_base_z  applied base torque, body axes
+//   tau_<body>                          applied joint torque
+std::vector<std::string> csv_columns(const RunResult& result);
+MatX csv_table(const RunResult& result);
+void write_csv(const RunResult& result, std::ostream& out);
+void write_csv(const RunResult& result, const std::string& path);
+
+}  // namespace postcapture

@@ -1,0 +1,82 @@
+// A capture scenario read from a TOML file: the chaser (spacecraft + manipulator)
+// and payload models, their pre-impact states, the impact and controller options,
+// and the simulation settings. The file format is documented in the shipped
+// scenario files (python/postcapture/scenarios/*.toml), which use every key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "postcapture/control.hpp"
+#include "postcapture/impact.hpp"
+#include "postcapture/integrate.hpp"
+#include "postcapture/model.hpp"
+
+namespace postcapture {
+
+// How the end effector moves just before contact, relative to the payload's
+// grapple point (whose velocity follows from the payload's motion).
+enum class ApproachKind {
+  Matched,   // same linear and angular velocity as the grapple point: no impulse
+  Absolute,  // end-effector speed and angle from the grapple point's tangential velocity
+  Relative,  // grapple-point velocity plus a relative velocity (speed, angle)
+};
+
+struct Approach {
+  ApproachKind kind = ApproachKind::Matched;
+  double speed = 0.0;  // m/s
+  double angle = 0.0;  // rad, about the payload spin axis from the tangential velocity
+};
+
+// The chaser's pre-impact motion apart from its end effector.
+enum class ChaserBase {
+  ZeroMomentum,  // free floating with zero momentum relative to the orbital frame
+  AtRest,        // base held at rest in the orbital frame
+};
+
+// The feedback-linearization controller, with joints named by body; resolved
+// against the captured system by the pipeline. Desired values are the states
+// just after capture (the paper returns the joints to their initial values).
+struct ControlSpec {
+  bool enabled = false;
+  bool attitude = true;
+  std::vector<std::string> joints;
+  std::vector<double> frequency, damping, torque_limit;  // one per theta entry
+};
+
+struct Scenario {
+  std::string name, description;
+  std::string source;                 // file path or the label given to parse_scenario
+
+  Model chaser, payload;              // finalized, same orbit
+  VecX chaser_q0, payload_q0;         // the payload placed so the contact frames coincide
+  FrameRef chaser_contact, payload_contact;
+
+  // Pre-impact velocities.
+  Vec3 payload_velocity = Vec3::Zero();  // payload base origin, orbital axes, m/s
+  Vec3 payload_spin = Vec3::Zero();      // payload angular velocity, orbital axes, rad/s
+  ChaserBase chaser_base = ChaserBase::ZeroMomentum;
+  Approach soft, hard;
+
+  // Impact: the variant run by default and the contact options.
+  std::string impact = "hard";        // "soft" or "hard"
+  bool flexible_impact = true;        // false: manipulator rigid during the impact
+  ImpactOptions impact_options;
+
+  ControlSpec control;
+
+  double t_end = 0.0;                 // s
+  double output_rate = 0.0;           // Hz
+  IntegratorOptions integrator;
+};
+
+// Reads and validates a scenario. Throws std::invalid_argument naming the key path
+// (e.g. chaser.bodies[2].beam.ei_z), the value and what was expected.
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& text, const std::string& source = "<string>");
+
+// Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
+Method parse_method(const std::string& name);
+std::string method_name(Method method);
+
+}  // namespace postcapture

@@ -1,0 +1,90 @@
+// Scenario files and the capture pipeline: load/parse a scenario, run it, and
+// write the same CSV as postcapture-sim.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+
+#include "postcapture/pipeline.hpp"
+#include "postcapture/scenario.hpp"
+
+namespace py = pybind11;
+using namespace postcapture;
+
+void bind_scenario(py::module_& m) {
+  py::class_<Scenario>(m, "Scenario", "A capture scenario read from a TOML file (see the shipped scenarios).")
+      .def_readonly("name", &Scenario::name)
+      .def_readonly("description", &Scenario::description)
+      .def_readonly("source", &Scenario::source)
+      .def_readonly("chaser", &Scenario::chaser)
+      .def_readonly("payload", &Scenario::payload)
+      .def_readonly("chaser_q0", &Scenario::chaser_q0)
+      .def_readonly("payload_q0", &Scenario::payload_q0)
+      .def_readonly("chaser_contact", &Scenario::chaser_contact)
+      .def_readonly("payload_contact", &Scenario::payload_contact)
+      .def_readonly("payload_spin", &Scenario::payload_spin)
+      .def_readonly("impact", &Scenario::impact)
+      .def_readonly("flexible_impact", &Scenario::flexible_impact)
+      .def_readonly("impact_options", &Scenario::impact_options)
+      .def_property_readonly("control_enabled", [](const Scenario& s) { return s.control.enabled; })
+      .def_readonly("t_end", &Scenario::t_end)
+      .def_readonly("output_rate", &Scenario::output_rate)
+      .def_readonly("integrator", &Scenario::integrator)
+      .def("pre_impact", [](const Scenario& s, const std::string& impact) {
+             const PreImpact p = pre_impact_state(s, impact);
+             return py::make_tuple(p.chaser, p.payload);
+           },
+           py::arg("impact"), "(chaser, payload) ImpactBody pair just before contact for 'soft' or 'hard'.");
+
+  m.def("load_scenario", &load_scenario, py::arg("path"),
+        "Read and validate a scenario file; ValueError names the key path, the value and what was expected.");
+  m.def("parse_scenario", &parse_scenario, py::arg("text"), py::arg("source") = "<string>",
+        "Parse and validate scenario TOML text.");
+
+  py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
+      .def_readonly("impact", &RunResult::impact)
+      .def_readonly("impact_model", &RunResult::impact_model)
+      .def_readonly("control", &RunResult::control)
+      .def_readonly("impact_result", &RunResult::impact_result)
+      .def_readonly("system", &RunResult::system)
+      .def_property_readonly("t", [](const RunResult& r) { return r.trajectory.t; })
+      .def_property_readonly("q", [](const RunResult& r) { return r.trajectory.q; })
+      .def_property_readonly("v", [](const RunResult& r) { return r.trajectory.v; })
+      .def_property_readonly("attitude", [](const RunResult& r) { return r.history.attitude; })
+      .def_property_readonly("kinetic", [](const RunResult& r) { return r.history.kinetic; })
+      .def_property_readonly("elastic", [](const RunResult& r) { return r.history.elastic; })
+      .def_property_readonly("gravitational", [](const RunResult& r) { return r.history.gravitational; })
+      .def_property_readonly("jacobi", [](const RunResult& r) { return r.history.jacobi; })
+      .def_property_readonly("linear_momentum", [](const RunResult& r) { return r.history.linear_momentum; })
+      .def_property_readonly("angular_momentum", [](const RunResult& r) { return r.history.angular_momentum; })
+      .def_property_readonly("flexible_bodies", [](const RunResult& r) { return r.history.flexible_bodies; })
+      .def_property_readonly("tip_deflection", [](const RunResult& r) { return r.history.tip_deflection; })
+      .def_property_readonly("root_moment", [](const RunResult& r) { return r.history.root_moment; })
+      .def_readonly("joints", &RunResult::joints)
+      .def_readonly("joint_angles", &RunResult::joint_angles)
+      .def_readonly("joint_rates", &RunResult::joint_rates)
+      .def_readonly("base_torque", &RunResult::base_torque)
+      .def_readonly("joint_torque", &RunResult::joint_torque)
+      .def_property_readonly("columns", &csv_columns, "CSV column names (documented in pipeline.hpp).")
+      .def_property_readonly("table", &csv_table, "The CSV values, one row per output time.")
+      .def("write_csv", py::overload_cast<const RunResult&, const std::string&>(&write_csv), py::arg("path"),
+           "Write the same CSV as postcapture-sim.");
+
+  m.def(
+      "run_scenario",
+      [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
+         std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
+         std::optional<std::string> integrator, std::optional<double> step) {
+        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step};
+        if (integrator) o.method = parse_method(*integrator);
+        py::gil_scoped_release release;
+        return run_scenario(s, o);
+      },
+      py::arg("scenario"), py::arg("impact") = py::none(), py::arg("impact_model") = py::none(),
+      py::arg("control") = py::none(), py::arg("t_end") = py::none(), py::arg("output_rate") = py::none(),
+      py::arg("integrator") = py::none(), py::arg("step") = py::none(),
+      "Impact, capture and post-capture simulation of a scenario. None keeps the file's value;\n"
+      "impact 'soft'|'hard', impact_model 'flexible'|'rigid', integrator 'cvode-adams'|'cvode-bdf'|'rk4'.");
+}

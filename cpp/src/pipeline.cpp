@@ -1,0 +1,236 @@
+#include "postcapture/pipeline.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "postcapture/control.hpp"
+#include "postcapture/dynamics.hpp"
+#include "postcapture/kinematics.hpp"
+#include "postcapture/outputs.hpp"
+#include "spatial.hpp"
+
+namespace postcapture {
+
+namespace {
+
+const Approach& approach(const Scenario& s, const std::string& impact) {
+  if (impact == "soft") return s.soft;
+  if (impact == "hard") return s.hard;
+  throw std::invalid_argument("impact = \"" + impact + "\": expected \"soft\" or \"hard\"");
+}
+
+// Velocity (linear, angular; orbital axes) the end effector has at contact.
+Vec6 end_effector_twist(const Scenario& s, const Approach& a, const FrameState& grapple) {
+  Vec6 twist;
+  twist.tail<3>() = grapple.omega;
+  if (a.kind == ApproachKind::Matched) {
+    twist.head<3>() = grapple.velocity;
+    return twist;
+  }
+  // Tangential velocity of the grapple point: its velocity relative to the payload's base.
+  const Vec3 tangential = grapple.velocity - s.payload_velocity;
+  if (tangential.norm() < 1e-12)
+    throw std::invalid_argument(s.source + ": the grapple point has no tangential velocity (on the spin axis?): "
+                                "the approach angle is undefined");
+  const Vec3 dir = Eigen::AngleAxisd(a.angle, s.payload_spin.normalized()) * tangential.normalized();
+  twist.head<3>() = a.speed * dir + (a.kind == ApproachKind::Relative ? grapple.velocity : Vec3::Zero());
+  return twist;
+}
+
+std::vector<int> revolute_bodies(const Model& m) {
+  std::vector<int> out;
+  for (size_t i = 0; i < m.bodies.size(); ++i)
+    if (m.bodies[i].joint == JointType::Revolute) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+ControllerConfig controller_config(const Scenario& s, const CapturedSystem& sys) {
+  ControllerConfig c;
+  c.control_attitude = s.control.attitude;
+  c.theta_desired.resize(static_cast<Eigen::Index>(s.control.joints.size()));
+  for (size_t k = 0; k < s.control.joints.size(); ++k) {
+    const std::string& name = s.control.joints[k];
+    int idx = -1;
+    for (size_t i = 0; i < sys.model.bodies.size(); ++i)
+      if (sys.model.bodies[i].name == name || sys.model.bodies[i].name == "payload." + name) idx = static_cast<int>(i);
+    if (idx < 0) throw std::invalid_argument(s.source + ": control.joints: no body '" + name + "' in the captured system");
+    c.joints.push_back(idx);
+    // The paper returns the joints to their values at capture.
+    c.theta_desired[static_cast<Eigen::Index>(k)] = sys.q[sys.model.bodies[idx].idx_q];
+  }
+  c.attitude_desired = sys.q.segment<4>(3);
+  c.frequency = s.control.frequency;
+  c.damping = s.control.damping;
+  c.torque_limit = s.control.torque_limit;
+  return c;
+}
+
+}  // namespace
+
+PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
+  const Approach& a = approach(s, impact);
+  PreImpact pre;
+  pre.payload = ImpactBody{&s.payload, s.payload_q0, VecX::Zero(s.payload.nv), s.payload_contact};
+  pre.chaser = ImpactBody{&s.chaser, s.chaser_q0, VecX::Zero(s.chaser.nv), s.chaser_contact};
+  VecX& vp = pre.payload.v;
+  vp.head<3>() = s.payload_velocity;
+  vp.segment<3>(3) = base_rotation(s.payload, s.payload_q0).transpose() * s.payload_spin;
+
+  Data pd(s.payload);
+  FrameState grapple;
+  grapple.resize(s.payload.nv);
+  forward_kinematics(s.payload, pd, s.payload_q0, vp);
+  frame_kinematics(s.payload, pd, s.payload_contact, s.payload_q0, vp, grapple);
+  const Vec6 target = end_effector_twist(s, a, grapple);
+
+  // Unknown chaser rates: the revolute joints, and the base if it floats. Rows: the
+  // end-effector twist, and zero momentum (the base rows of M v are the linear
+  // momentum and the angular momentum about the base origin).
+  const Model& cm = s.chaser;
+  std::vector<int> cols;
+  const bool floating = cm.bodies[0].joint == JointType::Free && s.chaser_base == ChaserBase::ZeroMomentum;
+  if (floating)
+    for (int i = 0; i < 6; ++i) cols.push_back(i);
+  for (int b : revolute_bodies(cm)) cols.push_back(cm.bodies[b].idx_v);
+  Data cd(cm);
+  const Mat6X jc = frame_jacobian(cm, cd, s.chaser_q0, s.chaser_contact);
+  const int rows = 6 + (floating ? 6 : 0);
+  MatX a_mat = MatX::Zero(rows, static_cast<Eigen::Index>(cols.size()));
+  VecX rhs = VecX::Zero(rows);
+  a_mat.topRows(6) = jc(Eigen::all, cols);
+  rhs.head<6>() = target;
+  if (floating) a_mat.bottomRows(6) = mass_matrix(cm, cd, s.chaser_q0).topRows(6)(Eigen::all, cols);
+  const VecX x = a_mat.completeOrthogonalDecomposition().solve(rhs);
+  const double residual = (a_mat * x - rhs).norm();
+  if (!(residual <= 1e-8 * std::max(1.0, rhs.norm()))) {
+    std::ostringstream os;
+    os << s.source << ": approach." << impact << ": the chaser cannot give its end effector the velocity "
+       << target.transpose() << " (residual " << residual << "): the arm is at or near a singular configuration";
+    throw std::invalid_argument(os.str());
+  }
+  for (size_t k = 0; k < cols.size(); ++k) pre.chaser.v[cols[k]] = x[static_cast<Eigen::Index>(k)];
+  return pre;
+}
+
+RunResult run_scenario(const Scenario& s, const RunOptions& o) {
+  RunResult r;
+  r.impact = o.impact.value_or(s.impact);
+  r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
+  if (r.impact_model != "flexible" && r.impact_model != "rigid")
+    throw std::invalid_argument("impact model = \"" + r.impact_model + "\": expected \"flexible\" or \"rigid\"");
+  r.control = o.control.value_or(s.control.enabled);
+  const double t_end = o.t_end.value_or(s.t_end);
+  const double rate = o.output_rate.value_or(s.output_rate);
+  if (!(t_end > 0.0) || !std::isfinite(t_end)) throw std::invalid_argument("t_end = " + std::to_string(t_end) + ": expected a positive time (s)");
+  if (!(rate > 0.0) || !std::isfinite(rate)) throw std::invalid_argument("output rate = " + std::to_string(rate) + ": expected a positive rate (Hz)");
+  IntegratorOptions io = s.integrator;
+  if (o.method) io.method = *o.method;
+  if (o.step) io.step = *o.step;
+
+  const PreImpact pre = pre_impact_state(s, r.impact);
+  ImpactOptions impact_options = s.impact_options;
+  impact_options.flexible_chaser = r.impact_model == "flexible";
+  r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
+  r.system = capture(pre.chaser, pre.payload, r.impact_result);
+  const Model& m = r.system.model;
+
+  // Output times 0, 1/rate, ..., with t_end as the last one.
+  const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
+  VecX t_out(n + 1);
+  for (long k = 0; k <= n; ++k) t_out[k] = std::min(t_end, static_cast<double>(k) / rate);
+
+  std::optional<FeedbackLinearization> controller;
+  ForceLaw force;
+  if (r.control) {
+    controller.emplace(m, controller_config(s, r.system));
+    force = std::ref(*controller);
+  }
+  r.trajectory = simulate(m, r.system.q, r.system.v, t_out, io, force);
+  r.history = derive_history(m, r.trajectory);
+
+  r.joints = revolute_bodies(m);
+  const Eigen::Index nt = r.trajectory.t.size(), nj = static_cast<Eigen::Index>(r.joints.size());
+  r.joint_angles.resize(nt, nj);
+  r.joint_rates.resize(nt, nj);
+  r.base_torque = MatX::Zero(nt, 3);
+  r.joint_torque = MatX::Zero(nt, nj);
+  VecX f = VecX::Zero(m.nv);
+  for (Eigen::Index k = 0; k < nt; ++k) {
+    const VecX q = r.trajectory.q.row(k).transpose(), v = r.trajectory.v.row(k).transpose();
+    for (Eigen::Index j = 0; j < nj; ++j) {
+      r.joint_angles(k, j) = q[m.bodies[r.joints[j]].idx_q];
+      r.joint_rates(k, j) = v[m.bodies[r.joints[j]].idx_v];
+    }
+    if (!controller) continue;
+    // The law is a function of the state alone, so re-evaluating it logs the torques applied.
+    (*controller)(r.trajectory.t[k], q, v, f);
+    if (m.bodies[0].joint == JointType::Free) r.base_torque.row(k) = f.segment<3>(3).transpose();
+    for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = f[m.bodies[r.joints[j]].idx_v];
+  }
+  return r;
+}
+
+std::vector<std::string> csv_columns(const RunResult& r) {
+  const Model& m = r.system.model;
+  std::vector<std::string> c = {"t", "pitch", "roll", "yaw"};
+  for (int j : r.joints) c.push_back("theta_" + m.bodies[j].name);
+  for (int j : r.joints) c.push_back("rate_" + m.bodies[j].name);
+  for (int b : r.history.flexible_bodies)
+    for (const char* p : {"tip_y_", "tip_z_", "tip_twist_"}) c.push_back(p + m.bodies[b].name);
+  for (int b : r.history.flexible_bodies)
+    for (const char* p : {"moment_y_", "moment_z_", "torsion_"}) c.push_back(p + m.bodies[b].name);
+  for (const char* e : {"kinetic", "elastic", "gravitational", "jacobi", "p_x", "p_y", "p_z", "h_x", "h_y", "h_z",
+                        "tau_base_x", "tau_base_y", "tau_base_z"})
+    c.push_back(e);
+  for (int j : r.joints) c.push_back("tau_" + m.bodies[j].name);
+  return c;
+}
+
+MatX csv_table(const RunResult& r) {
+  const History& h = r.history;
+  const Eigen::Index n = r.trajectory.t.size();
+  std::vector<MatX> blocks = {r.trajectory.t, h.attitude, r.joint_angles, r.joint_rates};
+  for (const MatX& d : h.tip_deflection) blocks.push_back(d);
+  for (const MatX& d : h.root_moment) blocks.push_back(d);
+  for (const VecX* e : {&h.kinetic, &h.elastic, &h.gravitational, &h.jacobi}) blocks.push_back(*e);
+  blocks.push_back(h.linear_momentum);
+  blocks.push_back(h.angular_momentum);
+  blocks.push_back(r.base_torque);
+  blocks.push_back(r.joint_torque);
+  Eigen::Index cols = 0;
+  for (const MatX& b : blocks) cols += b.cols();
+  MatX out(n, cols);
+  Eigen::Index c = 0;
+  for (const MatX& b : blocks) {
+    out.middleCols(c, b.cols()) = b;
+    c += b.cols();
+  }
+  return out;
+}
+
+void write_csv(const RunResult& r, std::ostream& out) {
+  const std::vector<std::string> cols = csv_columns(r);
+  const MatX table = csv_table(r);
+  for (size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
+  out << "\n";
+  // 17 significant digits: the text reads back to the same doubles.
+  out << std::setprecision(17);
+  for (Eigen::Index k = 0; k < table.rows(); ++k) {
+    for (Eigen::Index j = 0; j < table.cols(); ++j) out << (j ? "," : "") << table(k, j);
+    out << "\n";
+  }
+}
+
+void write_csv(const RunResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
+  write_csv(r, out);
+  if (!out) throw std::runtime_error("writing CSV file '" + path + "' failed");
+}
+
+}  // namespace postcapture

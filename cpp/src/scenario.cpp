@@ -1,0 +1,557 @@
+#include "postcapture/scenario.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "postcapture/kinematics.hpp"
+#include "spatial.hpp"
+
+namespace postcapture {
+
+namespace {
+
+constexpr double kEarthMu = 3.986004418e14;      // m^3/s^2
+constexpr double kEarthRadius = 6378137.0;       // m, equatorial
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kRpm = 2.0 * M_PI / 60.0;
+
+std::string show(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+// One TOML table at a key path. Every accessor marks its key as used, so that
+// finish() can reject misspelt keys instead of silently ignoring them.
+class Reader {
+ public:
+  Reader(const toml::table& table, std::string path, const std::string& source)
+      : table_(&table), path_(std::move(path)), source_(&source) {}
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void fail(const std::string& key, const toml::node* node, const std::string& expected) const {
+    std::ostringstream os;
+    os << *source_;
+    if (node) os << ":" << node->source().begin.line;
+    os << ": " << key_path(key);
+    if (node) os << " = " << show(*node) << ":";
+    else os << " is missing:";
+    os << " expected " << expected;
+    throw std::invalid_argument(os.str());
+  }
+
+  bool has(const std::string& key) const { return table_->get(key) != nullptr; }
+
+  const toml::node* find(const std::string& key) {
+    used_.insert(key);
+    return table_->get(key);
+  }
+
+  const toml::node& need(const std::string& key, const std::string& expected) {
+    const toml::node* n = find(key);
+    if (!n) fail(key, nullptr, expected);
+    return *n;
+  }
+
+  double number(const std::string& key, const std::string& expected = "a number") {
+    return to_number(key, need(key, expected), expected);
+  }
+  double number(const std::string& key, double fallback, const std::string& expected = "a number") {
+    const toml::node* n = find(key);
+    return n ? to_number(key, *n, expected) : fallback;
+  }
+  double positive(const std::string& key, const std::string& unit) {
+    const toml::node& n = need(key, "a positive number (" + unit + ")");
+    const double x = to_number(key, n, "a positive number (" + unit + ")");
+    if (!(x > 0.0)) fail(key, &n, "a positive number (" + unit + ")");
+    return x;
+  }
+  double nonnegative(const std::string& key, double fallback, const std::string& unit) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    const double x = to_number(key, *n, "a number >= 0 (" + unit + ")");
+    if (!(x >= 0.0)) fail(key, n, "a number >= 0 (" + unit + ")");
+    return x;
+  }
+  int count(const std::string& key, int fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    if (!n->is_integer() || *n->value<int64_t>() < 0 || *n->value<int64_t>() > 1000000)
+      fail(key, n, "a non-negative integer");
+    return static_cast<int>(*n->value<int64_t>());
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(key, n, "true or false");
+    return *n->value<bool>();
+  }
+  std::string string(const std::string& key) {
+    const toml::node& n = need(key, "a string");
+    if (!n.is_string()) fail(key, &n, "a string");
+    return *n.value<std::string>();
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    return has(key) ? string(key) : (used_.insert(key), fallback);
+  }
+  // One of `options`; `fallback` empty means the key is required.
+  std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& fallback = "") {
+    std::string expected = "one of";
+    for (const auto& o : options) expected += " \"" + o + "\"";
+    const toml::node* n = find(key);
+    if (!n) {
+      if (fallback.empty()) fail(key, nullptr, expected);
+      return fallback;
+    }
+    if (n->is_string())
+      for (const auto& o : options)
+        if (*n->value<std::string>() == o) return o;
+    fail(key, n, expected);
+  }
+  Vec3 vec3(const std::string& key) { return to_vec3(key, need(key, "an array of 3 numbers")); }
+  Vec3 vec3(const std::string& key, const Vec3& fallback) {
+    const toml::node* n = find(key);
+    return n ? to_vec3(key, *n) : fallback;
+  }
+  // A number or an array of numbers.
+  std::vector<double> numbers(const std::string& key) {
+    const toml::node* n = find(key);
+    if (!n) return {};
+    if (n->is_number()) return {*n->value<double>()};
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, n, "a number or an array of numbers");
+    std::vector<double> out;
+    for (const toml::node& e : *a) {
+      if (!e.is_number()) fail(key, n, "a number or an array of numbers");
+      out.push_back(*e.value<double>());
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const std::string& key) {
+    const toml::node* n = find(key);
+    if (!n) return {};
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, n, "an array of strings");
+    std::vector<std::string> out;
+    for (const toml::node& e : *a) {
+      if (!e.is_string()) fail(key, n, "an array of strings");
+      out.push_back(*e.value<std::string>());
+    }
+    return out;
+  }
+  Mat3 inertia(const std::string& key) {
+    const std::string expected = "[Ixx, Iyy, Izz] or a 3 x 3 array of numbers (kg m^2)";
+    const toml::node& n = need(key, expected);
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) fail(key, &n, expected);
+    Mat3 m = Mat3::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const toml::node& row = *a->get(i);
+      if (row.is_number()) {
+        m(i, i) = *row.value<double>();
+      } else if (const toml::array* r = row.as_array(); r && r->size() == 3) {
+        for (int j = 0; j < 3; ++j) {
+          if (!r->get(j)->is_number()) fail(key, &n, expected);
+          m(i, j) = *r->get(j)->value<double>();
+        }
+      } else {
+        fail(key, &n, expected);
+      }
+    }
+    if (!m.allFinite()) fail(key, &n, "finite numbers");
+    return m;
+  }
+  Reader table(const std::string& key) {
+    const toml::node& n = need(key, "a table");
+    if (!n.is_table()) fail(key, &n, "a table");
+    return Reader(*n.as_table(), key_path(key), *source_);
+  }
+  std::vector<Reader> tables(const std::string& key) {
+    const toml::node& n = need(key, "an array of tables ([[" + key_path(key) + "]])");
+    const toml::array* a = n.as_array();
+    if (!a || a->empty() || !a->is_array_of_tables())
+      fail(key, &n, "a non-empty array of tables ([[" + key_path(key) + "]])");
+    std::vector<Reader> out;
+    for (size_t i = 0; i < a->size(); ++i)
+      out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", *source_);
+    return out;
+  }
+  void finish() const {
+    for (auto&& [k, v] : *table_)
+      if (!used_.count(std::string(k.str())))
+        fail(std::string(k.str()), &v, "no such key here (misspelt or misplaced?)");
+  }
+  const std::string& path() const { return path_; }
+  const std::string& source() const { return *source_; }
+
+ private:
+  double to_number(const std::string& key, const toml::node& n, const std::string& expected) const {
+    if (!n.is_number()) fail(key, &n, expected);
+    const double x = *n.value<double>();
+    if (!std::isfinite(x)) fail(key, &n, "a finite number");
+    return x;
+  }
+  Vec3 to_vec3(const std::string& key, const toml::node& n) const {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) fail(key, &n, "an array of 3 numbers");
+    Vec3 out;
+    for (int i = 0; i < 3; ++i) {
+      if (!a->get(i)->is_number()) fail(key, &n, "an array of 3 numbers");
+      out[i] = *a->get(i)->value<double>();
+    }
+    if (!out.allFinite()) fail(key, &n, "an array of 3 finite numbers");
+    return out;
+  }
+
+  const toml::table* table_;
+  std::string path_;
+  const std::string* source_;
+  std::set<std::string> used_;
+};
+
+// Runs a builder call and prefixes its message with the key path of the body.
+template <class F>
+auto with_path(const Reader& r, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(r.source() + ": " + r.path() + ": " + e.what());
+  }
+}
+
+Mat3 read_rotation(Reader r) {
+  const Vec3 axis = r.vec3("axis");
+  if (axis.norm() < 1e-12) r.fail("axis", r.find("axis"), "a nonzero vector");
+  const double angle = r.number("angle_deg", "a number (deg)") * kDeg;
+  r.finish();
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+// A frame on a named body of `model`: body, station (beams), offset, rotation.
+FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, bool need_body) {
+  FrameRef f;
+  if (need_body) {
+    const std::string name = r.string(body_key);
+    f.body = -1;
+    for (size_t i = 0; i < model.bodies.size(); ++i)
+      if (model.bodies[i].name == name) f.body = static_cast<int>(i);
+    if (f.body < 0) {
+      std::string known;
+      for (const Body& b : model.bodies) known += (known.empty() ? "" : ", ") + b.name;
+      r.fail(body_key, r.find(body_key), "the name of an earlier body (one of: " + known + ")");
+    }
+  }
+  f.station = r.nonnegative("station", 0.0, "m");
+  f.offset = r.vec3("offset", Vec3::Zero());
+  if (r.has("rotation")) f.rotation = read_rotation(r.table("rotation"));
+  return f;
+}
+
+BeamProperties read_beam(Reader r) {
+  BeamProperties b;
+  b.length = r.positive("length", "m");
+  b.mass = r.positive("mass", "kg");
+  b.modes_y = r.count("modes_y", 0);
+  b.modes_z = r.count("modes_z", 0);
+  b.modes_torsion = r.count("modes_torsion", 0);
+  if (b.modes_y + b.modes_z + b.modes_torsion == 0)
+    r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
+  // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.
+  b.ei_y = b.modes_y > 0 ? r.positive("ei_y", "N m^2") : r.nonnegative("ei_y", 0.0, "N m^2");
+  b.ei_z = b.modes_z > 0 ? r.positive("ei_z", "N m^2") : r.nonnegative("ei_z", 0.0, "N m^2");
+  b.gj = b.modes_torsion > 0 ? r.positive("gj", "N m^2") : r.nonnegative("gj", 0.0, "N m^2");
+  b.polar_inertia = b.modes_torsion > 0 ? r.positive("polar_inertia", "kg m") : r.nonnegative("polar_inertia", 0.0, "kg m");
+  b.damping_ratio = r.nonnegative("damping_ratio", 0.0, "fraction of critical");
+  b.tip_mass = r.nonnegative("tip_mass", 0.0, "kg");
+  if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
+  r.finish();
+  return b;
+}
+
+RigidProperties read_rigid(Reader& r) {
+  RigidProperties p;
+  p.mass = r.positive("mass", "kg");
+  p.com = r.vec3("com", Vec3::Zero());
+  p.inertia = r.inertia("inertia");
+  return p;
+}
+
+// One system (chaser or payload): its bodies in order, parents before children,
+// and its initial configuration. The root pose is read only if `root_pose`.
+struct System {
+  Model model;
+  VecX q0;
+};
+
+System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
+  System s;
+  std::vector<Reader> bodies = sys.tables("bodies");
+  std::vector<double> angles;
+  Vec3 position = Vec3::Zero(), attitude = Vec3::Zero();
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    Reader& r = bodies[i];
+    const std::string name = r.string("name");
+    for (const Body& b : s.model.bodies)
+      if (b.name == name) r.fail("name", r.find("name"), "a name not used by an earlier body");
+    if (i == 0) {
+      if (r.has("parent")) r.fail("parent", r.find("parent"), "no parent: the first body is the root");
+      const std::string joint = r.choice("joint", {"free", "fixed"}, "free");
+      if (r.has("beam")) r.fail("beam", r.find("beam"), "a rigid root (no beam table)");
+      const RigidProperties p = read_rigid(r);
+      with_path(r, [&] { return add_root(s.model, name, joint == "free" ? JointType::Free : JointType::Fixed, p); });
+      if (root_pose) {
+        position = r.vec3("position", Vec3::Zero());
+        attitude = r.vec3("attitude_deg", Vec3::Zero()) * kDeg;
+      }
+    } else {
+      static const toml::table kEmpty;
+      Reader mount = r.has("mount") ? r.table("mount") : Reader(kEmpty, r.key_path("mount"), r.source());
+      // The parent is named in the body itself; the mount holds where on it.
+      FrameRef frame;
+      {
+        const std::string parent = r.string("parent");
+        int idx = -1;
+        for (size_t k = 0; k < s.model.bodies.size(); ++k)
+          if (s.model.bodies[k].name == parent) idx = static_cast<int>(k);
+        if (idx < 0) {
+          std::string known;
+          for (const Body& b : s.model.bodies) known += (known.empty() ? "" : ", ") + b.name;
+          r.fail("parent", r.find("parent"), "the name of an earlier body (one of: " + known + ")");
+        }
+        frame = read_frame(mount, s.model, "", false);
+        frame.body = idx;
+        mount.finish();
+      }
+      const std::string joint = r.choice("joint", {"revolute", "fixed"});
+      const Vec3 axis = joint == "revolute" ? r.vec3("axis") : Vec3::UnitZ();
+      const JointType jt = joint == "revolute" ? JointType::Revolute : JointType::Fixed;
+      if (r.has("beam")) {
+        const BeamProperties beam = read_beam(r.table("beam"));
+        with_path(r, [&] { return add_beam(s.model, name, frame, jt, axis, beam); });
+      } else {
+        const RigidProperties p = read_rigid(r);
+        with_path(r, [&] { return add_rigid_body(s.model, name, frame, jt, axis, p); });
+      }
+      angles.push_back(jt == JointType::Revolute ? r.number("angle_deg", 0.0, "a number (deg)") * kDeg : 0.0);
+    }
+    r.finish();
+  }
+  s.model.orbit = orbit;
+  finalize(s.model);
+  s.q0 = neutral_configuration(s.model);
+  for (size_t i = 1; i < s.model.bodies.size(); ++i)
+    if (s.model.bodies[i].joint == JointType::Revolute) s.q0[s.model.bodies[i].idx_q] = angles[i - 1];
+  if (s.model.bodies[0].joint == JointType::Free) {
+    s.q0.head<3>() = position;
+    const Mat3 r = detail::rot_y(attitude[0]) * detail::rot_x(attitude[1]) * detail::rot_z(attitude[2]);
+    const Eigen::Quaterniond quat(r);
+    s.q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
+  }
+  return s;
+}
+
+Orbit read_orbit(Reader r) {
+  Orbit o;
+  if (r.boolean("free_space", false)) {
+    o.rate = 0.0;
+    if (r.has("altitude_km")) r.fail("altitude_km", r.find("altitude_km"), "no altitude in free space");
+  } else {
+    o.radius = kEarthRadius + r.positive("altitude_km", "km") * 1e3;
+    o.rate = std::sqrt(kEarthMu / (o.radius * o.radius * o.radius));
+  }
+  r.finish();
+  return o;
+}
+
+Approach read_approach(Reader r) {
+  Approach a;
+  const std::string kind = r.choice("kind", {"matched", "absolute", "relative"});
+  a.kind = kind == "matched" ? ApproachKind::Matched : kind == "absolute" ? ApproachKind::Absolute : ApproachKind::Relative;
+  if (a.kind != ApproachKind::Matched) {
+    a.speed = r.nonnegative("speed", 0.0, "m/s");
+    if (!r.has("speed")) r.fail("speed", nullptr, "a number >= 0 (m/s)");
+    a.angle = r.number("angle_deg", "a number (deg)") * kDeg;
+  }
+  r.finish();
+  return a;
+}
+
+// Places the payload so that its contact frame coincides with the chaser's.
+void place_payload(Scenario& s) {
+  if (s.payload.bodies[0].joint != JointType::Free)
+    throw std::invalid_argument(s.source + ": payload.bodies[0].joint must be \"free\" (the payload floats until captured)");
+  Data cd(s.chaser), pd(s.payload);
+  const VecX cv = VecX::Zero(s.chaser.nv), pv = VecX::Zero(s.payload.nv);
+  FrameState c, p;
+  c.resize(s.chaser.nv);
+  p.resize(s.payload.nv);
+  forward_kinematics(s.chaser, cd, s.chaser_q0, cv);
+  frame_kinematics(s.chaser, cd, s.chaser_contact, s.chaser_q0, cv, c);
+  forward_kinematics(s.payload, pd, s.payload_q0, pv);  // base at the origin, identity attitude
+  frame_kinematics(s.payload, pd, s.payload_contact, s.payload_q0, pv, p);
+  const Mat3 r_base = c.rotation * p.rotation.transpose();
+  const Eigen::Quaterniond quat(r_base);
+  s.payload_q0.head<3>() = c.position - r_base * p.position;
+  s.payload_q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
+}
+
+ControlSpec read_control(Reader r, const Scenario& s) {
+  ControlSpec c;
+  c.enabled = r.boolean("enabled", false);
+  c.attitude = r.boolean("attitude", true);
+  c.joints = r.strings("joints");
+  for (size_t i = 0; i < c.joints.size(); ++i) {
+    const Model* m = nullptr;
+    for (const Model* cand : {&s.chaser, &s.payload})
+      for (const Body& b : cand->bodies)
+        if (b.name == c.joints[i]) m = cand;
+    const std::string where = "joints";
+    if (!m) r.fail(where, r.find(where), "names of revolute joints' bodies; \"" + c.joints[i] + "\" is not a body");
+    if (m->bodies[m->body_index(c.joints[i])].joint != JointType::Revolute)
+      r.fail(where, r.find(where), "names of revolute joints' bodies; \"" + c.joints[i] + "\" is not revolute");
+  }
+  const size_t n = (c.attitude ? 3 : 0) + c.joints.size();
+  auto per_theta = [&](const std::string& key, std::vector<double> v, double fallback, bool required) {
+    if (v.empty()) {
+      if (required && c.enabled) r.fail(key, nullptr, "a number or " + std::to_string(n) + " numbers (one per controlled coordinate)");
+      v = {fallback};
+    }
+    if (v.size() == 1) v.assign(n, v[0]);
+    if (v.size() != n) r.fail(key, r.find(key), "1 or " + std::to_string(n) + " numbers (attitude x, y, z, then joints)");
+    for (double x : v)
+      if (!(x >= 0.0) || !std::isfinite(x)) r.fail(key, r.find(key), "numbers >= 0");
+    return v;
+  };
+  c.frequency = per_theta("frequency", r.numbers("frequency"), 0.0, true);
+  c.damping = per_theta("damping", r.numbers("damping"), 0.0, true);
+  if (r.has("torque_limit")) {
+    c.torque_limit = per_theta("torque_limit", r.numbers("torque_limit"), 0.0, false);
+    for (double x : c.torque_limit)
+      if (!(x > 0.0)) r.fail("torque_limit", r.find("torque_limit"), "numbers > 0 (N m; omit the key for no limit)");
+  }
+  r.finish();
+  return c;
+}
+
+void read_simulation(Reader r, Scenario& s) {
+  s.t_end = r.positive("t_end", "s");
+  s.output_rate = r.positive("output_rate", "Hz");
+  const std::string method = r.choice("integrator", {"cvode-adams", "cvode-bdf", "rk4"}, "cvode-adams");
+  s.integrator.method = parse_method(method);
+  if (r.has("rtol")) s.integrator.rtol = r.positive("rtol", "relative tolerance");
+  if (r.has("atol")) s.integrator.atol = r.positive("atol", "absolute tolerance");
+  if (r.has("step")) s.integrator.step = r.positive("step", "s");
+  s.integrator.max_step = r.nonnegative("max_step", 0.0, "s");
+  if (r.has("max_steps")) s.integrator.max_steps = r.count("max_steps", 1);
+  r.finish();
+}
+
+}  // namespace
+
+Method parse_method(const std::string& name) {
+  if (name == "cvode-adams") return Method::Adams;
+  if (name == "cvode-bdf") return Method::BDF;
+  if (name == "rk4") return Method::RK4;
+  throw std::invalid_argument("integrator = \"" + name + "\": expected one of \"cvode-adams\" \"cvode-bdf\" \"rk4\"");
+}
+
+std::string method_name(Method method) {
+  switch (method) {
+    case Method::Adams: return "cvode-adams";
+    case Method::BDF: return "cvode-bdf";
+    case Method::RK4: return "rk4";
+  }
+  return "?";
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
+       << e.description();
+    throw std::invalid_argument(os.str());
+  }
+  Scenario s;
+  s.source = source;
+  Reader top(root, "", source);
+  s.name = top.string("name");
+  s.description = top.string("description", "");
+  const Orbit orbit = read_orbit(top.table("orbit"));
+
+  Reader chaser = top.table("chaser");
+  System c = read_system(chaser, orbit, true);
+  s.chaser = std::move(c.model);
+  s.chaser_q0 = std::move(c.q0);
+  {
+    Reader contact = chaser.table("contact");
+    s.chaser_contact = read_frame(contact, s.chaser, "body", true);
+    contact.finish();
+  }
+  chaser.finish();
+
+  Reader payload = top.table("payload");
+  System p = read_system(payload, orbit, false);
+  s.payload = std::move(p.model);
+  s.payload_q0 = std::move(p.q0);
+  {
+    Reader contact = payload.table("contact");
+    s.payload_contact = read_frame(contact, s.payload, "body", true);
+    contact.finish();
+    Reader init = payload.table("initial");
+    s.payload_velocity = init.vec3("velocity", Vec3::Zero());
+    const double spin = init.number("spin_rate_rpm", "a number (rpm)") * kRpm;
+    const Vec3 axis = init.vec3("spin_axis", Vec3::UnitY());
+    if (axis.norm() < 1e-12) init.fail("spin_axis", init.find("spin_axis"), "a nonzero vector");
+    s.payload_spin = spin * axis.normalized();
+    init.finish();
+  }
+  payload.finish();
+  place_payload(s);
+
+  {
+    Reader a = top.table("approach");
+    s.chaser_base = a.choice("chaser_base", {"zero-momentum", "at-rest"}, "zero-momentum") == "zero-momentum"
+                        ? ChaserBase::ZeroMomentum
+                        : ChaserBase::AtRest;
+    s.soft = read_approach(a.table("soft"));
+    s.hard = read_approach(a.table("hard"));
+    for (const Approach* ap : {&s.soft, &s.hard})
+      if (ap->kind != ApproachKind::Matched && s.payload_spin.norm() == 0.0)
+        a.fail(ap == &s.soft ? "soft.kind" : "hard.kind", nullptr,
+               "\"matched\" when the payload does not spin (the angle is measured from the grapple point's tangential velocity)");
+    a.finish();
+  }
+  {
+    Reader r = top.table("impact");
+    s.impact = r.choice("default", {"soft", "hard"}, "hard");
+    s.flexible_impact = r.choice("model", {"flexible", "rigid"}, "flexible") == "flexible";
+    s.impact_options.contact = r.choice("contact", {"weld", "point"}, "weld") == "weld" ? ContactModel::Weld : ContactModel::Point;
+    s.impact_options.restitution = r.number("restitution", -1.0);
+    s.impact_options.normal = r.vec3("normal", Vec3::UnitX());
+    s.impact_options.rank_tolerance = r.nonnegative("rank_tolerance", s.impact_options.rank_tolerance, "relative");
+    r.finish();
+  }
+  s.control = top.has("control") ? read_control(top.table("control"), s) : ControlSpec{};
+  read_simulation(top.table("simulation"), s);
+  top.finish();
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open scenario file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path);
+}
+
+}  // namespace postcapture

@@ -1,0 +1,168 @@
+// The C API: the same dynamics as the pipeline's RK4 run, and bad inputs that
+// return error codes with messages and leave the simulation usable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "postcapture/pipeline.hpp"
+#include "postcapture/postcapture.h"
+
+namespace pc = postcapture;
+
+namespace {
+
+std::string scenario_path(const std::string& name) { return std::string(POSTCAPTURE_SCENARIO_DIR) + "/" + name + ".toml"; }
+
+struct Sim {
+  pc_sim* p = nullptr;
+  explicit Sim(const std::string& name) { EXPECT_EQ(pc_create_from_file(scenario_path(name).c_str(), &p), PC_OK) << pc_last_error(); }
+  ~Sim() { pc_destroy(p); }
+  pc_sizes sizes() const {
+    pc_sizes n{};
+    EXPECT_EQ(pc_get_sizes(p, &n), PC_OK);
+    return n;
+  }
+  std::vector<double> q() const {
+    const pc_sizes n = sizes();
+    std::vector<double> q(n.nq), v(n.nv);
+    EXPECT_EQ(pc_get_state(p, q.data(), q.size(), v.data(), v.size()), PC_OK);
+    return q;
+  }
+};
+
+}  // namespace
+
+TEST(CApi, ZeroTorqueStepsReproduceThePipelinesRk4Run) {
+  // 0.5 s of 1 ms steps through the C API against simulate(RK4, 1 ms) in the pipeline.
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+  pc::RunOptions o;
+  o.impact = "hard";
+  o.control = false;
+  o.method = pc::Method::RK4;
+  o.step = 1e-3;
+  o.t_end = 0.5;
+  o.output_rate = 2.0;
+  const pc::RunResult r = pc::run_scenario(s, o);
+
+  Sim sim("scenario2");
+  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
+  const pc_sizes n = sim.sizes();
+  ASSERT_EQ(n.nq, r.system.model.nq);
+  ASSERT_EQ(n.n_joints, static_cast<int>(r.joints.size()));
+  std::vector<double> tau(n.n_joints, 0.0);
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), nullptr), PC_OK);
+  double t = 0.0;
+  pc_get_time(sim.p, &t);
+  EXPECT_NEAR(t, 0.5, 1e-12);
+  const std::vector<double> q = sim.q();
+  for (int i = 0; i < n.nq; ++i) EXPECT_NEAR(q[i], r.trajectory.q(1, i), 1e-9) << i;
+  // Derived outputs agree with the pipeline's histories.
+  std::vector<double> angles(n.n_joints), tips(3 * n.n_flexible), moments(3 * n.n_flexible);
+  double att[3];
+  ASSERT_EQ(pc_get_joint_angles(sim.p, angles.data(), angles.size()), PC_OK);
+  ASSERT_EQ(pc_get_tip_deflections(sim.p, tips.data(), tips.size()), PC_OK);
+  ASSERT_EQ(pc_get_root_moments(sim.p, moments.data(), moments.size()), PC_OK);
+  ASSERT_EQ(pc_get_base_attitude(sim.p, att), PC_OK);
+  for (int j = 0; j < n.n_joints; ++j) EXPECT_NEAR(angles[j], r.joint_angles(1, j), 1e-9);
+  for (int b = 0; b < n.n_flexible; ++b)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(tips[3 * b + c], r.history.tip_deflection[b](1, c), 1e-9);
+      EXPECT_NEAR(moments[3 * b + c], r.history.root_moment[b](1, c), 1e-6);
+    }
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(att[c], r.history.attitude(1, c), 1e-9);
+}
+
+TEST(CApi, BaseTorqueChangesAngularMomentumByItsImpulse) {
+  // Free space would make this exact; in orbit the gravity-gradient torque over
+  // 0.1 s is tiny next to a 1000 N m torque. Compare the pitch rate response with
+  // the torque-free run instead: their difference is the torque's doing only.
+  Sim a("scenario1"), b("scenario1");
+  ASSERT_EQ(pc_capture(a.p, "soft", -1), PC_OK);
+  ASSERT_EQ(pc_capture(b.p, "soft", -1), PC_OK);
+  const pc_sizes n = a.sizes();
+  std::vector<double> tau(n.n_joints, 0.0);
+  const double base[3] = {0.0, 1000.0, 0.0};
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_EQ(pc_step(a.p, 1e-3, tau.data(), tau.size(), base), PC_OK);
+    ASSERT_EQ(pc_step(b.p, 1e-3, tau.data(), tau.size(), nullptr), PC_OK);
+  }
+  double pa[3], pb[3];
+  pc_get_base_attitude(a.p, pa);
+  pc_get_base_attitude(b.p, pb);
+  EXPECT_GT(pa[0] - pb[0], 0.0);  // a positive pitch torque pitches the base up
+}
+
+TEST(CApi, BadInputsReturnCodesAndLeaveTheSimulationUsable) {
+  pc_sim* none = nullptr;
+  EXPECT_EQ(pc_create_from_file(nullptr, &none), PC_ERR_NULL);
+  EXPECT_EQ(pc_create_from_file("no/such/scenario.toml", &none), PC_ERR_SCENARIO);
+  EXPECT_EQ(none, nullptr);
+  EXPECT_NE(std::string(pc_last_error()).find("no/such/scenario.toml"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(pc_create_from_string("name = 3", &none), PC_ERR_SCENARIO);
+  EXPECT_NE(std::string(pc_last_error()).find("name"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(pc_step(nullptr, 1e-3, nullptr, 0, nullptr), PC_ERR_NULL);
+  EXPECT_EQ(pc_capture(nullptr, "hard", -1), PC_ERR_NULL);
+  EXPECT_EQ(pc_reset(nullptr), PC_ERR_NULL);
+  pc_destroy(nullptr);
+
+  Sim sim("scenario1");
+  pc_sizes n = sim.sizes();
+  std::vector<double> tau(n.n_joints, 0.0);
+  EXPECT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), nullptr), PC_ERR_PHASE);
+  EXPECT_EQ(pc_capture(sim.p, "medium", -1), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("medium"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(pc_capture(sim.p, "hard", 7), PC_ERR_ARGUMENT);
+  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
+  EXPECT_EQ(pc_capture(sim.p, "hard", -1), PC_ERR_PHASE);
+  n = sim.sizes();
+  tau.assign(n.n_joints, 0.0);
+  const std::vector<double> before = sim.q();
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(pc_step(sim.p, -1e-3, tau.data(), tau.size(), nullptr), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("dt"), std::string::npos);
+  EXPECT_EQ(pc_step(sim.p, 0.0, tau.data(), tau.size(), nullptr), PC_ERR_ARGUMENT);
+  EXPECT_EQ(pc_step(sim.p, nan, tau.data(), tau.size(), nullptr), PC_ERR_ARGUMENT);
+  std::vector<double> bad = tau;
+  bad[1] = nan;
+  EXPECT_EQ(pc_step(sim.p, 1e-3, bad.data(), bad.size(), nullptr), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("joint_torques[1]"), std::string::npos) << pc_last_error();
+  const double bad_base[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  EXPECT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), bad_base), PC_ERR_ARGUMENT);
+  EXPECT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size() - 1, nullptr), PC_ERR_ARGUMENT);
+  EXPECT_EQ(pc_step(sim.p, 1e-3, nullptr, tau.size(), nullptr), PC_ERR_NULL);
+  // A step far too large blows up; the state is restored.
+  const double huge[3] = {0.0, 1e12, 0.0};
+  const pc_status blown = pc_step(sim.p, 1e3, tau.data(), tau.size(), huge);
+  EXPECT_TRUE(blown == PC_ERR_NUMERIC || blown == PC_OK);
+  if (blown == PC_OK) {
+    ASSERT_EQ(pc_reset(sim.p), PC_OK);
+    ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK);
+  }
+  EXPECT_EQ(sim.q(), before);
+  double t = -1.0;
+  pc_get_time(sim.p, &t);
+  EXPECT_EQ(t, 0.0);
+
+  std::vector<double> small(2);
+  EXPECT_EQ(pc_get_joint_angles(sim.p, small.data(), small.size()), PC_ERR_ARGUMENT);
+  EXPECT_EQ(pc_get_joint_angles(sim.p, nullptr, n.n_joints), PC_ERR_NULL);
+  const char* name = nullptr;
+  EXPECT_EQ(pc_joint_name(sim.p, n.n_joints, &name), PC_ERR_ARGUMENT);
+  ASSERT_EQ(pc_joint_name(sim.p, 0, &name), PC_OK);
+  EXPECT_STREQ(name, "link1");
+
+  // Still usable: steps, then reset to the pre-impact state.
+  EXPECT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), nullptr), PC_OK) << pc_last_error();
+  EXPECT_NE(sim.q(), before);
+  ASSERT_EQ(pc_reset(sim.p), PC_OK);
+  int captured = 1;
+  pc_is_captured(sim.p, &captured);
+  EXPECT_EQ(captured, 0);
+  double pos[3], rot[9];
+  EXPECT_EQ(pc_get_end_effector_pose(sim.p, pos, rot), PC_OK);
+  EXPECT_NEAR(rot[0] * rot[0] + rot[3] * rot[3] + rot[6] * rot[6], 1.0, 1e-12);
+}

@@ -1,0 +1,91 @@
+// postcapture-sim writes the same CSV as the pipeline run in-process, and fails
+// with a message and a non-zero exit code on bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "postcapture/pipeline.hpp"
+
+namespace pc = postcapture;
+
+namespace {
+
+std::string scenario_path(const std::string& name) { return std::string(POSTCAPTURE_SCENARIO_DIR) + "/" + name + ".toml"; }
+
+int run(const std::string& args) { return std::system((std::string(POSTCAPTURE_SIM_EXE) + " " + args).c_str()); }
+
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Header and rows of a CSV file.
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read_text(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(Cli, CsvMatchesTheInProcessRk4Run) {
+  const std::string out = temp_path("cli_scenario2.csv");
+  ASSERT_EQ(run(scenario_path("scenario2") + " --integrator rk4 --step 1e-3 --t-end 2 --output-rate 10 --impact hard "
+                "--control on --out " + out),
+            0);
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+  pc::RunOptions o;
+  o.method = pc::Method::RK4;
+  o.step = 1e-3;
+  o.t_end = 2.0;
+  o.output_rate = 10.0;
+  o.impact = "hard";
+  o.control = true;
+  const pc::RunResult r = pc::run_scenario(s, o);
+  const std::vector<std::string> cols = pc::csv_columns(r);
+  const pc::MatX table = pc::csv_table(r);
+  const auto csv = read_csv(out);
+  ASSERT_EQ(csv.size(), static_cast<size_t>(table.rows()) + 1);
+  EXPECT_EQ(csv[0], cols);
+  for (int k = 0; k < table.rows(); ++k) {
+    ASSERT_EQ(csv[k + 1].size(), cols.size());
+    for (size_t j = 0; j < cols.size(); ++j) {
+      const double x = std::stod(csv[k + 1][j]), y = table(k, static_cast<int>(j));
+      EXPECT_LE(std::abs(x - y), 1e-9 * std::max(1.0, std::abs(y))) << cols[j] << " at row " << k;
+    }
+  }
+  const auto tau = std::find(cols.begin(), cols.end(), "tau_link1");  // the control torques are in it
+  ASSERT_NE(tau, cols.end());
+  EXPECT_GT(table.col(tau - cols.begin()).cwiseAbs().maxCoeff(), 0.0);
+  std::remove(out.c_str());
+}
+
+TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
+  const std::string err = temp_path("cli_err.txt");
+  EXPECT_NE(run("no/such/file.toml --out " + temp_path("x.csv") + " 2> " + err), 0);
+  EXPECT_NE(read_text(err).find("no/such/file.toml"), std::string::npos) << read_text(err);
+  EXPECT_NE(run(scenario_path("scenario1") + " --integrator euler 2> " + err), 0);
+  EXPECT_NE(read_text(err).find("euler"), std::string::npos) << read_text(err);
+  EXPECT_NE(run(scenario_path("scenario1") + " --t-end -3 2> " + err), 0);
+  EXPECT_EQ(run("--version > " + err), 0);
+  EXPECT_NE(read_text(err).find(POSTCAPTURE_VERSION), std::string::npos);
+  EXPECT_EQ(run("--help > " + err), 0);
+  EXPECT_NE(read_text(err).find("--impact-model"), std::string::npos);
+  std::remove(err.c_str());
+}

@@ -1,0 +1,255 @@
+// The shipped scenario files against the paper's tables and text, their
+// pre-impact states against the stated velocities, short runs against the
+// energy bound, and malformed files against the documented errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/dynamics.hpp"
+#include "postcapture/energy.hpp"
+#include "postcapture/kinematics.hpp"
+#include "postcapture/pipeline.hpp"
+#include "postcapture/scenario.hpp"
+
+namespace pc = postcapture;
+using pc::Vec3;
+using pc::VecX;
+
+namespace {
+
+std::string scenario_path(const std::string& name) { return std::string(POSTCAPTURE_SCENARIO_DIR) + "/" + name + ".toml"; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+pc::FrameState frame(const pc::Model& m, const VecX& q, const VecX& v, const pc::FrameRef& f) {
+  pc::Data d(m);
+  pc::forward_kinematics(m, d, q, v);
+  pc::FrameState out;
+  out.resize(m.nv);
+  pc::frame_kinematics(m, d, f, q, v, out);
+  return out;
+}
+
+// Replaces the one occurrence of `from` in scenario1.toml and returns the message
+// parse_scenario throws.
+std::string error_of_edit(const std::string& from, const std::string& to) {
+  std::string text = read_text(scenario_path("scenario1"));
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "not unique: " << from;
+  text.replace(at, from.size(), to);
+  try {
+    pc::parse_scenario(text, "edited.toml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+class ShippedScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedScenario, LoadsWithPaperMassesAndCoincidentContactFrames) {
+  const pc::Scenario s = pc::load_scenario(scenario_path(GetParam()));
+  EXPECT_EQ(s.name, GetParam());
+  ASSERT_TRUE(s.chaser.finalized && s.payload.finalized);
+  // Same circular orbit (400 km: 92.6 min period) for both systems.
+  EXPECT_NEAR(2.0 * M_PI / s.chaser.orbit.rate / 60.0, 92.6, 0.1);
+  EXPECT_EQ(s.payload.orbit.rate, s.chaser.orbit.rate);
+  // At capture the end-effector frame and the grapple frame are one frame.
+  const pc::FrameState c = frame(s.chaser, s.chaser_q0, VecX::Zero(s.chaser.nv), s.chaser_contact);
+  const pc::FrameState p = frame(s.payload, s.payload_q0, VecX::Zero(s.payload.nv), s.payload_contact);
+  EXPECT_LT((c.position - p.position).norm(), 1e-12);
+  EXPECT_LT((c.rotation - p.rotation).norm(), 1e-12);
+}
+
+TEST_P(ShippedScenario, SoftApproachMatchesGrappleAndCarriesNoMomentum) {
+  const pc::Scenario s = pc::load_scenario(scenario_path(GetParam()));
+  const pc::PreImpact pre = pc::pre_impact_state(s, "soft");
+  const pc::FrameState e = frame(s.chaser, pre.chaser.q, pre.chaser.v, s.chaser_contact);
+  const pc::FrameState g = frame(s.payload, pre.payload.q, pre.payload.v, s.payload_contact);
+  EXPECT_LT((e.velocity - g.velocity).norm(), 1e-12);
+  EXPECT_LT((e.omega - g.omega).norm(), 1e-12);
+  // Free floating with zero momentum: linear momentum and angular momentum about
+  // any point vanish (energy.hpp computes them element by element).
+  pc::Data d(s.chaser);
+  const pc::Momentum h = pc::momentum(s.chaser, d, pre.chaser.q, pre.chaser.v);
+  EXPECT_LT(h.linear.norm(), 1e-9);
+  EXPECT_LT(h.angular.norm(), 1e-9);
+  // A matched capture needs no impulse and loses no energy.
+  const pc::ImpactResult r = pc::solve_impact(pre.chaser, pre.payload, s.impact_options);
+  EXPECT_LT(r.impulse_force.norm() + r.impulse_moment.norm(), 1e-9 * (1.0 + s.payload.bodies[0].rigid.mass));
+  EXPECT_NEAR(r.kinetic_after, r.kinetic_before, 1e-9 * r.kinetic_before);
+}
+
+TEST_P(ShippedScenario, ShortHorizonRunsAndDissipates) {
+  const pc::Scenario s = pc::load_scenario(scenario_path(GetParam()));
+  pc::RunOptions o;
+  o.t_end = 2.0;
+  o.output_rate = 20.0;
+  const pc::RunResult r = pc::run_scenario(s, o);
+  ASSERT_EQ(r.trajectory.t.size(), 41);
+  EXPECT_DOUBLE_EQ(r.trajectory.t[40], 2.0);
+  EXPECT_TRUE(r.trajectory.q.allFinite() && r.trajectory.v.allFinite());
+  // Plastic impact: kinetic energy can only drop. After it, with damping and no
+  // control, the Jacobi integral can only decrease.
+  EXPECT_LT(r.impact_result.kinetic_after, r.impact_result.kinetic_before);
+  for (int k = 1; k < r.history.jacobi.size(); ++k)
+    EXPECT_LE(r.history.jacobi[k], r.history.jacobi[k - 1] + 1e-7 * std::abs(r.history.jacobi[0]));
+  EXPECT_LT(r.history.jacobi[40], r.history.jacobi[0]);
+  // Uncontrolled: no torque is logged.
+  EXPECT_EQ(r.base_torque.cwiseAbs().maxCoeff(), 0.0);
+  // The CSV has one column per name and one row per output time.
+  EXPECT_EQ(pc::csv_columns(r).size(), static_cast<size_t>(pc::csv_table(r).cols()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, ShippedScenario, ::testing::Values("scenario1", "scenario2", "scenario3"));
+
+TEST(Scenario1, TableOneAndThePapersVelocities) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  // Table 1: spacecraft 10 000 kg, J = 40 000; links 20 kg, 8.13 m, EI 881; satellite 1000 kg, J = 500.
+  EXPECT_EQ(s.chaser.bodies[0].rigid.mass, 10000.0);
+  EXPECT_EQ(s.chaser.bodies[0].rigid.inertia(1, 1), 40000.0);
+  for (int i : {1, 2}) {
+    const pc::BeamProperties& b = s.chaser.bodies[i].beam;
+    EXPECT_EQ(b.length, 8.13);
+    EXPECT_EQ(b.mass, 20.0);
+    EXPECT_EQ(b.ei_z, 881.0);
+    EXPECT_EQ(b.modes_z, 1);
+    EXPECT_EQ(b.damping_ratio, 0.02);
+  }
+  EXPECT_EQ(s.payload.bodies[0].rigid.mass, 1000.0);
+  EXPECT_EQ(s.payload.bodies[0].rigid.inertia(1, 1), 500.0);
+  // The grapple point moves at 0.5 rpm x 1 m, the paper's 0.052 m/s.
+  const pc::PreImpact hard = pc::pre_impact_state(s, "hard");
+  const pc::FrameState g = frame(s.payload, hard.payload.q, hard.payload.v, s.payload_contact);
+  EXPECT_NEAR(g.velocity.norm(), 0.052, 0.001);
+  EXPECT_NEAR(g.omega.y(), 0.5 * 2.0 * M_PI / 60.0, 1e-15);
+  // Hard impact: end effector at 0.1 m/s, 112.7 deg from the grapple velocity,
+  // closing on the satellite (relative velocity toward its CM).
+  const pc::FrameState e = frame(s.chaser, hard.chaser.q, hard.chaser.v, s.chaser_contact);
+  EXPECT_NEAR(e.velocity.norm(), 0.1, 1e-12);
+  EXPECT_NEAR(std::acos(e.velocity.dot(g.velocity) / (e.velocity.norm() * g.velocity.norm())) * 180.0 / M_PI, 112.7, 1e-9);
+  const Vec3 to_cm = hard.payload.q.head<3>() - g.position;
+  EXPECT_GT((e.velocity - g.velocity).dot(to_cm), 0.0);
+  EXPECT_LT(std::abs(e.velocity.y()) + std::abs(e.omega.x()) + std::abs(e.omega.z()), 1e-12);  // planar
+}
+
+TEST(Scenario2, AppendageHingeInertiaIsTableOnesJzz) {
+  // Table 1, body 5: J_zz = 820 kg m^2 about the hinge. At zero deflection the
+  // hinge's diagonal mass-matrix entry, with the satellite fixed, is exactly that.
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+  const int a = s.payload.body_index("appendage");
+  EXPECT_EQ(s.payload.bodies[a].joint, pc::JointType::Revolute);
+  pc::Data d(s.payload);
+  const pc::MatX& m = pc::mass_matrix(s.payload, d, s.payload_q0);
+  const int iv = s.payload.bodies[a].idx_v;
+  EXPECT_NEAR(m(iv, iv), 820.0, 0.01);
+}
+
+TEST(Scenario2, ControlledJointsReturnWithinTwentySeconds) {
+  // Paper Fig. 5: the joint angles are back at their initial values within 20 s.
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+  pc::RunOptions o;
+  o.control = true;
+  o.t_end = 20.0;
+  o.output_rate = 2.0;
+  const pc::RunResult r = pc::run_scenario(s, o);
+  for (int j = 0; j < 3; ++j) {  // link1, link2, end_effector
+    const double initial = r.joint_angles(0, j);
+    const double peak = (r.joint_angles.col(j).array() - initial).abs().maxCoeff();
+    EXPECT_GT(peak, 1e-4);
+    EXPECT_LT(std::abs(r.joint_angles(r.joint_angles.rows() - 1, j) - initial), 0.05 * peak) << j;
+  }
+  EXPECT_GT(r.joint_torque.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Scenario, RkFourAndCvodeAgree) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  pc::RunOptions o;
+  o.t_end = 1.0;
+  o.output_rate = 10.0;
+  const pc::RunResult adams = pc::run_scenario(s, o);
+  o.method = pc::Method::RK4;
+  o.step = 1e-3;
+  const pc::RunResult rk4 = pc::run_scenario(s, o);
+  EXPECT_LT((adams.trajectory.q - rk4.trajectory.q).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(ScenarioErrors, NameKeyValueAndExpectation) {
+  // Link 2's beam: the only one with ei_y right after damping_ratio.
+  std::string e = error_of_edit("ei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\nei_y",
+                                "ei_z = -881.0\nmodes_z = 1\ndamping_ratio = 0.02\nei_y");
+  EXPECT_NE(e.find("chaser.bodies[2].beam.ei_z = -881"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a positive number"), std::string::npos) << e;
+
+  e = error_of_edit("mass = 10000.0", "mass = -10000.0");
+  EXPECT_NE(e.find("chaser.bodies[0].mass = -10000"), std::string::npos) << e;
+  EXPECT_NE(e.find("positive"), std::string::npos) << e;
+
+  e = error_of_edit("mass = 1000.0", "mass = \"heavy\"");
+  EXPECT_NE(e.find("payload.bodies[0].mass = "), std::string::npos) << e;
+  EXPECT_NE(e.find("heavy"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a positive number (kg)"), std::string::npos) << e;
+
+  e = error_of_edit("mass = 10000.0\n", "");
+  EXPECT_NE(e.find("chaser.bodies[0].mass is missing"), std::string::npos) << e;
+
+  e = error_of_edit("parent = \"link1\"", "parent = \"lnk1\"");
+  EXPECT_NE(e.find("chaser.bodies[2].parent = "), std::string::npos) << e;
+  EXPECT_NE(e.find("lnk1"), std::string::npos) << e;
+  EXPECT_NE(e.find("spacecraft, link1"), std::string::npos) << e;
+
+  e = error_of_edit("body = \"end_effector\"", "body = \"gripper\"");
+  EXPECT_NE(e.find("chaser.contact.body = "), std::string::npos) << e;
+  EXPECT_NE(e.find("gripper"), std::string::npos) << e;
+
+  // A misspelt optional key is not silently ignored; a misspelt required one reads as missing.
+  e = error_of_edit("velocity = [0.0, 0.0, 0.0]", "velocty = [0.0, 0.0, 0.0]");
+  EXPECT_NE(e.find("payload.initial.velocty"), std::string::npos) << e;
+  EXPECT_NE(e.find("no such key"), std::string::npos) << e;
+  e = error_of_edit("spin_rate_rpm = 0.5", "spin_rate_rmp = 0.5");
+  EXPECT_NE(e.find("payload.initial.spin_rate_rpm is missing"), std::string::npos) << e;
+
+  e = error_of_edit("kind = \"absolute\"", "kind = \"sideways\"");
+  EXPECT_NE(e.find("approach.hard.kind = "), std::string::npos) << e;
+  EXPECT_NE(e.find("sideways"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"matched\" \"absolute\" \"relative\""), std::string::npos) << e;
+
+  e = error_of_edit("mount = { offset = [0.0, 0.0, 2.45] }", "mount = { offset = [0.0, 2.45] }");
+  EXPECT_NE(e.find("chaser.bodies[1].mount.offset"), std::string::npos) << e;
+  EXPECT_NE(e.find("3 numbers"), std::string::npos) << e;
+
+  e = error_of_edit("[orbit]", "[orbit");
+  EXPECT_NE(e.find("edited.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+
+  e = error_of_edit("joints = [\"link1\", \"link2\", \"end_effector\"]", "joints = [\"link1\", \"satellite\"]");
+  EXPECT_NE(e.find("control.joints"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"satellite\" is not revolute"), std::string::npos) << e;
+
+  EXPECT_THROW(pc::load_scenario(scenario_path("no_such_scenario")), std::invalid_argument);
+}
+
+TEST(ScenarioErrors, RunOptionsAreChecked) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  pc::RunOptions o;
+  o.impact = "medium";
+  EXPECT_THROW(pc::run_scenario(s, o), std::invalid_argument);
+  o = {};
+  o.impact_model = "wobbly";
+  EXPECT_THROW(pc::run_scenario(s, o), std::invalid_argument);
+  o = {};
+  o.t_end = -1.0;
+  EXPECT_THROW(pc::run_scenario(s, o), std::invalid_argument);
+}
