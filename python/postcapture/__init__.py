@@ -36,5 +36,18 @@ from ._core import (  # noqa: F401
     root_moment,
     tip_deflection,
 )
+from ._core import (  # noqa: F401
+    ContactModel,
+    ControllerConfig,
+    FeedbackLinearization,
+    ImpactBody,
+    ImpactOptions,
+    capture,
+    simulate_controlled,
+    solve_impact,
+)
+from . import control, impact  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import SimulationResult, simulate  # noqa: F401
+from ._core import RunResult, Scenario, load_scenario, parse_scenario, run_scenario  # noqa: F401,E402
+from .pipeline import Run, run, summary  # noqa: F401,E402

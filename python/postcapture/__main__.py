@@ -1,0 +1,7 @@
+"""``python -m postcapture``: the command line (see ``postcapture.cli``)."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,86 @@
+"""Command line: ``postcapture run`` (one scenario) and ``postcapture reproduce``
+(the paper's study with a report). Argument parsing only; the work is done by
+``pipeline``, ``plots`` and ``report``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value > 0.0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a positive time in seconds")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="postcapture",
+        description="Post-capture dynamics of a spacecraft, its flexible manipulator and a captured payload "
+                    "(Cyril & Misra, JGCD 2000).")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce}")
+
+    run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",
+                         description="Impact, capture and post-capture simulation of one scenario.")
+    run.add_argument("scenario", help="a shipped scenario (scenario1, scenario2, scenario3) or a TOML file")
+    run.add_argument("--impact", choices=["soft", "hard"], help="pre-impact variant (default: the file's)")
+    run.add_argument("--impact-model", choices=["flexible", "rigid"],
+                     help="arm model during the impact (default: the file's)")
+    run.add_argument("--control", choices=["on", "off"], help="feedback-linearization control (default: the file's)")
+    run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
+    run.add_argument("--out", default="out", help="output folder (default: out)")
+
+    rep = sub.add_parser("reproduce", help="run every case of the paper and write report.md and report.html",
+                         description="Reproduce the paper's study: all scenarios and variants, figures, "
+                                     "mode-count convergence, comparison with the paper.")
+    rep.add_argument("--out", default="out", help="output folder (default: out)")
+    rep.add_argument("--quick", action="store_true", help="short horizons (a smoke test; the comparison with the "
+                                                          "paper needs the full run)")
+    return parser
+
+
+def _run(args) -> int:
+    from . import pipeline, plots
+
+    scenario = pipeline.load(args.scenario)
+    control = None if args.control is None else args.control == "on"
+    result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
+                          t_end=args.t_end, progress=True)
+    r = result.result
+    stem = f"{scenario.name}_{r.impact}_{r.impact_model}_{'controlled' if r.control else 'uncontrolled'}"
+    paths = pipeline.save(result, args.out, stem)
+    figures = plots.run_figures(result.data, args.out, stem, result.label)
+    s = pipeline.summary(result)
+    print(json.dumps({"peak_root_moment_Nm": s["peak_root_moment_Nm"],
+                      "attitude_drift_deg": s["attitude_drift_deg"],
+                      "singular_crossings_s": s["singular_crossings"]["times_s"]}, indent=1))
+    for p in [*paths.values(), *figures]:
+        print(p)
+    return 0
+
+
+def _reproduce(args) -> int:
+    from . import report
+
+    path = report.reproduce(Path(args.out), quick=args.quick, progress=True)
+    print(path)
+    print(path.with_suffix(".html"))
+    return 0
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``postcapture`` command; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        return _run(args) if args.command == "run" else _reproduce(args)
+    except (ValueError, FileNotFoundError, RuntimeError) as error:
+        print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
+        return 2
+

@@ -1,0 +1,86 @@
+"""A minimal report document rendered both as Markdown and as a standalone HTML page."""
+
+from __future__ import annotations
+
+import html
+import re
+
+
+class Document:
+    """Blocks (headings, paragraphs, tables, images, lists) kept once, written twice."""
+
+    def __init__(self, title: str):
+        self.title = title
+        self.blocks: list[tuple] = []
+
+    def heading(self, text: str, level: int = 2):
+        """Section heading (level 2 and below; the title is level 1)."""
+        self.blocks.append(("h", level, text))
+
+    def paragraph(self, text: str):
+        """A paragraph; `code` spans and **bold** are understood by both renderers."""
+        self.blocks.append(("p", text))
+
+    def bullets(self, items):
+        """An unordered list of short paragraphs."""
+        self.blocks.append(("ul", list(items)))
+
+    def table(self, header, rows):
+        """A table of strings (cells may use the paragraph markup)."""
+        self.blocks.append(("table", list(header), [list(map(str, r)) for r in rows]))
+
+    def image(self, path: str, caption: str):
+        """An image by path relative to the report, with a caption."""
+        self.blocks.append(("img", path, caption))
+
+    def markdown(self) -> str:
+        """The document as Markdown."""
+        out = [f"# {self.title}", ""]
+        for b in self.blocks:
+            kind = b[0]
+            if kind == "h":
+                out += ["#" * b[1] + " " + b[2], ""]
+            elif kind == "p":
+                out += [b[1], ""]
+            elif kind == "ul":
+                out += [f"- {item}" for item in b[1]] + [""]
+            elif kind == "table":
+                out.append("| " + " | ".join(h.replace("|", "\\|") for h in b[1]) + " |")
+                out.append("|" + "---|" * len(b[1]))
+                out += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in b[2]]
+                out.append("")
+            elif kind == "img":
+                out += [f"![{b[2]}]({b[1]})", "", f"*{b[2]}*", ""]
+        return "\n".join(out)
+
+    def html(self) -> str:
+        """The document as a standalone HTML page (images by relative path)."""
+        body = [f"<h1>{_inline(self.title)}</h1>"]
+        for b in self.blocks:
+            kind = b[0]
+            if kind == "h":
+                body.append(f"<h{b[1]}>{_inline(b[2])}</h{b[1]}>")
+            elif kind == "p":
+                body.append(f"<p>{_inline(b[1])}</p>")
+            elif kind == "ul":
+                body.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in b[1]) + "</ul>")
+            elif kind == "table":
+                head = "".join(f"<th>{_inline(h)}</th>" for h in b[1])
+                rows = "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in b[2])
+                body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+            elif kind == "img":
+                body.append(f'<figure><img src="{html.escape(b[1])}" alt="{html.escape(b[2])}">'
+                            f"<figcaption>{_inline(b[2])}</figcaption></figure>")
+        style = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.45;padding:0 1em}"
+                 "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
+                 "td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top}th{background:#eee}"
+                 "img{max-width:100%}figcaption{font-style:italic;font-size:90%}code{background:#f4f4f4}")
+        return ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">"
+                f"<title>{html.escape(self.title)}</title><style>{style}</style></head>\n<body>\n"
+                + "\n".join(body) + "\n</body></html>\n")
+
+
+def _inline(text: str) -> str:
+    text = html.escape(text)
+    text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+    return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", text)

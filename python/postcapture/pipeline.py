@@ -1,0 +1,265 @@
+"""One capture study as numpy arrays: scenario files, the C++ run, its summary.
+
+``run`` calls the C++ pipeline (pre-impact states -> impact -> combined system ->
+post-capture simulation) and returns a :class:`Run` whose ``data`` maps every
+CSV column (documented in ``cpp/include/postcapture/pipeline.hpp``) to its
+time history. ``summary`` condenses a run into the engineering numbers; ``save``
+writes CSV (by the C++ writer, so it equals ``postcapture-sim``'s), NPZ and
+JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+
+SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
+
+
+def shipped_scenarios() -> list[str]:
+    """Names of the scenario files shipped with the package (e.g. ``scenario1``)."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.toml"))
+
+
+def scenario_path(name_or_path) -> Path:
+    """The TOML file for a shipped scenario name or a path; ValueError if neither exists."""
+    text = str(name_or_path)
+    if text in shipped_scenarios():
+        return SCENARIO_DIR / f"{text}.toml"
+    path = Path(text)
+    if path.is_file():
+        return path
+    raise ValueError(f"scenario {text!r}: not a shipped scenario ({', '.join(shipped_scenarios())}) "
+                     f"and no such file")
+
+
+_MODES = re.compile(r"^(\s*modes_z\s*=\s*)\d+", re.MULTILINE)
+_DAMPING = re.compile(r"^(\s*damping_ratio\s*=\s*)[-+0-9.eE]+", re.MULTILINE)
+
+
+def with_modes(text: str, modes: int) -> str:
+    """Scenario TOML text with every beam's in-plane mode count (``modes_z``) set to
+    ``modes``. ValueError if the text has no such key."""
+    if int(modes) < 1:
+        raise ValueError(f"modes = {modes!r}: expected a positive number of modes per beam")
+    out, n = _MODES.subn(lambda m: f"{m.group(1)}{int(modes)}", text)
+    if n == 0:
+        raise ValueError("scenario text has no 'modes_z = <n>' line to change")
+    return out
+
+
+def with_damping(text: str, ratio: float) -> str:
+    """Scenario TOML text with every beam's structural damping ratio set to ``ratio``."""
+    out, n = _DAMPING.subn(lambda m: f"{m.group(1)}{float(ratio)!r}", text)
+    if n == 0:
+        raise ValueError("scenario text has no 'damping_ratio = <x>' line to change")
+    return out
+
+
+def load(name_or_path, modes: int | None = None, damping: float | None = None):
+    """Read and validate a scenario (``_core.Scenario``), optionally with every
+    beam's in-plane mode count or damping ratio replaced in the file's text."""
+    path = scenario_path(name_or_path)
+    if modes is None and damping is None:
+        return _core.load_scenario(str(path))
+    text = path.read_text()
+    label = path.name
+    if modes is not None:
+        text = with_modes(text, modes)
+        label += f" [modes_z = {int(modes)}]"
+    if damping is not None:
+        text = with_damping(text, damping)
+        label += f" [damping_ratio = {float(damping)}]"
+    return _core.parse_scenario(text, label)
+
+
+@dataclass
+class Run:
+    """A finished capture run: ``data`` maps each CSV column to an array (SI, rad);
+    ``result`` is the C++ ``RunResult`` (model, trajectory, impact result)."""
+
+    scenario: object
+    result: object
+    data: dict = field(repr=False)
+    elapsed: float = 0.0
+
+    @property
+    def model(self):
+        """The combined (captured) model the trajectory belongs to."""
+        return self.result.system.model
+
+    @property
+    def label(self) -> str:
+        """Short name, e.g. ``scenario1 hard flexible uncontrolled``."""
+        r = self.result
+        return f"{self.scenario.name} {r.impact} {r.impact_model} {'controlled' if r.control else 'uncontrolled'}"
+
+
+class _Ticker:
+    """Prints the elapsed time of a C++ run on stderr once a second (the core
+    releases the GIL while it integrates)."""
+
+    def __init__(self, label: str):
+        self.label = label
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._start = time.monotonic()
+
+    def _loop(self):
+        while not self._stop.wait(1.0):
+            sys.stderr.write(f"\r  {self.label}: {time.monotonic() - self._start:5.0f} s")
+            sys.stderr.flush()
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        sys.stderr.write(f"\r  {self.label}: done in {time.monotonic() - self._start:.1f} s\n")
+        sys.stderr.flush()
+
+
+def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, output_rate=None,
+        progress: bool | str = False) -> Run:
+    """Run a scenario (a ``_core.Scenario``, a shipped name or a path). None keeps
+    the file's choice; ``impact`` is "soft"/"hard", ``impact_model``
+    "flexible"/"rigid", ``control`` a bool. ``progress`` (True or a label) ticks
+    the elapsed time on stderr."""
+    if not hasattr(scenario, "chaser"):
+        scenario = load(scenario)
+    start = time.monotonic()
+
+    def go():
+        return _core.run_scenario(scenario, impact=impact, impact_model=impact_model, control=control,
+                                  t_end=t_end, output_rate=output_rate)
+
+    if progress:
+        label = progress if isinstance(progress, str) else f"{scenario.name} {impact or scenario.impact}"
+        with _Ticker(label):
+            result = go()
+    else:
+        result = go()
+    table = np.asarray(result.table)
+    data = {name: table[:, k].copy() for k, name in enumerate(result.columns)}
+    return Run(scenario, result, data, time.monotonic() - start)
+
+
+def elbow_joint(model) -> str | None:
+    """Name of the elbow: the first revolute flexible body mounted on a flexible
+    body (the arm is straight, hence singular, when its angle is 0 mod pi)."""
+    bodies = model.bodies
+    for b in bodies:
+        if b.joint == _core.JointType.REVOLUTE and b.flexible and b.parent >= 0 and bodies[b.parent].flexible:
+            return b.name
+    return None
+
+
+def zero_crossings(t, x) -> np.ndarray:
+    """Times where the samples ``x`` change sign (linear interpolation)."""
+    t, x = np.asarray(t), np.asarray(x)
+    k = np.nonzero(np.signbit(x[:-1]) != np.signbit(x[1:]))[0]
+    return t[k] - x[k] * (t[k + 1] - t[k]) / (x[k + 1] - x[k])
+
+
+def singular_crossings(run_: Run) -> dict:
+    """Passages of the arm through a singular configuration: sign changes of
+    sin(elbow angle) (straight arm at 0, folded at 180 deg), and the closest approach."""
+    elbow = elbow_joint(run_.model)
+    if elbow is None:
+        return {"elbow": None, "times_s": [], "kinds": [], "min_abs_sin": None, "t_min_abs_sin": None}
+    t, theta = run_.data["t"], run_.data[f"theta_{elbow}"]
+    s = np.sin(theta)
+    times = zero_crossings(t, s)
+    kinds = ["straight" if np.cos(np.interp(tc, t, theta)) > 0 else "folded" for tc in times]
+    k = int(np.argmin(np.abs(s)))
+    return {"elbow": elbow, "times_s": [float(x) for x in times], "kinds": kinds,
+            "min_abs_sin": float(abs(s[k])), "t_min_abs_sin": float(t[k])}
+
+
+def flexible_bodies(run_: Run) -> list[str]:
+    """Names of the flexible bodies, in model order (the CSV's tip_/moment_ columns)."""
+    return [c[len("tip_z_"):] for c in run_.data if c.startswith("tip_z_")]
+
+
+def joint_names(run_: Run) -> list[str]:
+    """Names of the revolute joints' bodies, in model order (the CSV's theta_ columns)."""
+    return [c[len("theta_"):] for c in run_.data if c.startswith("theta_")]
+
+
+def control_work(run_: Run) -> float:
+    """Work done by the applied torques, J (trapezoidal rule over the output times):
+    base torque (body axes) times base angular velocity (body axes) plus joint
+    torques times joint rates."""
+    d = run_.data
+    v = np.asarray(run_.result.v)
+    power = sum(d[f"tau_base_{a}"] * v[:, 3 + k] for k, a in enumerate("xyz"))
+    power = power + sum(d[f"tau_{j}"] * d[f"rate_{j}"] for j in joint_names(run_))
+    return float(np.trapezoid(power, d["t"]) if hasattr(np, "trapezoid") else np.trapz(power, d["t"]))
+
+
+def summary(run_: Run) -> dict:
+    """The run's engineering numbers (SI units, angles in degrees), JSON-ready."""
+    d = run_.data
+    r = run_.result
+    ir = r.impact_result
+    v0 = np.asarray(r.v)[0]
+    attitude = {a: np.degrees(d[a]) for a in ("pitch", "roll", "yaw")}
+    work = control_work(run_)
+    return {
+        "scenario": run_.scenario.name,
+        "source": run_.scenario.source,
+        "impact": r.impact,
+        "impact_model": r.impact_model,
+        "control": bool(r.control),
+        "t_end_s": float(d["t"][-1]),
+        "samples": int(d["t"].size),
+        "elapsed_s": round(run_.elapsed, 3),
+        "impact_result": {
+            "kinetic_before_J": float(ir.kinetic_before),
+            "kinetic_after_J": float(ir.kinetic_after),
+            "impulse_force_Ns": [float(x) for x in ir.impulse_force],
+            "impulse_moment_Nms": [float(x) for x in ir.impulse_moment],
+            "condition_number": float(ir.condition_number),
+        },
+        "initial_base_rate_deg_s": [float(x) for x in np.degrees(v0[3:6])],
+        "peak_root_moment_Nm": {b: float(np.max(np.hypot(d[f"moment_y_{b}"], d[f"moment_z_{b}"])))
+                                for b in flexible_bodies(run_)},
+        "peak_tip_deflection_m": {b: float(np.max(np.hypot(d[f"tip_y_{b}"], d[f"tip_z_{b}"])))
+                                  for b in flexible_bodies(run_)},
+        "attitude_drift_deg": {a: float(x[-1] - x[0]) for a, x in attitude.items()},
+        "max_attitude_excursion_deg": {a: float(np.max(np.abs(x - x[0]))) for a, x in attitude.items()},
+        "joint_excursion_deg": {j: float(np.max(np.abs(np.degrees(d[f"theta_{j}"] - d[f"theta_{j}"][0]))))
+                                for j in joint_names(run_)},
+        "peak_torque_Nm": {**{f"base_{a}": float(np.max(np.abs(d[f"tau_base_{a}"]))) for a in "xyz"},
+                           **{j: float(np.max(np.abs(d[f"tau_{j}"]))) for j in joint_names(run_)}},
+        "energy_J": {
+            "initial": float(d["jacobi"][0]),
+            "final": float(d["jacobi"][-1]),
+            "control_work": work,
+            "dissipated": float(d["jacobi"][0] - d["jacobi"][-1] + work),
+        },
+        "singular_crossings": singular_crossings(run_),
+    }
+
+
+def save(run_: Run, out_dir, stem: str) -> dict:
+    """Write ``<stem>.csv`` (C++ writer), ``<stem>.npz`` (one array per CSV column)
+    and ``<stem>.json`` (``summary``) into ``out_dir``; returns the paths by kind."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"csv": out / f"{stem}.csv", "npz": out / f"{stem}.npz", "json": out / f"{stem}.json"}
+    run_.result.write_csv(str(paths["csv"]))
+    np.savez_compressed(paths["npz"], **run_.data)
+    paths["json"].write_text(json.dumps(summary(run_), indent=2) + "\n")
+    return paths

@@ -1,0 +1,132 @@
+"""Figures of capture runs (matplotlib, Agg backend: files only, no display).
+
+Every function takes time histories as dicts mapping CSV column names to arrays
+(``Run.data``), so it can be used on loaded NPZ files as well as on fresh runs.
+The paper's style: solid line hard impact, dashed line soft impact.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+DEG = 180.0 / math.pi
+HARD = {"color": "k", "linestyle": "-", "linewidth": 1.2}
+SOFT = {"color": "tab:blue", "linestyle": "--", "linewidth": 1.2}
+
+
+@dataclass
+class Panel:
+    """One axes: a column scaled by ``scale`` (e.g. ``DEG``) against time, or
+    ``offset=True`` to plot the change from its first value."""
+
+    column: str
+    ylabel: str
+    scale: float = 1.0
+    offset: bool = False
+
+
+@dataclass
+class Case:
+    """One line in every panel: a legend label, the data and matplotlib style."""
+
+    label: str
+    data: dict
+    style: dict = field(default_factory=dict)
+
+
+def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path:
+    """Grid of time-history panels, one line per case; panels whose column a case
+    lacks are skipped for that case. Writes a PNG and returns its path."""
+    panels = list(panels)
+    nrows = math.ceil(len(panels) / ncols)
+    height = 2.4 * nrows + 0.6
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.0 * ncols, height), squeeze=False, sharex=True)
+    for ax, panel in zip(axes.flat, panels):
+        for case in cases:
+            if panel.column not in case.data:
+                continue
+            y = np.asarray(case.data[panel.column]) * panel.scale
+            if panel.offset:
+                y = y - y[0]
+            ax.plot(case.data["t"], y, label=case.label, **case.style)
+        ax.set_ylabel(panel.ylabel)
+        ax.grid(True, alpha=0.3)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("time after capture (s)")
+    if len(panels) % ncols:
+        axes[-2, len(panels) % ncols].xaxis.set_tick_params(labelbottom=True)
+        axes[-2, len(panels) % ncols].set_xlabel("time after capture (s)")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="upper right", fontsize=8, ncol=min(len(handles), 4))
+    if title:
+        fig.suptitle(title, x=0.02, ha="left", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.4 / height))
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def bodies_with(data, prefix: str) -> list[str]:
+    """Body names that have a ``<prefix><name>`` column, in column order."""
+    return [c[len(prefix):] for c in data if c.startswith(prefix)]
+
+
+def angle_panels(data=None, names=None) -> list[Panel]:
+    """Base pitch and the angles (deg) of the joints ``names`` (default: every
+    ``theta_`` column of ``data``)."""
+    names = bodies_with(data, "theta_") if names is None else names
+    return [Panel("pitch", "pitch (deg)", DEG)] + [Panel(f"theta_{n}", f"theta {n} (deg)", DEG) for n in names]
+
+
+def tip_panels(data=None, names=None) -> list[Panel]:
+    """In-plane tip deflection (m) of the flexible bodies ``names`` (default: all in ``data``)."""
+    names = bodies_with(data, "tip_z_") if names is None else names
+    return [Panel(f"tip_z_{n}", f"tip deflection {n} (m)") for n in names]
+
+
+def moment_panels(data=None, names=None) -> list[Panel]:
+    """In-plane root bending moment (N m) of the flexible bodies ``names`` (default: all in ``data``)."""
+    names = bodies_with(data, "moment_z_") if names is None else names
+    return [Panel(f"moment_z_{n}", f"root moment {n} (N m)") for n in names]
+
+
+def torque_panels(data=None, names=None) -> list[Panel]:
+    """Base pitch torque and the torques (N m) of the joints ``names`` (default: all in ``data``)."""
+    names = bodies_with(data, "tau_") if names is None else names
+    names = [n for n in names if not n.startswith("base_")]
+    return [Panel("tau_base_y", "base pitch torque (N m)")] + [Panel(f"tau_{n}", f"torque {n} (N m)") for n in names]
+
+
+def energy_panels() -> list[Panel]:
+    """Total (Jacobi) energy, its change, and the elastic energy."""
+    return [Panel("jacobi", "Jacobi energy (J)"), Panel("jacobi", "change of Jacobi energy (J)", offset=True),
+            Panel("elastic", "elastic energy (J)"), Panel("kinetic", "kinetic energy (J)")]
+
+
+def run_figures(data, out_dir, stem: str, label: str = "") -> list[Path]:
+    """The figures of one run (angles, tip deflections, root moments, energies and,
+    if any torque was applied, torques) as ``<stem>_<kind>.png``."""
+    out = Path(out_dir)
+    case = [Case(label or stem, data, HARD)]
+    figures = [
+        history_figure(case, angle_panels(data), out / f"{stem}_angles.png", f"{label}: attitude and joint angles"),
+        history_figure(case, tip_panels(data), out / f"{stem}_tips.png", f"{label}: tip deflections"),
+        history_figure(case, moment_panels(data), out / f"{stem}_moments.png", f"{label}: root bending moments"),
+        history_figure(case, energy_panels(), out / f"{stem}_energy.png", f"{label}: energies"),
+    ]
+    torques = [c for c in data if c.startswith("tau_")]
+    if any(np.any(np.asarray(data[c]) != 0.0) for c in torques):
+        figures.append(history_figure(case, torque_panels(data), out / f"{stem}_torques.png", f"{label}: torques"))
+    return figures

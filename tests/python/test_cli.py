@@ -1,0 +1,133 @@
+"""The command line: `run` outputs agree with each other, `reproduce --quick`
+writes the whole report, bad arguments fail clearly."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from postcapture import cli, pipeline
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    assert cli.main(["run", "scenario1", "--impact", "hard", "--t-end", "3", "--out", str(out)]) == 0
+    return out
+
+
+def test_run_writes_consistent_csv_npz_json_png(run_dir):
+    stem = "scenario1_hard_flexible_uncontrolled"
+    header, table = read_csv(run_dir / f"{stem}.csv")
+    npz = np.load(run_dir / f"{stem}.npz")
+    assert header == list(npz.keys())
+    for k, name in enumerate(header):
+        np.testing.assert_allclose(table[:, k], npz[name], rtol=1e-15, atol=0, err_msg=name)
+    col = {name: table[:, k] for k, name in enumerate(header)}
+    assert col["t"][0] == 0.0 and col["t"][-1] == pytest.approx(3.0)
+
+    s = json.loads((run_dir / f"{stem}.json").read_text())
+    for link in ("link1", "link2"):
+        assert s["peak_root_moment_Nm"][link] == pytest.approx(
+            np.max(np.hypot(col[f"moment_y_{link}"], col[f"moment_z_{link}"])), rel=1e-12)
+        assert s["peak_tip_deflection_m"][link] == pytest.approx(
+            np.max(np.hypot(col[f"tip_y_{link}"], col[f"tip_z_{link}"])), rel=1e-12)
+    assert s["attitude_drift_deg"]["pitch"] == pytest.approx(np.degrees(col["pitch"][-1] - col["pitch"][0]), abs=1e-12)
+    # Uncontrolled with 2 % damping: no work done on the system, the energy can only drop.
+    assert s["energy_J"]["control_work"] == 0.0
+    assert s["energy_J"]["dissipated"] >= -1e-9 * s["energy_J"]["initial"]
+    # A hard impact is a plastic capture: it loses kinetic energy.
+    assert s["impact_result"]["kinetic_after_J"] < s["impact_result"]["kinetic_before_J"]
+    for kind in ("angles", "tips", "moments", "energy"):
+        assert (run_dir / f"{stem}_{kind}.png").stat().st_size > 1000
+
+
+def test_controlled_run_logs_torques(tmp_path):
+    assert cli.main(["run", "scenario2", "--control", "on", "--t-end", "2", "--out", str(tmp_path)]) == 0
+    stem = "scenario2_hard_flexible_controlled"
+    header, table = read_csv(tmp_path / f"{stem}.csv")
+    col = {name: table[:, k] for k, name in enumerate(header)}
+    s = json.loads((tmp_path / f"{stem}.json").read_text())
+    assert s["control"] is True
+    for joint in ("link1", "link2", "end_effector"):
+        assert s["peak_torque_Nm"][joint] == pytest.approx(np.abs(col[f"tau_{joint}"]).max(), rel=1e-12)
+        assert s["peak_torque_Nm"][joint] > 0.0
+    assert np.all(col["tau_appendage"] == 0.0)  # the passive hinge
+    assert (tmp_path / f"{stem}_torques.png").exists()
+
+
+def test_singular_crossings_are_sign_changes_of_the_elbow():
+    t = np.linspace(0.0, 10.0, 101)
+    assert pipeline.zero_crossings(t, 2.5 - t) == pytest.approx([2.5])
+    assert pipeline.zero_crossings(t, np.cos(t)) == pytest.approx([np.pi / 2, 3 * np.pi / 2, 5 * np.pi / 2], abs=2e-3)
+
+
+def test_mode_count_rewrite_reaches_the_model():
+    text = pipeline.scenario_path("scenario1").read_text()
+    scenario = pipeline.load("scenario1", modes=3)
+    assert [b.n_modes for b in scenario.chaser.bodies if b.flexible] == [3, 3]
+    assert pipeline.with_damping(text, 0.0).count("damping_ratio = 0.0") == 2
+    with pytest.raises(ValueError, match="modes"):
+        pipeline.with_modes(text, 0)
+
+
+def test_damping_override_reaches_the_dynamics():
+    # Without damping or applied forces the Jacobi integral is conserved; with the
+    # file's 2 % it can only decrease after the hard impact.
+    free = pipeline.run(pipeline.load("scenario1", damping=0.0), impact="hard", t_end=5.0).data["jacobi"]
+    damped = pipeline.run(pipeline.load("scenario1"), impact="hard", t_end=5.0).data["jacobi"]
+    assert free[0] == pytest.approx(damped[0], rel=1e-12)
+    assert np.max(np.abs(free - free[0])) < 1e-6 * free[0]
+    assert damped[-1] < damped[0] - 1e-3 * damped[0]
+    assert np.all(np.diff(damped) < 1e-9 * damped[0])
+
+
+def test_reproduce_quick_writes_report_and_figures(tmp_path):
+    assert cli.main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
+    md = (tmp_path / "report.md").read_text()
+    page = (tmp_path / "report.html").read_text()
+    for name in ("fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "energy", "impact_model", "modes_scenario1",
+                 "modes_scenario3", "snapshots"):
+        assert name in md
+    images = re.findall(r'<img src="([^"]+)"', page)
+    assert len(images) >= 12
+    for image in images:
+        assert (tmp_path / image).stat().st_size > 1000, image
+    assert "230" in md and "6.6" in md  # the comparison with the paper
+    assert len(list((tmp_path / "runs").glob("*.csv"))) == len(list((tmp_path / "runs").glob("*.json")))
+
+
+def cli_process(*args):
+    return subprocess.run([sys.executable, "-m", "postcapture", *args], capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["run", "no_such_scenario"], "no_such_scenario"),
+    (["run", "scenario1", "--t-end", "-1"], "positive"),
+    (["run", "scenario1", "--impact", "medium"], "medium"),
+    (["frobnicate"], "frobnicate"),
+])
+def test_bad_arguments_fail_with_a_message(args, message):
+    p = cli_process(*args)
+    assert p.returncode != 0
+    assert message in p.stderr
+
+
+def test_malformed_scenario_file_names_the_key(tmp_path):
+    text = pipeline.scenario_path("scenario1").read_text().replace("mass = 10000.0", "mass = -5.0", 1)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    p = cli_process("run", str(bad), "--t-end", "1", "--out", str(tmp_path))
+    assert p.returncode != 0
+    assert "mass" in p.stderr and "error" in p.stderr
+    assert not list(Path(tmp_path).glob("*.csv"))
