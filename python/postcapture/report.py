@@ -232,6 +232,10 @@ def comparison_rows(runs) -> list[list[str]]:
                    f"moments fall by a factor {g(ours / mode_peak(runs, 'scenario1', link, MODES[-1]), 2)} with "
                    f"{MODES[-1]} modes, while "
                    f"the tip deflections converge: root curvature converges slower than displacement.")
+        why += (" Moreover the joints are unactuated here: the exact bending moment at a torque-free hinge is the "
+                "hinge torque, zero. Clamped-free modes force a nonzero root curvature there, which decays towards zero "
+                "as modes are added (tests/python/test_beam_loads.py checks this on a hinged beam), so EI w''(0) of a "
+                "one-mode model over-states the load at a free joint.")
         rows.append([f"Scenario 1 hard: max root bending moment, {link}", f"{paper:g} N m",
                      f"{g(ours)} N m (soft: {g(sum1s['peak_root_moment_Nm'][link])} N m)", why])
     tc = first_straight(s1h)
