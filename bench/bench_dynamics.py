@@ -18,7 +18,8 @@ if not (prefix / "include" / "pinocchio").exists():
 source = root / "bench" / "bench_dynamics.cpp"
 obj = root / "build" / "bench_dynamics.o"
 exe = root / "build" / "bench_dynamics"
-if not obj.exists() or obj.stat().st_mtime < source.stat().st_mtime:
+inputs = [source, *(root / "cpp" / "include" / "postcapture").glob("*.hpp")]
+if not obj.exists() or obj.stat().st_mtime < max(p.stat().st_mtime for p in inputs):
     # Pinocchio's headers need these (its CMake config sets them for its users).
     print("compiling the benchmark against Pinocchio (a few minutes, once) ...", flush=True)
     subprocess.run([

@@ -5,7 +5,6 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
 #include <exception>
@@ -74,11 +73,9 @@ struct Cvode {
   N_Vector y = nullptr;
   SUNMatrix a = nullptr;
   SUNLinearSolver ls = nullptr;
-  SUNNonlinearSolver nls = nullptr;
   void* mem = nullptr;
   ~Cvode() {
     if (mem) CVodeFree(&mem);
-    if (nls) SUNNonlinSolFree(nls);
     if (ls) SUNLinSolFree(ls);
     if (a) SUNMatDestroy(a);
     if (y) N_VDestroy(y);
@@ -165,14 +162,12 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
   check_flag(CVodeSetMaxNumSteps(cv.mem, o.max_steps), "CVodeSetMaxNumSteps");
   if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
-  if (o.method == Method::Adams) {
-    cv.nls = SUNNonlinSol_FixedPoint(cv.y, 0, cv.ctx);
-    check_flag(CVodeSetNonlinearSolver(cv.mem, cv.nls), "CVodeSetNonlinearSolver");
-  } else {
-    cv.a = SUNDenseMatrix(n, n, cv.ctx);
-    cv.ls = SUNLinSol_Dense(cv.y, cv.a, cv.ctx);
-    check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
-  }
+  // Newton iterations with a dense difference-quotient Jacobian for both methods:
+  // on these systems they take far fewer right-hand sides than fixed-point
+  // iteration, whose rate of convergence the modal frequencies limit.
+  cv.a = SUNDenseMatrix(n, n, cv.ctx);
+  cv.ls = SUNLinSol_Dense(cv.y, cv.a, cv.ctx);
+  check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   VecX q = q0;
