@@ -30,6 +30,7 @@ demo: build
 
 bench: build
 	$(PYTHON) bench/bench_dynamics.py
+	$(BUILD)/bench_capi
 
 clean:
 	rm -rf build out
