@@ -95,23 +95,27 @@ void local_bias(const Model& model, const Body& b, const BeamDiscretization& d, 
 }
 
 // Maps a body's local sums to v: u = G v with G = [root Jacobian; mode selection].
-// `work` is a 6 x nv scratch matrix.
-void assemble(const Body& b, const FrameState& root, const LocalMatrix* ml, const LocalVector* cl, Mat6X& work,
-              MatX* m, VecX* c) {
+// Only the columns in the body's support can be nonzero, and only the lower
+// triangle of M is formed (evaluate() mirrors it). `work` is a 6 x nv scratch.
+void assemble(const Model& model, int i, const FrameState& root, const LocalMatrix& ml, const LocalVector& cl,
+              Mat6X& work, MatX* m, VecX* c) {
+  const Body& b = model.bodies[i];
+  const std::vector<int>& s = model.support[i];
   const int nm = b.n_modes, iv = b.idx_modes_v;
   const auto& j = root.jacobian;
   if (m) {
-    work.noalias() = ml->topLeftCorner<6, 6>().lazyProduct(j);
-    m->noalias() += j.transpose().lazyProduct(work);
-    if (nm > 0) {
-      m->middleCols(iv, nm).noalias() += j.transpose().lazyProduct(ml->topRightCorner(6, nm));
-      m->middleRows(iv, nm).noalias() += ml->bottomLeftCorner(nm, 6).lazyProduct(j);
-      m->block(iv, iv, nm, nm) += ml->bottomRightCorner(nm, nm);
+    for (int col : s) work.col(col).noalias() = ml.topLeftCorner<6, 6>() * j.col(col);
+    for (size_t x = 0; x < s.size(); ++x)
+      for (size_t y = 0; y <= x; ++y) (*m)(s[x], s[y]) += j.col(s[x]).dot(work.col(s[y]));
+    // The body's own modes come after every index of its support.
+    for (int k = 0; k < nm; ++k) {
+      for (int col : s) (*m)(iv + k, col) += ml.row(6 + k).head<6>().dot(j.col(col));
+      for (int l = 0; l <= k; ++l) (*m)(iv + k, iv + l) += ml(6 + k, 6 + l);
     }
   }
   if (c) {
-    c->noalias() += j.transpose() * cl->head<6>();
-    if (nm > 0) c->segment(iv, nm) += cl->tail(nm);
+    for (int col : s) (*c)[col] += j.col(col).dot(cl.head<6>());
+    if (nm > 0) c->segment(iv, nm) += cl.tail(nm);
   }
 }
 
@@ -148,8 +152,11 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
       if (m && e.beam_point < 0) local_mass(e, ml);
       if (c) local_bias(model, b, d, data.body[i], e, cl);
     });
-    assemble(b, data.body[i], &ml, &cl, data.scratch.jacobian, m, c);
+    assemble(model, static_cast<int>(i), data.body[i], ml, cl, data.scratch.jacobian, m, c);
   }
+  if (m)
+    for (Eigen::Index col = 1; col < m->cols(); ++col)
+      for (Eigen::Index row = 0; row < col; ++row) (*m)(row, col) = (*m)(col, row);
   if (c) add_elastic_forces(model, q, v, *c);
 }
 

@@ -1,9 +1,11 @@
 #include "postcapture/model.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "postcapture/beam_modes.hpp"
 
@@ -100,6 +102,9 @@ void check_rigid(const std::string& where, const RigidProperties& r) {
 }
 
 void check_beam(const std::string& where, const BeamProperties& b) {
+  // Every numeric field is checked, used or not: a NaN anywhere is an input error.
+  for (const auto& [field, value] : {std::pair<const char*, double>{"ei_y", b.ei_y}, {"ei_z", b.ei_z}, {"gj", b.gj}})
+    require_nonnegative(where, field, value);
   require_positive(where, "length", b.length);
   require_positive(where, "mass", b.mass);
   if (b.modes_y < 0) bad(where, "modes_y", b.modes_y, "must be >= 0");
@@ -263,6 +268,18 @@ void finalize(Model& model) {
     b.idx_modes_q = iv + shift;
     iv += b.n_modes;
     discretize(b, model.beams[i]);
+  }
+  model.support.assign(model.bodies.size(), {});
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    std::vector<int>& s = model.support[i];
+    if (b.parent >= 0) {
+      s = model.support[b.parent];
+      const Body& p = model.bodies[b.parent];
+      for (int k = 0; k < p.n_modes; ++k) s.push_back(p.idx_modes_v + k);
+    }
+    for (int k = 0; k < b.nv_joint; ++k) s.push_back(b.idx_v + k);
+    std::sort(s.begin(), s.end());
   }
   model.mount_modes.assign(model.bodies.size(), StationModes{});
   for (size_t i = 1; i < model.bodies.size(); ++i) {

@@ -102,3 +102,10 @@ def test_gil_is_released_while_integrating():
     stop.set()
     thread.join()
     assert len(ticks) > 5
+
+
+def test_nan_in_an_unused_beam_field_is_still_an_error():
+    m = arm()
+    with pytest.raises(ValueError, match="ei_y"):
+        m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1],
+                   pc.beam(length=1.0, mass=1.0, ei_z=1.0, modes_z=1, ei_y=float("nan")))

@@ -111,6 +111,7 @@ struct Model {
   std::vector<Body> bodies;             // parents before children
   std::vector<BeamDiscretization> beams;  // beams[i] for body i (empty if rigid)
   std::vector<StationModes> mount_modes;  // [i]: body i's mount station on a flexible parent
+  std::vector<std::vector<int>> support;  // [i]: v indices that move body i's frame, ascending
   Orbit orbit;
   int nq = 0, nv = 0;
   bool finalized = false;
