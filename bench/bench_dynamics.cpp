@@ -2,6 +2,7 @@
 // system (base, two flexible links with one mode each, rigid end-effector link with
 // the payload welded to it), beside Pinocchio's crba and aba on the rigid version
 // of the same chain, measured in the same run. Built and run by bench_dynamics.py.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -77,15 +78,23 @@ pinocchio::Model pinocchio_arm(const Model& rigid) {
   return pm;
 }
 
+// Best of seven timing windows of at least 0.1 s each: the least disturbed by
+// whatever else the machine is doing.
 double microseconds(const std::function<void()>& f) {
   int n = 1;
-  for (;;) {
+  double best = 1e300;
+  for (int window = 0; window < 7;) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < n; ++i) f();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (s > 0.3) return 1e6 * s / n;
-    n *= 4;
+    if (s < 0.1) {
+      n *= 4;
+      continue;
+    }
+    best = std::min(best, 1e6 * s / n);
+    ++window;
   }
+  return best;
 }
 
 }  // namespace
@@ -108,12 +117,16 @@ int main() {
   const double t_fd = microseconds([&] { forward_dynamics(flex, fd, q, v, f); });
   const double t_fd_rigid = microseconds([&] { forward_dynamics(rigid, rd, qr, vr, fr); });
 
-  IntegratorOptions o;
-  o.rtol = 1e-8;
-  o.atol = 1e-10;
-  const auto t0 = std::chrono::steady_clock::now();
-  simulate(flex, q, v, VecX::LinSpaced(1001, 0.0, 100.0), o);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Wall time of a 100 s simulation with 0.1 s outputs at a given tolerance.
+  auto simulation_seconds = [&](double rtol, double atol) {
+    IntegratorOptions o;
+    o.rtol = rtol;
+    o.atol = atol;
+    const auto t0 = std::chrono::steady_clock::now();
+    simulate(flex, q, v, VecX::LinSpaced(1001, 0.0, 100.0), o);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const double wall8 = simulation_seconds(1e-8, 1e-10), wall6 = simulation_seconds(1e-6, 1e-8);
 
   std::printf("scenario-1 arm: nv = %d (flexible), %d (rigid)\n", flex.nv, rigid.nv);
   std::printf("%-44s %10.3f us\n", "postcapture mass_matrix (flexible)", t_m);
@@ -123,6 +136,7 @@ int main() {
   std::printf("%-44s %10.3f us\n", "pinocchio aba (rigid chain)", t_aba);
   std::printf("%-44s %10.2f\n", "ratio forward_dynamics(flexible) / aba", t_fd / t_aba);
   std::printf("%-44s %10.2f\n", "ratio mass_matrix(flexible) / crba", t_m / t_crba);
-  std::printf("%-44s %10.1f ms (real-time factor %.0f)\n", "100 s simulation (CVODE Adams, rtol 1e-8)", 1e3 * wall, 100.0 / wall);
+  std::printf("%-44s %10.1f ms (real-time factor %.0f)\n", "100 s simulation (CVODE Adams, rtol 1e-8)", 1e3 * wall8, 100.0 / wall8);
+  std::printf("%-44s %10.1f ms (real-time factor %.0f)\n", "100 s simulation (CVODE Adams, rtol 1e-6)", 1e3 * wall6, 100.0 / wall6);
   return 0;
 }
