@@ -34,19 +34,6 @@ struct Element {
   int beam_point = -1;
 };
 
-// Motion of a point at r (orbital axes, from the root origin) moving relative to
-// the root with velocity vel_rel, and of a frame there turning relative to the
-// root with omega_rel (bias alpha_rel when the accelerations are zero).
-inline void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& omega_rel,
-                            const Vec3& alpha_rel, Element& e) {
-  e.position = root.position + r;
-  e.velocity = root.velocity + root.omega.cross(r) + vel_rel;
-  e.omega = root.omega + omega_rel;
-  e.bias.head<3>() = root.bias.head<3>() + root.bias.tail<3>().cross(r) + root.omega.cross(root.omega.cross(r)) +
-                     2.0 * root.omega.cross(vel_rel);
-  e.bias.tail<3>() = root.bias.tail<3>() + root.omega.cross(omega_rel) + alpha_rel;
-}
-
 // Rigid part of the local Jacobian: d(v)/d(root v, root w) = [I, -[r]x], d(w)/d(root w) = I.
 inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
   l.setZero(6, 6 + n_modes);

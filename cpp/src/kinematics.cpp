@@ -45,33 +45,32 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   out.alpha_bias = (syd * Vec3::UnitZ()).cross(-szd * ey) + omega_zy.cross(twd * ex);
 }
 
+namespace {
+// J of a point at r from a frame with Jacobian j: same angular rows, J_v - [r]x J_w.
+void shift_jacobian(const Mat6X& j, const Vec3& r, Mat6X& out) {
+  out = j;
+  for (int c = 0; c < out.cols(); ++c) out.col(c).template head<3>() -= r.cross(j.col(c).template tail<3>());
+}
+}  // namespace
+
 void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out) {
   const Vec3 r = parent.rotation * p_rel;
+  const Vec3 zero = Vec3::Zero();
+  relative_motion(parent, r, zero, zero, zero, out);
   out.rotation = parent.rotation * r_rel;
-  out.position = parent.position + r;
-  out.omega = parent.omega;
-  out.velocity = parent.velocity + parent.omega.cross(r);
-  out.jacobian = parent.jacobian;
-  // J_v -= [r]x J_w, column by column.
-  for (int j = 0; j < out.jacobian.cols(); ++j)
-    out.jacobian.col(j).template head<3>() -= r.cross(parent.jacobian.col(j).template tail<3>());
-  out.bias.template head<3>() = parent.bias.template head<3>() + parent.bias.template tail<3>().cross(r) +
-                                parent.omega.cross(parent.omega.cross(r));
-  out.bias.template tail<3>() = parent.bias.template tail<3>();
+  shift_jacobian(parent.jacobian, r, out.jacobian);
 }
 
 void compose_station(const Model& model, int body, const FrameState& root, const StationKinematics& s,
                      FrameState& out) {
-  compose_offset(root, s.position, s.rotation, out);
+  const Mat3& rot = root.rotation;
+  const Vec3 r = rot * s.position;
+  relative_motion(root, r, rot * s.velocity, rot * s.omega, rot * s.alpha_bias, out);
+  out.rotation = rot * s.rotation;
+  shift_jacobian(root.jacobian, r, out.jacobian);
   const Body& b = model.bodies[body];
-  const Mat3& r = root.rotation;
-  const Vec3 vel_rel = r * s.velocity, omega_rel = r * s.omega;
-  out.velocity += vel_rel;
-  out.omega += omega_rel;
-  out.jacobian.block(0, b.idx_modes_v, 3, b.n_modes) += r * s.sv;
-  out.jacobian.block(3, b.idx_modes_v, 3, b.n_modes) += r * s.sw;
-  out.bias.template head<3>() += 2.0 * root.omega.cross(vel_rel);
-  out.bias.template tail<3>() += root.omega.cross(omega_rel) + r * s.alpha_bias;
+  out.jacobian.block(0, b.idx_modes_v, 3, b.n_modes) += rot * s.sv;
+  out.jacobian.block(3, b.idx_modes_v, 3, b.n_modes) += rot * s.sw;
 }
 
 }  // namespace detail

@@ -1,6 +1,8 @@
 // Kinematics of a station of a beam relative to the beam's root frame.
 #pragma once
 
+#include <Eigen/Geometry>
+
 #include "postcapture/data.hpp"
 #include "postcapture/model.hpp"
 
@@ -21,6 +23,21 @@ struct StationKinematics {
 
 void station_kinematics(const Model& model, int body, const StationModes& modes, const VecX& q,
                         const VecX& v, StationKinematics& out);
+
+// Motion of a point at r (orbital axes, from the root origin) moving relative to
+// the root with velocity vel_rel, and of a frame there turning relative to the
+// root with omega_rel (bias alpha_rel when the accelerations are zero). `Out` has
+// position, velocity, omega and bias (a FrameState or a mass element).
+template <class Out>
+void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& omega_rel,
+                     const Vec3& alpha_rel, Out& out) {
+  out.position = root.position + r;
+  out.velocity = root.velocity + root.omega.cross(r) + vel_rel;
+  out.omega = root.omega + omega_rel;
+  out.bias.template head<3>() = root.bias.template head<3>() + root.bias.template tail<3>().cross(r) +
+                                root.omega.cross(root.omega.cross(r)) + 2.0 * root.omega.cross(vel_rel);
+  out.bias.template tail<3>() = root.bias.template tail<3>() + root.omega.cross(omega_rel) + alpha_rel;
+}
 
 // out = parent composed with a constant offset (p_rel, R_rel in the parent frame).
 void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out);
