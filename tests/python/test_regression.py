@@ -1,0 +1,102 @@
+"""Regression check of the scenario summaries against values stored in
+``regression_summaries.json``.
+
+The stored values are written by ``python tests/python/test_regression.py --update``,
+which refuses to write them unless every run passes its physics checks first: the
+impact loses kinetic energy, the Jacobi integral never rises in an uncontrolled run
+and the applied torques' work accounts for every rise in a controlled one, and the
+same run without structural damping conserves the Jacobi integral.
+"""
+
+import json
+import math
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from postcapture import _core, pipeline
+
+STORE = Path(__file__).with_name("regression_summaries.json")
+T_END = 60.0
+CASES = [(s, impact, control) for s in ("scenario1", "scenario2", "scenario3")
+         for impact in ("soft", "hard") for control in (False, True)]
+KEYS = ("peak_root_moment_Nm", "peak_tip_deflection_m", "attitude_drift_deg", "joint_excursion_deg",
+        "peak_torque_Nm", "energy_J")
+
+
+def case_name(case):
+    scenario, impact, control = case
+    return f"{scenario}_{impact}_{'controlled' if control else 'uncontrolled'}"
+
+
+def numbers(tree, prefix=""):
+    """The numeric leaves of a summary, by dotted key."""
+    if isinstance(tree, dict):
+        out = {}
+        for k, v in tree.items():
+            out.update(numbers(v, f"{prefix}{k}."))
+        return out
+    return {prefix[:-1]: float(tree)}
+
+
+def run_case(case, damping=None):
+    scenario, impact, control = case
+    # Controlled runs are sampled at 100 Hz so that the control work (trapezoidal
+    # rule over the samples) is accurate enough for the energy balance.
+    return pipeline.run(pipeline.load(scenario, damping=damping) if damping is not None else scenario,
+                        impact=impact, control=control, t_end=T_END, output_rate=100.0 if control else None)
+
+
+def summary_values(run_):
+    s = pipeline.summary(run_)
+    return numbers({k: s[k] for k in KEYS})
+
+
+def physics_checks(case, run_):
+    """Raises AssertionError if the run breaks a conservation law."""
+    ir = run_.result.impact_result
+    assert ir.kinetic_after <= ir.kinetic_before * (1 + 1e-12), "impact gained kinetic energy"
+    jacobi = run_.data["jacobi"]
+    scale = max(abs(jacobi[0]), ir.kinetic_after, 1e-12)
+    # Tolerances: ten times the integrator's relative tolerance (1e-8 in the files).
+    if not case[2]:
+        assert np.all(np.diff(jacobi) <= 1e-7 * scale), "uncontrolled Jacobi integral rose"
+    else:
+        assert pipeline.summary(run_)["energy_J"]["dissipated"] >= -1e-6 * scale, "energy created"
+    if not case[2]:
+        # Without damping, at tight tolerances, so that the integrator's error is small.
+        text = pipeline.with_damping(pipeline.scenario_path(case[0]).read_text(), 0.0)
+        text = re.sub(r"(?m)^rtol = .*$", "rtol = 1e-11", re.sub(r"(?m)^atol = .*$", "atol = 1e-13", text))
+        undamped = pipeline.run(_core.parse_scenario(text, case[0] + " undamped"), impact=case[1], control=False,
+                                t_end=T_END).data["jacobi"]
+        assert np.ptp(undamped) <= 1e-6 * max(abs(undamped[0]), scale), "undamped Jacobi integral drifted"
+
+
+def load_store():
+    if not STORE.exists():
+        pytest.fail(f"{STORE.name} is missing: run python {Path(__file__).name} --update")
+    return json.loads(STORE.read_text())
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_name)
+def test_summary_matches_stored_values(case):
+    stored = load_store()["cases"][case_name(case)]
+    current = summary_values(run_case(case))
+    assert set(current) == set(stored)
+    for key, value in stored.items():
+        assert math.isclose(current[key], value, rel_tol=1e-5, abs_tol=1e-8), \
+            f"{case_name(case)}: {key} = {current[key]!r}, stored {value!r}"
+
+
+if __name__ == "__main__" and "--update" in sys.argv:
+    cases = {}
+    for case in CASES:
+        run_ = run_case(case)
+        physics_checks(case, run_)
+        cases[case_name(case)] = summary_values(run_)
+        print(f"{case_name(case)}: physics checks passed", flush=True)
+    STORE.write_text(json.dumps({"t_end_s": T_END, "cases": cases}, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {STORE}")
