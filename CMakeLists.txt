@@ -72,6 +72,14 @@ if(POSTCAPTURE_TESTS)
            ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario1.toml
            ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario2.toml)
 
+  # The executable against the installed Python package (make test installs it
+  # before running ctest): same scenario, same fixed-step integrator, 1e-9.
+  if(POSTCAPTURE_PYTHON)
+    add_test(NAME sim_vs_python_package
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/sim_vs_package.py
+                     $<TARGET_FILE:postcapture-sim>)
+  endif()
+
   # The C example: an external PD loop at 100 Hz through the C API.
   add_executable(pd_loop ${CMAKE_CURRENT_SOURCE_DIR}/examples/pd_loop.c)
   target_link_libraries(pd_loop PRIVATE postcapture_core m)
