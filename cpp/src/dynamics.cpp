@@ -46,7 +46,9 @@ void beam_local_mass(const Body& b, const BeamDiscretization& d, const FrameStat
   const Mat3 vw = -detail::skew(rot * p1);
   m.block<3, 3>(0, 3) += vw;
   m.block<3, 3>(3, 0) += vw.transpose();
-  m.block<3, 3>(3, 3) += rot * (p2.trace() * Mat3::Identity() - p2) * rot.transpose() + in.polar * ax * ax.transpose();
+  m.block<3, 3>(3, 3) += rot * (p2.trace() * Mat3::Identity() - p2) * rot.transpose();
+  // Twisting slices (with torsion modes); without, their inertia is a rigid element.
+  if (nt > 0) m.block<3, 3>(3, 3) += in.polar * ax * ax.transpose();
   for (int j = 0; j < ny; ++j) {
     const Vec3 lin = rot.col(1) * in.ay[j], ang = rot * Vec3(-myz_ez[j], 0.0, in.by[j]);
     m.block<3, 1>(0, 6 + j) += lin;

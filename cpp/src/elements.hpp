@@ -20,6 +20,8 @@ constexpr int kMaxLocal = 6 + StationKinematics::kMaxModes;
 using LocalJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxLocal>;
 using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLocal, kMaxLocal>;
 using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxLocal, 1>;
+constexpr int kMaxPoints = 96;  // Gauss points of a beam with 12 modes per direction: 86
+using PointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoints, 1>;
 
 struct Element {
   double mass = 0.0;
@@ -66,19 +68,35 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const auto eta = q.segment(b.idx_modes_q, nm);
   const auto rate = v.segment(b.idx_modes_v, nm);
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
+  // Deflections and their rates at every Gauss point at once.
+  const PointValues wy = d.shape_y * eta.head(ny), wz = d.shape_z * eta.segment(ny, nz);
+  const PointValues wyd = d.shape_y * rate.head(ny), wzd = d.shape_z * rate.segment(ny, nz);
+  const PointValues twd = d.shape_t * rate.tail(nt);
+  // The slices' polar inertia twists with the beam only if it has torsion modes;
+  // without, it turns with the root frame and is one rigid element (below).
+  const bool twisting = nt > 0 && beam.polar_inertia > 0.0;
   const double rho = beam.mass / beam.length;
-  e.rotates = beam.polar_inertia > 0.0;
+  e.rotates = twisting;
+  e.inertia.setZero();
   e.local.resize(6, 0);
   for (int k = 0; k < d.station.size(); ++k) {
-    const double wy = d.shape_y.row(k).dot(eta.head(ny)), wz = d.shape_z.row(k).dot(eta.segment(ny, nz));
-    const Vec3 r = rot * Vec3(d.station[k], wy, wz);
-    const Vec3 vel_rel = ay * d.shape_y.row(k).dot(rate.head(ny)) + az * d.shape_z.row(k).dot(rate.segment(ny, nz));
+    const Vec3 r = rot * Vec3(d.station[k], wy[k], wz[k]);
     // The slice turns with the twist about the (undeformed) beam axis only.
-    const Vec3 omega_rel = ax * d.shape_t.row(k).dot(rate.tail(nt));
-    relative_motion(root, r, vel_rel, omega_rel, Vec3::Zero(), e);
+    relative_motion(root, r, ay * wyd[k] + az * wzd[k], ax * (twisting ? twd[k] : 0.0), Vec3::Zero(), e);
     e.beam_point = k;
     e.mass = d.mass[k];
-    e.inertia = (beam.polar_inertia * d.mass[k] / rho) * ax * ax.transpose();
+    if (twisting) e.inertia = (beam.polar_inertia * d.mass[k] / rho) * ax * ax.transpose();
+    visit(e);
+  }
+  if (!twisting && beam.polar_inertia > 0.0) {
+    // Massless, at mid-span: it only carries the slices' rotary inertia.
+    const Vec3 r = rot * Vec3(0.5 * beam.length, 0.0, 0.0);
+    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    rigid_local(r, nm, e.local);
+    e.beam_point = -1;
+    e.mass = 0.0;
+    e.inertia = d.integrals.polar * ax * ax.transpose();
+    e.rotates = true;
     visit(e);
   }
   e.beam_point = -1;

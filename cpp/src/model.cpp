@@ -127,13 +127,37 @@ void check_beam(const std::string& where, const BeamProperties& b) {
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
 }
 
-// Quadrature points: enough for the products of the highest modes to be
-// integrated to ~1e-14 (the integrands are entire functions of wavenumber <= 2 beta).
+// Integrals of the highest bending and torsion modes that the mass and stiffness
+// matrices need: int phi^2, int (L^2 phi'')^2, int x phi, int t^2, int (L t')^2.
+Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int n) {
+  Eigen::VectorXd x, w;
+  gauss_legendre(n, 0.0, b.length, x, w);
+  const int kb = std::max({b.modes_y, b.modes_z, 1}), kt = std::max(b.modes_torsion, 1);
+  const double l2 = b.length * b.length;
+  Eigen::Matrix<double, 5, 1> out = Eigen::Matrix<double, 5, 1>::Zero();
+  for (int k = 0; k < n; ++k) {
+    const ModeValue m = bending_mode(kb, x[k], b.length), t = torsion_mode(kt, x[k], b.length);
+    out += w[k] * Eigen::Matrix<double, 5, 1>(m.w * m.w, l2 * l2 * m.d2w * m.d2w, x[k] * m.w, t.w * t.w,
+                                              l2 * t.dw * t.dw);
+  }
+  return out;
+}
+
+// Fewest Gauss points that integrate the products of the highest modes to 1e-12
+// relative (the change when four more points are added; below that, rounding in
+// the mode shapes takes over): 8 points for one mode, 34 for twelve.
+int gauss_points(const BeamProperties& b) {
+  constexpr int kMost = 90;  // within detail::kMaxPoints
+  for (int n = 6; n < kMost; n += 2) {
+    const auto a = highest_mode_integrals(b, n), c = highest_mode_integrals(b, n + 4);
+    if (((a - c).array().abs() <= 1e-12 * c.array().abs()).all()) return n;
+  }
+  return kMost;
+}
+
 void discretize(const Body& body, BeamDiscretization& d) {
   const BeamProperties& b = body.beam;
-  const int nmax = std::max({b.modes_y, b.modes_z, b.modes_torsion});
-  const double beta_max = std::max(cantilever_beta(std::max(nmax, 1)), (2.0 * nmax - 1.0) * M_PI / 2.0);
-  const int nk = 12 + static_cast<int>(std::ceil(2.0 * beta_max));
+  const int nk = gauss_points(b);
   Eigen::VectorXd w;
   gauss_legendre(nk, 0.0, b.length, d.station, w);
   const double rho = b.mass / b.length;

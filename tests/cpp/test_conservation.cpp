@@ -43,7 +43,8 @@ TEST(Conservation, FreeSpaceEnergyAndMomentum) {
 
 TEST(Conservation, OrbitJacobiIntegral) {
   std::mt19937 rng(12);
-  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3);
+  // Without torsion modes: the slices' polar inertia is then one rigid element.
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false);
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);

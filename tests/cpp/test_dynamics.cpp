@@ -25,8 +25,8 @@ double relative(const VecX& a, const VecX& b) { return (a - b).norm() / std::max
 
 TEST(MassMatrix, SymmetricPositiveDefiniteAndGradientOfKineticEnergy) {
   std::mt19937 rng(1);
-  for (int trial = 0; trial < 5; ++trial) {
-    Model m = test::random_tree(rng);
+  for (int trial = 0; trial < 6; ++trial) {
+    Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, trial % 2 == 0);
     Data d(m);
     VecX q, v;
     test::random_state(m, rng, q, v);
@@ -49,7 +49,7 @@ TEST(MassMatrix, SymmetricPositiveDefiniteAndGradientOfKineticEnergy) {
 TEST(BiasForce, MatchesLagrangeEquationsFixedRoot) {
   std::mt19937 rng(2);
   for (int trial = 0; trial < 4; ++trial) {
-    Model m = test::random_tree(rng, JointType::Fixed);
+    Model m = test::random_tree(rng, JointType::Fixed, 0.0, 0.0, trial % 2 == 0);
     Data d(m);
     VecX q, v;
     test::random_state(m, rng, q, v);
@@ -75,7 +75,8 @@ TEST(BiasForce, MatchesLagrangeEquationsFixedRoot) {
 // the gravity, centrifugal and elastic potential.
 TEST(BiasForce, StaticForcesAreGradientOfPotentialInOrbit) {
   std::mt19937 rng(3);
-  Model m = test::random_tree(rng, JointType::Fixed, 0.0, 1.1e-3);
+  for (bool torsion : {true, false}) {
+  Model m = test::random_tree(rng, JointType::Fixed, 0.0, 1.1e-3, torsion);
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v);
@@ -86,7 +87,8 @@ TEST(BiasForce, StaticForcesAreGradientOfPotentialInOrbit) {
   };
   VecX grad(m.nv);
   for (int k = 0; k < m.nq; ++k) grad[k] = d_dx(potential, q, k, 1e-3);
-  EXPECT_LT(relative(bias_force(m, d, q, v), -grad), 1e-6);
+  EXPECT_LT(relative(bias_force(m, d, q, v), -grad), 1e-6) << "torsion modes: " << torsion;
+  }
 }
 
 TEST(ForwardDynamics, SolvesTheEquationsOfMotion) {

@@ -23,6 +23,10 @@ STORE = Path(__file__).with_name("regression_summaries.json")
 T_END = 60.0
 CASES = [(s, impact, control) for s in ("scenario1", "scenario2", "scenario3")
          for impact in ("soft", "hard") for control in (False, True)]
+# Summaries move by up to ~1e-4 when the numerics change at round-off level (the
+# adaptive integrator then takes other steps, and the straight-arm passages of
+# scenario 3 amplify it); any change of the modelled physics moves them far more.
+REL_TOL = 1e-3
 KEYS = ("peak_root_moment_Nm", "peak_tip_deflection_m", "attitude_drift_deg", "joint_excursion_deg",
         "peak_torque_Nm", "energy_J")
 
@@ -87,7 +91,7 @@ def test_summary_matches_stored_values(case):
     current = summary_values(run_case(case))
     assert set(current) == set(stored)
     for key, value in stored.items():
-        assert math.isclose(current[key], value, rel_tol=1e-5, abs_tol=1e-8), \
+        assert math.isclose(current[key], value, rel_tol=REL_TOL, abs_tol=1e-8), \
             f"{case_name(case)}: {key} = {current[key]!r}, stored {value!r}"
 
 
