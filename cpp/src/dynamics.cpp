@@ -15,6 +15,15 @@ using detail::LocalMatrix;
 using detail::LocalVector;
 
 void local_mass(const Element& e, LocalMatrix& m) {
+  if (e.rigidly_attached) {
+    // L^T diag(m, I) L for L = [I, -[r]x; 0, I]: the spatial inertia about the root origin.
+    const Mat3 mr = e.mass * detail::skew(e.arm);
+    m.block<3, 3>(0, 0).diagonal().array() += e.mass;
+    m.block<3, 3>(0, 3) -= mr;
+    m.block<3, 3>(3, 0) += mr;
+    m.block<3, 3>(3, 3) += e.inertia + e.mass * (e.arm.squaredNorm() * Mat3::Identity() - e.arm * e.arm.transpose());
+    return;
+  }
   const auto lv = e.local.topRows<3>();
   m.noalias() += e.mass * lv.transpose() * lv;
   if (e.rotates) {

@@ -34,6 +34,9 @@ struct Element {
   // functions at point k, and their mass sums are the beam's integrals.
   LocalJacobian local;
   int beam_point = -1;
+  // Fixed to the root frame at `arm` (orbital axes): then local = rigid_local(arm).
+  bool rigidly_attached = false;
+  Vec3 arm = Vec3::Zero();
 };
 
 // Rigid part of the local Jacobian: d(v)/d(root v, root w) = [I, -[r]x], d(w)/d(root w) = I.
@@ -56,6 +59,8 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const Vec3 r = rot * b.rigid.com;
     relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     rigid_local(r, 0, e.local);
+    e.rigidly_attached = true;
+    e.arm = r;
     e.mass = b.rigid.mass;
     e.inertia = rot * b.rigid.inertia * rot.transpose();
     e.rotates = true;
@@ -93,6 +98,8 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const Vec3 r = rot * Vec3(0.5 * beam.length, 0.0, 0.0);
     relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     rigid_local(r, nm, e.local);
+    e.rigidly_attached = true;
+    e.arm = r;
     e.beam_point = -1;
     e.mass = 0.0;
     e.inertia = d.integrals.polar * ax * ax.transpose();
@@ -106,6 +113,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const Vec3 r = rot * st.position;
     relative_motion(root, r, rot * st.velocity, rot * st.omega, rot * st.alpha_bias, e);
     rigid_local(r, nm, e.local);
+    e.rigidly_attached = false;
     e.local.block(0, 6, 3, nm) = rot * st.sv;
     e.local.block(3, 6, 3, nm) = rot * st.sw;
     const Mat3 tip_rot = rot * st.rotation;
