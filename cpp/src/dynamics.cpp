@@ -154,6 +154,7 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
   LocalVector cl;
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];
+    if (model.welded[i]) continue;  // in an ancestor's composite
     const int n = 6 + b.n_modes;
     ml.setZero(n, n);
     cl.setZero(n);

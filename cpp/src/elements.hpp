@@ -55,14 +55,16 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const FrameState& root = data.body[i];
   const Mat3& rot = root.rotation;
   Element e;
+  if (model.welded[i]) return;  // its mass is in an ancestor's composite
   if (!b.flexible) {
-    const Vec3 r = rot * b.rigid.com;
+    const RigidProperties& c = model.composite[i];
+    const Vec3 r = rot * c.com;
     relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     rigid_local(r, 0, e.local);
     e.rigidly_attached = true;
     e.arm = r;
-    e.mass = b.rigid.mass;
-    e.inertia = rot * b.rigid.inertia * rot.transpose();
+    e.mass = c.mass;
+    e.inertia = rot * c.inertia * rot.transpose();
     e.rotates = true;
     visit(e);
     return;

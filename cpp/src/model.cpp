@@ -224,6 +224,31 @@ void discretize(const Body& body, BeamDiscretization& d) {
   in.ctt = d.shape_t.transpose() * ip.asDiagonal() * d.shape_t;
 }
 
+// Children first (they follow their parents), so welded chains lump into their top.
+void lump_welded_bodies(Model& model) {
+  const size_t n = model.bodies.size();
+  model.welded.assign(n, 0);
+  model.composite.resize(n);
+  for (size_t i = 0; i < n; ++i) model.composite[i] = model.bodies[i].rigid;
+  for (size_t i = n; i-- > 1;) {
+    const Body& b = model.bodies[i];
+    const Body& parent = model.bodies[b.parent];
+    if (b.flexible || parent.flexible || b.joint != JointType::Fixed) continue;
+    model.welded[i] = 1;
+    // The child's composite in the parent frame, then the two combined about their centre of mass.
+    const RigidProperties& c = model.composite[i];
+    RigidProperties& p = model.composite[b.parent];
+    const Mat3& rot = b.mount.rotation;
+    const Vec3 com_c = b.mount.offset + rot * c.com;
+    const double m = p.mass + c.mass;
+    const Vec3 com = (p.mass * p.com + c.mass * com_c) / m;
+    auto parallel = [](double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
+    p.inertia = p.inertia + parallel(p.mass, p.com - com) + rot * c.inertia * rot.transpose() + parallel(c.mass, com_c - com);
+    p.com = com;
+    p.mass = m;
+  }
+}
+
 }  // namespace
 
 int Model::body_index(const std::string& name) const {
@@ -305,6 +330,7 @@ void finalize(Model& model) {
     for (int k = 0; k < b.nv_joint; ++k) s.push_back(b.idx_v + k);
     std::sort(s.begin(), s.end());
   }
+  lump_welded_bodies(model);
   model.mount_modes.assign(model.bodies.size(), StationModes{});
   for (size_t i = 1; i < model.bodies.size(); ++i) {
     const Body& parent = model.bodies[model.bodies[i].parent];

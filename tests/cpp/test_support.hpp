@@ -43,8 +43,9 @@ inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, i
   return b;
 }
 
-// Base, a flexible link, a rigid link on the beam's mid-span, a flexible link on the
-// first beam's tip, and a rigid payload on that beam's tip: every coupling path.
+// Base, a flexible link, a rigid link on the beam's mid-span with a weight welded to
+// it, a flexible link on the first beam's tip, and a rigid payload on that beam's
+// tip: every coupling path.
 // Without `torsion` the beams keep their polar inertia but have no torsion modes.
 inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, double damping = 0.0,
                          double orbit_rate = 0.0, bool torsion = true) {
@@ -53,8 +54,12 @@ inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, do
   auto axis = [&] { return random_vec(rng, 1.0).normalized(); };
   const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, random_vec(rng, 1.0), random_rotation(rng)},
                           JointType::Revolute, axis(), random_beam(rng, 2, 2, torsion ? 1 : 0, damping));
-  add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)}, JointType::Revolute,
-                 axis(), RigidProperties{5.0, random_vec(rng, 0.3), random_inertia(rng, 1.0)});
+  const int side = add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)},
+                                  JointType::Revolute, axis(),
+                                  RigidProperties{5.0, random_vec(rng, 0.3), random_inertia(rng, 1.0)});
+  // Welded to a rigid body: lumped into its composite.
+  add_rigid_body(m, "side_weight", FrameRef{side, 0.0, random_vec(rng, 0.5), random_rotation(rng)}, JointType::Fixed,
+                 Vec3::UnitZ(), RigidProperties{3.0, random_vec(rng, 0.2), random_inertia(rng, 0.5)});
   const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, random_vec(rng, 0.1), random_rotation(rng)},
                           JointType::Revolute, axis(), random_beam(rng, 1, 2, torsion ? 2 : 0, damping));
   add_rigid_body(m, "payload", FrameRef{l2, m.bodies[l2].beam.length, random_vec(rng, 0.3), random_rotation(rng)},

@@ -1,5 +1,5 @@
-"""M and the bias forces of a rigid free-flyer with a 6-joint revolute chain against
-Pinocchio (an independent rigid-body implementation)."""
+"""M and the bias forces of a rigid free-flyer with a 6-joint revolute chain and a
+welded tool against Pinocchio (an independent rigid-body implementation)."""
 
 import numpy as np
 import pytest
@@ -37,6 +37,12 @@ def build_pair(rng):
                             pc.rigid(mass, inertia, com))
         parent = theirs.addJoint(parent, pin.JointModelRevoluteUnaligned(axis), pin.SE3(rot, offset), f"j{i}")
         theirs.appendBodyToJoint(parent, pin.Inertia(mass, com, inertia), pin.SE3.Identity())
+    # A tool welded to the last link (a fixed joint; Pinocchio appends it to the joint's body).
+    rot, offset = random_rotation(rng), rng.uniform(-0.5, 0.5, 3)
+    mass, com, inertia = 30.0, rng.uniform(-0.3, 0.3, 3), random_inertia(rng, 2.0)
+    ours.add_rigid_body("tool", pc.frame(6, offset=offset, rotation=rot), pc.JointType.FIXED, [0, 0, 1],
+                        pc.rigid(mass, inertia, com))
+    theirs.appendBodyToJoint(parent, pin.Inertia(mass, com, inertia), pin.SE3(rot, offset))
     ours.finalize()
     return ours, theirs
 

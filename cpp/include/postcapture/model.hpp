@@ -112,6 +112,10 @@ struct Model {
   std::vector<BeamDiscretization> beams;  // beams[i] for body i (empty if rigid)
   std::vector<StationModes> mount_modes;  // [i]: body i's mount station on a flexible parent
   std::vector<std::vector<int>> support;  // [i]: v indices that move body i's frame, ascending
+  // A rigid body welded (fixed joint) to a rigid parent moves with it: its mass is
+  // lumped into the parent's composite, and it has no mass elements of its own.
+  std::vector<RigidProperties> composite;  // [i]: body i with its welded rigid descendants
+  std::vector<char> welded;                // [i]: lumped into its parent's composite
   Orbit orbit;
   int nq = 0, nv = 0;
   bool finalized = false;
