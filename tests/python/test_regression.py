@@ -90,8 +90,11 @@ def test_summary_matches_stored_values(case):
     stored = load_store()["cases"][case_name(case)]
     current = summary_values(run_case(case))
     assert set(current) == set(stored)
+    # Energy differences (dissipated, control work) are judged against the energy itself.
+    energy_scale = max(abs(stored["energy_J.initial"]), abs(stored["energy_J.final"]))
     for key, value in stored.items():
-        assert math.isclose(current[key], value, rel_tol=REL_TOL, abs_tol=1e-8), \
+        abs_tol = REL_TOL * 1e-2 * energy_scale if key.startswith("energy_J.") else 1e-8
+        assert math.isclose(current[key], value, rel_tol=REL_TOL, abs_tol=abs_tol), \
             f"{case_name(case)}: {key} = {current[key]!r}, stored {value!r}"
 
 
