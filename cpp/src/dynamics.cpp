@@ -1,5 +1,6 @@
 #include "postcapture/dynamics.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "elements.hpp"
@@ -78,8 +79,13 @@ void beam_local_mass(const Body& b, const BeamDiscretization& d, const FrameStat
 // Kane's method: generalized active minus inertia forces of one element, with the
 // inertial acceleration a_rel + 2 W x v_rel (the centrifugal and gravity parts are
 // the tidal field) and the angular acceleration alpha_rel + W x omega_rel.
-void local_bias(const Model& model, const Body& b, const BeamDiscretization& d, const FrameState& root,
-                const Element& e, LocalVector& c) {
+// A beam's Gauss-point forces along the deflection directions and moments about
+// its axis; the modal forces are their products with the shape functions.
+struct PointLoads {
+  detail::PointValues y, z, twist;
+};
+
+void local_bias(const Model& model, const FrameState& root, const Element& e, LocalVector& c, PointLoads& loads) {
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
   Vec3 force = e.mass * (detail::tidal_acceleration(model.orbit, e.position) - e.bias.head<3>() -
                          2.0 * big_omega.cross(e.velocity));
@@ -95,14 +101,21 @@ void local_bias(const Model& model, const Body& b, const BeamDiscretization& d, 
     c.noalias() += e.local.topRows<3>().transpose() * force + e.local.bottomRows<3>().transpose() * moment;
     return;
   }
-  // A Gauss point: J^T (force, moment) from the shape functions at the point.
-  const int k = e.beam_point, ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  // A Gauss point: J^T (force, moment); the modal part once per beam (beam_loads).
+  const int k = e.beam_point;
   const Mat3& rot = root.rotation;
   c.head<3>() += force;
   c.segment<3>(3) += (e.position - root.position).cross(force) + moment;
-  c.segment(6, ny) += d.shape_y.row(k).transpose() * rot.col(1).dot(force);
-  c.segment(6 + ny, nz) += d.shape_z.row(k).transpose() * rot.col(2).dot(force);
-  c.segment(6 + ny + nz, nt) += d.shape_t.row(k).transpose() * rot.col(0).dot(moment);
+  loads.y[k] = rot.col(1).dot(force);
+  loads.z[k] = rot.col(2).dot(force);
+  loads.twist[k] = rot.col(0).dot(moment);
+}
+
+void add_beam_loads(const Body& b, const BeamDiscretization& d, const PointLoads& loads, LocalVector& c) {
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  c.segment(6, ny) += d.shape_y.transpose().lazyProduct(loads.y);
+  c.segment(6 + ny, nz) += d.shape_z.transpose().lazyProduct(loads.z);
+  c.segment(6 + ny + nz, nt) += d.shape_t.transpose().lazyProduct(loads.twist);
 }
 
 // Maps a body's local sums to v: u = G v with G = [root Jacobian; mode selection].
@@ -140,6 +153,34 @@ void add_elastic_forces(const Model& model, const VecX& q, const VecX& v, VecX& 
   }
 }
 
+// x = A^-1 b for a symmetric positive definite A by Cholesky (l: the factor). Plain
+// loops: at the sizes of these models (n ~ 10-40) Eigen's blocked LLT and
+// triangular solvers spend more in dispatch than in arithmetic.
+void solve_spd(const MatX& a, MatX& l, const VecX& b, VecX& x) {
+  const Eigen::Index n = a.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double d = a(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
+    if (!(d > 0.0)) throw std::runtime_error("forward_dynamics: mass matrix is not positive definite");
+    const double ljj = std::sqrt(d);
+    l(j, j) = ljj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double s = a(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) s -= l(i, k) * l(j, k);
+      l(i, j) = s / ljj;
+    }
+  }
+  x = b;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < i; ++k) x[i] -= l(i, k) * x[k];
+    x[i] /= l(i, i);
+  }
+  for (Eigen::Index i = n; i-- > 0;) {
+    for (Eigen::Index k = i + 1; k < n; ++k) x[i] -= l(k, i) * x[k];
+    x[i] /= l(i, i);
+  }
+}
+
 void require_finalized(const Model& model) {
   if (!model.finalized) throw std::logic_error("model not finalized: call finalize(model) first");
 }
@@ -152,6 +193,7 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
   if (c) c->setZero();
   LocalMatrix ml;
   LocalVector cl;
+  PointLoads loads;
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];
     if (model.welded[i]) continue;  // in an ancestor's composite
@@ -160,10 +202,16 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
     cl.setZero(n);
     const BeamDiscretization& d = model.beams[i];
     if (m && b.flexible) beam_local_mass(b, d, data.body[i], q, ml);
+    if (b.flexible) {
+      loads.y.setZero(d.station.size());
+      loads.z.setZero(d.station.size());
+      loads.twist.setZero(d.station.size());
+    }
     detail::body_elements(model, data, static_cast<int>(i), q, v, [&](const Element& e) {
       if (m && e.beam_point < 0) local_mass(e, ml);
-      if (c) local_bias(model, b, d, data.body[i], e, cl);
+      if (c) local_bias(model, data.body[i], e, cl, loads);
     });
+    if (c && b.flexible) add_beam_loads(b, d, loads, cl);
     assemble(model, static_cast<int>(i), data.body[i], ml, cl, data.scratch.jacobian, m, c);
   }
   if (m)
@@ -193,10 +241,7 @@ const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, cons
   data.generalized_force = data.bias_force;
   if (f.size() == model.nv) data.generalized_force += f;
   else if (f.size() != 0) throw std::invalid_argument("f has size " + std::to_string(f.size()) + ", expected nv = " + std::to_string(model.nv));
-  data.llt.compute(data.mass_matrix);
-  if (data.llt.info() != Eigen::Success) throw std::runtime_error("forward_dynamics: mass matrix is not positive definite");
-  data.acceleration = data.generalized_force;
-  data.llt.solveInPlace(data.acceleration);
+  solve_spd(data.mass_matrix, data.cholesky, data.generalized_force, data.acceleration);
   return data.acceleration;
 }
 

@@ -76,9 +76,10 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const auto rate = v.segment(b.idx_modes_v, nm);
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
   // Deflections and their rates at every Gauss point at once.
-  const PointValues wy = d.shape_y * eta.head(ny), wz = d.shape_z * eta.segment(ny, nz);
-  const PointValues wyd = d.shape_y * rate.head(ny), wzd = d.shape_z * rate.segment(ny, nz);
-  const PointValues twd = d.shape_t * rate.tail(nt);
+  // (Coefficient-wise products: a handful of modes is too few for a GEMV to pay.)
+  const PointValues wy = d.shape_y.lazyProduct(eta.head(ny)), wz = d.shape_z.lazyProduct(eta.segment(ny, nz));
+  const PointValues wyd = d.shape_y.lazyProduct(rate.head(ny)), wzd = d.shape_z.lazyProduct(rate.segment(ny, nz));
+  const PointValues twd = d.shape_t.lazyProduct(rate.tail(nt));
   // The slices' polar inertia twists with the beam only if it has torsion modes;
   // without, it turns with the root frame and is one rigid element (below).
   const bool twisting = nt > 0 && beam.polar_inertia > 0.0;

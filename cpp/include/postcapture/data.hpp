@@ -2,7 +2,6 @@
 // that evaluations do not allocate.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -35,7 +34,7 @@ struct Data {
   MatX mass_matrix;                     // nv x nv
   VecX bias_force;                      // c(q, v)
   VecX acceleration;                    // forward dynamics result
-  Eigen::LLT<MatX> llt;                 // factor of mass_matrix
+  MatX cholesky;                        // lower Cholesky factor of mass_matrix
   VecX generalized_force;               // c + f, scratch of forward dynamics
   VecX zero_velocity;                   // v = 0, for evaluations that do not depend on v
 };
