@@ -128,7 +128,11 @@ void assemble(const Model& model, int i, const FrameState& root, const LocalMatr
   const int nm = b.n_modes, iv = b.idx_modes_v;
   const auto& j = root.jacobian;
   if (m) {
-    for (int col : s) work.col(col).noalias() = ml.topLeftCorner<6, 6>() * j.col(col);
+    // A free base's translation columns are (e_k, 0) for every body.
+    const bool free_base = model.bodies[0].joint == JointType::Free;
+    for (int col : s)
+      if (free_base && col < 3) work.col(col) = ml.topLeftCorner<6, 6>().col(col);
+      else work.col(col).noalias() = ml.topLeftCorner<6, 6>() * j.col(col);
     for (size_t x = 0; x < s.size(); ++x)
       for (size_t y = 0; y <= x; ++y) (*m)(s[x], s[y]) += j.col(s[x]).dot(work.col(s[y]));
     // The body's own modes come after every index of its support.

@@ -23,9 +23,9 @@ Geometry geometry(const Orbit& orbit, const Vec3& r) {
 Vec3 tidal_acceleration(const Orbit& orbit, const Vec3& r) {
   if (orbit.rate == 0.0) return Vec3::Zero();
   const Geometry g = geometry(orbit, r);
-  const double w2 = orbit.rate * orbit.rate, mu = orbit.mu(), n3 = g.n * g.n * g.n;
-  Vec3 a = -mu / n3 * r + w2 * Vec3(r.x(), 0.0, r.z());
-  a.z() += mu * g.d * (g.n * g.n + g.n * g.r0 + g.r0 * g.r0) / (g.r0 * g.r0 * n3);
+  const double w2 = orbit.rate * orbit.rate, k = orbit.mu() / (g.n * g.n * g.n);
+  Vec3 a = -k * r + w2 * Vec3(r.x(), 0.0, r.z());
+  a.z() += k * g.d * (g.n * g.n + g.n * g.r0 + g.r0 * g.r0) / (g.r0 * g.r0);
   return a;
 }
 
