@@ -117,14 +117,18 @@ int main() {
   const double t_fd = microseconds([&] { forward_dynamics(flex, fd, q, v, f); });
   const double t_fd_rigid = microseconds([&] { forward_dynamics(rigid, rd, qr, vr, fr); });
 
-  // Wall time of a 100 s simulation with 0.1 s outputs at a given tolerance.
+  // Wall time of a 100 s simulation with 0.1 s outputs at a given tolerance, best of five.
   auto simulation_seconds = [&](double rtol, double atol) {
     IntegratorOptions o;
     o.rtol = rtol;
     o.atol = atol;
-    const auto t0 = std::chrono::steady_clock::now();
-    simulate(flex, q, v, VecX::LinSpaced(1001, 0.0, 100.0), o);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double best = 1e300;
+    for (int run = 0; run < 5; ++run) {
+      const auto t0 = std::chrono::steady_clock::now();
+      simulate(flex, q, v, VecX::LinSpaced(1001, 0.0, 100.0), o);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
   };
   const double wall8 = simulation_seconds(1e-8, 1e-10), wall6 = simulation_seconds(1e-6, 1e-8);
 
