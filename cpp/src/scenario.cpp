@@ -487,25 +487,23 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   s.description = top.string("description", "");
   const Orbit orbit = read_orbit(top.table("orbit"));
 
-  Reader chaser = top.table("chaser");
-  System c = read_system(chaser, orbit, true);
-  s.chaser = std::move(c.model);
-  s.chaser_q0 = std::move(c.q0);
-  {
-    Reader contact = chaser.table("contact");
-    s.chaser_contact = read_frame(contact, s.chaser, "body", true);
+  // One side of the capture: its system and the frame where it is touched.
+  auto read_side = [&](Reader& side, bool root_pose, Model& model, VecX& q0, FrameRef& contact_frame) {
+    System sys = read_system(side, orbit, root_pose);
+    model = std::move(sys.model);
+    q0 = std::move(sys.q0);
+    Reader contact = side.table("contact");
+    contact_frame = read_frame(contact, model, "body", true);
     contact.finish();
-  }
+  };
+
+  Reader chaser = top.table("chaser");
+  read_side(chaser, true, s.chaser, s.chaser_q0, s.chaser_contact);
   chaser.finish();
 
   Reader payload = top.table("payload");
-  System p = read_system(payload, orbit, false);
-  s.payload = std::move(p.model);
-  s.payload_q0 = std::move(p.q0);
+  read_side(payload, false, s.payload, s.payload_q0, s.payload_contact);
   {
-    Reader contact = payload.table("contact");
-    s.payload_contact = read_frame(contact, s.payload, "body", true);
-    contact.finish();
     Reader init = payload.table("initial");
     s.payload_velocity = init.vec3("velocity", Vec3::Zero());
     const double spin = init.number("spin_rate_rpm", "a number (rpm)") * kRpm;
