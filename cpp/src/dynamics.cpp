@@ -33,39 +33,55 @@ void local_mass(const Element& e, LocalMatrix& m) {
   }
 }
 
+// Fixed-capacity temporaries (at most 12 modes per direction): no heap allocation.
+// Their products are lazy (coefficient-wise): a handful of modes is too few for a GEMV.
+using ModeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
+
+// Mass moments of a deformed beam's Gauss points, with s = (x, w_y, w_z) a
+// point's place in the body frame, from the beam integrals at the current modal
+// amplitudes: sum m s, sum m s s^T, and the rows of sum m phi s^T per mode.
+struct BeamMoments {
+  Vec3 first;
+  Mat3 second;
+  ModeVector myy_ey, mzz_ez, myz_ez, mzy_ey;  // sum m phi_y w_y, m phi_z w_z, m phi_y w_z, m phi_z w_y
+};
+
+BeamMoments beam_moments(const Body& b, const BeamIntegrals& in, const VecX& q) {
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z;
+  const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
+  BeamMoments s;
+  s.myy_ey = in.myy.lazyProduct(ey);
+  s.mzz_ez = in.mzz.lazyProduct(ez);
+  s.myz_ez = in.myz.lazyProduct(ez);
+  s.mzy_ey = in.myz.transpose().lazyProduct(ey);
+  s.first = Vec3(in.sx, in.ay.dot(ey), in.az.dot(ez));
+  const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
+  const double syy = ey.dot(s.myy_ey), szz = ez.dot(s.mzz_ez), syz = ey.dot(s.myz_ez);
+  s.second << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  return s;
+}
+
 // Sum of m L^T L over a beam's Gauss points (point masses and twisting slices),
 // from the beam integrals: u = (root velocity, root angular velocity, modal rates).
-void beam_local_mass(const Body& b, const BeamDiscretization& d, const FrameState& root, const VecX& q,
+void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& s, const FrameState& root,
                      LocalMatrix& m) {
-  const BeamIntegrals& in = d.integrals;
   const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
-  const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
   const Mat3& rot = root.rotation;
-  // First and second moments of the deformed beam in its body frame.
-  const Vec3 p1(in.sx, in.ay.dot(ey), in.az.dot(ez));
-  const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
-  // Fixed-capacity temporaries (at most 12 modes per direction): no heap allocation.
-  using ModeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
-  const ModeVector myy_ey = in.myy * ey, mzz_ez = in.mzz * ez, myz_ez = in.myz * ez;
-  const ModeVector mzy_ey = in.myz.transpose() * ey;
-  const double syy = ey.dot(myy_ey), szz = ez.dot(mzz_ez), syz = ey.dot(myz_ez);
-  Mat3 p2;
-  p2 << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   const Vec3 ax = rot.col(0);
   m.block<3, 3>(0, 0) += in.mass * Mat3::Identity();
-  const Mat3 vw = -detail::skew(rot * p1);
+  const Mat3 vw = -detail::skew(rot * s.first);
   m.block<3, 3>(0, 3) += vw;
   m.block<3, 3>(3, 0) += vw.transpose();
-  m.block<3, 3>(3, 3) += rot * (p2.trace() * Mat3::Identity() - p2) * rot.transpose();
+  m.block<3, 3>(3, 3) += rot * (s.second.trace() * Mat3::Identity() - s.second) * rot.transpose();
   // Twisting slices (with torsion modes); without, their inertia is a rigid element.
   if (nt > 0) m.block<3, 3>(3, 3) += in.polar * ax * ax.transpose();
   for (int j = 0; j < ny; ++j) {
-    const Vec3 lin = rot.col(1) * in.ay[j], ang = rot * Vec3(-myz_ez[j], 0.0, in.by[j]);
+    const Vec3 lin = rot.col(1) * in.ay[j], ang = rot * Vec3(-s.myz_ez[j], 0.0, in.by[j]);
     m.block<3, 1>(0, 6 + j) += lin;
     m.block<3, 1>(3, 6 + j) += ang;
   }
   for (int j = 0; j < nz; ++j) {
-    const Vec3 lin = rot.col(2) * in.az[j], ang = rot * Vec3(mzy_ey[j], -in.bz[j], 0.0);
+    const Vec3 lin = rot.col(2) * in.az[j], ang = rot * Vec3(s.mzy_ey[j], -in.bz[j], 0.0);
     m.block<3, 1>(0, 6 + ny + j) += lin;
     m.block<3, 1>(3, 6 + ny + j) += ang;
   }
@@ -74,6 +90,43 @@ void beam_local_mass(const Body& b, const BeamDiscretization& d, const FrameStat
   m.block(6, 6, ny, ny) += in.myy;
   m.block(6 + ny, 6 + ny, nz, nz) += in.mzz;
   m.block(6 + ny + nz, 6 + ny + nz, nt, nt) += in.ctt;
+}
+
+// The inertia forces of a beam's point masses, -sum m L^T (a + 2 W x v), from the
+// beam integrals. In the body frame a point at s moving at s_dot = (0, w_y', w_z')
+// has a + 2 W x v = A + B s + C s_dot, with the root's bias acceleration a0 and
+// angular (a_w), velocity v0 and angular velocity w, and the orbital rate W:
+// A = a0 + 2 W x v0, B = [a_w]x + [w]x [w]x + 2 [W]x [w]x, C = 2 [w + W]x.
+void beam_inertial_bias(const Body& b, const BeamIntegrals& in, const BeamMoments& s, const FrameState& root,
+                        const Vec3& big_omega, const VecX& v, LocalVector& c) {
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z;
+  const auto edy = v.segment(b.idx_modes_v, ny), edz = v.segment(b.idx_modes_v + ny, nz);
+  const Mat3& rot = root.rotation;
+  const Vec3 w = rot.transpose() * root.omega, big_w = rot.transpose() * big_omega;
+  const Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity));
+  const Mat3 wx = detail::skew(w);
+  const Mat3 bm = detail::skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * detail::skew(big_w)) * wx;
+  const Mat3 cm = 2.0 * detail::skew(w + big_w);
+  // Rate moments: sum m s_dot, sum m s_dot s^T and, per mode, sum m phi s_dot.
+  const ModeVector myy_edy = in.myy.lazyProduct(edy), mzz_edz = in.mzz.lazyProduct(edz);
+  const ModeVector myz_edz = in.myz.lazyProduct(edz), mzy_edy = in.myz.transpose().lazyProduct(edy);
+  const Vec3 first_rate(0.0, in.ay.dot(edy), in.az.dot(edz));
+  Mat3 rate_second;
+  rate_second << 0.0, 0.0, 0.0, in.by.dot(edy), edy.dot(s.myy_ey), edy.dot(s.myz_ez), in.bz.dot(edz),
+      edz.dot(s.mzy_ey), edz.dot(s.mzz_ez);
+  // Sum over the points of m (A + B s + C s_dot), of s x m (...) (the vector of
+  // the skew part of sum m (...) s^T), and of each mode's share.
+  const Vec3 force = in.mass * a + bm * s.first + cm * first_rate;
+  const Mat3 n = bm * s.second + cm * rate_second;
+  const Vec3 moment = s.first.cross(a) + Vec3(n(2, 1) - n(1, 2), n(0, 2) - n(2, 0), n(1, 0) - n(0, 1));
+  c.head<3>() -= rot * force;
+  c.segment<3>(3) -= rot * moment;
+  for (int j = 0; j < ny; ++j)
+    c[6 + j] -= in.ay[j] * a.y() + bm.row(1).dot(Vec3(in.by[j], s.myy_ey[j], s.myz_ez[j])) +
+                cm.row(1).dot(Vec3(0.0, myy_edy[j], myz_edz[j]));
+  for (int j = 0; j < nz; ++j)
+    c[6 + ny + j] -= in.az[j] * a.z() + bm.row(2).dot(Vec3(in.bz[j], s.mzy_ey[j], s.mzz_ez[j])) +
+                     cm.row(2).dot(Vec3(0.0, mzy_edy[j], mzz_edz[j]));
 }
 
 // Kane's method: generalized active minus inertia forces of one element, with the
@@ -87,8 +140,9 @@ struct PointLoads {
 
 void local_bias(const Model& model, const FrameState& root, const Element& e, LocalVector& c, PointLoads& loads) {
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
-  Vec3 force = e.mass * (detail::tidal_acceleration(model.orbit, e.position) - e.bias.head<3>() -
-                         2.0 * big_omega.cross(e.velocity));
+  Vec3 force = e.mass * detail::tidal_acceleration(model.orbit, e.position);
+  // A Gauss point's translational inertia is in beam_inertial_bias.
+  if (e.beam_point < 0) force -= e.mass * (e.bias.head<3>() + 2.0 * big_omega.cross(e.velocity));
   Vec3 moment = Vec3::Zero();
   if (e.rotates) {
     const Vec3 w_inertial = big_omega + e.omega;
@@ -97,15 +151,17 @@ void local_bias(const Model& model, const FrameState& root, const Element& e, Lo
     moment = gg.torque - e.inertia * (e.bias.tail<3>() + big_omega.cross(e.omega)) -
              w_inertial.cross(e.inertia * w_inertial);
   }
-  if (e.beam_point < 0) {
-    c.noalias() += e.local.topRows<3>().transpose() * force + e.local.bottomRows<3>().transpose() * moment;
+  if (e.beam_point < 0 && !e.rigidly_attached) {
+    c += e.local.topRows<3>().transpose().lazyProduct(force) + e.local.bottomRows<3>().transpose().lazyProduct(moment);
     return;
   }
-  // A Gauss point: J^T (force, moment); the modal part once per beam (beam_loads).
-  const int k = e.beam_point;
-  const Mat3& rot = root.rotation;
+  // L^T (force, moment) of a rigidly attached element or a Gauss point; a Gauss
+  // point's modal part is summed once per beam (add_beam_loads).
   c.head<3>() += force;
   c.segment<3>(3) += (e.position - root.position).cross(force) + moment;
+  if (e.beam_point < 0) return;
+  const int k = e.beam_point;
+  const Mat3& rot = root.rotation;
   loads.y[k] = rot.col(1).dot(force);
   loads.z[k] = rot.col(2).dot(force);
   loads.twist[k] = rot.col(0).dot(moment);
@@ -205,13 +261,16 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
     ml.setZero(n, n);
     cl.setZero(n);
     const BeamDiscretization& d = model.beams[i];
-    if (m && b.flexible) beam_local_mass(b, d, data.body[i], q, ml);
     if (b.flexible) {
+      const BeamMoments moments = beam_moments(b, d.integrals, q);
+      if (m) beam_local_mass(b, d.integrals, moments, data.body[i], ml);
+      if (c) beam_inertial_bias(b, d.integrals, moments, data.body[i], Vec3(0.0, model.orbit.rate, 0.0), v, cl);
       loads.y.setZero(d.station.size());
       loads.z.setZero(d.station.size());
       loads.twist.setZero(d.station.size());
     }
-    detail::body_elements(model, data, static_cast<int>(i), q, v, [&](const Element& e) {
+    using detail::PointMotion;
+    detail::body_elements<PointMotion::Placement>(model, data, static_cast<int>(i), q, v, [&](const Element& e) {
       if (m && e.beam_point < 0) local_mass(e, ml);
       if (c) local_bias(model, data.body[i], e, cl, loads);
     });

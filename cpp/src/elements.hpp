@@ -9,6 +9,8 @@
 // the small local space and mapped to v once per body.
 #pragma once
 
+#include <limits>
+
 #include "postcapture/data.hpp"
 #include "postcapture/model.hpp"
 #include "spatial.hpp"
@@ -29,12 +31,13 @@ struct Element {
   bool rotates = false;  // false: a point mass (inertia is zero)
   Vec3 position, velocity, omega;
   Vec6 bias;             // acceleration (linear; angular) when v_dot = 0
-  // Rigid bodies and tip masses: the local Jacobian (rows: linear; angular). Beam
-  // Gauss points (beam_point = k >= 0) leave it empty: their Jacobian is the shape
-  // functions at point k, and their mass sums are the beam's integrals.
+  // Tip masses: the local Jacobian (rows: linear; angular). Beam Gauss points
+  // (beam_point = k >= 0) leave it empty: their Jacobian is the shape functions
+  // at point k, and their mass sums are the beam's integrals.
   LocalJacobian local;
   int beam_point = -1;
-  // Fixed to the root frame at `arm` (orbital axes): then local = rigid_local(arm).
+  // Fixed to the root frame at `arm` (orbital axes): the local Jacobian is
+  // rigid_local(arm), used in closed form, so `local` is left empty.
   bool rigidly_attached = false;
   Vec3 arm = Vec3::Zero();
 };
@@ -47,9 +50,15 @@ inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
   l.block<3, 3>(3, 3).setIdentity();
 }
 
+// What a visitor needs of a beam's Gauss points: their whole motion (energies,
+// momenta), or only where they are and how their slices turn (the dynamics,
+// which sums the points' translational inertia from the beam integrals). In the
+// second case their velocity and linear bias are NaN, so any use shows.
+enum class PointMotion { Full, Placement };
+
 // Calls visit(const Element&) for every element of body i; forward_kinematics
 // must have run at (q, v).
-template <class Visit>
+template <PointMotion kMotion = PointMotion::Full, class Visit>
 void body_elements(const Model& model, const Data& data, int i, const VecX& q, const VecX& v, Visit&& visit) {
   const Body& b = model.bodies[i];
   const FrameState& root = data.body[i];
@@ -60,7 +69,6 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const RigidProperties& c = model.composite[i];
     const Vec3 r = rot * c.com;
     relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
-    rigid_local(r, 0, e.local);
     e.rigidly_attached = true;
     e.arm = r;
     e.mass = c.mass;
@@ -75,22 +83,42 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const auto eta = q.segment(b.idx_modes_q, nm);
   const auto rate = v.segment(b.idx_modes_v, nm);
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
-  // Deflections and their rates at every Gauss point at once.
-  // (Coefficient-wise products: a handful of modes is too few for a GEMV to pay.)
-  const PointValues wy = d.shape_y.lazyProduct(eta.head(ny)), wz = d.shape_z.lazyProduct(eta.segment(ny, nz));
-  const PointValues wyd = d.shape_y.lazyProduct(rate.head(ny)), wzd = d.shape_z.lazyProduct(rate.segment(ny, nz));
-  const PointValues twd = d.shape_t.lazyProduct(rate.tail(nt));
   // The slices' polar inertia twists with the beam only if it has torsion modes;
   // without, it turns with the root frame and is one rigid element (below).
   const bool twisting = nt > 0 && beam.polar_inertia > 0.0;
+  constexpr bool full = kMotion == PointMotion::Full;
+  // Deflections and their rates at every Gauss point at once.
+  // (Coefficient-wise products: a handful of modes is too few for a GEMV to pay.)
+  const PointValues wy = d.shape_y.lazyProduct(eta.head(ny)), wz = d.shape_z.lazyProduct(eta.segment(ny, nz));
+  PointValues wyd, wzd, twd;
+  if (full) {
+    wyd = d.shape_y.lazyProduct(rate.head(ny));
+    wzd = d.shape_z.lazyProduct(rate.segment(ny, nz));
+  }
+  if (twisting) twd = d.shape_t.lazyProduct(rate.tail(nt));
   const double rho = beam.mass / beam.length;
   e.rotates = twisting;
   e.inertia.setZero();
   e.local.resize(6, 0);
+  if (!full) {
+    e.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
+    e.bias.head<3>().setConstant(std::numeric_limits<double>::quiet_NaN());
+    e.omega = root.omega;
+    e.bias.tail<3>() = root.bias.tail<3>();
+  }
   for (int k = 0; k < d.station.size(); ++k) {
     const Vec3 r = rot * Vec3(d.station[k], wy[k], wz[k]);
     // The slice turns with the twist about the (undeformed) beam axis only.
-    relative_motion(root, r, ay * wyd[k] + az * wzd[k], ax * (twisting ? twd[k] : 0.0), Vec3::Zero(), e);
+    const Vec3 omega_rel = ax * (twisting ? twd[k] : 0.0);
+    if (full) {
+      relative_motion(root, r, ay * wyd[k] + az * wzd[k], omega_rel, Vec3::Zero(), e);
+    } else {
+      e.position = root.position + r;
+      if (twisting) {
+        e.omega = root.omega + omega_rel;
+        e.bias.tail<3>() = root.bias.tail<3>() + root.omega.cross(omega_rel);
+      }
+    }
     e.beam_point = k;
     e.mass = d.mass[k];
     if (twisting) e.inertia = (beam.polar_inertia * d.mass[k] / rho) * ax * ax.transpose();
@@ -100,7 +128,6 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     // Massless, at mid-span: it only carries the slices' rotary inertia.
     const Vec3 r = rot * Vec3(0.5 * beam.length, 0.0, 0.0);
     relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
-    rigid_local(r, nm, e.local);
     e.rigidly_attached = true;
     e.arm = r;
     e.beam_point = -1;
