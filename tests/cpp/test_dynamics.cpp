@@ -44,30 +44,45 @@ TEST(MassMatrix, SymmetricPositiveDefiniteAndGradientOfKineticEnergy) {
 }
 
 // With a fixed root every coordinate is a true generalized coordinate and
-// v = q_dot, so Lagrange's equations hold in their textbook form:
-// c = -(dM/dt) v + dT/dq - dV/dq - D v.
+// v = q_dot, so Lagrange's equations hold in their textbook form. In the
+// rotating orbital frame the Lagrangian is L = T + W.H - V (T and H, the angular
+// momentum, relative to the frame; V with the centrifugal potential), and g(q) =
+// d(W.H)/dv adds the gyroscopic force -(dg/dq - dg/dq^T) v:
+// c = -(dM/dt) v - (dg/dq) v + dL/dq - D v.
 TEST(BiasForce, MatchesLagrangeEquationsFixedRoot) {
   std::mt19937 rng(2);
-  for (int trial = 0; trial < 4; ++trial) {
-    Model m = test::random_tree(rng, JointType::Fixed, 0.0, 0.0, trial % 2 == 0);
-    Data d(m);
-    VecX q, v;
-    test::random_state(m, rng, q, v);
-    const double h = 1e-4;
-    MatX mdot = MatX::Zero(m.nv, m.nv);
-    for (int k = 0; k < m.nq; ++k) {
-      auto mat = [&](double s) { VecX y = q; y[k] += s; return MatX(mass_matrix(m, d, y)); };
-      mdot += v[k] * (8.0 * (mat(h) - mat(-h)) - (mat(2 * h) - mat(-2 * h))) / (12.0 * h);
+  for (double orbit_rate : {0.0, 0.02}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Model m = test::random_tree(rng, JointType::Fixed, 0.0, orbit_rate, trial % 2 == 0);
+      Data d(m);
+      VecX q, v;
+      test::random_state(m, rng, q, v);
+      const Vec3 big_omega(0.0, orbit_rate, 0.0);
+      const double h = 1e-4;
+      auto derivative = [&](auto&& f, int k) {
+        auto at = [&](double s) { VecX y = q; y[k] += s; return MatX(f(y)); };
+        return MatX((8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h));
+      };
+      auto gyroscopic = [&](const VecX& y) {
+        VecX g(m.nv);
+        for (int i = 0; i < m.nv; ++i) g[i] = big_omega.dot(momentum(m, d, y, VecX::Unit(m.nv, i)).angular);
+        return g;
+      };
+      MatX mdot = MatX::Zero(m.nv, m.nv), dg(m.nv, m.nv);
+      for (int k = 0; k < m.nq; ++k) {
+        mdot += v[k] * derivative([&](const VecX& y) { return mass_matrix(m, d, y); }, k);
+        dg.col(k) = derivative(gyroscopic, k);
+      }
+      auto lagrangian = [&](const VecX& y) {
+        const Energies e = energies(m, d, y, v);
+        return e.kinetic + big_omega.dot(momentum(m, d, y, v).angular) - e.elastic - e.gravitational;
+      };
+      VecX dl(m.nv);
+      for (int k = 0; k < m.nq; ++k) dl[k] = d_dx(lagrangian, q, k, h);
+      const VecX expected = -mdot * v - dg * v + dl;
+      const VecX c = bias_force(m, d, q, v);
+      EXPECT_LT(relative(c, expected), 1e-6) << "orbit rate " << orbit_rate << ", trial " << trial;
     }
-    auto lagrangian = [&](const VecX& y) {
-      const Energies e = energies(m, d, y, v);
-      return e.kinetic - e.elastic - e.gravitational;
-    };
-    VecX dl(m.nv);
-    for (int k = 0; k < m.nq; ++k) dl[k] = d_dx(lagrangian, q, k, h);
-    const VecX expected = -mdot * v + dl;
-    const VecX c = bias_force(m, d, q, v);
-    EXPECT_LT(relative(c, expected), 1e-6) << "trial " << trial;
   }
 }
 
