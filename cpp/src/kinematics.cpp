@@ -149,7 +149,6 @@ Mat6X frame_jacobian(const Model& model, Data& data, const VecX& q, const FrameR
 
 void configuration_rate(const Model& model, const VecX& q, const VecX& v, VecX& qdot, double stabilization) {
   qdot.resize(model.nq);
-  const int shift = model.nq - model.nv;
   if (model.bodies[0].joint == JointType::Free) {
     qdot.segment<3>(0) = v.segment<3>(0);
     // q_dot = 1/2 q (x) (0, w_body), quaternion stored (x, y, z, w).
@@ -162,7 +161,6 @@ void configuration_rate(const Model& model, const VecX& q, const VecX& v, VecX& 
   } else {
     qdot = v;
   }
-  (void)shift;
 }
 
 VecX integrate_configuration(const Model& model, const VecX& q, const VecX& v, double dt) {
