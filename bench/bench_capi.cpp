@@ -13,7 +13,7 @@
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : POSTCAPTURE_SCENARIO_DIR;
-  const int steps = argc > 2 ? std::atoi(argv[2]) : 2000;
+  const int steps = argc > 2 ? std::atoi(argv[2]) : 200;
   const double dt = 1e-3;
   std::printf("%-10s %6s %6s %12s %12s %12s\n", "scenario", "nq", "nv", "us/step", "steps/s", "x real time");
   for (const char* name : {"scenario1", "scenario3"}) {
@@ -27,9 +27,10 @@ int main(int argc, char** argv) {
     pc_get_sizes(sim, &n);
     std::vector<double> tau(static_cast<size_t>(n.n_joints), 0.0);
     for (int k = 0; k < 100; ++k) pc_step(sim, dt, tau.data(), tau.size(), nullptr);  // warm caches
-    // Best of fifteen batches of `steps` steps: the least disturbed by the rest of the machine.
+    // Best of a hundred short batches of `steps` steps: the least disturbed by the
+    // rest of the machine (short, so that some fall between disturbances).
     double s = 1e300;
-    for (int batch = 0; batch < 15; ++batch) {
+    for (int batch = 0; batch < 100; ++batch) {
       const auto t0 = std::chrono::steady_clock::now();
       for (int k = 0; k < steps; ++k)
         if (pc_step(sim, dt, tau.data(), tau.size(), nullptr) != PC_OK) {
