@@ -1,7 +1,9 @@
 // The mass elements of a model: each rigid body at its centre of mass, each Gauss
 // point of a beam (a point mass carrying the polar inertia of its slice, which
 // twists with the beam), and each beam's tip mass. M, c, energies and momenta
-// are sums over them, so they are consistent with one another by construction.
+// are sums over them; for the Gauss points' translational inertia, M and c use
+// the same sums in closed form (the beam integrals), and the tests compare the
+// two through Lagrange's equations.
 //
 // An element's velocity is L u, with u = (root velocity, root angular velocity,
 // the body's modal rates) and L its 6 x (6 + n_modes) local Jacobian; the root's
