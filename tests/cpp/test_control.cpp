@@ -15,6 +15,7 @@
 #include "postcapture/dynamics.hpp"
 #include "postcapture/integrate.hpp"
 #include "postcapture/model.hpp"
+#include "test_support.hpp"
 
 namespace pc = postcapture;
 using pc::Mat3;
@@ -23,10 +24,7 @@ using pc::Vec3;
 
 namespace {
 
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> n;
-  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-}
+using pc::test::random_rotation;
 
 Vec3 random_unit(std::mt19937& rng) {
   std::normal_distribution<double> n;
