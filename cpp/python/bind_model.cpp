@@ -35,7 +35,9 @@ void bind_model(py::module_& m) {
       .def_readwrite("modes_torsion", &BeamProperties::modes_torsion)
       .def_readwrite("damping_ratio", &BeamProperties::damping_ratio)
       .def_readwrite("tip_mass", &BeamProperties::tip_mass)
-      .def_readwrite("tip_inertia", &BeamProperties::tip_inertia);
+      .def_readwrite("tip_inertia", &BeamProperties::tip_inertia)
+      .def_readwrite("geometric_stiffening", &BeamProperties::geometric_stiffening,
+                     "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.");
 
   py::class_<FrameRef>(m, "FrameRef", "A frame on a body: at `station` along a beam (deformed), then offset/rotation.")
       .def(py::init([](int body, double station, const Vec3& offset, const Mat3& rotation) {

@@ -26,6 +26,21 @@ using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMa
 using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxLocal, 1>;
 constexpr int kMaxPoints = 96;  // Gauss points of a beam with 12 modes per direction: 86
 using PointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoints, 1>;
+using PointModes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoints, 24>;
+
+// A beam's Gauss points at (q, v), in the body frame: deflections and their
+// rates, and with geometric stiffening the foreshortening u, its rate, its
+// acceleration when the accelerations are zero, and g = -du/d(eta) per bending
+// mode (columns: y modes, then z modes). Rates are set only if asked for or
+// foreshortened; u and g only if foreshortened.
+struct BeamPoints {
+  bool foreshortened = false;
+  PointValues wy, wz, wy_rate, wz_rate, twist_rate;
+  PointValues u, u_rate, u_bias;
+  PointModes g;
+};
+void beam_points(const Body& b, const BeamDiscretization& d, const VecX& q, const VecX& v, bool rates,
+                 BeamPoints& p);
 
 struct Element {
   double mass = 0.0;
@@ -59,9 +74,10 @@ inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
 enum class PointMotion { Full, Placement };
 
 // Calls visit(const Element&) for every element of body i; forward_kinematics
-// must have run at (q, v).
+// must have run at (q, v), and for a beam beam_points (with rates for Full).
 template <PointMotion kMotion = PointMotion::Full, class Visit>
-void body_elements(const Model& model, const Data& data, int i, const VecX& q, const VecX& v, Visit&& visit) {
+void body_elements(const Model& model, const Data& data, int i, const VecX& q, const VecX& v,
+                   const BeamPoints& points, Visit&& visit) {
   const Body& b = model.bodies[i];
   const FrameState& root = data.body[i];
   const Mat3& rot = root.rotation;
@@ -70,7 +86,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   if (!b.flexible) {
     const RigidProperties& c = model.composite[i];
     const Vec3 r = rot * c.com;
-    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     e.rigidly_attached = true;
     e.arm = r;
     e.mass = c.mass;
@@ -81,23 +97,13 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   }
   const BeamDiscretization& d = model.beams[i];
   const BeamProperties& beam = b.beam;
-  const int ny = beam.modes_y, nz = beam.modes_z, nt = beam.modes_torsion, nm = b.n_modes;
-  const auto eta = q.segment(b.idx_modes_q, nm);
-  const auto rate = v.segment(b.idx_modes_v, nm);
+  const int nm = b.n_modes;
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
   // The slices' polar inertia twists with the beam only if it has torsion modes;
   // without, it turns with the root frame and is one rigid element (below).
-  const bool twisting = nt > 0 && beam.polar_inertia > 0.0;
+  const bool twisting = beam.modes_torsion > 0 && beam.polar_inertia > 0.0;
   constexpr bool full = kMotion == PointMotion::Full;
-  // Deflections and their rates at every Gauss point at once.
-  // (Coefficient-wise products: a handful of modes is too few for a GEMV to pay.)
-  const PointValues wy = d.shape_y.lazyProduct(eta.head(ny)), wz = d.shape_z.lazyProduct(eta.segment(ny, nz));
-  PointValues wyd, wzd, twd;
-  if (full) {
-    wyd = d.shape_y.lazyProduct(rate.head(ny));
-    wzd = d.shape_z.lazyProduct(rate.segment(ny, nz));
-  }
-  if (twisting) twd = d.shape_t.lazyProduct(rate.tail(nt));
+  const BeamPoints& p = points;
   const double rho = beam.mass / beam.length;
   e.rotates = twisting;
   e.inertia.setZero();
@@ -109,11 +115,13 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     e.bias.tail<3>() = root.bias.tail<3>();
   }
   for (int k = 0; k < d.station.size(); ++k) {
-    const Vec3 r = rot * Vec3(d.station[k], wy[k], wz[k]);
+    const bool f = p.foreshortened;
+    const Vec3 r = rot * Vec3(d.station[k] + (f ? p.u[k] : 0.0), p.wy[k], p.wz[k]);
     // The slice turns with the twist about the (undeformed) beam axis only.
-    const Vec3 omega_rel = ax * (twisting ? twd[k] : 0.0);
+    const Vec3 omega_rel = ax * (twisting ? p.twist_rate[k] : 0.0);
     if (full) {
-      relative_motion(root, r, ay * wyd[k] + az * wzd[k], omega_rel, Vec3::Zero(), e);
+      const Vec3 vel = ax * (f ? p.u_rate[k] : 0.0) + ay * p.wy_rate[k] + az * p.wz_rate[k];
+      relative_motion(root, r, vel, ax * (f ? p.u_bias[k] : 0.0), omega_rel, Vec3::Zero(), e);
     } else {
       e.position = root.position + r;
       if (twisting) {
@@ -129,7 +137,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   if (!twisting && beam.polar_inertia > 0.0) {
     // Massless, at mid-span: it only carries the slices' rotary inertia.
     const Vec3 r = rot * Vec3(0.5 * beam.length, 0.0, 0.0);
-    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     e.rigidly_attached = true;
     e.arm = r;
     e.beam_point = -1;
@@ -143,7 +151,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     StationKinematics st;
     station_kinematics(model, i, d.tip, q, v, st);
     const Vec3 r = rot * st.position;
-    relative_motion(root, r, rot * st.velocity, rot * st.omega, rot * st.alpha_bias, e);
+    relative_motion(root, r, rot * st.velocity, rot * st.accel_bias, rot * st.omega, rot * st.alpha_bias, e);
     rigid_local(r, nm, e.local);
     e.rigidly_attached = false;
     e.local.block(0, 6, 3, nm) = rot * st.sv;

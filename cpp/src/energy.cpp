@@ -10,7 +10,12 @@ namespace {
 template <class Visit>
 void for_each_element(const Model& model, Data& data, const VecX& q, const VecX& v, Visit&& visit) {
   forward_kinematics(model, data, q, v);
-  for (size_t i = 0; i < model.bodies.size(); ++i) detail::body_elements(model, data, static_cast<int>(i), q, v, visit);
+  detail::BeamPoints points;
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.flexible) detail::beam_points(b, model.beams[i], q, v, true, points);
+    detail::body_elements(model, data, static_cast<int>(i), q, v, points, visit);
+  }
 }
 }  // namespace
 

@@ -37,9 +37,21 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
     out.sw.col(ny + i) = -modes.dwz[i] * ey;
   }
   for (int i = 0; i < nt; ++i) out.sw.col(ny + nz + i) = modes.twist[i] * ex;
-  out.position = Vec3(modes.station, wy, wz);
+  // Foreshortening u = -1/2 (ey^T hy ey + ez^T hz ez): du/d(eta) = -(hy ey, hz ez).
+  double u = 0.0, ud = 0.0, udd = 0.0;
+  if (b.beam.geometric_stiffening) {
+    const ModeVector gy = modes.hy.lazyProduct(eta.head(ny)), gz = modes.hz.lazyProduct(eta.segment(ny, nz));
+    const ModeVector gyd = modes.hy.lazyProduct(rate.head(ny)), gzd = modes.hz.lazyProduct(rate.segment(ny, nz));
+    u = -0.5 * (eta.head(ny).dot(gy) + eta.segment(ny, nz).dot(gz));
+    ud = -(rate.head(ny).dot(gy) + rate.segment(ny, nz).dot(gz));
+    udd = -(rate.head(ny).dot(gyd) + rate.segment(ny, nz).dot(gzd));
+    out.sv.block(0, 0, 1, ny) = -gy.transpose();
+    out.sv.block(0, ny, 1, nz) = -gz.transpose();
+  }
+  out.position = Vec3(modes.station + u, wy, wz);
   out.rotation = rzy * rot_x(tw);
-  out.velocity = Vec3(0.0, wyd, wzd);
+  out.velocity = Vec3(ud, wyd, wzd);
+  out.accel_bias = Vec3(udd, 0.0, 0.0);
   const Vec3 omega_zy = syd * Vec3::UnitZ() - szd * ey;
   out.omega = omega_zy + twd * ex;
   out.alpha_bias = (syd * Vec3::UnitZ()).cross(-szd * ey) + omega_zy.cross(twd * ex);
@@ -56,7 +68,7 @@ void shift_jacobian(const Mat6X& j, const Vec3& r, Mat6X& out) {
 void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out) {
   const Vec3 r = parent.rotation * p_rel;
   const Vec3 zero = Vec3::Zero();
-  relative_motion(parent, r, zero, zero, zero, out);
+  relative_motion(parent, r, zero, zero, zero, zero, out);
   out.rotation = parent.rotation * r_rel;
   shift_jacobian(parent.jacobian, r, out.jacobian);
 }
@@ -65,7 +77,7 @@ void compose_station(const Model& model, int body, const FrameState& root, const
                      FrameState& out) {
   const Mat3& rot = root.rotation;
   const Vec3 r = rot * s.position;
-  relative_motion(root, r, rot * s.velocity, rot * s.omega, rot * s.alpha_bias, out);
+  relative_motion(root, r, rot * s.velocity, rot * s.accel_bias, rot * s.omega, rot * s.alpha_bias, out);
   out.rotation = rot * s.rotation;
   shift_jacobian(root.jacobian, r, out.jacobian);
   const Body& b = model.bodies[body];

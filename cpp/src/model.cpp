@@ -155,6 +155,21 @@ int gauss_points(const BeamProperties& b) {
   return kMost;
 }
 
+// int_0^s phi_i' phi_j' dx of the first `count` bending modes, by an n-point Gauss
+// rule on [0, s] (as accurate as the beam's own rule on [0, L], or more).
+MatX slope_products(const BeamProperties& b, int count, double s, int n) {
+  MatX h = MatX::Zero(count, count);
+  if (count == 0 || s <= 0.0) return h;
+  Eigen::VectorXd x, w;
+  gauss_legendre(n, 0.0, s, x, w);
+  VecX slope(count);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < count; ++i) slope[i] = bending_mode(i + 1, x[k], b.length).dw;
+    h.noalias() += w[k] * slope * slope.transpose();
+  }
+  return h;
+}
+
 void discretize(const Body& body, BeamDiscretization& d) {
   const BeamProperties& b = body.beam;
   const int nk = gauss_points(b);
@@ -204,6 +219,15 @@ void discretize(const Body& body, BeamDiscretization& d) {
     const MatX polar = b.polar_inertia * d.shape_t.transpose() * w.asDiagonal() * d.shape_t;
     for (int i = 0; i < b.modes_torsion; ++i)
       d.damping(ot + i, ot + i) = 2.0 * b.damping_ratio * std::sqrt(d.stiffness(ot + i, ot + i) * polar(i, i));
+  }
+  if (b.geometric_stiffening) {
+    auto flatten = [&](int count, MatX& out) {
+      out.resize(nk, count * count);
+      for (int k = 0; k < nk; ++k)
+        out.row(k) = slope_products(b, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
+    };
+    flatten(b.modes_y, d.slope_products_y);
+    flatten(b.modes_z, d.slope_products_z);
   }
   BeamIntegrals& in = d.integrals;
   const VecX& m = d.mass;
@@ -364,6 +388,11 @@ StationModes station_modes(const Body& body, double station) {
     s.wz[i] = m.w; s.dwz[i] = m.dw;
   }
   for (int i = 0; i < b.modes_torsion; ++i) s.twist[i] = torsion_mode(i + 1, station, b.length).w;
+  if (b.geometric_stiffening) {
+    const int n = gauss_points(b);
+    s.hy = slope_products(b, b.modes_y, station, n);
+    s.hz = slope_products(b, b.modes_z, station, n);
+  }
   return s;
 }
 

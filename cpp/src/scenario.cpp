@@ -270,6 +270,7 @@ BeamProperties read_beam(Reader r) {
   b.damping_ratio = r.nonnegative("damping_ratio", 0.0, "fraction of critical");
   b.tip_mass = r.nonnegative("tip_mass", 0.0, "kg");
   if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
+  b.geometric_stiffening = r.boolean("geometric_stiffening", true);
   r.finish();
   return b;
 }

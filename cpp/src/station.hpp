@@ -8,34 +8,41 @@
 
 namespace postcapture::detail {
 
+// Per-mode temporaries of fixed capacity (at most 12 modes per direction): no heap
+// allocation; products into them are lazy (a handful of modes is too few for a GEMV).
+using ModeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
+
 // Pose of the deformed cross-section at a station, in the root frame, with the
-// relative motion subspace (columns: the body's modes) and the bias angular
-// acceleration. Orientation R = Rz(w_y') Ry(-w_z') Rx(twist): an exact rotation, so
-// the model stays consistent (energy conserving) at any deflection.
+// relative motion subspace (columns: the body's modes) and the bias linear and
+// angular accelerations. Orientation R = Rz(w_y') Ry(-w_z') Rx(twist): an exact
+// rotation, so the model stays consistent (energy conserving) at any deflection.
+// Position (station + u, w_y, w_z), u the foreshortening (zero for a linear beam).
 struct StationKinematics {
   static constexpr int kMaxModes = 36;
   using Cols = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxModes>;
   Vec3 position;
   Mat3 rotation;
   Cols sv, sw;       // d(position)/d(eta_dot), d(omega)/d(eta_dot), root frame
-  Vec3 velocity, omega, alpha_bias;  // root frame
+  Vec3 velocity, omega, accel_bias, alpha_bias;  // root frame
 };
 
 void station_kinematics(const Model& model, int body, const StationModes& modes, const VecX& q,
                         const VecX& v, StationKinematics& out);
 
 // Motion of a point at r (orbital axes, from the root origin) moving relative to
-// the root with velocity vel_rel, and of a frame there turning relative to the
-// root with omega_rel (bias alpha_rel when the accelerations are zero). `Out` has
-// position, velocity, omega and bias (a FrameState or a mass element).
+// the root with velocity vel_rel (bias accel_rel when the accelerations are
+// zero), and of a frame there turning relative to the root with omega_rel (bias
+// alpha_rel). `Out` has position, velocity, omega and bias (a FrameState or a
+// mass element).
 template <class Out>
-void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& omega_rel,
-                     const Vec3& alpha_rel, Out& out) {
+void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& accel_rel,
+                     const Vec3& omega_rel, const Vec3& alpha_rel, Out& out) {
   out.position = root.position + r;
   out.velocity = root.velocity + root.omega.cross(r) + vel_rel;
   out.omega = root.omega + omega_rel;
   out.bias.template head<3>() = root.bias.template head<3>() + root.bias.template tail<3>().cross(r) +
-                                root.omega.cross(root.omega.cross(r)) + 2.0 * root.omega.cross(vel_rel);
+                                root.omega.cross(root.omega.cross(r)) + 2.0 * root.omega.cross(vel_rel) +
+                                accel_rel;
   out.bias.template tail<3>() = root.bias.template tail<3>() + root.omega.cross(omega_rel) + alpha_rel;
 }
 

@@ -8,7 +8,7 @@ from ._core import BeamProperties, FrameRef, RigidProperties
 
 _BEAM_FIELDS = (
     "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
-    "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia",
+    "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia", "geometric_stiffening",
 )
 
 
@@ -28,7 +28,9 @@ def beam(**fields) -> BeamProperties:
 
     Fields: length (m), mass (kg), ei_y / ei_z (N m^2, stiffness of deflection along
     local y / z), gj (N m^2), polar_inertia (kg m), modes_y / modes_z / modes_torsion
-    (number of clamped-free modes), damping_ratio, tip_mass (kg), tip_inertia (3x3).
+    (number of clamped-free modes), damping_ratio, tip_mass (kg), tip_inertia (3x3),
+    geometric_stiffening (default True: the beam foreshortens as it bends, so axial
+    tension and spin stiffen it; False: the paper's linear modal beam).
     Values are validated when the beam is added to a model.
     """
     unknown = sorted(set(fields) - set(_BEAM_FIELDS))

@@ -20,9 +20,12 @@ Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n
 
 }  // namespace
 
-TEST(Conservation, FreeSpaceEnergyAndMomentum) {
+// Both beam models: geometric stiffening (the default) and the paper's linear beams.
+class Conservation : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Conservation, FreeSpaceEnergyAndMomentum) {
   std::mt19937 rng(11);
-  Model m = test::random_tree(rng);
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, true, GetParam());
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
@@ -41,10 +44,10 @@ TEST(Conservation, FreeSpaceEnergyAndMomentum) {
   EXPECT_GT(energies(m, d, tr.q.row(5).transpose(), tr.v.row(5).transpose()).elastic, 1e-3 * e0.jacobi);
 }
 
-TEST(Conservation, OrbitJacobiIntegral) {
+TEST_P(Conservation, OrbitJacobiIntegral) {
   std::mt19937 rng(12);
   // Without torsion modes: the slices' polar inertia is then one rigid element.
-  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false);
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false, GetParam());
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
@@ -57,7 +60,10 @@ TEST(Conservation, OrbitJacobiIntegral) {
   }
 }
 
-TEST(Conservation, DampingNeverIncreasesEnergy) {
+INSTANTIATE_TEST_SUITE_P(BeamModel, Conservation, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "stiffened" : "linear"; });
+
+TEST(Dissipation, DampingNeverIncreasesEnergy) {
   std::mt19937 rng(13);
   Model m = test::random_tree(rng, JointType::Free, 0.05, 1.1e-3);
   Data d(m);

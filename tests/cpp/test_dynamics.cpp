@@ -25,8 +25,8 @@ double relative(const VecX& a, const VecX& b) { return (a - b).norm() / std::max
 
 TEST(MassMatrix, SymmetricPositiveDefiniteAndGradientOfKineticEnergy) {
   std::mt19937 rng(1);
-  for (int trial = 0; trial < 6; ++trial) {
-    Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, trial % 2 == 0);
+  for (int trial = 0; trial < 8; ++trial) {
+    Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, trial % 2 == 0, trial < 4);
     Data d(m);
     VecX q, v;
     test::random_state(m, rng, q, v);
@@ -52,11 +52,13 @@ TEST(MassMatrix, SymmetricPositiveDefiniteAndGradientOfKineticEnergy) {
 TEST(BiasForce, MatchesLagrangeEquationsFixedRoot) {
   std::mt19937 rng(2);
   for (double orbit_rate : {0.0, 0.02}) {
-    for (int trial = 0; trial < 4; ++trial) {
-      Model m = test::random_tree(rng, JointType::Fixed, 0.0, orbit_rate, trial % 2 == 0);
+    // Trials 0-3 with geometric stiffening, 4-5 the linear beams.
+    for (int trial = 0; trial < 6; ++trial) {
+      Model m = test::random_tree(rng, JointType::Fixed, 0.0, orbit_rate, trial % 2 == 0, trial < 4);
       Data d(m);
       VecX q, v;
-      test::random_state(m, rng, q, v);
+      // Half-metre modal amplitudes in trials 2-3: the foreshortening's share of c is then large.
+      test::random_state(m, rng, q, v, trial == 2 || trial == 3 ? 1.0 : 0.3);
       const Vec3 big_omega(0.0, orbit_rate, 0.0);
       const double h = 1e-4;
       auto derivative = [&](auto&& f, int k) {
@@ -91,7 +93,7 @@ TEST(BiasForce, MatchesLagrangeEquationsFixedRoot) {
 TEST(BiasForce, StaticForcesAreGradientOfPotentialInOrbit) {
   std::mt19937 rng(3);
   for (bool torsion : {true, false}) {
-  Model m = test::random_tree(rng, JointType::Fixed, 0.0, 1.1e-3, torsion);
+  Model m = test::random_tree(rng, JointType::Fixed, 0.0, 1.1e-3, torsion, torsion);
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v);

@@ -25,7 +25,8 @@ inline Mat3 random_inertia(std::mt19937& rng, double scale) {
   return scale * r * d.asDiagonal() * r.transpose();
 }
 
-inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, int modes_t, double damping = 0.0) {
+inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, int modes_t, double damping = 0.0,
+                                  bool stiffening = true) {
   std::uniform_real_distribution<double> u(0.7, 1.3);
   BeamProperties b;
   b.length = 3.0 * u(rng);
@@ -38,6 +39,7 @@ inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, i
   b.modes_z = modes_z;
   b.modes_torsion = modes_t;
   b.damping_ratio = damping;
+  b.geometric_stiffening = stiffening;
   b.tip_mass = 2.0 * u(rng);
   b.tip_inertia = random_inertia(rng, 0.3);
   return b;
@@ -46,14 +48,15 @@ inline BeamProperties random_beam(std::mt19937& rng, int modes_y, int modes_z, i
 // Base, a flexible link, a rigid link on the beam's mid-span with a weight welded to
 // it, a flexible link on the first beam's tip, and a rigid payload on that beam's
 // tip: every coupling path.
-// Without `torsion` the beams keep their polar inertia but have no torsion modes.
+// Without `torsion` the beams keep their polar inertia but have no torsion modes;
+// without `stiffening` they are the paper's linear beams (no foreshortening).
 inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, double damping = 0.0,
-                         double orbit_rate = 0.0, bool torsion = true) {
+                         double orbit_rate = 0.0, bool torsion = true, bool stiffening = true) {
   Model m;
   add_root(m, "base", root, RigidProperties{500.0, random_vec(rng, 0.3), random_inertia(rng, 300.0)});
   auto axis = [&] { return random_vec(rng, 1.0).normalized(); };
   const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, random_vec(rng, 1.0), random_rotation(rng)},
-                          JointType::Revolute, axis(), random_beam(rng, 2, 2, torsion ? 1 : 0, damping));
+                          JointType::Revolute, axis(), random_beam(rng, 2, 2, torsion ? 1 : 0, damping, stiffening));
   const int side = add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)},
                                   JointType::Revolute, axis(),
                                   RigidProperties{5.0, random_vec(rng, 0.3), random_inertia(rng, 1.0)});
@@ -61,7 +64,7 @@ inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, do
   add_rigid_body(m, "side_weight", FrameRef{side, 0.0, random_vec(rng, 0.5), random_rotation(rng)}, JointType::Fixed,
                  Vec3::UnitZ(), RigidProperties{3.0, random_vec(rng, 0.2), random_inertia(rng, 0.5)});
   const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, random_vec(rng, 0.1), random_rotation(rng)},
-                          JointType::Revolute, axis(), random_beam(rng, 1, 2, torsion ? 2 : 0, damping));
+                          JointType::Revolute, axis(), random_beam(rng, 1, 2, torsion ? 2 : 0, damping, stiffening));
   add_rigid_body(m, "payload", FrameRef{l2, m.bodies[l2].beam.length, random_vec(rng, 0.3), random_rotation(rng)},
                  JointType::Fixed, Vec3::UnitZ(), RigidProperties{50.0, random_vec(rng, 0.5), random_inertia(rng, 20.0)});
   set_orbit(m, Orbit{orbit_rate, 6.778e6});

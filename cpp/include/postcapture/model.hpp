@@ -28,6 +28,16 @@ struct RigidProperties {
 // Deflection along local y and z and twist about x are each described by
 // clamped-free eigenfunctions normalized to a unit tip value, so a modal
 // amplitude reads as a tip deflection (m) or tip twist (rad).
+//
+// With geometric_stiffening the beam is inextensible: a point at station s of
+// the deflected beam sits at axial position s + u(s), with the foreshortening
+// u(s) = -1/2 int_0^s (w_y'^2 + w_z'^2) ds' (second order in the slopes). Its
+// coupling with the motion is what stiffens a beam under tension or spin (Kane,
+// Ryan & Banerjee 1987); M, c, Jacobians and energies all follow from it.
+// Dropped: axial stretch (EA -> infinity), terms of fourth order in the slopes
+// in u, the foreshortening's effect on twist and on the cross-section's
+// orientation (still Rz(w_y') Ry(-w_z') Rx(twist)), shear and the bending
+// slices' rotary inertia. Off, the beam is the paper's linear modal beam.
 struct BeamProperties {
   double length = 0.0;                  // m
   double mass = 0.0;                    // kg, total (uniform line density mass/length)
@@ -41,6 +51,7 @@ struct BeamProperties {
   double damping_ratio = 0.0;           // modal (structural) damping ratio
   double tip_mass = 0.0;                // optional rigid tip body, kg
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
+  bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
 };
 
 // A frame fixed to a material point of a body: for a flexible body it follows the
@@ -72,9 +83,12 @@ struct Body {
 
 // Mode values at one station of a beam (per unit modal amplitude): deflections
 // and slopes of both bending planes, and twist.
+// hy, hz: int_0^station phi' phi'^T of each bending plane, so that the
+// foreshortening there is u = -1/2 (eta_y^T hy eta_y + eta_z^T hz eta_z).
 struct StationModes {
   double station = 0.0;
   VecX wy, dwy, wz, dwz, twist;
+  MatX hy, hz;
 };
 
 // Mass integrals of a beam's Gauss points in its body frame (x along the beam):
@@ -93,6 +107,9 @@ struct BeamDiscretization {
   // Per quadrature point k: station, weight (kg), and mode values in the body frame.
   VecX station, mass;                   // size nk
   MatX shape_y, shape_z, shape_t;       // nk x modes_*: w_y, w_z, twist per unit amplitude
+  // nk x modes^2 per bending plane: int_0^{x_k} phi_i' phi_j' at point k in column
+  // i * modes + j (the foreshortening; empty without geometric stiffening).
+  MatX slope_products_y, slope_products_z;
   StationModes tip;                     // mode values at the tip
   MatX stiffness;                       // n_modes x n_modes (block diagonal y, z, torsion)
   MatX damping;                         // n_modes x n_modes
