@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("postcapture-sim ") + POSTCAPTURE_VERSION);
   std::string scenario_path, out = "-";
   std::optional<double> t_end, output_rate, step;
-  std::optional<std::string> integrator, impact, impact_model, control;
+  std::optional<std::string> integrator, impact, impact_model, control, stiffening;
   app.add_option("scenario", scenario_path, "Scenario TOML file")->required();
   app.add_option("-o,--out", out, "CSV output file ('-' for standard output)");
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--impact-model", impact_model, "Arm model during the impact (default: the file's)")
       ->check(CLI::IsMember({"flexible", "rigid"}));
   app.add_option("--control", control, "Feedback-linearization control (default: the file's)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--geometric-stiffening", stiffening,
+                 "Foreshortening beams for every beam (on), or the paper's linear beams (off) (default: the file's)")
       ->check(CLI::IsMember({"on", "off"}));
   try {
     app.parse(argc, argv);
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
     o.impact = impact;
     o.impact_model = impact_model;
     if (control) o.control = *control == "on";
+    if (stiffening) o.geometric_stiffening = *stiffening == "on";
     if (integrator) o.method = pc::parse_method(*integrator);
     const pc::RunResult r = pc::run_scenario(s, o);
     if (out == "-")

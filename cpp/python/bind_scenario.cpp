@@ -76,15 +76,17 @@ void bind_scenario(py::module_& m) {
       "run_scenario",
       [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
          std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
-         std::optional<std::string> integrator, std::optional<double> step) {
-        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step};
+         std::optional<std::string> integrator, std::optional<double> step,
+         std::optional<bool> geometric_stiffening) {
+        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening};
         if (integrator) o.method = parse_method(*integrator);
         py::gil_scoped_release release;
         return run_scenario(s, o);
       },
       py::arg("scenario"), py::arg("impact") = py::none(), py::arg("impact_model") = py::none(),
       py::arg("control") = py::none(), py::arg("t_end") = py::none(), py::arg("output_rate") = py::none(),
-      py::arg("integrator") = py::none(), py::arg("step") = py::none(),
+      py::arg("integrator") = py::none(), py::arg("step") = py::none(), py::arg("geometric_stiffening") = py::none(),
       "Impact, capture and post-capture simulation of a scenario. None keeps the file's value;\n"
-      "impact 'soft'|'hard', impact_model 'flexible'|'rigid', integrator 'cvode-adams'|'cvode-bdf'|'rk4'.");
+      "impact 'soft'|'hard', impact_model 'flexible'|'rigid', integrator 'cvode-adams'|'cvode-bdf'|'rk4';\n"
+      "geometric_stiffening True|False sets every beam (False: the paper's linear beams).");
 }

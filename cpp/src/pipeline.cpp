@@ -118,6 +118,13 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
 }
 
 RunResult run_scenario(const Scenario& s, const RunOptions& o) {
+  if (o.geometric_stiffening) {
+    Scenario changed = s;
+    set_geometric_stiffening(changed, *o.geometric_stiffening);
+    RunOptions rest = o;
+    rest.geometric_stiffening.reset();
+    return run_scenario(changed, rest);
+  }
   RunResult r;
   r.impact = o.impact.value_or(s.impact);
   r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");

@@ -553,4 +553,12 @@ Scenario load_scenario(const std::string& path) {
   return parse_scenario(text.str(), path);
 }
 
+void set_geometric_stiffening(Scenario& scenario, bool on) {
+  for (Model* m : {&scenario.chaser, &scenario.payload}) {
+    for (Body& b : m->bodies) b.beam.geometric_stiffening = on;
+    m->finalized = false;
+    finalize(*m);
+  }
+}
+
 }  // namespace postcapture

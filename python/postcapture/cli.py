@@ -34,6 +34,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--impact-model", choices=["flexible", "rigid"],
                      help="arm model during the impact (default: the file's)")
     run.add_argument("--control", choices=["on", "off"], help="feedback-linearization control (default: the file's)")
+    run.add_argument("--geometric-stiffening", choices=["on", "off"],
+                     help="every beam foreshortens as it bends (on) or is the paper's linear beam (off) "
+                          "(default: the file's, on unless it says otherwise)")
     run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
     run.add_argument("--out", default="out", help="output folder (default: out)")
 
@@ -51,10 +54,13 @@ def _run(args) -> int:
 
     scenario = pipeline.load(args.scenario)
     control = None if args.control is None else args.control == "on"
+    stiffening = None if args.geometric_stiffening is None else args.geometric_stiffening == "on"
     result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
-                          t_end=args.t_end, progress=True)
+                          t_end=args.t_end, geometric_stiffening=stiffening, progress=True)
     r = result.result
     stem = f"{scenario.name}_{r.impact}_{r.impact_model}_{'controlled' if r.control else 'uncontrolled'}"
+    if result.beams == "linear":
+        stem += "_linear"
     paths = pipeline.save(result, args.out, stem)
     figures = plots.run_figures(result.data, args.out, stem, result.label)
     s = pipeline.summary(result)

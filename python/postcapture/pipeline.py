@@ -98,10 +98,25 @@ class Run:
         return self.result.system.model
 
     @property
+    def beams(self) -> str:
+        """"stiffened" (geometric stiffening), "linear" (the paper's beams), "mixed" or "none"."""
+        return beam_model(self.model)
+
+    @property
     def label(self) -> str:
-        """Short name, e.g. ``scenario1 hard flexible uncontrolled``."""
+        """Short name, e.g. ``scenario1 hard flexible uncontrolled`` (``, linear beams``
+        when the beams are the paper's linear ones)."""
         r = self.result
-        return f"{self.scenario.name} {r.impact} {r.impact_model} {'controlled' if r.control else 'uncontrolled'}"
+        text = f"{self.scenario.name} {r.impact} {r.impact_model} {'controlled' if r.control else 'uncontrolled'}"
+        return text + (", linear beams" if self.beams == "linear" else "")
+
+
+def beam_model(model) -> str:
+    """Which beam model a model's flexible bodies use: "stiffened", "linear", "mixed" or "none"."""
+    flags = {b.beam.geometric_stiffening for b in model.bodies if b.flexible}
+    if not flags:
+        return "none"
+    return "mixed" if len(flags) > 1 else ("stiffened" if flags.pop() else "linear")
 
 
 class _Ticker:
@@ -131,18 +146,19 @@ class _Ticker:
 
 
 def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, output_rate=None,
-        progress: bool | str = False) -> Run:
+        geometric_stiffening=None, progress: bool | str = False) -> Run:
     """Run a scenario (a ``_core.Scenario``, a shipped name or a path). None keeps
     the file's choice; ``impact`` is "soft"/"hard", ``impact_model``
-    "flexible"/"rigid", ``control`` a bool. ``progress`` (True or a label) ticks
-    the elapsed time on stderr."""
+    "flexible"/"rigid", ``control`` a bool, ``geometric_stiffening`` a bool for
+    every beam (False: the paper's linear beams). ``progress`` (True or a label)
+    ticks the elapsed time on stderr."""
     if not hasattr(scenario, "chaser"):
         scenario = load(scenario)
     start = time.monotonic()
 
     def go():
         return _core.run_scenario(scenario, impact=impact, impact_model=impact_model, control=control,
-                                  t_end=t_end, output_rate=output_rate)
+                                  t_end=t_end, output_rate=output_rate, geometric_stiffening=geometric_stiffening)
 
     if progress:
         label = progress if isinstance(progress, str) else f"{scenario.name} {impact or scenario.impact}"
@@ -222,6 +238,7 @@ def summary(run_: Run) -> dict:
         "impact": r.impact,
         "impact_model": r.impact_model,
         "control": bool(r.control),
+        "beams": run_.beams,
         "t_end_s": float(d["t"][-1]),
         "samples": int(d["t"].size),
         "elapsed_s": round(run_.elapsed, 3),

@@ -42,22 +42,11 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
   return rows;
 }
 
-}  // namespace
-
-TEST(Cli, CsvMatchesTheInProcessRk4Run) {
+// The executable's CSV for `flags` equals the in-process run with options `o`.
+void expect_csv_matches_in_process_run(const std::string& flags, const pc::RunOptions& o) {
   const std::string out = temp_path("cli_scenario2.csv");
-  ASSERT_EQ(run(scenario_path("scenario2") + " --integrator rk4 --step 1e-3 --t-end 2 --output-rate 10 --impact hard "
-                "--control on --out " + out),
-            0);
-  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
-  pc::RunOptions o;
-  o.method = pc::Method::RK4;
-  o.step = 1e-3;
-  o.t_end = 2.0;
-  o.output_rate = 10.0;
-  o.impact = "hard";
-  o.control = true;
-  const pc::RunResult r = pc::run_scenario(s, o);
+  ASSERT_EQ(run(scenario_path("scenario2") + " " + flags + " --out " + out), 0);
+  const pc::RunResult r = pc::run_scenario(pc::load_scenario(scenario_path("scenario2")), o);
   const std::vector<std::string> cols = pc::csv_columns(r);
   const pc::MatX table = pc::csv_table(r);
   const auto csv = read_csv(out);
@@ -74,6 +63,22 @@ TEST(Cli, CsvMatchesTheInProcessRk4Run) {
   ASSERT_NE(tau, cols.end());
   EXPECT_GT(table.col(tau - cols.begin()).cwiseAbs().maxCoeff(), 0.0);
   std::remove(out.c_str());
+}
+
+}  // namespace
+
+TEST(Cli, CsvMatchesTheInProcessRk4Run) {
+  pc::RunOptions o;
+  o.method = pc::Method::RK4;
+  o.step = 1e-3;
+  o.t_end = 2.0;
+  o.output_rate = 10.0;
+  o.impact = "hard";
+  o.control = true;
+  const std::string flags = "--integrator rk4 --step 1e-3 --t-end 2 --output-rate 10 --impact hard --control on";
+  expect_csv_matches_in_process_run(flags, o);
+  o.geometric_stiffening = false;
+  expect_csv_matches_in_process_run(flags + " --geometric-stiffening off", o);
 }
 
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {

@@ -253,3 +253,47 @@ TEST(ScenarioErrors, RunOptionsAreChecked) {
   o.t_end = -1.0;
   EXPECT_THROW(pc::run_scenario(s, o), std::invalid_argument);
 }
+
+// The per-beam key and the run-wide override both reach the dynamics: setting
+// every beam off in the file or by RunOptions gives the same run, and it differs
+// from the default (stiffened) one where the arm straightens (scenario 3 at 15 s).
+TEST(GeometricStiffening, FileKeyAndRunOptionReachTheDynamics) {
+  const std::string path = scenario_path("scenario3");
+  const pc::Scenario stiffened = pc::load_scenario(path);
+  for (const pc::Body& b : stiffened.chaser.bodies)
+    if (b.flexible) EXPECT_TRUE(b.beam.geometric_stiffening) << b.name;
+  std::string text = read_text(path);
+  const std::string key = "damping_ratio = 0.02\n", off = "geometric_stiffening = false\n";
+  size_t count = 0;
+  for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + off.size() + key.size()), ++count)
+    text.insert(at, off);
+  ASSERT_EQ(count, 2u);
+  const pc::Scenario linear = pc::parse_scenario(text, "linear.toml");
+  for (const pc::Body& b : linear.chaser.bodies)
+    if (b.flexible) EXPECT_FALSE(b.beam.geometric_stiffening) << b.name;
+
+  pc::RunOptions o;
+  o.t_end = 20.0;
+  const pc::RunResult from_file = pc::run_scenario(linear, o);
+  const pc::RunResult from_default = pc::run_scenario(stiffened, o);
+  o.geometric_stiffening = false;
+  const pc::RunResult from_option = pc::run_scenario(stiffened, o);
+  EXPECT_EQ((from_file.trajectory.q - from_option.trajectory.q).norm(), 0.0);
+  auto peak = [](const pc::RunResult& r) {
+    double out = 0.0;
+    for (const pc::MatX& m : r.history.root_moment) out = std::max(out, m.cwiseAbs().maxCoeff());
+    return out;
+  };
+  const double peak_linear = peak(from_file), peak_stiffened = peak(from_default);
+  EXPECT_GT(peak_linear, 2.0 * peak_stiffened);
+  // The override leaves the scenario itself unchanged.
+  for (const pc::Body& b : stiffened.chaser.bodies)
+    if (b.flexible) EXPECT_TRUE(b.beam.geometric_stiffening) << b.name;
+}
+
+TEST(GeometricStiffening, BadValueNamesTheKey) {
+  const std::string e = error_of_edit("modes_z = 1\ndamping_ratio = 0.02\nei_y",
+                                      "modes_z = 1\ndamping_ratio = 0.02\ngeometric_stiffening = \"yes\"\nei_y");
+  EXPECT_NE(e.find("chaser.bodies[2].beam.geometric_stiffening"), std::string::npos) << e;
+  EXPECT_NE(e.find("true or false"), std::string::npos) << e;
+}

@@ -52,6 +52,19 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
         assert (run_dir / f"{stem}_{kind}.png").stat().st_size > 1000
 
 
+def test_linear_beams_option_reaches_the_run(tmp_path, run_dir):
+    """--geometric-stiffening off runs the paper's linear beams: its own files, said so
+    in the summary, and a different motion from the default (stiffened) run."""
+    assert cli.main(["run", "scenario1", "--impact", "hard", "--t-end", "3", "--geometric-stiffening", "off",
+                     "--out", str(tmp_path)]) == 0
+    linear = json.loads((tmp_path / "scenario1_hard_flexible_uncontrolled_linear.json").read_text())
+    default = json.loads((run_dir / "scenario1_hard_flexible_uncontrolled.json").read_text())
+    assert (linear["beams"], default["beams"]) == ("linear", "stiffened")
+    tips = [np.load(d / f"scenario1_hard_flexible_uncontrolled{s}.npz")["tip_z_link2"]
+            for d, s in ((tmp_path, "_linear"), (run_dir, ""))]
+    assert np.abs(tips[0] - tips[1]).max() > 1e-6 * np.abs(tips[1]).max()
+
+
 def test_controlled_run_logs_torques(tmp_path):
     assert cli.main(["run", "scenario2", "--control", "on", "--t-end", "2", "--out", str(tmp_path)]) == 0
     stem = "scenario2_hard_flexible_controlled"

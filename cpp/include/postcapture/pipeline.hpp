@@ -23,6 +23,7 @@ struct RunOptions {
   std::optional<double> output_rate;        // Hz
   std::optional<Method> method;
   std::optional<double> step;               // RK4 step, s
+  std::optional<bool> geometric_stiffening; // every beam of both systems (false: the paper's linear beams)
 };
 
 // The two systems just before contact, with the velocities the scenario asks for:

@@ -73,6 +73,9 @@ struct Scenario {
 // Reads and validates a scenario. Throws std::invalid_argument naming the key path
 // (e.g. chaser.bodies[2].beam.ei_z), the value and what was expected.
 Scenario load_scenario(const std::string& path);
+
+// Sets every beam's geometric_stiffening in both systems (and refinalizes them).
+void set_geometric_stiffening(Scenario& scenario, bool on);
 Scenario parse_scenario(const std::string& text, const std::string& source = "<string>");
 
 // Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
