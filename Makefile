@@ -4,7 +4,7 @@ PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
-PY_PACKAGES := numpy matplotlib pytest pin scikit-build-core pybind11 cmake ninja
+PY_PACKAGES := numpy matplotlib pytest pin exudyn scikit-build-core pybind11 cmake ninja
 
 .PHONY: deps build test demo bench clean
 

@@ -1,0 +1,151 @@
+"""Geometric stiffening against a geometrically exact peer: Exudyn's planar ANCF
+cables (exudyn_reference.py, converged in elements and step by
+validation/exudyn_convergence.py), for the spin-up beam of Kane, Ryan & Banerjee
+(1987) and for a two-link arm with free joints carrying a heavy payload.
+
+Tip deflection means the same in both: the tip's displacement perpendicular to
+the beam's root tangent. The linear modal beam (geometric_stiffening off) is run
+too, to show that the comparison tells the two models apart.
+"""
+
+import numpy as np
+import pytest
+
+import postcapture as pc
+import exudyn_reference as ref
+
+# Kane, Ryan & Banerjee's beam: L = 10 m, rho A = 1.2 kg/m, EI = 14 000 N m^2,
+# spun up to 6 rad/s in 15 s (their unstable case for the linear model).
+SPIN_L, SPIN_MASS, SPIN_EI, OMEGA_S, T_SPIN = 10.0, 12.0, 14000.0, 6.0, 15.0
+HUB_INERTIA = 1e9  # kg m^2: the beam's reaction cannot disturb the prescribed spin
+
+
+def spinup_model(stiffening, modes=4):
+    m = pc.Model()
+    m.add_root("ground", pc.JointType.FIXED, pc.rigid(1.0, [1.0, 1.0, 1.0]))
+    m.add_rigid_body("hub", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.rigid(1.0, [HUB_INERTIA / 2, HUB_INERTIA / 2, HUB_INERTIA]))
+    m.add_beam("beam", pc.frame(1), pc.JointType.FIXED, [0, 0, 1],
+               pc.beam(length=SPIN_L, mass=SPIN_MASS, ei_y=SPIN_EI, modes_y=modes, geometric_stiffening=stiffening))
+    m.finalize()
+    return m
+
+
+def spinup_law(t):
+    """Prescribed hub angle, rate and acceleration (the reference's spin-up law)."""
+    if t < T_SPIN:
+        a = 2.0 * np.pi / T_SPIN
+        rate = OMEGA_S / T_SPIN * (t - np.sin(a * t) / a)
+        accel = OMEGA_S / T_SPIN * (1.0 - np.cos(a * t))
+    else:
+        rate, accel = OMEGA_S, 0.0
+    return float(ref.spinup_angle(t, OMEGA_S, T_SPIN)), rate, accel
+
+
+def hub_torque(t, q, v):
+    # Feed-forward of the prescribed acceleration, with a stiff tracking loop.
+    angle, rate, accel = spinup_law(t)
+    f = np.zeros(len(v))
+    f[0] = HUB_INERTIA * (accel + 400.0 * (angle - q[0]) + 40.0 * (rate - v[0]))
+    return f
+
+
+def spinup_tip(stiffening, t):
+    m = spinup_model(stiffening)
+    r = pc.simulate(m, m.neutral_configuration(), np.zeros(m.nv), t=t, force=hub_torque, rtol=1e-9, atol=1e-11)
+    return r.tip_deflection["beam"][:, 0]
+
+
+@pytest.fixture(scope="module")
+def spinup_reference():
+    t = np.linspace(0.0, 30.0, 601)
+    return t, ref.spinup_beam(t)["tip"]
+
+
+def test_spinup_tip_deflection_matches_exudyn(spinup_reference):
+    t, exact = spinup_reference
+    tip = spinup_tip(True, t)
+    peak = np.abs(exact).max()
+    assert peak > 0.3  # the beam lags by tens of centimetres during the spin-up
+    assert np.abs(tip - exact).max() < 0.02 * peak
+    # Bounded, and back toward zero once the spin is steady.
+    late = t >= 20.0
+    assert np.abs(tip[late]).max() < 0.02 * peak
+
+
+def test_spinup_linear_beam_diverges(spinup_reference):
+    t, exact = spinup_reference
+    early = t <= 12.0  # the linear beam's deflection grows exponentially beyond omega_0 = 3.8 rad/s
+    tip = spinup_tip(False, t[early])
+    assert np.abs(tip).max() > 5.0 * np.abs(exact).max()
+    assert abs(tip[-1]) > abs(tip[len(tip) // 2]) * 10.0
+
+
+# The scenario-1 arm without its spacecraft: two SRMS booms (8.13 m, 20 kg,
+# EI = 881 N m^2) with free joints on a fixed base, a 1000 kg payload with its
+# CM 1 m beyond link 2's tip, turning about the elbow at 0.0524 rad/s. As in
+# scenario 1 the payload sits on a free wrist ("pinned"); "clamped" welds it.
+BOOM = dict(length=8.13, mass=20.0, ei_y=881.0)
+OMEGA = 0.0524
+
+
+def arm_model(stiffening, modes, wrist):
+    m = pc.Model()
+    m.add_root("ground", pc.JointType.FIXED, pc.rigid(1.0, [1.0, 1.0, 1.0]))
+    boom = pc.beam(modes_y=modes, geometric_stiffening=stiffening, **BOOM)
+    m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], boom)
+    m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1], boom)
+    joint = pc.JointType.REVOLUTE if wrist == "pinned" else pc.JointType.FIXED
+    m.add_rigid_body("payload", pc.frame(2, station=BOOM["length"]), joint, [0, 0, 1],
+                     pc.rigid(1000.0, [500.0, 500.0, 500.0], com=[1.0, 0.0, 0.0]))
+    m.finalize()
+    return m
+
+
+def arm_run(stiffening, t, modes=6, wrist="pinned"):
+    """Tip deflections of both links and the shoulder and elbow angles."""
+    m = arm_model(stiffening, modes, wrist)
+    q = m.neutral_configuration()
+    q[1] = np.pi / 2  # link 2 at right angles to link 1
+    v = np.zeros(m.nv)
+    v[1] = OMEGA
+    if wrist == "pinned":
+        v[2] = 0.0  # the payload turns with link 2: no rate relative to it
+    r = pc.simulate(m, q, v, t=t, rtol=1e-10, atol=1e-12)
+    return {"tip1": r.tip_deflection["link1"][:, 0], "tip2": r.tip_deflection["link2"][:, 0],
+            "theta1": r.q[:, 0], "theta2": r.q[:, 1]}
+
+
+def peak_errors(ours, exact):
+    """Max difference per output, relative to the reference's peak (angles: its excursion)."""
+    def scale(k):
+        x = exact[k] - (exact[k][0] if k.startswith("theta") else 0.0)
+        return np.abs(x).max()
+    return {k: np.abs(ours[k] - exact[k]).max() / scale(k) for k in ours}
+
+
+T_ARM = np.linspace(0.0, 10.0, 201)
+
+
+@pytest.fixture(scope="module")
+def pinned_reference():
+    return ref.two_link_arm(T_ARM, n_elements=16, wrist="pinned")
+
+
+def test_two_link_arm_matches_exudyn(pinned_reference):
+    errors = peak_errors(arm_run(True, T_ARM), pinned_reference)
+    assert errors["tip1"] < 0.03 and errors["tip2"] < 0.03, errors
+    assert errors["theta1"] < 0.01 and errors["theta2"] < 0.01, errors
+
+
+def test_two_link_arm_linear_beams_miss_the_stiffening(pinned_reference):
+    errors = peak_errors(arm_run(False, T_ARM), pinned_reference)
+    assert max(errors["tip1"], errors["tip2"]) > 0.1, errors
+
+
+def test_welded_heavy_payload_converges_with_modes():
+    """A welded payload's inertia loads link 2's tip with a moment that clamped-free
+    modes (w''(L) = 0) represent only slowly: the tip deflection still converges
+    to the reference as modes are added."""
+    exact = ref.two_link_arm(T_ARM, n_elements=16, wrist="clamped")
+    errors = [peak_errors(arm_run(True, T_ARM, modes, wrist="clamped"), exact)["tip2"] for modes in (2, 4, 8)]
+    assert errors[2] < 0.7 * errors[1] < 0.7 * 0.7 * errors[0], errors
