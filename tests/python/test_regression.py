@@ -21,8 +21,9 @@ from postcapture import _core, pipeline
 
 STORE = Path(__file__).with_name("regression_summaries.json")
 T_END = 60.0
-CASES = [(s, impact, control) for s in ("scenario1", "scenario2", "scenario3")
-         for impact in ("soft", "hard") for control in (False, True)]
+# (scenario, impact, controlled, geometric stiffening): both beam models.
+CASES = [(s, impact, control, stiffening) for s in ("scenario1", "scenario2", "scenario3")
+         for impact in ("soft", "hard") for control in (False, True) for stiffening in (True, False)]
 # Summaries move by up to ~1e-4 when the numerics change at round-off level (the
 # adaptive integrator then takes other steps, and the straight-arm passages of
 # scenario 3 amplify it); any change of the modelled physics moves them far more.
@@ -32,8 +33,8 @@ KEYS = ("peak_root_moment_Nm", "peak_tip_deflection_m", "attitude_drift_deg", "j
 
 
 def case_name(case):
-    scenario, impact, control = case
-    return f"{scenario}_{impact}_{'controlled' if control else 'uncontrolled'}"
+    scenario, impact, control, stiffening = case
+    return f"{scenario}_{impact}_{'controlled' if control else 'uncontrolled'}{'' if stiffening else '_linear'}"
 
 
 def numbers(tree, prefix=""):
@@ -46,12 +47,12 @@ def numbers(tree, prefix=""):
     return {prefix[:-1]: float(tree)}
 
 
-def run_case(case, damping=None):
-    scenario, impact, control = case
+def run_case(case):
+    scenario, impact, control, stiffening = case
     # Controlled runs are sampled at 100 Hz so that the control work (trapezoidal
     # rule over the samples) is accurate enough for the energy balance.
-    return pipeline.run(pipeline.load(scenario, damping=damping) if damping is not None else scenario,
-                        impact=impact, control=control, t_end=T_END, output_rate=100.0 if control else None)
+    return pipeline.run(scenario, impact=impact, control=control, t_end=T_END,
+                        output_rate=100.0 if control else None, geometric_stiffening=stiffening)
 
 
 def summary_values(run_):
@@ -75,7 +76,7 @@ def physics_checks(case, run_):
         text = pipeline.with_damping(pipeline.scenario_path(case[0]).read_text(), 0.0)
         text = re.sub(r"(?m)^rtol = .*$", "rtol = 1e-11", re.sub(r"(?m)^atol = .*$", "atol = 1e-13", text))
         undamped = pipeline.run(_core.parse_scenario(text, case[0] + " undamped"), impact=case[1], control=False,
-                                t_end=T_END).data["jacobi"]
+                                t_end=T_END, geometric_stiffening=case[3]).data["jacobi"]
         assert np.ptp(undamped) <= 1e-6 * max(abs(undamped[0]), scale), "undamped Jacobi integral drifted"
 
 
