@@ -1,8 +1,11 @@
 """``postcapture reproduce``: every case of the paper, its figures and a report.
 
 The cases (scenario x impact x control, plus the rigid-impact, undamped and
-mode-count variants) are run by ``pipeline.run``; every number in the report is
-computed from those runs (or from the scenario data) when the report is written.
+mode-count variants) are run by ``pipeline.run`` twice: with the paper's linear
+beams, which reproduce the paper, and with geometric stiffening (the default
+beam model), whose differences the report shows figure by figure. Every number
+in the report is computed from those runs (or from the scenario data) when the
+report is written.
 """
 
 from __future__ import annotations
@@ -10,7 +13,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +45,10 @@ class Spec:
     modes: int | None = None
     damping: float | None = None
     output_rate: float | None = None   # Hz; None: the file's
+    geometric_stiffening: bool = False  # False: the paper's linear beams
+
+
+STIFFENED = "_stiffened"  # key suffix of the runs with geometric stiffening
 
 
 def cases() -> list[Spec]:
@@ -56,7 +63,14 @@ def cases() -> list[Spec]:
     for name in ("scenario1", "scenario3"):
         for n in MODES[1:]:
             out.append(Spec(f"{name}_hard_modes{n}", name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE))
-    return out
+    return out + [replace(spec, key=spec.key + STIFFENED, geometric_stiffening=True) for spec in out]
+
+
+def beam_view(runs, stiffened: bool) -> dict:
+    """The runs of one beam model, by the keys of the paper's (linear) cases."""
+    if not stiffened:
+        return {k: r for k, r in runs.items() if not k.endswith(STIFFENED)}
+    return {k[:-len(STIFFENED)]: r for k, r in runs.items() if k.endswith(STIFFENED)}
 
 
 def run_cases(specs, out_dir: Path, t_end=None, progress=True) -> dict:
@@ -68,6 +82,7 @@ def run_cases(specs, out_dir: Path, t_end=None, progress=True) -> dict:
         scenario = pipeline.load(spec.scenario, modes=spec.modes, damping=spec.damping)
         runs[spec.key] = pipeline.run(scenario, impact=spec.impact, impact_model=spec.impact_model,
                                       control=spec.control, t_end=t_end, output_rate=spec.output_rate,
+                                      geometric_stiffening=spec.geometric_stiffening,
                                       progress=spec.key if progress else False)
         pipeline.save(runs[spec.key], out_dir, spec.key)
     return runs
@@ -150,10 +165,25 @@ def g(x, digits=3) -> str:
 
 # ------------------------------------------------------------ figures
 
-def figures(runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
+# The paper's figures: (scenario, controlled). Each also gets a companion figure
+# of its hard-impact run with the linear beams against geometric stiffening.
+PAPER_FIGURES = {"fig3_scenario1": ("scenario1", False), "fig4_scenario2": ("scenario2", False),
+                 "fig5_scenario2_controlled": ("scenario2", True), "fig6_scenario2_torques": ("scenario2", True),
+                 "fig7_scenario3": ("scenario3", False), "fig8_scenario3_controlled": ("scenario3", True)}
+LINEAR_STYLE = {"color": "tab:red", "linestyle": "--", "linewidth": 1.0}
+
+
+def run_key(scenario, impact, control) -> str:
+    """Key of a main case, e.g. ``scenario1_hard_uncontrolled``."""
+    return f"{scenario}_{impact}_{'controlled' if control else 'uncontrolled'}"
+
+
+def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
     """Every figure of the report; returns paths by name (None when not made)."""
     fig_dir.mkdir(parents=True, exist_ok=True)
+    runs = beam_view(all_runs, False)
     d = {k: r.data for k, r in runs.items()}
+    d_stiff = {k: r.data for k, r in beam_view(all_runs, True).items()}
 
     def pair(scenario, control):
         suffix = "controlled" if control else "uncontrolled"
@@ -182,6 +212,12 @@ def figures(runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
                          angles + tips, "Scenario 1, hard impact: rigid versus flexible impact model"),
     }
     out = {key: plots.history_figure(c, p, fig_dir / f"{key}.png", title) for key, (c, p, title) in specs.items()}
+    for key, (scenario, control) in PAPER_FIGURES.items():
+        k = run_key(scenario, "hard", control)
+        compare = [Case("linear beams (paper)", d[k], LINEAR_STYLE), Case("geometric stiffening", d_stiff[k], HARD)]
+        _, panels, title = specs[key]
+        out[key + STIFFENED] = plots.history_figure(compare, panels, fig_dir / f"{key}{STIFFENED}.png",
+                                                    f"{title}, hard impact: linear beams vs geometric stiffening")
     colors = ["k", "tab:blue", "tab:orange", "tab:green"]
     for name in ("scenario1", "scenario3"):
         mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)],
@@ -498,14 +534,115 @@ def energy_rows(runs) -> list[list[str]]:
     return rows
 
 
-def write_report(runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
+def beam_column_ratio(kl: float) -> float:
+    """Tip deflection of a cantilever under tip tension P and a transverse tip load,
+    over the same without tension: 3 (kL - tanh kL) / (kL)^3, kL = L sqrt(P / EI)."""
+    return 3.0 * (kl - math.tanh(kl)) / kl ** 3 if kl > 1e-6 else 1.0
+
+
+def arm_tension(run_) -> dict:
+    """Order-of-magnitude tension in link 2 just after capture: the centripetal pull
+    m omega^2 r of everything beyond the elbow (mass m, centre of mass at r from the
+    elbow) turning at the elbow rate omega; kL of link 2 and the beam-column ratio."""
+    model, q, v = run_.model, np.asarray(run_.result.q)[0], np.asarray(run_.result.v)[0]
+    states = _core.body_states(model, q, v)
+    elbow = model.body_index("link2")
+    beyond = [i for i, b in enumerate(model.bodies) if i > elbow and not b.flexible]
+    masses = np.array([model.bodies[i].rigid.mass for i in beyond])
+    centres = np.array([np.asarray(states[i]["position"]) + np.asarray(states[i]["rotation"]) @ np.asarray(
+        model.bodies[i].rigid.com) for i in beyond])
+    r = float(np.linalg.norm(masses @ centres / masses.sum() - np.asarray(states[elbow]["position"])))
+    omega = abs(float(v[model.bodies[elbow].idx_v]))
+    tension = float(masses.sum()) * omega ** 2 * r
+    b = model.bodies[elbow].beam
+    kl = b.length * math.sqrt(tension / b.ei_z)
+    return {"mass": float(masses.sum()), "r": r, "omega": omega, "tension": tension, "kl": kl,
+            "ratio": beam_column_ratio(kl), "ei": b.ei_z, "length": b.length}
+
+
+def stiffening_rows(runs, stiffened) -> list[list[str]]:
+    """Per main case: the engineering numbers with linear and with stiffened beams."""
+    rows = []
+    for scenario, controls in (("scenario1", (False,)), ("scenario2", (False, True)), ("scenario3", (False, True))):
+        for control in controls:
+            for impact in ("hard", "soft"):
+                key = run_key(scenario, impact, control)
+                lin, stf = pipeline.summary(runs[key]), pipeline.summary(stiffened[key])
+                items = [(f"peak root moment {b} (N m)", lin["peak_root_moment_Nm"][b], stf["peak_root_moment_Nm"][b])
+                         for b in lin["peak_root_moment_Nm"]]
+                items += [(f"peak tip deflection {b} (m)", lin["peak_tip_deflection_m"][b],
+                           stf["peak_tip_deflection_m"][b]) for b in lin["peak_tip_deflection_m"]]
+                items.append(("first straight arm (s)", first_straight(runs[key]), first_straight(stiffened[key])))
+                items.append(("pitch drift (deg)", lin["attitude_drift_deg"]["pitch"], stf["attitude_drift_deg"]["pitch"]))
+                if control:
+                    joints = [j for j in lin["joint_excursion_deg"]]
+                    items.append(("peak joint torque (N m)", max(lin["peak_torque_Nm"][j] for j in joints),
+                                  max(stf["peak_torque_Nm"][j] for j in joints)))
+                for label, a, b in items:
+                    change = "n/a" if a is None or b is None or a == 0 else f"{(b - a) / abs(a):+.0%}"
+                    rows.append([key, label, g(a), g(b), change])
+    return rows
+
+
+def stiffening_section(doc, runs, stiffened):
+    """How the stiffened beams change the study, and why."""
+    doc.heading("Geometric stiffening: the paper's linear beams against foreshortening beams")
+    doc.paragraph(
+        "The paper's links are linear assumed-mode beams: their deflection does not shorten them, so an axial load "
+        "does no work on a bent beam and cannot stiffen it. With geometric stiffening (the default beam model) a "
+        "point at station s of a deflected beam sits at s - 1/2 int_0^s (w_y'^2 + w_z'^2), and everything (mass "
+        "matrix, forces, Jacobians, energies) follows from that kinematics: a beam pulled by the centripetal force "
+        "of the payload it carries, or spun about its root, is stiffer in bending. The test suite checks it against "
+        "the exact beam-column, Southwell's rotating-beam coefficients and a geometrically exact finite-element "
+        "model (Exudyn ANCF).")
+    notes = []
+    for scenario in ("scenario1", "scenario3"):
+        key = run_key(scenario, "hard", False)
+        lin, stf = runs[key], stiffened[key]
+        t = arm_tension(lin)
+        euler = math.pi ** 2 * t["ei"] / (4.0 * t["length"] ** 2)
+        text = (f"{scenario}, hard impact: the {g(t['mass'])} kg beyond the elbow, its centre of mass {g(t['r'])} m "
+                f"from it, turns at {g(t['omega'])} rad/s just after capture and pulls link 2 with about m omega^2 r = "
+                f"{g(t['tension'])} N. For the {g(t['length'])} m boom (EI = {g(t['ei'])} N m^2) that is kL = "
+                f"L sqrt(P/EI) = {g(t['kl'])}: under that tension a slowly applied transverse tip load deflects it "
+                f"{g(t['ratio'])} times as much as without (the exact beam-column). ")
+        tc = first_straight(lin)
+        if tc is not None:
+            before = lambda r: np.abs(r.data["tip_z_link2"][window(r, max(0.0, tc - 13.0), tc)]).max()  # noqa: E731
+            a, b = before(lin), before(stf)
+            text += (f"In the 13 s before the first straight-arm passage ({g(tc)} s with linear beams, "
+                     f"{g(first_straight(stf))} s stiffened), where the links bend quasi-statically as the payload "
+                     f"swings, the peak link-2 tip deflection is {g(a)} m linear and {g(b)} m stiffened ({b / a:.0%}). ")
+        peak = lambda r: max(pipeline.summary(r)["peak_root_moment_Nm"].values())  # noqa: E731
+        def passages(r):
+            n = pipeline.singular_crossings(r)["kinds"].count("straight")
+            return "once" if n == 1 else f"{n} times"
+        text += (f"Over the run the peak root moment is {g(peak(lin))} N m linear and {g(peak(stf))} N m stiffened, "
+                 f"and the elbow passes through the straight arm {passages(lin)} with linear beams and "
+                 f"{passages(stf)} stiffened. Link 2's Euler load (clamped-free, pi^2 EI/(4 L^2)) is {g(euler)} N.")
+        notes.append(text)
+    notes.append(
+        "Why the straight arm matters most: a linear beam keeps its full length when it bends, so a straight arm is a "
+        "rigid stop for motion along it, and the payload's momentum along the arm is arrested by the bending it "
+        "excites within a fraction of a second (the moment spikes of the linear runs). A foreshortening beam under "
+        "end compression bows and shortens, as a beam-column near its Euler load does, so the arm yields along its "
+        "length; under tension it is stiffer in bending. Where the links only vibrate after the impact (periods of a "
+        "second or so) the tension is small against their dynamic stiffness and the two models agree.")
+    doc.bullets(notes)
+    doc.table(["Case", "Quantity", "Linear beams", "Geometric stiffening", "Change"], stiffening_rows(runs, stiffened))
+
+
+def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
     """report.md and report.html in ``out`` from the runs and figures."""
     def rel(p):
         return str(Path(p).relative_to(out)) if p else None
 
+    runs, stiffened = beam_view(all_runs, False), beam_view(all_runs, True)
+
     doc = Document("Post-capture dynamics of a spacecraft-manipulator-payload system: reproduction of Cyril & Misra (2000)")
     t_end = runs["scenario1_hard_uncontrolled"].data["t"][-1]
-    doc.paragraph(f"{len(runs)} runs, {g(t_end)} s after capture each, computed in {elapsed:.0f} s. "
+    doc.paragraph(f"{len(all_runs)} runs ({len(runs)} with the paper's linear beams, {len(stiffened)} with geometric "
+                  f"stiffening), {g(t_end)} s after capture each, computed in {elapsed:.0f} s. "
                   "Every number below is computed from these runs when the report is written. Time histories of every "
                   "run (CSV, NPZ) and their summaries (JSON) are in `runs/`; figures in `figures/`.")
     if quick:
@@ -515,7 +652,11 @@ def write_report(runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
     doc.paragraph("The configuration is reconstructed (the paper's Figs. 1-2 are missing; every chosen value is "
                   "justified in the scenario files), so agreement in magnitude and shape is the goal. No parameter was "
                   "tuned to match a number. The right column explains each difference by physics.")
-    doc.table(["Quantity", "Paper", "Ours", "Why they differ (or agree)"], comparison_rows(runs))
+    doc.table(["Quantity", "Paper", "Ours, linear beams (the paper's model)", "Ours, geometric stiffening",
+               "Why they differ (or agree)"],
+              [[*lin[:3], stiff[2], lin[3]] for lin, stiff in zip(comparison_rows(runs), comparison_rows(stiffened))])
+    doc.paragraph("The right column explains the linear-beam values against the paper; the section on geometric "
+                  "stiffening below explains how and why the stiffened beams differ.")
 
     doc.heading("Figures in the style of the paper (solid: hard impact, dashed: soft impact)")
     for key, caption in (
@@ -527,6 +668,8 @@ def write_report(runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
             ("fig7_scenario3", "Fig. 7 analogue. Scenario 3, uncontrolled: station pitch, joint rotations, root moments."),
             ("fig8_scenario3_controlled", "Fig. 8 analogue. Scenario 3, controlled: joint rotations and control torques.")):
         doc.image(rel(figs[key]), caption)
+        doc.image(rel(figs[key + STIFFENED]), "The same, hard impact: the paper's linear beams (dashed) against "
+                                              "geometric stiffening (solid).")
 
     doc.heading("Frames of the plotted angles and the initial attitude rate")
     doc.bullets([
@@ -574,6 +717,8 @@ def write_report(runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
         doc.paragraph(f"**{name}**, hard impact, uncontrolled:")
         doc.table(header, mode_rows(runs, name))
         doc.image(rel(figs[f"modes_{name}"]), f"{name}: response with 1 to 4 modes per beam.")
+
+    stiffening_section(doc, runs, stiffened)
 
     doc.heading("Motion of scenario 1 after the hard impact")
     doc.image(rel(figs["snapshots_scenario1"]), "Configurations in the orbital x-z plane (faint: early, dark: late); rigid bodies "
