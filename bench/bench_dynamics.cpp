@@ -1,11 +1,15 @@
 // Timing of M(q), forward dynamics and a 100 s simulation of the paper's scenario-1
 // system (base, two flexible links with one mode each, rigid end-effector link with
 // the payload welded to it), beside Pinocchio's crba and aba on the rigid version
-// of the same chain, measured in the same run. Built and run by bench_dynamics.py.
+// of the same chain, and of forward dynamics with geometric stiffening against the
+// linear beams, measured in the same run in CPU time. Built and run by
+// bench_dynamics.py.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <functional>
+#include <vector>
 
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
@@ -25,7 +29,7 @@ const Link kLink{8.13, 20.0};
 const double kEI = 881.0;
 
 // The arm in the orbital x-z plane, joints about y.
-Model arm(bool flexible) {
+Model arm(bool flexible, bool stiffening = true) {
   Model m;
   add_root(m, "spacecraft", JointType::Free, RigidProperties{10000.0, Vec3::Zero(), Vec3(40000, 40000, 40000).asDiagonal()});
   const Mat3 rod = Vec3(0.0, kLink.mass * kLink.length * kLink.length / 12.0, kLink.mass * kLink.length * kLink.length / 12.0).asDiagonal();
@@ -40,6 +44,7 @@ Model arm(bool flexible) {
       b.ei_y = b.ei_z = kEI;
       b.modes_z = 1;
       b.damping_ratio = 0.02;
+      b.geometric_stiffening = stiffening;
       parent = add_beam(m, "link" + std::to_string(i + 1), mount, JointType::Revolute, Vec3::UnitY(), b);
     } else {
       const FrameRef rigid_mount{parent, 0.0, parent == 0 ? offset : Vec3(kLink.length, 0, 0), Mat3::Identity()};
@@ -78,30 +83,41 @@ pinocchio::Model pinocchio_arm(const Model& rigid) {
   return pm;
 }
 
-// Best of seven timing windows of at least 0.1 s each: the least disturbed by
-// whatever else the machine is doing.
-double microseconds(const std::function<void()>& f) {
-  int n = 1;
-  double best = 1e300;
-  for (int window = 0; window < 7;) {
-    const auto t0 = std::chrono::steady_clock::now();
+double cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Calls per timing window of at least 0.1 s of CPU time.
+int calls_per_window(const std::function<void()>& f) {
+  for (int n = 1;; n *= 4) {
+    const double t0 = cpu_seconds();
     for (int i = 0; i < n; ++i) f();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (s < 0.1) {
-      n *= 4;
-      continue;
-    }
-    best = std::min(best, 1e6 * s / n);
-    ++window;
+    if (cpu_seconds() - t0 >= 0.1) return n;
   }
+}
+
+// Best of seven windows (CPU time per call, us) of each function, the windows of
+// the functions interleaved so that a disturbance of the machine hits them alike.
+std::vector<double> microseconds(const std::vector<std::function<void()>>& fs) {
+  std::vector<int> n;
+  for (const auto& f : fs) n.push_back(calls_per_window(f));
+  std::vector<double> best(fs.size(), 1e300);
+  for (int window = 0; window < 7; ++window)
+    for (size_t k = 0; k < fs.size(); ++k) {
+      const double t0 = cpu_seconds();
+      for (int i = 0; i < n[k]; ++i) fs[k]();
+      best[k] = std::min(best[k], 1e6 * (cpu_seconds() - t0) / n[k]);
+    }
   return best;
 }
 
 }  // namespace
 
 int main() {
-  const Model flex = arm(true), rigid = arm(false);
-  Data fd(flex), rd(rigid);
+  const Model flex = arm(true), rigid = arm(false), linear = arm(true, false);
+  Data fd(flex), rd(rigid), ld(linear);
   VecX q = neutral_configuration(flex), v = VecX::Zero(flex.nv), f = VecX::Zero(flex.nv);
   q[7] = 0.3; q[8] = 1.2; q[9] = -0.8;
   v.setConstant(0.01);
@@ -111,11 +127,11 @@ int main() {
   const pinocchio::Model pm = pinocchio_arm(rigid);
   pinocchio::Data pd(pm);
   // Pinocchio's free-flyer velocity is in body axes; at identity attitude the two agree.
-  const double t_crba = microseconds([&] { pinocchio::crba(pm, pd, qr); });
-  const double t_aba = microseconds([&] { pinocchio::aba(pm, pd, qr, vr, fr); });
-  const double t_m = microseconds([&] { mass_matrix(flex, fd, q); });
-  const double t_fd = microseconds([&] { forward_dynamics(flex, fd, q, v, f); });
-  const double t_fd_rigid = microseconds([&] { forward_dynamics(rigid, rd, qr, vr, fr); });
+  const std::vector<double> t = microseconds({
+      [&] { pinocchio::crba(pm, pd, qr); }, [&] { pinocchio::aba(pm, pd, qr, vr, fr); },
+      [&] { mass_matrix(flex, fd, q); }, [&] { forward_dynamics(flex, fd, q, v, f); },
+      [&] { forward_dynamics(rigid, rd, qr, vr, fr); }, [&] { forward_dynamics(linear, ld, q, v, f); }});
+  const double t_crba = t[0], t_aba = t[1], t_m = t[2], t_fd = t[3], t_fd_rigid = t[4], t_fd_linear = t[5];
 
   // Wall time of a 100 s simulation with 0.1 s outputs at a given tolerance, best of five.
   auto simulation_seconds = [&](double rtol, double atol) {
@@ -135,11 +151,13 @@ int main() {
   std::printf("scenario-1 arm: nv = %d (flexible), %d (rigid)\n", flex.nv, rigid.nv);
   std::printf("%-44s %10.3f us\n", "postcapture mass_matrix (flexible)", t_m);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (flexible)", t_fd);
+  std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (linear beams)", t_fd_linear);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (rigid chain)", t_fd_rigid);
   std::printf("%-44s %10.3f us\n", "pinocchio crba (rigid chain)", t_crba);
   std::printf("%-44s %10.3f us\n", "pinocchio aba (rigid chain)", t_aba);
   std::printf("%-44s %10.2f\n", "ratio forward_dynamics(flexible) / aba", t_fd / t_aba);
   std::printf("%-44s %10.2f\n", "ratio mass_matrix(flexible) / crba", t_m / t_crba);
+  std::printf("%-44s %10.2f\n", "ratio forward_dynamics stiffened / linear", t_fd / t_fd_linear);
   std::printf("%-44s %10.1f ms (real-time factor %.0f)\n", "100 s simulation (CVODE Adams, rtol 1e-8)", 1e3 * wall8, 100.0 / wall8);
   std::printf("%-44s %10.1f ms (real-time factor %.0f)\n", "100 s simulation (CVODE Adams, rtol 1e-6)", 1e3 * wall6, 100.0 / wall6);
   return 0;
