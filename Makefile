@@ -6,7 +6,7 @@ BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
 PY_PACKAGES := numpy matplotlib pytest pin exudyn scikit-build-core pybind11 cmake ninja
 
-.PHONY: deps build test demo bench clean
+.PHONY: deps build test demo bench sanitize clean
 
 deps: build/.deps
 build/.deps:
@@ -27,6 +27,17 @@ test: build
 
 demo: build
 	$(PYTHON) -m postcapture reproduce --out out
+
+# The C++ suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
+# in its own build folder; capi_no_alloc replaces malloc and cannot run under ASan.
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+sanitize: deps
+	cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_C_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" > /dev/null
+	cmake --build build/sanitize -j2
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build/sanitize --output-on-failure -j2 -E 'capi_no_alloc|sim_vs_python_package'
 
 bench: build
 	$(PYTHON) bench/bench_dynamics.py

@@ -90,7 +90,9 @@ FeedbackLinearization::FeedbackLinearization(const Model& model, ControllerConfi
   }
 
   const Eigen::Index nb = static_cast<Eigen::Index>(b_.size());
-  llt_ = Eigen::LLT<MatX>(nb);
+  // Factor an identity once: sizes the factor's storage (no allocation per call)
+  // and leaves it in a defined state (an LLT(n) is not: copying it reads its unset status).
+  llt_.compute(MatX::Identity(nb, nb));
   mbb_.resize(nb, nb);
   rhs_.resize(nb, nt + 1);
   mtb_.resize(nt, nb);

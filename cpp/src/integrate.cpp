@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <sstream>
@@ -83,8 +84,16 @@ struct Cvode {
   }
 };
 
+// CVODE's name of a return flag (it returns a malloc'd string, freed here).
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  const std::string out = name ? name : "unknown CVODE flag " + std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
 void check_flag(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE set-up failed in ") + call + ": " + CVodeGetReturnFlagName(flag));
+  if (flag < 0) throw std::runtime_error(std::string("CVODE set-up failed in ") + call + ": " + flag_name(flag));
 }
 
 void check_options(const IntegratorOptions& o) {
@@ -93,10 +102,18 @@ void check_options(const IntegratorOptions& o) {
     os << "integrator option " << field << " = " << value << " " << why;
     throw std::invalid_argument(os.str());
   };
-  if (!(o.rtol > 0.0) || !std::isfinite(o.rtol)) bad("rtol", o.rtol, "must be positive");
-  if (!(o.atol > 0.0) || !std::isfinite(o.atol)) bad("atol", o.atol, "must be positive");
-  if (!(o.max_step >= 0.0)) bad("max_step", o.max_step, "must be >= 0");
-  if (o.method == Method::RK4 && !(o.step > 0.0 && std::isfinite(o.step))) bad("step", o.step, "must be positive");
+  using L = IntegratorLimits;
+  auto in = [&](const char* field, double x, double low, double high) {
+    if (!(x >= low && x <= high)) {
+      std::ostringstream why;
+      why << "must be from " << low << " to " << high;
+      bad(field, x, why.str());
+    }
+  };
+  in("rtol", o.rtol, L::rtol_min, L::tol_max);
+  in("atol", o.atol, L::atol_min, L::tol_max);
+  if (!(o.max_step >= 0.0) || !std::isfinite(o.max_step)) bad("max_step", o.max_step, "must be >= 0 and finite");
+  if (o.method == Method::RK4) in("step", o.step, L::step_min, L::step_max);
   if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
 }
 
@@ -130,6 +147,19 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
 
 }  // namespace
 
+std::string sampling_problem(double t_end, double output_rate, double rk4_step) {
+  using L = IntegratorLimits;
+  std::ostringstream os;
+  if (!(t_end > 0.0 && t_end <= L::t_end_max)) os << "t_end = " << t_end << " s: expected (0, " << L::t_end_max << "] s";
+  else if (!(output_rate > 0.0 && std::isfinite(output_rate))) os << "output rate = " << output_rate << " Hz: expected a positive rate";
+  else if (t_end * output_rate > L::rows_max)
+    os << "t_end x output rate = " << t_end * output_rate << " output rows: expected at most " << L::rows_max
+       << " (every row is held in memory; lower the output rate or t_end)";
+  else if (rk4_step > 0.0 && t_end / rk4_step > L::rk4_steps_max)
+    os << "t_end / step = " << t_end / rk4_step << " RK4 steps: expected at most " << L::rk4_steps_max;
+  return os.str();
+}
+
 IntegrationError::IntegrationError(double t, const std::string& reason)
     : std::runtime_error(describe(t, reason)), time(t) {}
 
@@ -144,6 +174,13 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
     if (!std::isfinite(t_out[k])) throw std::invalid_argument("t_out[" + std::to_string(k) + "] is not finite");
     if (k > 0 && !(t_out[k] > t_out[k - 1]))
       throw std::invalid_argument("t_out must be strictly increasing (t_out[" + std::to_string(k) + "])");
+  }
+  const double span = t_out[t_out.size() - 1] - t_out[0];
+  if (o.method == Method::RK4 && span / o.step > IntegratorLimits::rk4_steps_max) {
+    std::ostringstream os;
+    os << "simulate: " << span << " s at an RK4 step of " << o.step << " s is " << span / o.step
+       << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
+    throw std::invalid_argument(os.str());
   }
   if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress);
 
@@ -185,7 +222,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
           throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
         }
       }
-      throw IntegrationError(t, std::string(CVodeGetReturnFlagName(flag)) +
+      throw IntegrationError(t, flag_name(flag) +
                                     (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
     }
     q = y.head(model.nq);

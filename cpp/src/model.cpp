@@ -89,8 +89,9 @@ Body joint_body(const Model& model, const std::string& name, const FrameRef& mou
   b.joint = joint;
   b.mount = mount;
   if (joint == JointType::Revolute) {
-    if (axis.norm() < 1e-12) bad(where, "axis norm", axis.norm(), "must be nonzero");
-    b.axis = axis.normalized();
+    // stableNorm: no overflow for huge components (a plain norm of 1e300 is inf).
+    if (!(axis.stableNorm() > 0.0)) bad(where, "axis norm", axis.stableNorm(), "must be nonzero");
+    b.axis = axis.stableNormalized();
   }
   return b;
 }

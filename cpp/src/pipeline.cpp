@@ -133,11 +133,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   r.control = o.control.value_or(s.control.enabled);
   const double t_end = o.t_end.value_or(s.t_end);
   const double rate = o.output_rate.value_or(s.output_rate);
-  if (!(t_end > 0.0) || !std::isfinite(t_end)) throw std::invalid_argument("t_end = " + std::to_string(t_end) + ": expected a positive time (s)");
-  if (!(rate > 0.0) || !std::isfinite(rate)) throw std::invalid_argument("output rate = " + std::to_string(rate) + ": expected a positive rate (Hz)");
   IntegratorOptions io = s.integrator;
   if (o.method) io.method = *o.method;
   if (o.step) io.step = *o.step;
+  if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0); !why.empty())
+    throw std::invalid_argument(s.source + ": " + why);
 
   const PreImpact pre = pre_impact_state(s, r.impact);
   ImpactOptions impact_options = s.impact_options;

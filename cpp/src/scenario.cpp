@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "postcapture/integrate.hpp"
 #include "postcapture/kinematics.hpp"
 #include "spatial.hpp"
 
@@ -20,10 +21,79 @@ constexpr double kEarthRadius = 6378137.0;       // m, equatorial
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kRpm = 2.0 * M_PI / 60.0;
 
+// Bounds every scenario value must meet, so that no product or norm of them
+// overflows and no count or allocation runs away.
+constexpr double kLargest = 1e15;        // magnitude of any number
+constexpr double kMaxTurnsDeg = 3600.0;  // angles: ten turns at most (a double resolves them to 1e-13 deg)
+constexpr double kMaxRows = 1e6;         // output rows of a run (t_end x output_rate)
+constexpr size_t kMaxText = 1 << 20;     // bytes of a scenario file
+constexpr size_t kMaxLine = 4096;        // characters of a line
+constexpr int kMaxDepth = 16;            // nesting of [ and { in a value
+constexpr int kMaxKeyParts = 32;         // dotted parts of a key
+constexpr int kMaxModes = 12;            // per direction (the beam model's limit)
+
+// A value as quoted in a message, shortened if long.
 std::string show(const toml::node& n) {
   std::ostringstream os;
   n.visit([&](auto&& v) { os << v; });
-  return os.str();
+  std::string out = os.str();
+  if (out.size() > 60) out = out.substr(0, 57) + "...";
+  return out;
+}
+
+// Bounds the size, line length, nesting depth and key length of a scenario text
+// before toml++ parses it (its recursive parser would exhaust the stack on deep
+// nesting or keys of thousands of parts). Strings and comments are skipped; a
+// quote left open is toml++'s to report.
+void prescan(const std::string& text, const std::string& source) {
+  auto fail = [&](size_t line, const std::string& what) {
+    throw std::invalid_argument(source + ":" + std::to_string(line) + ": " + what);
+  };
+  if (text.size() > kMaxText)
+    fail(1, "the file has " + std::to_string(text.size()) + " bytes: expected at most " + std::to_string(kMaxText));
+  std::string open;  // the open [ and { (a table header's [ included)
+  size_t line = 1, column = 0;
+  int dots = 0;
+  char quote = 0;
+  bool comment = false, key = true;  // key: where a key (not a value) is being read
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+      if (open.empty()) key = true, dots = 0;
+      continue;
+    }
+    if (++column > kMaxLine) fail(line, "a line longer than " + std::to_string(kMaxLine) + " characters");
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    switch (c) {
+      case '#': comment = true; break;
+      case '"': case '\'': quote = c; break;
+      case '[': case '{':
+        open.push_back(c);
+        if (static_cast<int>(open.size()) > kMaxDepth)
+          fail(line, "arrays or tables nested deeper than " + std::to_string(kMaxDepth));
+        key = c == '{' || (open.size() <= 2 && open.find('{') == std::string::npos && key);  // [header] or {k = v}
+        dots = 0;
+        break;
+      case ']': case '}':
+        if (!open.empty()) open.pop_back();
+        key = false;
+        break;
+      case ',': key = !open.empty() && open.back() == '{'; dots = 0; break;
+      case '=': key = false; dots = 0; break;
+      case '.':
+        if (key && ++dots >= kMaxKeyParts) fail(line, "a key of more than " + std::to_string(kMaxKeyParts) + " dotted parts");
+        break;
+      default: break;
+    }
+  }
 }
 
 // One TOML table at a key path. Every accessor marks its key as used, so that
@@ -79,12 +149,44 @@ class Reader {
     if (!(x >= 0.0)) fail(key, n, "a number >= 0 (" + unit + ")");
     return x;
   }
-  int count(const std::string& key, int fallback) {
+  int count(const std::string& key, int fallback, int low, int high, const std::string& what) {
     const toml::node* n = find(key);
     if (!n) return fallback;
-    if (!n->is_integer() || *n->value<int64_t>() < 0 || *n->value<int64_t>() > 1000000)
-      fail(key, n, "a non-negative integer");
+    if (!n->is_integer() || *n->value<int64_t>() < low || *n->value<int64_t>() > high)
+      fail(key, n, "an integer from " + std::to_string(low) + " to " + std::to_string(high) + " (" + what + ")");
     return static_cast<int>(*n->value<int64_t>());
+  }
+  // A number in [low, high] (both finite).
+  double within(const std::string& key, double fallback, double low, double high, const std::string& what) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    std::ostringstream expected;
+    expected << "a number from " << low << " to " << high << " (" << what << ")";
+    const double x = to_number(key, *n, expected.str());
+    if (!(x >= low && x <= high)) fail(key, n, expected.str());
+    return x;
+  }
+  // An angle given in degrees, returned in radians.
+  double angle(const std::string& key, double fallback_deg) {
+    return within(key, fallback_deg, -kMaxTurnsDeg, kMaxTurnsDeg, "deg, within ten turns") * kDeg;
+  }
+  double angle(const std::string& key) {
+    if (!has(key)) fail(key, nullptr, "a number (deg)");
+    return angle(key, 0.0);
+  }
+  // A nonzero direction, returned as a unit vector (scaled before its norm is taken,
+  // so that no component overflows or underflows).
+  Vec3 direction(const std::string& key, const Vec3& fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    const Vec3 d = to_vec3(key, *n);
+    const double scale = d.cwiseAbs().maxCoeff();
+    if (!(scale > 0.0)) fail(key, n, "a nonzero direction");
+    return (d / scale).normalized();
+  }
+  Vec3 direction(const std::string& key) {
+    if (!has(key)) fail(key, nullptr, "a nonzero direction (3 numbers)");
+    return direction(key, Vec3::Zero());
   }
   bool boolean(const std::string& key, bool fallback) {
     const toml::node* n = find(key);
@@ -123,13 +225,14 @@ class Reader {
   std::vector<double> numbers(const std::string& key) {
     const toml::node* n = find(key);
     if (!n) return {};
-    if (n->is_number()) return {*n->value<double>()};
+    if (n->is_number()) return {to_number(key, *n, "a number or an array of numbers")};
     const toml::array* a = n->as_array();
     if (!a) fail(key, n, "a number or an array of numbers");
     std::vector<double> out;
+    if (a->size() > 64) fail(key, n, "at most 64 numbers");
     for (const toml::node& e : *a) {
       if (!e.is_number()) fail(key, n, "a number or an array of numbers");
-      out.push_back(*e.value<double>());
+      out.push_back(to_number(key, e, "a number or an array of numbers"));
     }
     return out;
   }
@@ -139,6 +242,7 @@ class Reader {
     const toml::array* a = n->as_array();
     if (!a) fail(key, n, "an array of strings");
     std::vector<std::string> out;
+    if (a->size() > 64) fail(key, n, "at most 64 strings");
     for (const toml::node& e : *a) {
       if (!e.is_string()) fail(key, n, "an array of strings");
       out.push_back(*e.value<std::string>());
@@ -164,7 +268,7 @@ class Reader {
         fail(key, &n, expected);
       }
     }
-    if (!m.allFinite()) fail(key, &n, "finite numbers");
+    if (!m.allFinite() || m.cwiseAbs().maxCoeff() > kLargest) fail(key, &n, "finite numbers of magnitude at most 1e15");
     return m;
   }
   Reader table(const std::string& key) {
@@ -189,12 +293,14 @@ class Reader {
   }
   const std::string& path() const { return path_; }
   const std::string& source() const { return *source_; }
+  // "file:line" of the table's header (or of its first key).
+  std::string where() const { return *source_ + ":" + std::to_string(table_->source().begin.line); }
 
  private:
   double to_number(const std::string& key, const toml::node& n, const std::string& expected) const {
     if (!n.is_number()) fail(key, &n, expected);
     const double x = *n.value<double>();
-    if (!std::isfinite(x)) fail(key, &n, "a finite number");
+    if (!std::isfinite(x) || std::abs(x) > kLargest) fail(key, &n, "a finite number of magnitude at most 1e15");
     return x;
   }
   Vec3 to_vec3(const std::string& key, const toml::node& n) const {
@@ -205,7 +311,8 @@ class Reader {
       if (!a->get(i)->is_number()) fail(key, &n, "an array of 3 numbers");
       out[i] = *a->get(i)->value<double>();
     }
-    if (!out.allFinite()) fail(key, &n, "an array of 3 finite numbers");
+    if (!out.allFinite() || out.cwiseAbs().maxCoeff() > kLargest)
+      fail(key, &n, "an array of 3 finite numbers of magnitude at most 1e15");
     return out;
   }
 
@@ -221,16 +328,15 @@ auto with_path(const Reader& r, F&& f) {
   try {
     return f();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(r.source() + ": " + r.path() + ": " + e.what());
+    throw std::invalid_argument(r.where() + ": " + r.path() + ": " + e.what());
   }
 }
 
 Mat3 read_rotation(Reader r) {
-  const Vec3 axis = r.vec3("axis");
-  if (axis.norm() < 1e-12) r.fail("axis", r.find("axis"), "a nonzero vector");
-  const double angle = r.number("angle_deg", "a number (deg)") * kDeg;
+  const Vec3 axis = r.direction("axis");
+  const double angle = r.angle("angle_deg");
   r.finish();
-  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
 
 // A frame on a named body of `model`: body, station (beams), offset, rotation.
@@ -257,9 +363,9 @@ BeamProperties read_beam(Reader r) {
   BeamProperties b;
   b.length = r.positive("length", "m");
   b.mass = r.positive("mass", "kg");
-  b.modes_y = r.count("modes_y", 0);
-  b.modes_z = r.count("modes_z", 0);
-  b.modes_torsion = r.count("modes_torsion", 0);
+  b.modes_y = r.count("modes_y", 0, 0, kMaxModes, "modes");
+  b.modes_z = r.count("modes_z", 0, 0, kMaxModes, "modes");
+  b.modes_torsion = r.count("modes_torsion", 0, 0, kMaxModes, "modes");
   if (b.modes_y + b.modes_z + b.modes_torsion == 0)
     r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
   // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.
@@ -308,7 +414,10 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
       with_path(r, [&] { return add_root(s.model, name, joint == "free" ? JointType::Free : JointType::Fixed, p); });
       if (root_pose) {
         position = r.vec3("position", Vec3::Zero());
-        attitude = r.vec3("attitude_deg", Vec3::Zero()) * kDeg;
+        attitude = r.vec3("attitude_deg", Vec3::Zero());
+        if (attitude.cwiseAbs().maxCoeff() > kMaxTurnsDeg)
+          r.fail("attitude_deg", r.find("attitude_deg"), "3 angles within ten turns (deg)");
+        attitude *= kDeg;
       }
     } else {
       static const toml::table kEmpty;
@@ -330,7 +439,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
         mount.finish();
       }
       const std::string joint = r.choice("joint", {"revolute", "fixed"});
-      const Vec3 axis = joint == "revolute" ? r.vec3("axis") : Vec3::UnitZ();
+      const Vec3 axis = joint == "revolute" ? r.direction("axis") : Vec3::UnitZ();
       const JointType jt = joint == "revolute" ? JointType::Revolute : JointType::Fixed;
       if (r.has("beam")) {
         const BeamProperties beam = read_beam(r.table("beam"));
@@ -339,7 +448,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
         const RigidProperties p = read_rigid(r);
         with_path(r, [&] { return add_rigid_body(s.model, name, frame, jt, axis, p); });
       }
-      angles.push_back(jt == JointType::Revolute ? r.number("angle_deg", 0.0, "a number (deg)") * kDeg : 0.0);
+      angles.push_back(jt == JointType::Revolute ? r.angle("angle_deg", 0.0) : 0.0);
     }
     r.finish();
   }
@@ -363,7 +472,8 @@ Orbit read_orbit(Reader r) {
     o.rate = 0.0;
     if (r.has("altitude_km")) r.fail("altitude_km", r.find("altitude_km"), "no altitude in free space");
   } else {
-    o.radius = kEarthRadius + r.positive("altitude_km", "km") * 1e3;
+    if (!r.has("altitude_km")) r.fail("altitude_km", nullptr, "a positive number (km), or free_space = true");
+    o.radius = kEarthRadius + r.within("altitude_km", 0.0, 1e-3, 1e6, "km above the equatorial radius") * 1e3;
     o.rate = std::sqrt(kEarthMu / (o.radius * o.radius * o.radius));
   }
   r.finish();
@@ -375,9 +485,9 @@ Approach read_approach(Reader r) {
   const std::string kind = r.choice("kind", {"matched", "absolute", "relative"});
   a.kind = kind == "matched" ? ApproachKind::Matched : kind == "absolute" ? ApproachKind::Absolute : ApproachKind::Relative;
   if (a.kind != ApproachKind::Matched) {
-    a.speed = r.nonnegative("speed", 0.0, "m/s");
     if (!r.has("speed")) r.fail("speed", nullptr, "a number >= 0 (m/s)");
-    a.angle = r.number("angle_deg", "a number (deg)") * kDeg;
+    a.speed = r.within("speed", 0.0, 0.0, 1e4, "m/s");
+    a.angle = r.angle("angle_deg");
   }
   r.finish();
   return a;
@@ -408,6 +518,9 @@ ControlSpec read_control(Reader r, const Scenario& s) {
   c.attitude = r.boolean("attitude", true);
   c.joints = r.strings("joints");
   for (size_t i = 0; i < c.joints.size(); ++i) {
+    for (size_t k = 0; k < i; ++k)
+      if (c.joints[k] == c.joints[i])
+        r.fail("joints", r.find("joints"), "each joint once; \"" + c.joints[i] + "\" is listed twice");
     const Model* m = nullptr;
     for (const Model* cand : {&s.chaser, &s.payload})
       for (const Body& b : cand->bodies)
@@ -442,14 +555,23 @@ ControlSpec read_control(Reader r, const Scenario& s) {
 
 void read_simulation(Reader r, Scenario& s) {
   s.t_end = r.positive("t_end", "s");
+  if (s.t_end > IntegratorLimits::t_end_max)
+    r.fail("t_end", r.find("t_end"), "a positive number of seconds, at most 1e7 (116 days)");
   s.output_rate = r.positive("output_rate", "Hz");
+  if (const std::string why = sampling_problem(s.t_end, s.output_rate); !why.empty())
+    r.fail("output_rate", r.find("output_rate"), why);
   const std::string method = r.choice("integrator", {"cvode-adams", "cvode-bdf", "rk4"}, "cvode-adams");
   s.integrator.method = parse_method(method);
-  if (r.has("rtol")) s.integrator.rtol = r.positive("rtol", "relative tolerance");
-  if (r.has("atol")) s.integrator.atol = r.positive("atol", "absolute tolerance");
-  if (r.has("step")) s.integrator.step = r.positive("step", "s");
-  s.integrator.max_step = r.nonnegative("max_step", 0.0, "s");
-  if (r.has("max_steps")) s.integrator.max_steps = r.count("max_steps", 1);
+  using lim = IntegratorLimits;
+  s.integrator.rtol = r.within("rtol", s.integrator.rtol, lim::rtol_min, lim::tol_max, "relative tolerance");
+  s.integrator.atol = r.within("atol", s.integrator.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
+  s.integrator.step = r.within("step", s.integrator.step, lim::step_min, lim::step_max, "RK4 step, s");
+  if (s.integrator.method == Method::RK4)
+    if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator.step); !why.empty())
+      r.fail("step", r.find("step"), why);
+  s.integrator.max_step = r.within("max_step", 0.0, 0.0, 1e6, "s; 0 for no limit");
+  s.integrator.max_steps = r.count("max_steps", static_cast<int>(s.integrator.max_steps), 1, 100000000,
+                                   "CVODE steps between two outputs");
   r.finish();
 }
 
@@ -472,6 +594,7 @@ std::string method_name(Method method) {
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
+  prescan(text, source);
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -507,10 +630,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   {
     Reader init = payload.table("initial");
     s.payload_velocity = init.vec3("velocity", Vec3::Zero());
-    const double spin = init.number("spin_rate_rpm", "a number (rpm)") * kRpm;
-    const Vec3 axis = init.vec3("spin_axis", Vec3::UnitY());
-    if (axis.norm() < 1e-12) init.fail("spin_axis", init.find("spin_axis"), "a nonzero vector");
-    s.payload_spin = spin * axis.normalized();
+    if (s.payload_velocity.cwiseAbs().maxCoeff() > 1e4)
+      init.fail("velocity", init.find("velocity"), "3 numbers of magnitude at most 1e4 (m/s)");
+    if (!init.has("spin_rate_rpm")) init.fail("spin_rate_rpm", nullptr, "a number (rpm)");
+    const double spin = init.within("spin_rate_rpm", 0.0, -1e4, 1e4, "rpm") * kRpm;
+    s.payload_spin = spin * init.direction("spin_axis", Vec3::UnitY());
     init.finish();
   }
   payload.finish();
@@ -533,10 +657,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     Reader r = top.table("impact");
     s.impact = r.choice("default", {"soft", "hard"}, "hard");
     s.flexible_impact = r.choice("model", {"flexible", "rigid"}, "flexible") == "flexible";
-    s.impact_options.contact = r.choice("contact", {"weld", "point"}, "weld") == "weld" ? ContactModel::Weld : ContactModel::Point;
-    s.impact_options.restitution = r.number("restitution", -1.0);
-    s.impact_options.normal = r.vec3("normal", Vec3::UnitX());
-    s.impact_options.rank_tolerance = r.nonnegative("rank_tolerance", s.impact_options.rank_tolerance, "relative");
+    // A scenario ends in a capture, which welds the payload to the end effector: a
+    // point contact or a bounce can be solved with solve_impact, not captured.
+    const char* capture = "a scenario ends in a capture, a plastic weld of the payload to the end effector";
+    s.impact_options.contact = ContactModel::Weld;
+    if (r.choice("contact", {"weld", "point"}, "weld") == "point")
+      r.fail("contact", r.find("contact"), std::string("\"weld\": ") + capture);
+    if (r.has("restitution"))
+      r.fail("restitution", r.find("restitution"), std::string("no restitution: ") + capture);
+    if (r.has("normal")) r.fail("normal", r.find("normal"), std::string("no normal (it is a point contact's): ") + capture);
+    s.impact_options.rank_tolerance =
+        r.within("rank_tolerance", s.impact_options.rank_tolerance, 1e-15, 0.1, "relative to the largest singular value");
     r.finish();
   }
   s.control = top.has("control") ? read_control(top.table("control"), s) : ControlSpec{};

@@ -297,3 +297,71 @@ TEST(GeometricStiffening, BadValueNamesTheKey) {
   EXPECT_NE(e.find("chaser.bodies[2].beam.geometric_stiffening"), std::string::npos) << e;
   EXPECT_NE(e.find("true or false"), std::string::npos) << e;
 }
+
+// Hostile inputs: bounded before toml++ sees them, or rejected where they are read,
+// always with the file, line and key.
+TEST(ScenarioErrors, HostileValuesAreBoundedWhereTheyAreRead) {
+  auto contains = [](const std::string& text, std::initializer_list<const char*> parts) {
+    for (const char* p : parts)
+      if (text.find(p) == std::string::npos) return false;
+    return true;
+  };
+  std::string deep_key = "name = \"scenario1\"";
+  std::string key = "a";
+  for (int i = 0; i < 40000; ++i) key += ".a";
+  std::string e = error_of_edit(deep_key, deep_key + "\n" + key + " = 1");
+  EXPECT_TRUE(contains(e, {"edited.toml:", "dotted parts"})) << e;
+  e = error_of_edit(deep_key, deep_key + "\nx = " + std::string(64, '[') + std::string(64, ']'));
+  EXPECT_TRUE(contains(e, {"edited.toml:", "nested deeper"})) << e;
+
+  struct Edit {
+    const char* from;
+    const char* to;
+    std::initializer_list<const char*> expect;
+  };
+  const Edit edits[] = {
+      {"t_end = 100.0", "t_end = 1e300", {"edited.toml:178:", "simulation.t_end", "at most"}},
+      {"t_end = 100.0", "t_end = 1e12", {"simulation.t_end", "at most 1e7"}},
+      {"output_rate = 10.0", "output_rate = 1e9", {"simulation.output_rate", "output rows"}},
+      {"rtol = 1e-8", "rtol = 2.0", {"simulation.rtol = 2.0", "relative tolerance"}},
+      {"atol = 1e-10", "atol = 1e9", {"simulation.atol", "absolute tolerance"}},
+      {"step = 1e-3 ", "step = 1e-300 ", {"simulation.step", "RK4 step"}},
+      {"altitude_km = 400.0", "altitude_km = 1.7e308", {"orbit.altitude_km"}},
+      {"altitude_km = 400.0", "altitude_km = 1e9", {"orbit.altitude_km", "km"}},
+      {"spin_axis = [0.0, 1.0, 0.0]", "spin_axis = [0.0, 0.0, 0.0]", {"payload.initial.spin_axis", "nonzero"}},
+      {"angle_deg = 112.7", "angle_deg = 1e18", {"approach.hard.angle_deg"}},
+      {"angle_deg = 112.7", "angle_deg = 1e6", {"approach.hard.angle_deg", "ten turns"}},
+      {"contact = \"weld\"", "contact = \"point\"", {"impact.contact", "point", "capture"}},
+      {"model = \"flexible\"", "model = \"flexible\"\nrestitution = 1.5", {"impact.restitution", "capture"}},
+      {"model = \"flexible\"", "model = \"flexible\"\nrank_tolerance = 2.0", {"impact.rank_tolerance"}},
+      {"joints = [\"link1\", \"link2\", \"end_effector\"]", "joints = [\"link1\", \"link1\"]",
+       {"control.joints", "listed twice"}},
+      {"step = 1e-3 ", "step = 1e-3\nmax_steps = 0 ", {"simulation.max_steps = 0"}},
+      {"ei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\nei_y", "ei_z = 881.0\nmodes_z = 13\ndamping_ratio = 0.02\nei_y",
+       {"chaser.bodies[2].beam.modes_z = 13", "0 to 12"}},
+  };
+  for (const Edit& edit : edits) {
+    const std::string error = error_of_edit(edit.from, edit.to);
+    EXPECT_TRUE(contains(error, edit.expect)) << edit.to << "\n -> " << error;
+    EXPECT_TRUE(contains(error, {"edited.toml:"})) << error;
+  }
+  // A huge axis is still a direction: it normalizes without overflow.
+  const std::string text = read_text(scenario_path("scenario1"));
+  std::string huge = text;
+  huge.replace(huge.find("spin_axis = [0.0, 1.0, 0.0]"), 27, "spin_axis = [0.0, 1e300, 0.0]");
+  EXPECT_THROW(pc::parse_scenario(huge, "huge.toml"), std::invalid_argument);  // beyond 1e15
+  huge = text;
+  huge.replace(huge.find("spin_axis = [0.0, 1.0, 0.0]"), 27, "spin_axis = [0.0, 1e14, 0.0]");
+  const pc::Scenario s = pc::parse_scenario(huge, "huge.toml");
+  EXPECT_NEAR(s.payload_spin.normalized().y(), 1.0, 1e-15);
+}
+
+// A model builder's complaint carries the line of the body it came from.
+TEST(ScenarioErrors, BuilderErrorsNameTheLine) {
+  const std::string e = error_of_edit("inertia = [583.3, 500.0, 583.3]", "inertia = [583.3, 500.0, 5833.0]");
+  EXPECT_NE(e.find("edited.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("payload.bodies[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("triangle inequality"), std::string::npos) << e;
+  const size_t colon = e.find(':');
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(e[colon + 1]))) << e;
+}

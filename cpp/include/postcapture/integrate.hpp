@@ -17,6 +17,20 @@ using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX
 
 enum class Method { Adams, BDF, RK4 };
 
+// Bounds of the integrator options and of a run's sampling: tolerances CVODE can
+// meet in double precision, RK4 steps and output rows that fit in time and memory.
+struct IntegratorLimits {
+  static constexpr double rtol_min = 1e-14, atol_min = 1e-16, tol_max = 0.1;
+  static constexpr double step_min = 1e-7, step_max = 1.0;  // RK4 step, s
+  static constexpr double t_end_max = 1e7;                  // s
+  static constexpr double rows_max = 1e6;                   // output times of a run (all held in memory)
+  static constexpr double rk4_steps_max = 1e9;              // RK4 steps of a run
+};
+
+// Why a run of t_end seconds written at output_rate Hz (and, for RK4, stepped at
+// rk4_step seconds) is out of bounds, or "" if it is not.
+std::string sampling_problem(double t_end, double output_rate, double rk4_step = 0.0);
+
 struct IntegratorOptions {
   Method method = Method::Adams;
   double rtol = 1e-8;
