@@ -20,15 +20,19 @@
 
 using namespace postcapture;
 
+// The revolute joints and flexible bodies of a model: body indices and names.
+struct Outputs {
+  std::vector<int> joints, flexible;
+  std::vector<std::string> joint_names, flexible_names;
+};
+
 struct pc_sim {
   Scenario scenario;
   std::optional<CapturedSystem> system;  // after pc_capture
   std::unique_ptr<Rk4Workspace> rk4;
-  std::unique_ptr<Data> data;            // for the derived outputs
   VecX q, v, q_saved, v_saved, f;        // current state; applied generalized force
   double t = 0.0;
-  std::vector<int> joints, flexible;     // body indices in the current model
-  std::vector<std::string> joint_names, flexible_names;
+  Outputs outputs;                       // of the current model
   ForceLaw force;                        // returns f; set once, so pc_step does not allocate
 
   const Model& model() const { return system ? system->model : scenario.chaser; }
@@ -36,11 +40,18 @@ struct pc_sim {
 
 namespace {
 
+// The message of this thread's last call: set when it fails, emptied when it succeeds
+// (clear() keeps the capacity, so a successful pc_step still does not allocate).
 thread_local std::string g_error;
 
 pc_status fail(pc_status code, const std::string& message) {
   g_error = message;
   return code;
+}
+
+pc_status ok() {
+  g_error.clear();
+  return PC_OK;
 }
 
 // Runs f, mapping exceptions to status codes; `code` is used for invalid_argument.
@@ -61,35 +72,33 @@ pc_status guarded(const char* where, pc_status code, F&& f) {
   }
 }
 
-// Indices and names of the revolute joints and flexible bodies of the current model.
-void index_outputs(pc_sim& s) {
-  const Model& m = s.model();
-  s.joints.clear();
-  s.flexible.clear();
-  s.joint_names.clear();
-  s.flexible_names.clear();
+Outputs outputs_of(const Model& m) {
+  Outputs o;
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     if (m.bodies[i].joint == JointType::Revolute) {
-      s.joints.push_back(static_cast<int>(i));
-      s.joint_names.push_back(m.bodies[i].name);
+      o.joints.push_back(static_cast<int>(i));
+      o.joint_names.push_back(m.bodies[i].name);
     }
     if (m.bodies[i].flexible) {
-      s.flexible.push_back(static_cast<int>(i));
-      s.flexible_names.push_back(m.bodies[i].name);
+      o.flexible.push_back(static_cast<int>(i));
+      o.flexible_names.push_back(m.bodies[i].name);
     }
   }
-  s.data = std::make_unique<Data>(m);
+  return o;
 }
 
-// The pre-impact state of the file's default impact variant.
+// The pre-impact state of the file's default impact variant. Everything that can
+// fail comes first; the commit only moves (which cannot throw).
 void to_pre_impact(pc_sim& s) {
   const PreImpact pre = pre_impact_state(s.scenario, s.scenario.impact);
+  VecX q = pre.chaser.q, v = pre.chaser.v;
+  Outputs outputs = outputs_of(s.scenario.chaser);
   s.system.reset();
   s.rk4.reset();
-  s.q = pre.chaser.q;
-  s.v = pre.chaser.v;
+  s.q = std::move(q);
+  s.v = std::move(v);
   s.t = 0.0;
-  index_outputs(s);
+  s.outputs = std::move(outputs);
 }
 
 pc_status create(Scenario (*load)(const std::string&, const std::string&), const char* arg, const char* what,
@@ -102,7 +111,7 @@ pc_status create(Scenario (*load)(const std::string&, const std::string&), const
     sim->scenario = load(arg, what);
     to_pre_impact(*sim);
     *out = sim.release();
-    return PC_OK;
+    return ok();
   });
 }
 
@@ -112,7 +121,7 @@ pc_status copy_out(const char* where, const VecX& values, double* out, size_t n)
     return fail(PC_ERR_ARGUMENT, std::string(where) + ": buffer holds " + std::to_string(n) + " values, expected " +
                                      std::to_string(values.size()));
   for (Eigen::Index i = 0; i < values.size(); ++i) out[i] = values[i];
-  return PC_OK;
+  return ok();
 }
 
 // Three values per flexible body from `per_body`.
@@ -120,18 +129,20 @@ template <class F>
 pc_status flexible_out(const pc_sim* s, const char* where, double* out, size_t n, F&& per_body) {
   if (!s) return fail(PC_ERR_NULL, std::string(where) + ": sim is NULL");
   return guarded(where, PC_ERR_ARGUMENT, [&] {
-    VecX all(3 * static_cast<Eigen::Index>(s->flexible.size()));
-    for (size_t k = 0; k < s->flexible.size(); ++k)
-      all.segment<3>(3 * static_cast<Eigen::Index>(k)) = per_body(s->model(), s->flexible[k], s->q);
+    const std::vector<int>& flexible = s->outputs.flexible;
+    VecX all(3 * static_cast<Eigen::Index>(flexible.size()));
+    for (size_t k = 0; k < flexible.size(); ++k)
+      all.segment<3>(3 * static_cast<Eigen::Index>(k)) = per_body(s->model(), flexible[k], s->q);
     return copy_out(where, all, out, n);
   });
 }
 
 pc_status joint_out(const pc_sim* s, const char* where, const VecX& x, bool angles, double* out, size_t n) {
   if (!s) return fail(PC_ERR_NULL, std::string(where) + ": sim is NULL");
-  VecX values(static_cast<Eigen::Index>(s->joints.size()));
-  for (size_t k = 0; k < s->joints.size(); ++k) {
-    const Body& b = s->model().bodies[s->joints[k]];
+  const std::vector<int>& joints = s->outputs.joints;
+  VecX values(static_cast<Eigen::Index>(joints.size()));
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const Body& b = s->model().bodies[joints[k]];
     values[static_cast<Eigen::Index>(k)] = x[angles ? b.idx_q : b.idx_v];
   }
   return copy_out(where, values, out, n);
@@ -161,7 +172,7 @@ pc_status pc_reset(pc_sim* sim) {
   if (!sim) return fail(PC_ERR_NULL, "pc_reset: sim is NULL");
   return guarded("pc_reset", PC_ERR_INTERNAL, [&] {
     to_pre_impact(*sim);
-    return PC_OK;
+    return ok();
   });
 }
 
@@ -176,54 +187,59 @@ pc_status pc_capture(pc_sim* sim, const char* impact, int flexible) {
     ImpactOptions options = s.impact_options;
     options.flexible_chaser = flexible == -1 ? s.flexible_impact : flexible == 1;
     const ImpactResult r = solve_impact(pre.chaser, pre.payload, options);
-    CapturedSystem captured = capture(pre.chaser, pre.payload, r);
-    // Commit only once everything above succeeded.
-    sim->system = std::move(captured);
-    const Model& m = sim->system->model;
-    sim->q = sim->system->q;
-    sim->v = sim->system->v;
-    sim->q_saved = sim->q;
-    sim->v_saved = sim->v;
-    sim->f = VecX::Zero(m.nv);
+    // Everything that can fail happens on locals: the captured system, its
+    // workspace, and one evaluation of its dynamics (which also gives every
+    // workspace its final size before pc_step). Then the commit only moves.
+    std::optional<CapturedSystem> captured(capture(pre.chaser, pre.payload, r));
+    const Model& m = captured->model;
+    auto rk4 = std::make_unique<Rk4Workspace>(m);
+    VecX f = VecX::Zero(m.nv), q = captured->q, v = captured->v, q_saved = q, v_saved = v;
+    forward_dynamics(m, rk4->data, q, v, f);
+    Outputs outputs = outputs_of(m);
+    ForceLaw force = [sim](double, const VecX&, const VecX&, VecX& out) { out = sim->f; };
+    sim->system = std::move(captured);  // the model moves with its heap storage: rk4 stays valid
+    sim->rk4 = std::move(rk4);
+    sim->q = std::move(q);
+    sim->v = std::move(v);
+    sim->q_saved = std::move(q_saved);
+    sim->v_saved = std::move(v_saved);
+    sim->f = std::move(f);
     sim->t = 0.0;
-    index_outputs(*sim);
-    sim->rk4 = std::make_unique<Rk4Workspace>(m);
-    sim->force = [sim](double, const VecX&, const VecX&, VecX& f) { f = sim->f; };
-    // One evaluation now, so that every workspace has its final size before pc_step.
-    forward_dynamics(m, sim->rk4->data, sim->q, sim->v, sim->f);
-    return PC_OK;
+    sim->outputs = std::move(outputs);
+    sim->force = std::move(force);
+    return ok();
   });
 }
 
 pc_status pc_is_captured(const pc_sim* sim, int* captured) {
   if (!sim || !captured) return fail(PC_ERR_NULL, "pc_is_captured: NULL argument");
   *captured = sim->system ? 1 : 0;
-  return PC_OK;
+  return ok();
 }
 
 pc_status pc_get_sizes(const pc_sim* sim, pc_sizes* out) {
   if (!sim || !out) return fail(PC_ERR_NULL, "pc_get_sizes: NULL argument");
   out->nq = sim->model().nq;
   out->nv = sim->model().nv;
-  out->n_joints = static_cast<int>(sim->joints.size());
-  out->n_flexible = static_cast<int>(sim->flexible.size());
-  return PC_OK;
+  out->n_joints = static_cast<int>(sim->outputs.joints.size());
+  out->n_flexible = static_cast<int>(sim->outputs.flexible.size());
+  return ok();
 }
 
 pc_status pc_joint_name(const pc_sim* sim, int i, const char** name) {
   if (!sim || !name) return fail(PC_ERR_NULL, "pc_joint_name: NULL argument");
-  if (i < 0 || i >= static_cast<int>(sim->joint_names.size()))
+  if (i < 0 || i >= static_cast<int>(sim->outputs.joint_names.size()))
     return fail(PC_ERR_ARGUMENT, "pc_joint_name: index " + std::to_string(i) + " out of range");
-  *name = sim->joint_names[static_cast<size_t>(i)].c_str();
-  return PC_OK;
+  *name = sim->outputs.joint_names[static_cast<size_t>(i)].c_str();
+  return ok();
 }
 
 pc_status pc_flexible_name(const pc_sim* sim, int i, const char** name) {
   if (!sim || !name) return fail(PC_ERR_NULL, "pc_flexible_name: NULL argument");
-  if (i < 0 || i >= static_cast<int>(sim->flexible_names.size()))
+  if (i < 0 || i >= static_cast<int>(sim->outputs.flexible_names.size()))
     return fail(PC_ERR_ARGUMENT, "pc_flexible_name: index " + std::to_string(i) + " out of range");
-  *name = sim->flexible_names[static_cast<size_t>(i)].c_str();
-  return PC_OK;
+  *name = sim->outputs.flexible_names[static_cast<size_t>(i)].c_str();
+  return ok();
 }
 
 // No allocation on the success path: the inputs go into the preallocated f, the
@@ -233,9 +249,10 @@ pc_status pc_step(pc_sim* sim, double dt, const double* joint_torques, size_t n_
   if (!sim) return fail(PC_ERR_NULL, "pc_step: sim is NULL");
   if (!sim->system) return fail(PC_ERR_PHASE, "pc_step: not captured yet (call pc_capture first)");
   if (!(dt > 0.0) || !std::isfinite(dt)) return fail(PC_ERR_ARGUMENT, "pc_step: dt = " + std::to_string(dt) + ", expected a finite time > 0");
-  if (n_joint_torques != sim->joints.size())
+  const bool no_torques = !joint_torques && n_joint_torques == 0;  // NULL with 0: none
+  if (!no_torques && n_joint_torques != sim->outputs.joints.size())
     return fail(PC_ERR_ARGUMENT, "pc_step: " + std::to_string(n_joint_torques) + " joint torques, expected " +
-                                     std::to_string(sim->joints.size()));
+                                     std::to_string(sim->outputs.joints.size()) + " (or NULL with 0 for none)");
   if (n_joint_torques > 0 && !joint_torques) return fail(PC_ERR_NULL, "pc_step: joint_torques is NULL");
   for (size_t k = 0; k < n_joint_torques; ++k)
     if (!std::isfinite(joint_torques[k]))
@@ -252,30 +269,33 @@ pc_status pc_step(pc_sim* sim, double dt, const double* joint_torques, size_t n_
   }
   sim->f.setZero();
   if (base_torque) sim->f.segment<3>(3) = Eigen::Map<const Vec3>(base_torque);
-  for (size_t k = 0; k < n_joint_torques; ++k) sim->f[m.bodies[sim->joints[k]].idx_v] = joint_torques[k];
+  for (size_t k = 0; k < n_joint_torques; ++k) sim->f[m.bodies[sim->outputs.joints[k]].idx_v] = joint_torques[k];
   sim->q_saved = sim->q;
   sim->v_saved = sim->v;
+  // A step too large for the system's fastest mode makes the RK4 stages diverge:
+  // the stage states turn non-finite, and the mass matrix at such a state is not
+  // positive definite. Either way the cause is the step, and the state is restored.
+  auto diverged = [&](const std::string& detail) {
+    sim->q = sim->q_saved;
+    sim->v = sim->v_saved;
+    return fail(PC_ERR_NUMERIC, "pc_step: the RK4 step diverged (dt = " + std::to_string(dt) +
+                                    " s too large for the system's fastest mode?)" + detail +
+                                    "; state left at t = " + std::to_string(sim->t));
+  };
   try {
     rk4_step(m, *sim->rk4, sim->t, sim->q, sim->v, dt, sim->force);
   } catch (const std::exception& e) {
-    sim->q = sim->q_saved;
-    sim->v = sim->v_saved;
-    return fail(PC_ERR_NUMERIC, std::string("pc_step: ") + e.what());
+    return diverged(sim->q.allFinite() && sim->v.allFinite() ? std::string(": ") + e.what() : "");
   }
-  if (!sim->q.allFinite() || !sim->v.allFinite()) {
-    sim->q = sim->q_saved;
-    sim->v = sim->v_saved;
-    return fail(PC_ERR_NUMERIC, "pc_step: the state became non-finite (dt = " + std::to_string(dt) +
-                                    " too large?); state left at t = " + std::to_string(sim->t));
-  }
+  if (!sim->q.allFinite() || !sim->v.allFinite()) return diverged(": the state became non-finite");
   sim->t += dt;
-  return PC_OK;
+  return ok();
 }
 
 pc_status pc_get_time(const pc_sim* sim, double* t) {
   if (!sim || !t) return fail(PC_ERR_NULL, "pc_get_time: NULL argument");
   *t = sim->t;
-  return PC_OK;
+  return ok();
 }
 
 pc_status pc_get_state(const pc_sim* sim, double* q, size_t nq, double* v, size_t nv) {
@@ -309,16 +329,18 @@ pc_status pc_get_end_effector_pose(const pc_sim* sim, double position[3], double
   if (!sim || !position || !rotation) return fail(PC_ERR_NULL, "pc_get_end_effector_pose: NULL argument");
   return guarded("pc_get_end_effector_pose", PC_ERR_INTERNAL, [&] {
     // The chaser's bodies keep their indices in the captured model, so its contact frame applies to both.
+    // A workspace of its own: readers of one handle on several threads share nothing mutable.
     const Model& m = sim->model();
-    forward_kinematics(m, *sim->data, sim->q, sim->v);
+    Data data(m);
+    forward_kinematics(m, data, sim->q, sim->v);
     FrameState ee;
     ee.resize(m.nv);
-    frame_kinematics(m, *sim->data, sim->scenario.chaser_contact, sim->q, sim->v, ee);
+    frame_kinematics(m, data, sim->scenario.chaser_contact, sim->q, sim->v, ee);
     for (int i = 0; i < 3; ++i) {
       position[i] = ee.position[i];
       for (int j = 0; j < 3; ++j) rotation[3 * i + j] = ee.rotation(i, j);
     }
-    return PC_OK;
+    return ok();
   });
 }
 

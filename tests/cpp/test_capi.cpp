@@ -2,9 +2,12 @@
 // return error codes with messages and leave the simulation usable.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "postcapture/pipeline.hpp"
@@ -165,4 +168,96 @@ TEST(CApi, BadInputsReturnCodesAndLeaveTheSimulationUsable) {
   double pos[3], rot[9];
   EXPECT_EQ(pc_get_end_effector_pose(sim.p, pos, rot), PC_OK);
   EXPECT_NEAR(rot[0] * rot[0] + rot[3] * rot[3] + rot[6] * rot[6], 1.0, 1e-12);
+}
+
+namespace {
+std::string read_text(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::string out;
+  char buf[4096];
+  for (size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) out.append(buf, n);
+  if (f) std::fclose(f);
+  return out;
+}
+}  // namespace
+
+// The contract of the header: a failed call changes nothing, pc_last_error says
+// why the most recent call failed and is empty after a success, NULL with 0
+// torques means none.
+TEST(CApi, FailedCallsChangeNothingAndErrorsNameTheCause) {
+  // A boom of 1e-12 kg: the impact solves, but the captured system's mass matrix
+  // is numerically singular, which only its first evaluation finds.
+  std::string text = read_text(scenario_path("scenario1"));
+  const std::string boom = "length = 8.13\nmass = 20.0";
+  ASSERT_NE(text.find(boom), std::string::npos);
+  text.replace(text.find(boom), boom.size(), "length = 8.13\nmass = 1e-12");
+  pc_sim* sim = nullptr;
+  ASSERT_EQ(pc_create_from_string(text.c_str(), &sim), PC_OK) << pc_last_error();
+  EXPECT_STREQ(pc_last_error(), "");
+  pc_sizes before{};
+  pc_get_sizes(sim, &before);
+  std::vector<double> q0(before.nq), v0(before.nv);
+  pc_get_state(sim, q0.data(), q0.size(), v0.data(), v0.size());
+  ASSERT_NE(pc_capture(sim, "hard", 1), PC_OK);
+  {
+    EXPECT_NE(std::string(pc_last_error()).find("positive definite"), std::string::npos) << pc_last_error();
+    int captured = -1;
+    EXPECT_EQ(pc_is_captured(sim, &captured), PC_OK);
+    EXPECT_EQ(captured, 0);
+    pc_sizes after{};
+    pc_get_sizes(sim, &after);
+    EXPECT_EQ(after.nq, before.nq);
+    std::vector<double> q(after.nq), v(after.nv);
+    pc_get_state(sim, q.data(), q.size(), v.data(), v.size());
+    EXPECT_EQ(q, q0);
+    EXPECT_EQ(v, v0);
+  }
+  pc_destroy(sim);
+
+  Sim s("scenario1");
+  ASSERT_EQ(pc_capture(s.p, "hard", -1), PC_OK);
+  EXPECT_EQ(pc_step(s.p, 0.01, nullptr, 5, nullptr), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("expected 3"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(pc_step(s.p, 0.01, nullptr, 0, nullptr), PC_OK) << pc_last_error();
+  EXPECT_STREQ(pc_last_error(), "");
+  // Steps far beyond the booms' stability limit blow up within a few calls: the
+  // failing call names the step, and leaves the state it found.
+  pc_status last = PC_OK;
+  std::vector<double> q;
+  double t0 = 0.0, t1 = 0.0;
+  for (int k = 0; k < 100 && last == PC_OK; ++k) {
+    q = s.q();
+    pc_get_time(s.p, &t0);
+    last = pc_step(s.p, 5.0, nullptr, 0, nullptr);
+  }
+  ASSERT_EQ(last, PC_ERR_NUMERIC);
+  EXPECT_NE(std::string(pc_last_error()).find("diverged"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(s.q(), q);
+  pc_get_time(s.p, &t1);
+  EXPECT_EQ(t1, t0);
+}
+
+// Const calls on one handle from several threads at once give the single-thread answers.
+TEST(CApi, ConcurrentReadsOfOneHandle) {
+  Sim s("scenario1");
+  ASSERT_EQ(pc_capture(s.p, "hard", -1), PC_OK);
+  for (int k = 0; k < 100; ++k) ASSERT_EQ(pc_step(s.p, 1e-2, nullptr, 0, nullptr), PC_OK);
+  double position[3], rotation[9];
+  ASSERT_EQ(pc_get_end_effector_pose(s.p, position, rotation), PC_OK);
+  const pc_sizes n = s.sizes();
+  std::vector<double> tips(3 * n.n_flexible);
+  ASSERT_EQ(pc_get_tip_deflections(s.p, tips.data(), tips.size()), PC_OK);
+  std::vector<std::thread> readers;
+  std::atomic<int> mismatches{0};
+  for (int r = 0; r < 4; ++r)
+    readers.emplace_back([&] {
+      double p[3], rot[9];
+      std::vector<double> t(tips.size());
+      for (int k = 0; k < 300; ++k) {
+        if (pc_get_end_effector_pose(s.p, p, rot) != PC_OK || p[0] != position[0] || rot[4] != rotation[4]) ++mismatches;
+        if (pc_get_tip_deflections(s.p, t.data(), t.size()) != PC_OK || t != tips) ++mismatches;
+      }
+    });
+  for (std::thread& t : readers) t.join();
+  EXPECT_EQ(mismatches.load(), 0);
 }

@@ -8,10 +8,14 @@
  * fixed RK4 step with joint and base torques supplied by the caller.
  *
  * Every function returns a pc_status; on failure pc_last_error() describes the
- * problem and the simulation is left as it was before the call. pc_step does
- * not allocate memory and takes a bounded time (four evaluations of the
- * equations of motion). Units are SI, angles in radians. Not thread-safe for one
- * handle; distinct handles may be used from distinct threads.
+ * problem and the simulation is left exactly as it was before the call. pc_step
+ * does not allocate memory and takes a bounded time (four evaluations of the
+ * equations of motion). Units are SI, angles in radians.
+ *
+ * Threads: the calls that take a const handle (pc_is_captured, pc_get_*,
+ * pc_*_name) only read it and may run concurrently on one handle; a call that
+ * takes a non-const handle (pc_capture, pc_step, pc_reset, pc_destroy) must not
+ * overlap any other call on that handle. Distinct handles are independent.
  */
 #ifndef POSTCAPTURE_POSTCAPTURE_H
 #define POSTCAPTURE_POSTCAPTURE_H
@@ -44,7 +48,7 @@ typedef struct pc_sizes {
 /* Library version, e.g. "0.1.0". */
 const char* pc_version(void);
 
-/* Message of the last failed call on this thread ("" if none). */
+/* Why this thread's most recent call failed, or "" if it succeeded. */
 const char* pc_last_error(void);
 
 pc_status pc_create_from_file(const char* path, pc_sim** out);
