@@ -43,7 +43,27 @@ void bind_scenario(py::module_& m) {
   m.def("parse_scenario", &parse_scenario, py::arg("text"), py::arg("source") = "<string>",
         "Parse and validate scenario TOML text.");
 
+  py::class_<Extremes>(m, "Extremes",
+                       "Peaks and crossings of a run from the continuous solution (every internal integrator step), "
+                       "independent of the output rate. SI units, rad.")
+      .def_readonly("flexible_bodies", &Extremes::flexible_bodies, "Body indices of the flexible bodies.")
+      .def_readonly("peak_root_moment", &Extremes::peak_root_moment, "Per flexible body: max hypot of the bending moments, N m.")
+      .def_readonly("peak_tip_deflection", &Extremes::peak_tip_deflection, "Per flexible body: max hypot of the tip deflections, m.")
+      .def_readonly("attitude_excursion", &Extremes::attitude_excursion, "Max |pitch, roll, yaw - initial|, rad.")
+      .def_readonly("joints", &Extremes::joints, "Body indices of the revolute joints.")
+      .def_readonly("joint_excursion", &Extremes::joint_excursion, "Per joint: max |angle - initial|, rad.")
+      .def_readonly("peak_base_torque", &Extremes::peak_base_torque, "Max |applied base torque| per body axis, N m.")
+      .def_readonly("peak_joint_torque", &Extremes::peak_joint_torque, "Per joint: max |applied torque|, N m.")
+      .def_readonly("elbow", &Extremes::elbow, "Body index of the elbow (-1: none).")
+      .def_readonly("straight_times", &Extremes::straight_times, "Times the elbow passes 0 (straight arm), s.")
+      .def_readonly("folded_times", &Extremes::folded_times, "Times the elbow passes 180 deg (folded arm), s.")
+      .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow)
+      .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow)
+      .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J.")
+      .def_readonly("samples", &Extremes::samples, "Points of the continuous solution observed.");
+
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
+      .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")
       .def_readonly("impact", &RunResult::impact)
       .def_readonly("impact_model", &RunResult::impact_model)
       .def_readonly("control", &RunResult::control)

@@ -11,6 +11,7 @@
 #include <exception>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
@@ -119,7 +120,7 @@ void check_options(const IntegratorOptions& o) {
 
 Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                         const IntegratorOptions& o, const ForceLaw& force,
-                        const std::function<void(double)>& progress) {
+                        const std::function<void(double)>& progress, const StepObserver& observer) {
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   Rk4Workspace ws(model);
   VecX q = q0, v = v0;
@@ -127,17 +128,17 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
   double t = t_out[0];
   tr.q.row(0) = q.transpose();
   tr.v.row(0) = v.transpose();
+  if (observer) observer(t, q, v);
   for (int k = 1; k < t_out.size(); ++k) {
     // Whole steps of o.step, the last one shortened to land on the output time.
     const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
     const double h = (t_out[k] - t) / n;
     for (long i = 0; i < n; ++i) {
       rk4_step(model, ws, t, q, v, h, force);
-      t += h;
+      t = i + 1 == n ? t_out[k] : t + h;
+      if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
+      if (observer) observer(t, q, v);
     }
-    t = t_out[k];
-    for (int i = 0; i < model.nv; ++i)
-      if (!std::isfinite(v[i])) throw IntegrationError(t, "state became non-finite (step too large?)");
     tr.q.row(k) = q.transpose();
     tr.v.row(k) = v.transpose();
     if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
@@ -165,7 +166,7 @@ IntegrationError::IntegrationError(double t, const std::string& reason)
 
 Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                     const IntegratorOptions& o, const ForceLaw& force,
-                    const std::function<void(double)>& progress) {
+                    const std::function<void(double)>& progress, const StepObserver& observer) {
   if (!model.finalized) throw std::logic_error("simulate: model not finalized");
   check_state(model, q0, v0);
   check_options(o);
@@ -182,7 +183,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
        << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
     throw std::invalid_argument(os.str());
   }
-  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress);
+  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress, observer);
 
   Rhs rhs(model, force);
   Cvode cv;
@@ -197,7 +198,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   check_flag(CVodeSetUserData(cv.mem, &rhs), "CVodeSetUserData");
   check_flag(CVodeSetErrHandlerFn(cv.mem, cvode_error, &rhs), "CVodeSetErrHandlerFn");
   check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
-  check_flag(CVodeSetMaxNumSteps(cv.mem, o.max_steps), "CVodeSetMaxNumSteps");
+
   if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
   // Newton iterations with a dense difference-quotient Jacobian for both methods:
   // on these systems they take far fewer right-hand sides than fixed-point
@@ -207,28 +208,54 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
-  VecX q = q0;
+  VecX q = q0, v = v0;
   normalize_configuration(model, q);
   tr.q.row(0) = q.transpose();
   tr.v.row(0) = v0.transpose();
-  for (int k = 1; k < t_out.size(); ++k) {
-    double t = t_out[0];
-    const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_NORMAL);
-    if (flag < 0) {
-      if (rhs.error) {
-        try {
-          std::rethrow_exception(rhs.error);
-        } catch (const std::exception& e) {
-          throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
-        }
-      }
-      throw IntegrationError(t, flag_name(flag) +
-                                    (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
-    }
-    q = y.head(model.nq);
+  // The state at t from CVODE's dense output (t within the last step).
+  N_Vector dense = N_VNew_Serial(n, cv.ctx);
+  const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dense_owner(dense, N_VDestroy);
+  auto state_at = [&](double t) {
+    check_flag(CVodeGetDky(cv.mem, t, 0, dense), "CVodeGetDky");
+    const Eigen::Map<const VecX> yd(N_VGetArrayPointer(dense), n);
+    q = yd.head(model.nq);
     normalize_configuration(model, q);
+    v = yd.tail(model.nv);
+  };
+  // One internal step at a time, so that the observer sees each of them (none
+  // beyond the last output); the outputs come from the dense output, as
+  // CV_NORMAL would give them.
+  check_flag(CVodeSetStopTime(cv.mem, t_out[t_out.size() - 1]), "CVodeSetStopTime");
+  if (observer) observer(t_out[0], q, v);
+  double t = t_out[0];
+  for (int k = 1; k < t_out.size(); ++k) {
+    for (long steps = 0; t < t_out[k]; ++steps) {
+      if (steps >= o.max_steps)
+        throw IntegrationError(t, "more than max_steps = " + std::to_string(o.max_steps) +
+                                      " steps before the next output (a stiff or diverging system?)");
+      const double t_before = t;
+      const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_ONE_STEP);
+      if (flag < 0) {
+        if (rhs.error) {
+          try {
+            std::rethrow_exception(rhs.error);
+          } catch (const std::exception& e) {
+            throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
+          }
+        }
+        throw IntegrationError(t, flag_name(flag) +
+                                      (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
+      }
+      if (observer)
+        for (int j = 1; j <= kObserverPoints; ++j) {
+          const double tj = j == kObserverPoints ? t : t_before + (t - t_before) * j / kObserverPoints;
+          state_at(tj);
+          observer(tj, q, v);
+        }
+    }
+    state_at(t_out[k]);
     tr.q.row(k) = q.transpose();
-    tr.v.row(k) = y.tail(model.nv).transpose();
+    tr.v.row(k) = v.transpose();
     if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
   }
   return tr;

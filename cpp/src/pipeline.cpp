@@ -157,7 +157,17 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     controller.emplace(m, controller_config(s, r.system));
     force = std::ref(*controller);
   }
-  r.trajectory = simulate(m, r.system.q, r.system.v, t_out, io, force);
+  // Peaks and crossings from every point the integrator observes, with the
+  // torques the controller applies there.
+  ExtremesTracker tracker(m);
+  VecX applied = VecX::Zero(m.nv);
+  const VecX none;
+  const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
+    if (controller) (*controller)(t, q, v, applied);
+    tracker.observe(t, q, v, controller ? applied : none);
+  };
+  r.trajectory = simulate(m, r.system.q, r.system.v, t_out, io, force, {}, observe);
+  r.extremes = tracker.result();
   r.history = derive_history(m, r.trajectory);
 
   r.joints = revolute_bodies(m);

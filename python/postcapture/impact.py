@@ -70,6 +70,11 @@ def grapple_velocity(model, q, v, contact):
     return np.asarray(frame_state(model, q, v, contact)["velocity"])
 
 
+def grapple_angular_velocity(model, q, v, contact):
+    """Angular velocity (orbital axes) of frame ``contact``."""
+    return np.asarray(frame_state(model, q, v, contact)["omega"])
+
+
 def end_effector_velocity(tangential, speed, angle, axis=ORBIT_NORMAL):
     """A velocity of magnitude ``speed`` at ``angle`` from the direction of
     ``tangential`` (the grapple point's velocity), turned about ``axis``."""
@@ -78,16 +83,21 @@ def end_effector_velocity(tangential, speed, angle, axis=ORBIT_NORMAL):
     return speed * (math.cos(angle) * t + math.sin(angle) * np.cross(n, t))
 
 
-def drive_end_effector(model, q, contact, velocity, coordinates=None):
-    """Generalized velocity that moves frame ``contact`` at linear ``velocity``,
-    using only the velocity ``coordinates`` given (default: every revolute joint
-    rate; the base and the elastic coordinates at rest), by the minimum-norm
-    least-squares solve. Raises ValueError if those coordinates cannot produce it."""
+def drive_end_effector(model, q, contact, velocity, coordinates=None, angular_velocity=None):
+    """Generalized velocity that moves frame ``contact`` at linear ``velocity`` and,
+    if given, turns it at ``angular_velocity`` (orbital axes), using only the
+    velocity ``coordinates`` given (default: every revolute joint rate; the base
+    and the elastic coordinates at rest), by the minimum-norm least-squares solve.
+    Raises ValueError if those coordinates cannot produce it."""
     if coordinates is None:
         coordinates = [b.idx_v for b in model.bodies if b.joint == JointType.REVOLUTE]
     coordinates = list(coordinates)
     target = np.asarray(velocity, dtype=float)
-    jacobian = np.asarray(frame_jacobian(model, q, contact))[:3, coordinates]
+    rows = 3
+    if angular_velocity is not None:
+        target = np.concatenate([target, np.asarray(angular_velocity, dtype=float)])
+        rows = 6
+    jacobian = np.asarray(frame_jacobian(model, q, contact))[:rows, coordinates]
     rates, *_ = np.linalg.lstsq(jacobian, target, rcond=None)
     residual = np.linalg.norm(jacobian @ rates - target)
     if residual > 1e-9 * max(1.0, np.linalg.norm(target)):
@@ -102,13 +112,16 @@ def pre_impact(chaser_model, chaser_q, chaser_contact, payload_model, payload_q,
                spin_rate, speed=None, angle=0.0, axis=ORBIT_NORMAL, coordinates=None):
     """The two sides of the impact, ready for ``solve_impact``: the payload spins at
     ``spin_rate`` (rad/s) about ``axis`` (see ``spin_velocity``); the chaser's end
-    effector moves with the grapple point if ``speed`` is None (soft impact), else at
-    ``speed`` and ``angle`` to the grapple point's velocity (hard impact), driven by
-    ``coordinates`` (see ``drive_end_effector``). Returns (chaser, payload) ImpactBody."""
+    effector turns with the grapple frame and moves with the grapple point if
+    ``speed`` is None (soft impact: no impulse for a weld or a point contact), else
+    at ``speed`` and ``angle`` to the grapple point's velocity (hard impact), driven
+    by ``coordinates`` (see ``drive_end_effector``). Returns (chaser, payload)
+    ImpactBody."""
     v_payload = spin_velocity(payload_model, payload_q, spin_rate, axis)
     grapple = grapple_velocity(payload_model, payload_q, v_payload, payload_contact)
+    spin = grapple_angular_velocity(payload_model, payload_q, v_payload, payload_contact)
     target = grapple if speed is None else end_effector_velocity(grapple, speed, angle, axis)
-    v_chaser = drive_end_effector(chaser_model, chaser_q, chaser_contact, target, coordinates)
+    v_chaser = drive_end_effector(chaser_model, chaser_q, chaser_contact, target, coordinates, angular_velocity=spin)
     return (ImpactBody(chaser_model, chaser_q, v_chaser, chaser_contact),
             ImpactBody(payload_model, payload_q, v_payload, payload_contact))
 

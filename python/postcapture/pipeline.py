@@ -171,16 +171,6 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
     return Run(scenario, result, data, time.monotonic() - start)
 
 
-def elbow_joint(model) -> str | None:
-    """Name of the elbow: the first revolute flexible body mounted on a flexible
-    body (the arm is straight, hence singular, when its angle is 0 mod pi)."""
-    bodies = model.bodies
-    for b in bodies:
-        if b.joint == _core.JointType.REVOLUTE and b.flexible and b.parent >= 0 and bodies[b.parent].flexible:
-            return b.name
-    return None
-
-
 def zero_crossings(t, x) -> np.ndarray:
     """Times where the samples ``x`` change sign (linear interpolation)."""
     t, x = np.asarray(t), np.asarray(x)
@@ -190,17 +180,17 @@ def zero_crossings(t, x) -> np.ndarray:
 
 def singular_crossings(run_: Run) -> dict:
     """Passages of the arm through a singular configuration: sign changes of
-    sin(elbow angle) (straight arm at 0, folded at 180 deg), and the closest approach."""
-    elbow = elbow_joint(run_.model)
-    if elbow is None:
+    sin(elbow angle) (straight arm at 0, folded at 180 deg), and the closest
+    approach, from the continuous solution (every internal integrator step), so
+    that they do not depend on the output rate. The elbow is the first revolute
+    flexible body on a flexible parent."""
+    e = run_.result.extremes
+    if e.elbow < 0:
         return {"elbow": None, "times_s": [], "kinds": [], "min_abs_sin": None, "t_min_abs_sin": None}
-    t, theta = run_.data["t"], run_.data[f"theta_{elbow}"]
-    s = np.sin(theta)
-    times = zero_crossings(t, s)
-    kinds = ["straight" if np.cos(np.interp(tc, t, theta)) > 0 else "folded" for tc in times]
-    k = int(np.argmin(np.abs(s)))
-    return {"elbow": elbow, "times_s": [float(x) for x in times], "kinds": kinds,
-            "min_abs_sin": float(abs(s[k])), "t_min_abs_sin": float(t[k])}
+    passages = sorted([(t, "straight") for t in e.straight_times] + [(t, "folded") for t in e.folded_times])
+    return {"elbow": run_.model.bodies[e.elbow].name, "times_s": [float(t) for t, _ in passages],
+            "kinds": [k for _, k in passages], "min_abs_sin": float(e.min_abs_sin_elbow),
+            "t_min_abs_sin": float(e.t_min_abs_sin_elbow)}
 
 
 def flexible_bodies(run_: Run) -> list[str]:
@@ -214,14 +204,10 @@ def joint_names(run_: Run) -> list[str]:
 
 
 def control_work(run_: Run) -> float:
-    """Work done by the applied torques, J (trapezoidal rule over the output times):
-    base torque (body axes) times base angular velocity (body axes) plus joint
-    torques times joint rates."""
-    d = run_.data
-    v = np.asarray(run_.result.v)
-    power = sum(d[f"tau_base_{a}"] * v[:, 3 + k] for k, a in enumerate("xyz"))
-    power = power + sum(d[f"tau_{j}"] * d[f"rate_{j}"] for j in joint_names(run_))
-    return float(np.trapezoid(power, d["t"]) if hasattr(np, "trapezoid") else np.trapz(power, d["t"]))
+    """Work done by the applied torques, J: base torque times base angular velocity
+    (body axes) plus joint torques times joint rates, integrated over the
+    continuous solution."""
+    return float(run_.result.extremes.applied_work)
 
 
 def summary(run_: Run) -> dict:
@@ -232,6 +218,8 @@ def summary(run_: Run) -> dict:
     v0 = np.asarray(r.v)[0]
     attitude = {a: np.degrees(d[a]) for a in ("pitch", "roll", "yaw")}
     work = control_work(run_)
+    e = r.extremes
+    names = [b.name for b in run_.model.bodies]
     return {
         "scenario": run_.scenario.name,
         "source": run_.scenario.source,
@@ -250,16 +238,15 @@ def summary(run_: Run) -> dict:
             "condition_number": float(ir.condition_number),
         },
         "initial_base_rate_deg_s": [float(x) for x in np.degrees(v0[3:6])],
-        "peak_root_moment_Nm": {b: float(np.max(np.hypot(d[f"moment_y_{b}"], d[f"moment_z_{b}"])))
-                                for b in flexible_bodies(run_)},
-        "peak_tip_deflection_m": {b: float(np.max(np.hypot(d[f"tip_y_{b}"], d[f"tip_z_{b}"])))
-                                  for b in flexible_bodies(run_)},
+        # Peaks from the continuous solution (RunResult.extremes), not the samples.
+        "peak_root_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_root_moment)},
+        "peak_tip_deflection_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_tip_deflection)},
         "attitude_drift_deg": {a: float(x[-1] - x[0]) for a, x in attitude.items()},
-        "max_attitude_excursion_deg": {a: float(np.max(np.abs(x - x[0]))) for a, x in attitude.items()},
-        "joint_excursion_deg": {j: float(np.max(np.abs(np.degrees(d[f"theta_{j}"] - d[f"theta_{j}"][0]))))
-                                for j in joint_names(run_)},
-        "peak_torque_Nm": {**{f"base_{a}": float(np.max(np.abs(d[f"tau_base_{a}"]))) for a in "xyz"},
-                           **{j: float(np.max(np.abs(d[f"tau_{j}"]))) for j in joint_names(run_)}},
+        "max_attitude_excursion_deg": {a: float(np.degrees(x)) for a, x in zip(("pitch", "roll", "yaw"),
+                                                                                 e.attitude_excursion)},
+        "joint_excursion_deg": {names[j]: float(np.degrees(x)) for j, x in zip(e.joints, e.joint_excursion)},
+        "peak_torque_Nm": {**{f"base_{a}": float(x) for a, x in zip("xyz", e.peak_base_torque)},
+                           **{names[j]: float(x) for j, x in zip(e.joints, e.peak_joint_torque)}},
         "energy_J": {
             "initial": float(d["jacobi"][0]),
             "final": float(d["jacobi"][-1]),

@@ -112,3 +112,26 @@ TEST(Orbit, PitchLibrationFrequency) {
   EXPECT_NEAR(crossings[0] / (0.25 * period), 1.0, 5e-3);
   if (crossings.size() >= 2) EXPECT_NEAR((crossings[1] - crossings[0]) / period, 1.0, 5e-3);
 }
+
+// The observer sees the continuous solution in increasing time from t0 to t_end,
+// several points per output interval, without changing the trajectory.
+TEST(Observer, SeesEveryStepWithoutChangingTheTrajectory) {
+  std::mt19937 rng(14);
+  Model m = test::random_tree(rng);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  const VecX t = VecX::LinSpaced(11, 0.0, 2.0);
+  for (Method method : {Method::Adams, Method::RK4}) {
+    IntegratorOptions o;
+    o.method = method;
+    o.step = 1e-3;
+    std::vector<double> seen;
+    const Trajectory plain = simulate(m, q, v, t, o);
+    const Trajectory observed = simulate(m, q, v, t, o, {}, {}, [&](double ts, const VecX&, const VecX&) { seen.push_back(ts); });
+    EXPECT_EQ((plain.q - observed.q).norm(), 0.0);
+    ASSERT_GT(seen.size(), 5u * t.size());
+    EXPECT_EQ(seen.front(), 0.0);
+    EXPECT_EQ(seen.back(), 2.0);
+    for (size_t k = 1; k < seen.size(); ++k) ASSERT_GT(seen[k], seen[k - 1]);
+  }
+}

@@ -37,11 +37,12 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
     assert col["t"][0] == 0.0 and col["t"][-1] == pytest.approx(3.0)
 
     s = json.loads((run_dir / f"{stem}.json").read_text())
+    # The summary's peaks come from the continuous solution: at least the sampled
+    # peaks (to the dense output's accuracy), and near them at this output rate.
     for link in ("link1", "link2"):
-        assert s["peak_root_moment_Nm"][link] == pytest.approx(
-            np.max(np.hypot(col[f"moment_y_{link}"], col[f"moment_z_{link}"])), rel=1e-12)
-        assert s["peak_tip_deflection_m"][link] == pytest.approx(
-            np.max(np.hypot(col[f"tip_y_{link}"], col[f"tip_z_{link}"])), rel=1e-12)
+        for key, kind in (("peak_root_moment_Nm", "moment"), ("peak_tip_deflection_m", "tip")):
+            sampled = np.max(np.hypot(col[f"{kind}_y_{link}"], col[f"{kind}_z_{link}"]))
+            assert sampled * (1 - 1e-6) <= s[key][link] <= 1.5 * sampled
     assert s["attitude_drift_deg"]["pitch"] == pytest.approx(np.degrees(col["pitch"][-1] - col["pitch"][0]), abs=1e-12)
     # Uncontrolled with 2 % damping: no work done on the system, the energy can only drop.
     assert s["energy_J"]["control_work"] == 0.0
@@ -65,6 +66,23 @@ def test_linear_beams_option_reaches_the_run(tmp_path, run_dir):
     assert np.abs(tips[0] - tips[1]).max() > 1e-6 * np.abs(tips[1]).max()
 
 
+def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
+    """Scenario 3 passes the straight arm at 15 s with a stiff SSRMS mode near
+    100 rad/s: 10 Hz samples miss most of its peaks, the summary must not."""
+    runs = [pipeline.run("scenario3", impact="hard", t_end=30.0, output_rate=rate) for rate in (10.0, 1000.0)]
+    slow, fast = (pipeline.summary(r) for r in runs)
+    for key in ("peak_root_moment_Nm", "peak_tip_deflection_m", "joint_excursion_deg", "max_attitude_excursion_deg"):
+        for name, value in fast[key].items():
+            assert slow[key][name] == pytest.approx(value, rel=5e-3, abs=1e-12), (key, name)
+    s_slow, s_fast = slow["singular_crossings"], fast["singular_crossings"]
+    assert s_slow["kinds"] == s_fast["kinds"] and len(s_fast["kinds"]) >= 1
+    assert s_slow["times_s"] == pytest.approx(s_fast["times_s"], abs=1e-3)
+    # The 10 Hz samples alone miss the peak moment.
+    d = runs[0].data
+    sampled = max(np.max(np.hypot(d[f"moment_y_{b}"], d[f"moment_z_{b}"])) for b in ("link1", "link2"))
+    assert sampled < 0.95 * max(slow["peak_root_moment_Nm"].values())
+
+
 def test_controlled_run_logs_torques(tmp_path):
     assert cli.main(["run", "scenario2", "--control", "on", "--t-end", "2", "--out", str(tmp_path)]) == 0
     stem = "scenario2_hard_flexible_controlled"
@@ -73,8 +91,8 @@ def test_controlled_run_logs_torques(tmp_path):
     s = json.loads((tmp_path / f"{stem}.json").read_text())
     assert s["control"] is True
     for joint in ("link1", "link2", "end_effector"):
-        assert s["peak_torque_Nm"][joint] == pytest.approx(np.abs(col[f"tau_{joint}"]).max(), rel=1e-12)
-        assert s["peak_torque_Nm"][joint] > 0.0
+        sampled = np.abs(col[f"tau_{joint}"]).max()  # the summary's is the continuous solution's
+        assert sampled > 0.0 and sampled * (1 - 1e-6) <= s["peak_torque_Nm"][joint] <= 1.5 * sampled
     assert np.all(col["tau_appendage"] == 0.0)  # the passive hinge
     assert (tmp_path / f"{stem}_torques.png").exists()
 

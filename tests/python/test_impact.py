@@ -52,13 +52,18 @@ def total_momentum(side_c, vc, side_p, vp):
     return np.asarray(lc) + lp, np.asarray(ac) + ap
 
 
-def test_soft_impact_has_no_impulse():
+@pytest.mark.parametrize("contact", [impact.ContactModel.POINT, impact.ContactModel.WELD])
+def test_soft_impact_has_no_impulse(contact):
+    """Matched twist (the end effector moves and turns with the grapple frame): no
+    impulse, no moment, no energy lost, for a point contact and for a weld."""
     c, qc, ee, p, qp, grapple = setup()
     sc, sp = impact.soft_impact(c, qc, ee, p, qp, grapple, impact.rpm(0.5))
-    r = impact.solve_impact(sc, sp, impact.ImpactOptions(contact=impact.ContactModel.POINT))
+    r = impact.solve_impact(sc, sp, impact.ImpactOptions(contact=contact))
     assert np.allclose(r.v_chaser, sc.v, rtol=0, atol=1e-12)
     assert np.allclose(r.v_payload, sp.v, rtol=0, atol=1e-12)
     assert np.linalg.norm(r.impulse_force) < 1e-9
+    assert np.linalg.norm(r.impulse_moment) < 1e-9
+    assert r.kinetic_after == pytest.approx(r.kinetic_before, rel=1e-12)
 
 
 def test_hard_impact_then_capture():

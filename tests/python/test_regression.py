@@ -49,10 +49,7 @@ def numbers(tree, prefix=""):
 
 def run_case(case):
     scenario, impact, control, stiffening = case
-    # Controlled runs are sampled at 100 Hz so that the control work (trapezoidal
-    # rule over the samples) is accurate enough for the energy balance.
-    return pipeline.run(scenario, impact=impact, control=control, t_end=T_END,
-                        output_rate=100.0 if control else None, geometric_stiffening=stiffening)
+    return pipeline.run(scenario, impact=impact, control=control, t_end=T_END, geometric_stiffening=stiffening)
 
 
 def summary_values(run_):

@@ -52,12 +52,19 @@ class IntegrationError : public std::runtime_error {
   double time;
 };
 
+// Sees the continuous solution between outputs: called in increasing time at
+// kObserverPoints points of every internal CVODE step (from its dense output, the
+// step's end included) or at the end of every RK4 step. Peaks, crossings and
+// counts taken from it do not depend on the output rate.
+using StepObserver = std::function<void(double t, const VecX& q, const VecX& v)>;
+constexpr int kObserverPoints = 4;
+
 // Integrates from (t_out[0], q0, v0) and records the state at every t_out
 // (increasing). `force` may be empty (no applied forces). `progress`, if set, is
-// called after each output with the fraction done.
+// called after each output with the fraction done; `observer`, if set, as above.
 Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                     const IntegratorOptions& options, const ForceLaw& force = {},
-                    const std::function<void(double)>& progress = {});
+                    const std::function<void(double)>& progress = {}, const StepObserver& observer = {});
 
 // One classical RK4 step of size dt in place (no allocation after the first call
 // with a given workspace). The quaternion is renormalized after the step.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "postcapture/extremes.hpp"
 #include "postcapture/history.hpp"
 #include "postcapture/impact.hpp"
 #include "postcapture/integrate.hpp"
@@ -43,6 +44,7 @@ struct RunResult {
   CapturedSystem system;                    // combined model and its post-impact state
   Trajectory trajectory;                    // of system.model, t from 0 at capture
   History history;                          // attitude, energies, momenta, tips, root moments
+  Extremes extremes;                        // peaks and crossings of the continuous solution
   std::vector<int> joints;                  // revolute bodies of system.model
   MatX joint_angles, joint_rates;           // N x joints, rad, rad/s
   MatX base_torque;                         // N x 3, applied to the base, body axes, N m
