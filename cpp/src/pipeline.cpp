@@ -117,14 +117,9 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
   return pre;
 }
 
-RunResult run_scenario(const Scenario& s, const RunOptions& o) {
-  if (o.geometric_stiffening) {
-    Scenario changed = s;
-    set_geometric_stiffening(changed, *o.geometric_stiffening);
-    RunOptions rest = o;
-    rest.geometric_stiffening.reset();
-    return run_scenario(changed, rest);
-  }
+namespace {
+
+RunResult run(const Scenario& s, const RunOptions& o) {
   RunResult r;
   r.impact = o.impact.value_or(s.impact);
   r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
@@ -190,6 +185,36 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
     for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = f[m.bodies[r.joints[j]].idx_v];
   }
   return r;
+}
+
+// The message of an error of the run, led by the scenario's name if it lacks it.
+std::string with_source(const Scenario& s, const std::exception& e) {
+  const std::string what = e.what();
+  return what.rfind(s.source, 0) == 0 ? what : s.source + ": " + what;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, const RunOptions& o) {
+  if (o.geometric_stiffening) {
+    Scenario changed = s;
+    set_geometric_stiffening(changed, *o.geometric_stiffening);
+    RunOptions rest = o;
+    rest.geometric_stiffening.reset();
+    return run_scenario(changed, rest);
+  }
+  // Every failure names the scenario; an integration failure keeps its type and time.
+  try {
+    return run(s, o);
+  } catch (const IntegrationError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(with_source(s, e));
+  } catch (const std::domain_error& e) {
+    throw std::domain_error(with_source(s, e));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(with_source(s, e));
+  }
 }
 
 std::vector<std::string> csv_columns(const RunResult& r) {

@@ -1,6 +1,7 @@
 #include "postcapture/scenario.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -31,6 +32,11 @@ constexpr size_t kMaxLine = 4096;        // characters of a line
 constexpr int kMaxDepth = 16;            // nesting of [ and { in a value
 constexpr int kMaxKeyParts = 32;         // dotted parts of a key
 constexpr int kMaxModes = 12;            // per direction (the beam model's limit)
+
+// A number node's value as a double: NaN if there is none (toml++ declines to
+// convert an integer that a double cannot hold exactly, e.g. 2^63 - 1), which the
+// finiteness checks below then reject.
+double as_double(const toml::node& n) { return n.value<double>().value_or(std::nan("")); }
 
 // A value as quoted in a message, shortened if long.
 std::string show(const toml::node& n) {
@@ -105,11 +111,10 @@ class Reader {
 
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
+  // "file:line: key = value: expected ..."; a missing key is placed at its table's line.
   [[noreturn]] void fail(const std::string& key, const toml::node* node, const std::string& expected) const {
     std::ostringstream os;
-    os << *source_;
-    if (node) os << ":" << node->source().begin.line;
-    os << ": " << key_path(key);
+    os << *source_ << ":" << (node ? node->source().begin.line : line()) << ": " << key_path(key);
     if (node) os << " = " << show(*node) << ":";
     else os << " is missing:";
     os << " expected " << expected;
@@ -258,11 +263,11 @@ class Reader {
     for (int i = 0; i < 3; ++i) {
       const toml::node& row = *a->get(i);
       if (row.is_number()) {
-        m(i, i) = *row.value<double>();
+        m(i, i) = as_double(row);
       } else if (const toml::array* r = row.as_array(); r && r->size() == 3) {
         for (int j = 0; j < 3; ++j) {
           if (!r->get(j)->is_number()) fail(key, &n, expected);
-          m(i, j) = *r->get(j)->value<double>();
+          m(i, j) = as_double(*r->get(j));
         }
       } else {
         fail(key, &n, expected);
@@ -293,13 +298,14 @@ class Reader {
   }
   const std::string& path() const { return path_; }
   const std::string& source() const { return *source_; }
-  // "file:line" of the table's header (or of its first key).
-  std::string where() const { return *source_ + ":" + std::to_string(table_->source().begin.line); }
+  // The line of the table's header (1 for the file's top level).
+  unsigned line() const { return std::max(1u, static_cast<unsigned>(table_->source().begin.line)); }
+  std::string where() const { return *source_ + ":" + std::to_string(line()); }
 
  private:
   double to_number(const std::string& key, const toml::node& n, const std::string& expected) const {
     if (!n.is_number()) fail(key, &n, expected);
-    const double x = *n.value<double>();
+    const double x = as_double(n);
     if (!std::isfinite(x) || std::abs(x) > kLargest) fail(key, &n, "a finite number of magnitude at most 1e15");
     return x;
   }
@@ -309,7 +315,7 @@ class Reader {
     Vec3 out;
     for (int i = 0; i < 3; ++i) {
       if (!a->get(i)->is_number()) fail(key, &n, "an array of 3 numbers");
-      out[i] = *a->get(i)->value<double>();
+      out[i] = as_double(*a->get(i));
     }
     if (!out.allFinite() || out.cwiseAbs().maxCoeff() > kLargest)
       fail(key, &n, "an array of 3 finite numbers of magnitude at most 1e15");

@@ -365,3 +365,10 @@ TEST(ScenarioErrors, BuilderErrorsNameTheLine) {
   const size_t colon = e.find(':');
   EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(e[colon + 1]))) << e;
 }
+
+// An integer a double cannot hold exactly is rejected, not read as garbage.
+TEST(ScenarioErrors, IntegersBeyondDoublePrecisionAreRejected) {
+  const std::string e = error_of_edit("mass = 10000.0", "mass = 9223372036854775807");
+  EXPECT_NE(e.find("edited.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("chaser.bodies[0].mass"), std::string::npos) << e;
+}
