@@ -1,6 +1,8 @@
 // postcapture-sim: runs one capture scenario and writes its time histories as CSV
 // (the columns are documented in postcapture/pipeline.hpp).
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +12,12 @@
 #include "postcapture/scenario.hpp"
 
 namespace pc = postcapture;
+
+namespace {
+// Set by Ctrl-C (SIGINT) or SIGTERM; the run polls it and stops with what it reached.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Post-capture dynamics of a spacecraft-manipulator-payload system: runs a scenario file "
@@ -51,11 +59,20 @@ int main(int argc, char** argv) {
     if (control) o.control = *control == "on";
     if (stiffening) o.geometric_stiffening = *stiffening == "on";
     if (integrator) o.method = pc::parse_method(*integrator);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    o.interrupted = [] { return g_stop != 0; };
     const pc::RunResult r = pc::run_scenario(s, o);
+    for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
     if (out == "-")
       pc::write_csv(r, std::cout);
     else
       pc::write_csv(r, out);
+    if (!r.complete) {
+      std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]
+                << " s; the CSV holds the rows reached and says it is incomplete\n";
+      return 130;
+    }
   } catch (const std::exception& e) {
     std::cerr << "postcapture-sim: error: " << e.what() << "\n";
     return 1;

@@ -60,10 +60,16 @@ void bind_scenario(py::module_& m) {
       .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow)
       .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow)
       .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J.")
+      .def_readonly("peak_joint_rate", &Extremes::peak_joint_rate, "Per joint: max |rate|, rad/s.")
+      .def_readonly("peak_deflection_per_length", &Extremes::peak_deflection_per_length,
+                    "Per flexible body: peak tip deflection over length.")
+      .def_readonly("jacobi_rise", &Extremes::jacobi_rise, "Largest rise of the Jacobi integral over its initial value, J.")
       .def_readonly("samples", &Extremes::samples, "Points of the continuous solution observed.");
 
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
       .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")
+      .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
+      .def_readonly("warnings", &RunResult::warnings, "Where the run left the model's validity envelope.")
       .def_readonly("impact", &RunResult::impact)
       .def_readonly("impact_model", &RunResult::impact_model)
       .def_readonly("control", &RunResult::control)
@@ -98,8 +104,16 @@ void bind_scenario(py::module_& m) {
          std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
          std::optional<std::string> integrator, std::optional<double> step,
          std::optional<bool> geometric_stiffening) {
-        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening};
+        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening, {}};
         if (integrator) o.method = parse_method(*integrator);
+        // Ctrl-C: Python's handler only sets a flag while the core runs; polling it here
+        // stops the run with the outputs reached (RunResult.complete is then False).
+        o.interrupted = [] {
+          py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() == 0) return false;
+          PyErr_Clear();
+          return true;
+        };
         py::gil_scoped_release release;
         return run_scenario(s, o);
       },

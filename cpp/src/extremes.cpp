@@ -2,11 +2,12 @@
 
 #include <cmath>
 
+#include "postcapture/energy.hpp"
 #include "postcapture/outputs.hpp"
 
 namespace postcapture {
 
-ExtremesTracker::ExtremesTracker(const Model& model) : model_(model) {
+ExtremesTracker::ExtremesTracker(const Model& model) : model_(model), data_(model) {
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];
     if (b.flexible) e_.flexible_bodies.push_back(static_cast<int>(i));
@@ -18,6 +19,8 @@ ExtremesTracker::ExtremesTracker(const Model& model) : model_(model) {
   e_.peak_tip_deflection = VecX::Zero(e_.peak_root_moment.size());
   e_.joint_excursion = VecX::Zero(static_cast<Eigen::Index>(e_.joints.size()));
   e_.peak_joint_torque = VecX::Zero(e_.joint_excursion.size());
+  e_.peak_joint_rate = VecX::Zero(e_.joint_excursion.size());
+  e_.peak_deflection_per_length = VecX::Zero(e_.peak_root_moment.size());
 }
 
 void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX& applied) {
@@ -32,6 +35,7 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
     const Vec3 m = root_moment(model_, b, q), d = tip_deflection(model_, b, q);
     e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], std::hypot(m.x(), m.y()));
     e_.peak_tip_deflection[k] = std::max(e_.peak_tip_deflection[k], std::hypot(d.x(), d.y()));
+    e_.peak_deflection_per_length[k] = e_.peak_tip_deflection[k] / model_.bodies[b].beam.length;
   }
   // Excursions measured along the unwrapped angle would need the history; the
   // attitude angles here are within (-pi, pi], as in the outputs.
@@ -39,10 +43,17 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
   for (Eigen::Index k = 0; k < e_.joint_excursion.size(); ++k) {
     const Body& b = model_.bodies[e_.joints[static_cast<size_t>(k)]];
     e_.joint_excursion[k] = std::max(e_.joint_excursion[k], std::abs(q[b.idx_q] - angle0_[k]));
+    e_.peak_joint_rate[k] = std::max(e_.peak_joint_rate[k], std::abs(v[b.idx_v]));
     if (applied.size()) e_.peak_joint_torque[k] = std::max(e_.peak_joint_torque[k], std::abs(applied[b.idx_v]));
   }
   if (applied.size() && model_.bodies[0].joint == JointType::Free)
     e_.peak_base_torque = e_.peak_base_torque.cwiseMax(applied.segment<3>(3).cwiseAbs());
+  const double jacobi = energies(model_, data_, q, v).jacobi;
+  if (e_.samples == 0) e_.jacobi_initial = jacobi;
+  if (jacobi - e_.jacobi_initial > e_.jacobi_rise) {
+    e_.jacobi_rise = jacobi - e_.jacobi_initial;
+    e_.t_jacobi_rise = t;
+  }
   const double power = applied.size() ? applied.dot(v) : 0.0;
   if (e_.samples > 0) e_.applied_work += 0.5 * (power + power_prev_) * (t - t_prev_);
   power_prev_ = power;

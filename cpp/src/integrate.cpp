@@ -118,6 +118,11 @@ void check_options(const IntegratorOptions& o) {
   if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
 }
 
+// The outputs of `tr` before row `reached`, marked incomplete (an Interrupted stopped them).
+Trajectory truncated(const Trajectory& tr, int reached) {
+  return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached), false};
+}
+
 Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                         const IntegratorOptions& o, const ForceLaw& force,
                         const std::function<void(double)>& progress, const StepObserver& observer) {
@@ -128,20 +133,26 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
   double t = t_out[0];
   tr.q.row(0) = q.transpose();
   tr.v.row(0) = v.transpose();
-  if (observer) observer(t, q, v);
-  for (int k = 1; k < t_out.size(); ++k) {
-    // Whole steps of o.step, the last one shortened to land on the output time.
-    const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
-    const double h = (t_out[k] - t) / n;
-    for (long i = 0; i < n; ++i) {
-      rk4_step(model, ws, t, q, v, h, force);
-      t = i + 1 == n ? t_out[k] : t + h;
-      if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
-      if (observer) observer(t, q, v);
+  int filled = 1;  // output rows set
+  try {
+    if (observer) observer(t, q, v);
+    for (int k = 1; k < t_out.size(); ++k) {
+      // Whole steps of o.step, the last one shortened to land on the output time.
+      const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
+      const double h = (t_out[k] - t) / n;
+      for (long i = 0; i < n; ++i) {
+        rk4_step(model, ws, t, q, v, h, force);
+        t = i + 1 == n ? t_out[k] : t + h;
+        if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
+        if (observer) observer(t, q, v);
+      }
+      tr.q.row(k) = q.transpose();
+      tr.v.row(k) = v.transpose();
+      filled = k + 1;
+      if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
     }
-    tr.q.row(k) = q.transpose();
-    tr.v.row(k) = v.transpose();
-    if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+  } catch (const Interrupted&) {
+    return truncated(tr, filled);
   }
   return tr;
 }
@@ -226,37 +237,43 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   // beyond the last output); the outputs come from the dense output, as
   // CV_NORMAL would give them.
   check_flag(CVodeSetStopTime(cv.mem, t_out[t_out.size() - 1]), "CVodeSetStopTime");
-  if (observer) observer(t_out[0], q, v);
   double t = t_out[0];
-  for (int k = 1; k < t_out.size(); ++k) {
-    for (long steps = 0; t < t_out[k]; ++steps) {
-      if (steps >= o.max_steps)
-        throw IntegrationError(t, "more than max_steps = " + std::to_string(o.max_steps) +
-                                      " steps before the next output (a stiff or diverging system?)");
-      const double t_before = t;
-      const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_ONE_STEP);
-      if (flag < 0) {
-        if (rhs.error) {
-          try {
-            std::rethrow_exception(rhs.error);
-          } catch (const std::exception& e) {
-            throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
+  int filled = 1;  // output rows set
+  try {
+    if (observer) observer(t_out[0], q, v);
+    for (int k = 1; k < t_out.size(); ++k) {
+      for (long steps = 0; t < t_out[k]; ++steps) {
+        if (steps >= o.max_steps)
+          throw IntegrationError(t, "more than max_steps = " + std::to_string(o.max_steps) +
+                                        " steps before the next output (a stiff or diverging system?)");
+        const double t_before = t;
+        const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_ONE_STEP);
+        if (flag < 0) {
+          if (rhs.error) {
+            try {
+              std::rethrow_exception(rhs.error);
+            } catch (const std::exception& e) {
+              throw IntegrationError(t, std::string("right-hand side raised: ") + e.what());
+            }
           }
+          throw IntegrationError(t, flag_name(flag) +
+                                        (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
         }
-        throw IntegrationError(t, flag_name(flag) +
-                                      (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
+        if (observer)
+          for (int j = 1; j <= kObserverPoints; ++j) {
+            const double tj = j == kObserverPoints ? t : t_before + (t - t_before) * j / kObserverPoints;
+            state_at(tj);
+            observer(tj, q, v);
+          }
       }
-      if (observer)
-        for (int j = 1; j <= kObserverPoints; ++j) {
-          const double tj = j == kObserverPoints ? t : t_before + (t - t_before) * j / kObserverPoints;
-          state_at(tj);
-          observer(tj, q, v);
-        }
+      state_at(t_out[k]);
+      tr.q.row(k) = q.transpose();
+      tr.v.row(k) = v.transpose();
+      filled = k + 1;
+      if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
     }
-    state_at(t_out[k]);
-    tr.q.row(k) = q.transpose();
-    tr.v.row(k) = v.transpose();
-    if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+  } catch (const Interrupted&) {
+    return truncated(tr, filled);
   }
   return tr;
 }

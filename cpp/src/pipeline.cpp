@@ -1,6 +1,9 @@
 #include "postcapture/pipeline.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -119,6 +122,34 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
 
 namespace {
 
+std::string describe(const std::string& what, double value, const std::string& unit_and_why) {
+  std::ostringstream os;
+  os.precision(4);
+  os << what << " " << value << " " << unit_and_why;
+  return os.str();
+}
+
+void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, double kinetic_after,
+                           std::vector<std::string>& warnings) {
+  for (size_t k = 0; k < e.flexible_bodies.size(); ++k) {
+    const double ratio = e.peak_deflection_per_length[static_cast<Eigen::Index>(k)];
+    if (ratio > Envelope::deflection_per_length)
+      warnings.push_back(describe("the tip of '" + m.bodies[e.flexible_bodies[k]].name + "' deflects by", ratio,
+                                  "of its length: beyond the small-deflection beam model"));
+  }
+  for (size_t k = 0; k < e.joints.size(); ++k) {
+    const double rate = e.peak_joint_rate[static_cast<Eigen::Index>(k)];
+    if (rate > Envelope::joint_rate)
+      warnings.push_back(describe("joint '" + m.bodies[e.joints[k]].name + "' turns at up to", rate,
+                                  "rad/s: far beyond a space manipulator's rates (near a singular configuration?)"));
+  }
+  const double scale = std::max({std::abs(e.jacobi_initial), kinetic_after, 1e-12});
+  if (!controlled && e.jacobi_rise > Envelope::energy_rise * scale)
+    warnings.push_back(describe("without inputs the Jacobi integral rises by", e.jacobi_rise,
+                                "J (at t = " + std::to_string(e.t_jacobi_rise) +
+                                    " s): the integrator's tolerances are too loose for this system"));
+}
+
 RunResult run(const Scenario& s, const RunOptions& o) {
   RunResult r;
   r.impact = o.impact.value_or(s.impact);
@@ -138,6 +169,13 @@ RunResult run(const Scenario& s, const RunOptions& o) {
   ImpactOptions impact_options = s.impact_options;
   impact_options.flexible_chaser = r.impact_model == "flexible";
   r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
+  for (const Body& b : s.chaser.bodies)
+    if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
+      r.warnings.push_back(describe("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
+                                    "rad/s before the impact: the arm is near a singular configuration"));
+  if (r.impact_result.condition_number > Envelope::impact_condition)
+    r.warnings.push_back(describe("the impact problem's condition number is", r.impact_result.condition_number,
+                                  ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
   r.system = capture(pre.chaser, pre.payload, r.impact_result);
   const Model& m = r.system.model;
 
@@ -157,12 +195,19 @@ RunResult run(const Scenario& s, const RunOptions& o) {
   ExtremesTracker tracker(m);
   VecX applied = VecX::Zero(m.nv);
   const VecX none;
+  auto next_poll = std::chrono::steady_clock::now();
   const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
     if (controller) (*controller)(t, q, v, applied);
     tracker.observe(t, q, v, controller ? applied : none);
+    if (o.interrupted && std::chrono::steady_clock::now() >= next_poll) {
+      next_poll += std::chrono::milliseconds(100);
+      if (o.interrupted()) throw Interrupted();
+    }
   };
   r.trajectory = simulate(m, r.system.q, r.system.v, t_out, io, force, {}, observe);
+  r.complete = r.trajectory.complete;
   r.extremes = tracker.result();
+  add_envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after, r.warnings);
   r.history = derive_history(m, r.trajectory);
 
   r.joints = revolute_bodies(m);
@@ -266,13 +311,29 @@ void write_csv(const RunResult& r, std::ostream& out) {
     for (Eigen::Index j = 0; j < table.cols(); ++j) out << (j ? "," : "") << table(k, j);
     out << "\n";
   }
+  // A comment line (numpy's loadtxt and pandas' comment='#' skip it).
+  if (!r.complete) out << "# incomplete: interrupted; the rows end at the last output reached\n";
 }
 
+// Written under a temporary name and renamed when complete, so that a file of
+// this name is never half-written (a killed or failed write leaves only the
+// temporary, which is removed on failure).
 void write_csv(const RunResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
-  write_csv(r, out);
-  if (!out) throw std::runtime_error("writing CSV file '" + path + "' failed");
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
+    write_csv(r, out);
+    out.close();
+    if (!out) {
+      std::remove(partial.c_str());
+      throw std::runtime_error("writing CSV file '" + path + "' failed");
+    }
+  }
+  if (std::rename(partial.c_str(), path.c_str()) != 0) {
+    std::remove(partial.c_str());
+    throw std::runtime_error("cannot rename '" + partial + "' to '" + path + "'");
+  }
 }
 
 }  // namespace postcapture

@@ -55,8 +55,13 @@ def _run(args) -> int:
     scenario = pipeline.load(args.scenario)
     control = None if args.control is None else args.control == "on"
     stiffening = None if args.geometric_stiffening is None else args.geometric_stiffening == "on"
-    result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
-                          t_end=args.t_end, geometric_stiffening=stiffening, progress=True)
+    pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
+    interrupted = None
+    try:
+        result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
+                              t_end=args.t_end, geometric_stiffening=stiffening, progress=True)
+    except pipeline.Interrupted as stop:  # keep what was reached, marked incomplete
+        result, interrupted = stop.run, stop
     r = result.result
     stem = f"{scenario.name}_{r.impact}_{r.impact_model}_{'controlled' if r.control else 'uncontrolled'}"
     if result.beams == "linear":
@@ -66,9 +71,15 @@ def _run(args) -> int:
     s = pipeline.summary(result)
     print(json.dumps({"peak_root_moment_Nm": s["peak_root_moment_Nm"],
                       "attitude_drift_deg": s["attitude_drift_deg"],
-                      "singular_crossings_s": s["singular_crossings"]["times_s"]}, indent=1))
+                      "singular_crossings": {"times_s": s["singular_crossings"]["times_s"]}}, indent=1))
     for p in [*paths.values(), *figures]:
         print(p)
+    for w in r.warnings:
+        print(f"postcapture run: warning: {w}", file=sys.stderr)
+    if interrupted is not None:
+        print(f"postcapture run: {interrupted}; the files hold what was reached (summary: complete = false)",
+              file=sys.stderr)
+        return 130
     return 0
 
 
@@ -89,4 +100,7 @@ def main(argv=None) -> int:
     except (ValueError, FileNotFoundError, RuntimeError) as error:
         print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as stop:
+        print(f"postcapture {args.command}: interrupted ({stop})", file=sys.stderr)
+        return 130
 

@@ -119,6 +119,14 @@ def beam_model(model) -> str:
     return "mixed" if len(flags) > 1 else ("stiffened" if flags.pop() else "linear")
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C stopped a run: ``run`` holds what it reached (``run.result.complete`` is False)."""
+
+    def __init__(self, run_: "Run"):
+        super().__init__(f"{run_.label}: interrupted at t = {run_.data['t'][-1]:g} s")
+        self.run = run_
+
+
 class _Ticker:
     """Prints the elapsed time of a C++ run on stderr once a second (the core
     releases the GIL while it integrates)."""
@@ -141,7 +149,8 @@ class _Ticker:
     def __exit__(self, *exc):
         self._stop.set()
         self._thread.join()
-        sys.stderr.write(f"\r  {self.label}: done in {time.monotonic() - self._start:.1f} s\n")
+        how = "interrupted" if exc[0] is not None else "done"
+        sys.stderr.write(f"\r  {self.label}: {how} in {time.monotonic() - self._start:.1f} s\n")
         sys.stderr.flush()
 
 
@@ -160,15 +169,19 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
         return _core.run_scenario(scenario, impact=impact, impact_model=impact_model, control=control,
                                   t_end=t_end, output_rate=output_rate, geometric_stiffening=geometric_stiffening)
 
+    def finish(result):
+        table = np.asarray(result.table)
+        data = {name: table[:, k].copy() for k, name in enumerate(result.columns)}
+        out = Run(scenario, result, data, time.monotonic() - start)
+        if not result.complete:
+            raise Interrupted(out)
+        return out
+
     if progress:
         label = progress if isinstance(progress, str) else f"{scenario.name} {impact or scenario.impact}"
         with _Ticker(label):
-            result = go()
-    else:
-        result = go()
-    table = np.asarray(result.table)
-    data = {name: table[:, k].copy() for k, name in enumerate(result.columns)}
-    return Run(scenario, result, data, time.monotonic() - start)
+            return finish(go())
+    return finish(go())
 
 
 def zero_crossings(t, x) -> np.ndarray:
@@ -227,6 +240,8 @@ def summary(run_: Run) -> dict:
         "impact_model": r.impact_model,
         "control": bool(r.control),
         "beams": run_.beams,
+        "complete": bool(r.complete),
+        "warnings": list(r.warnings),
         "t_end_s": float(d["t"][-1]),
         "samples": int(d["t"].size),
         "elapsed_s": round(run_.elapsed, 3),
@@ -257,13 +272,48 @@ def summary(run_: Run) -> dict:
     }
 
 
+def output_folder(out_dir) -> Path:
+    """``out_dir`` as a folder to write into (created if missing); ValueError if it
+    is empty or names a file."""
+    if str(out_dir).strip() == "":
+        raise ValueError("--out is empty: expected a folder to write into")
+    out = Path(out_dir)
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise ValueError(f"--out {str(out)!r}: {str(parent)!r} is a file, not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def _write_atomically(path: Path, write) -> None:
+    """``write(temporary path)``, then rename it to ``path``: a file of that name
+    is never half-written (a failed or killed write leaves only the temporary)."""
+    partial = path.with_name(path.name + ".partial")
+    try:
+        write(partial)
+        partial.replace(path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
 def save(run_: Run, out_dir, stem: str) -> dict:
     """Write ``<stem>.csv`` (C++ writer), ``<stem>.npz`` (one array per CSV column)
-    and ``<stem>.json`` (``summary``) into ``out_dir``; returns the paths by kind."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    and ``<stem>.json`` (``summary``; its ``complete`` says whether the run reached
+    its end) into ``out_dir``, each under a temporary name renamed when complete,
+    the JSON last. Files of an earlier run are replaced, which is said on stderr.
+    Returns the paths by kind."""
+    out = output_folder(out_dir)
     paths = {"csv": out / f"{stem}.csv", "npz": out / f"{stem}.npz", "json": out / f"{stem}.json"}
-    run_.result.write_csv(str(paths["csv"]))
-    np.savez_compressed(paths["npz"], **run_.data)
-    paths["json"].write_text(json.dumps(summary(run_), indent=2) + "\n")
+    replaced = [str(p) for p in paths.values() if p.exists()]
+    if replaced:
+        sys.stderr.write(f"  replacing the earlier run's {', '.join(replaced)}\n")
+    # The JSON of the earlier run goes first, so no stale summary sits beside new data.
+    paths["json"].unlink(missing_ok=True)
+    run_.result.write_csv(str(paths["csv"]))  # the C++ writer renames when complete
+    def npz(path):
+        with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
+            np.savez_compressed(f, **run_.data)
+
+    _write_atomically(paths["npz"], npz)
+    _write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
     return paths

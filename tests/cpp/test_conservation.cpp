@@ -135,3 +135,26 @@ TEST(Observer, SeesEveryStepWithoutChangingTheTrajectory) {
     for (size_t k = 1; k < seen.size(); ++k) ASSERT_GT(seen[k], seen[k - 1]);
   }
 }
+
+// An Interrupted thrown by the observer stops the integration: the outputs reached
+// come back, marked incomplete, equal to those of the whole run.
+TEST(Observer, InterruptedReturnsTheOutputsReached) {
+  std::mt19937 rng(15);
+  Model m = test::random_tree(rng);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  const VecX t = VecX::LinSpaced(21, 0.0, 2.0);
+  for (Method method : {Method::Adams, Method::RK4}) {
+    IntegratorOptions o;
+    o.method = method;
+    const Trajectory whole = simulate(m, q, v, t, o);
+    const Trajectory part = simulate(m, q, v, t, o, {}, {}, [](double ts, const VecX&, const VecX&) {
+      if (ts > 1.05) throw Interrupted();
+    });
+    EXPECT_TRUE(whole.complete);
+    EXPECT_FALSE(part.complete);
+    ASSERT_EQ(part.t.size(), 11);  // outputs 0, 0.1, ..., 1.0
+    EXPECT_EQ(part.q.rows(), 11);
+    EXPECT_LT((part.q - whole.q.topRows(11)).norm(), 1e-12 * whole.q.norm());
+  }
+}

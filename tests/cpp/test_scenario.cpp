@@ -372,3 +372,32 @@ TEST(ScenarioErrors, IntegersBeyondDoublePrecisionAreRejected) {
   EXPECT_NE(e.find("edited.toml:"), std::string::npos) << e;
   EXPECT_NE(e.find("chaser.bodies[0].mass"), std::string::npos) << e;
 }
+
+// A run leaves the validity envelope: a warning, not a silent success; and an
+// interrupted run returns what it reached, said so in the CSV.
+TEST(RunEnvelope, WarningsAndInterruption) {
+  std::string text = read_text(scenario_path("scenario1"));
+  const std::string stiff = "ei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\nei_y";
+  text.replace(text.find(stiff), stiff.size(), "ei_z = 0.5\nmodes_z = 1\ndamping_ratio = 0.02\nei_y");
+  pc::RunOptions o;
+  o.t_end = 20.0;
+  const pc::RunResult soft = pc::run_scenario(pc::parse_scenario(text, "soft.toml"), o);
+  bool deflection_warning = false;
+  for (const std::string& w : soft.warnings) deflection_warning |= w.find("small-deflection") != std::string::npos;
+  EXPECT_TRUE(deflection_warning) << "tip/length " << soft.extremes.peak_deflection_per_length.transpose();
+
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  const pc::RunResult normal = pc::run_scenario(s, o);
+  EXPECT_TRUE(normal.warnings.empty()) << normal.warnings.front();
+  int polls = 0;
+  o.interrupted = [&] { return ++polls > 1; };
+  o.t_end = 5000.0;
+  const pc::RunResult stopped = pc::run_scenario(s, o);
+  EXPECT_FALSE(stopped.complete);
+  const double reached = stopped.trajectory.t[stopped.trajectory.t.size() - 1];
+  EXPECT_LT(reached, 5000.0);
+  EXPECT_EQ(stopped.history.jacobi.size(), stopped.trajectory.t.size());
+  std::ostringstream csv;
+  pc::write_csv(stopped, csv);
+  EXPECT_NE(csv.str().find("# incomplete"), std::string::npos);
+}

@@ -3,8 +3,10 @@ writes the whole report, bad arguments fail clearly."""
 
 import json
 import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -162,3 +164,30 @@ def test_malformed_scenario_file_names_the_key(tmp_path):
     assert p.returncode != 0
     assert "mass" in p.stderr and "error" in p.stderr
     assert not list(Path(tmp_path).glob("*.csv"))
+
+
+def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
+    """SIGINT during the C++ run: it stops within a second or so, the files hold the
+    rows reached and say so (summary complete = false), exit status 130."""
+    proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "40000",
+                             "--out", str(tmp_path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(2.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-1000:]
+    stem = tmp_path / "scenario1_hard_flexible_uncontrolled"
+    s = json.loads(stem.with_suffix(".json").read_text())
+    assert s["complete"] is False and 0.0 < s["t_end_s"] < 40000.0
+    assert "# incomplete" in stem.with_suffix(".csv").read_text()[-200:]
+    assert np.load(stem.with_suffix(".npz"))["t"][-1] == pytest.approx(s["t_end_s"])
+    assert not list(tmp_path.glob("*.partial"))
+
+
+@pytest.mark.parametrize("out, message", [("", "empty"), ("FILE/sub", "is a file")])
+def test_bad_output_folder_fails_before_the_run(tmp_path, out, message):
+    (tmp_path / "FILE").write_text("not a folder")
+    target = out.replace("FILE", str(tmp_path / "FILE")) if out else out
+    r = subprocess.run([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "1", "--out", target],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "postcapture/data.hpp"
 #include "postcapture/model.hpp"
 
 namespace postcapture {
@@ -25,6 +26,12 @@ struct Extremes {
   std::vector<double> straight_times, folded_times;
   double min_abs_sin_elbow = 1.0, t_min_abs_sin_elbow = 0.0;
   double applied_work = 0.0;         // J: integral of applied . v (trapezoidal over the observed points)
+  // The validity envelope: the largest joint rate (rad/s) and tip deflection per
+  // length of each flexible body, and the largest rise of the Jacobi integral over
+  // its initial value (J) with its time.
+  VecX peak_joint_rate;
+  VecX peak_deflection_per_length;
+  double jacobi_initial = 0.0, jacobi_rise = 0.0, t_jacobi_rise = 0.0;
   long samples = 0;                  // points observed
 };
 
@@ -38,6 +45,7 @@ class ExtremesTracker {
 
  private:
   const Model& model_;
+  Data data_;
   Extremes e_;
   Vec3 attitude0_ = Vec3::Zero();
   VecX angle0_;

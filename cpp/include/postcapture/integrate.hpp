@@ -43,6 +43,7 @@ struct IntegratorOptions {
 struct Trajectory {
   VecX t;                      // output times
   MatX q, v;                   // rows: times
+  bool complete = true;        // false: stopped by an Interrupted, rows up to the last output reached
 };
 
 // Failure with the time reached and the integrator's reason.
@@ -50,6 +51,13 @@ class IntegrationError : public std::runtime_error {
  public:
   IntegrationError(double t, const std::string& reason);
   double time;
+};
+
+// Thrown by a progress callback or an observer to stop an integration early
+// (e.g. on Ctrl-C): simulate then returns the outputs reached, complete = false.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
 };
 
 // Sees the continuous solution between outputs: called in increasing time at

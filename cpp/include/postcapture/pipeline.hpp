@@ -2,6 +2,7 @@
 // system -> post-capture simulation -> time histories, and their CSV form.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -25,6 +26,18 @@ struct RunOptions {
   std::optional<Method> method;
   std::optional<double> step;               // RK4 step, s
   std::optional<bool> geometric_stiffening; // every beam of both systems (false: the paper's linear beams)
+  // Polled about ten times a second during the simulation; true stops it and the
+  // result holds the outputs reached (complete = false).
+  std::function<bool()> interrupted;
+};
+
+// Where a run leaves the model's validity envelope (a warning), and above which
+// the impact problem is reported as ill-conditioned.
+struct Envelope {
+  static constexpr double deflection_per_length = 0.1;  // small-deflection beams: tip/length
+  static constexpr double joint_rate = 1.0;             // rad/s: far beyond a space manipulator's
+  static constexpr double energy_rise = 1e-5;           // relative to the energy scale, uncontrolled runs
+  static constexpr double impact_condition = 1e8;
 };
 
 // The two systems just before contact, with the velocities the scenario asks for:
@@ -49,6 +62,8 @@ struct RunResult {
   MatX joint_angles, joint_rates;           // N x joints, rad, rad/s
   MatX base_torque;                         // N x 3, applied to the base, body axes, N m
   MatX joint_torque;                        // N x joints, N m (zero on passive joints)
+  bool complete = true;                     // false: interrupted, the histories end at the last output reached
+  std::vector<std::string> warnings;        // where the run left the model's validity envelope
 };
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
