@@ -118,6 +118,16 @@ void check_options(const IntegratorOptions& o) {
   if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
 }
 
+// Sets output row k of `tr` (rows before `filled` are set), then reports progress,
+// which may throw an Interrupted.
+void record(Trajectory& tr, int k, const VecX& q, const VecX& v, int& filled,
+            const std::function<void(double)>& progress) {
+  tr.q.row(k) = q.transpose();
+  tr.v.row(k) = v.transpose();
+  filled = k + 1;
+  if (progress) progress(static_cast<double>(k) / (tr.t.size() - 1));
+}
+
 // The outputs of `tr` before row `reached`, marked incomplete (an Interrupted stopped them).
 Trajectory truncated(const Trajectory& tr, int reached) {
   return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached), false};
@@ -146,10 +156,7 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
         if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
         if (observer) observer(t, q, v);
       }
-      tr.q.row(k) = q.transpose();
-      tr.v.row(k) = v.transpose();
-      filled = k + 1;
-      if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+      record(tr, k, q, v, filled, progress);
     }
   } catch (const Interrupted&) {
     return truncated(tr, filled);
@@ -267,10 +274,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
           }
       }
       state_at(t_out[k]);
-      tr.q.row(k) = q.transpose();
-      tr.v.row(k) = v.transpose();
-      filled = k + 1;
-      if (progress) progress(static_cast<double>(k) / (t_out.size() - 1));
+      record(tr, k, q, v, filled, progress);
     }
   } catch (const Interrupted&) {
     return truncated(tr, filled);

@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import _core  # noqa: E402
+from .files import write_atomically  # noqa: E402
 
 _STATIONS = 9  # points per beam
 
@@ -98,7 +99,7 @@ def snapshot_figure(model, t, q_rows, path, title: str = "", count: int = 6) -> 
     ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    write_atomically(path, lambda p: fig.savefig(p, dpi=110))
     plt.close(fig)
     return path
 
@@ -133,6 +134,6 @@ def animate(model, t, q_rows, path, title: str = "", max_frames: int = 120, fps:
 
     anim = FuncAnimation(fig, update, frames=len(frames), blit=True)
     path = Path(path)
-    anim.save(path, writer=PillowWriter(fps=fps))
+    write_atomically(path, lambda p: anim.save(p, writer=PillowWriter(fps=fps)))
     plt.close(fig)
     return path

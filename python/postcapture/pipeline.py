@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
+from .files import write_atomically
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 
@@ -285,17 +286,6 @@ def output_folder(out_dir) -> Path:
     return out
 
 
-def _write_atomically(path: Path, write) -> None:
-    """``write(temporary path)``, then rename it to ``path``: a file of that name
-    is never half-written (a failed or killed write leaves only the temporary)."""
-    partial = path.with_name(path.name + ".partial")
-    try:
-        write(partial)
-        partial.replace(path)
-    finally:
-        partial.unlink(missing_ok=True)
-
-
 def save(run_: Run, out_dir, stem: str) -> dict:
     """Write ``<stem>.csv`` (C++ writer), ``<stem>.npz`` (one array per CSV column)
     and ``<stem>.json`` (``summary``; its ``complete`` says whether the run reached
@@ -314,6 +304,6 @@ def save(run_: Run, out_dir, stem: str) -> dict:
         with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
             np.savez_compressed(f, **run_.data)
 
-    _write_atomically(paths["npz"], npz)
-    _write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
+    write_atomically(paths["npz"], npz)
+    write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
     return paths

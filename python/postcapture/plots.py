@@ -17,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .files import write_atomically  # noqa: E402
+
 DEG = 180.0 / math.pi
 HARD = {"color": "k", "linestyle": "-", "linewidth": 1.2}
 SOFT = {"color": "tab:blue", "linestyle": "--", "linewidth": 1.2}
@@ -73,7 +75,7 @@ def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path
         fig.suptitle(title, x=0.02, ha="left", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.4 / height))
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    write_atomically(path, lambda p: fig.savefig(p, dpi=110))
     plt.close(fig)
     return path
 

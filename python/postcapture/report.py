@@ -20,6 +20,7 @@ import numpy as np
 
 from . import _core, animation, pipeline, plots
 from .document import Document
+from .files import write_atomically
 from .plots import DEG, HARD, SOFT, Case, Panel
 
 MODES = (1, 2, 3, 4)
@@ -729,8 +730,8 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path
         doc.paragraph("Animation skipped: the pillow package (needed by matplotlib's GIF writer) is not installed.")
 
     md = out / "report.md"
-    md.write_text(doc.markdown())
-    md.with_suffix(".html").write_text(doc.html())
+    write_atomically(md, lambda p: p.write_text(doc.markdown()))
+    write_atomically(md.with_suffix(".html"), lambda p: p.write_text(doc.html()))
     return md
 
 

@@ -114,13 +114,15 @@ TEST(Orbit, PitchLibrationFrequency) {
 }
 
 // The observer sees the continuous solution in increasing time from t0 to t_end,
-// several points per output interval, without changing the trajectory.
-TEST(Observer, SeesEveryStepWithoutChangingTheTrajectory) {
+// several points per output interval, without changing the trajectory; an
+// Interrupted it throws stops the integration, and the outputs reached come back,
+// marked incomplete, equal to those of the whole run.
+TEST(Observer, SeesEveryStepAndCanStopTheRun) {
   std::mt19937 rng(14);
   Model m = test::random_tree(rng);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
-  const VecX t = VecX::LinSpaced(11, 0.0, 2.0);
+  const VecX t = VecX::LinSpaced(21, 0.0, 2.0);
   for (Method method : {Method::Adams, Method::RK4}) {
     IntegratorOptions o;
     o.method = method;
@@ -133,28 +135,14 @@ TEST(Observer, SeesEveryStepWithoutChangingTheTrajectory) {
     EXPECT_EQ(seen.front(), 0.0);
     EXPECT_EQ(seen.back(), 2.0);
     for (size_t k = 1; k < seen.size(); ++k) ASSERT_GT(seen[k], seen[k - 1]);
-  }
-}
 
-// An Interrupted thrown by the observer stops the integration: the outputs reached
-// come back, marked incomplete, equal to those of the whole run.
-TEST(Observer, InterruptedReturnsTheOutputsReached) {
-  std::mt19937 rng(15);
-  Model m = test::random_tree(rng);
-  VecX q, v;
-  test::random_state(m, rng, q, v, 0.2);
-  const VecX t = VecX::LinSpaced(21, 0.0, 2.0);
-  for (Method method : {Method::Adams, Method::RK4}) {
-    IntegratorOptions o;
-    o.method = method;
-    const Trajectory whole = simulate(m, q, v, t, o);
     const Trajectory part = simulate(m, q, v, t, o, {}, {}, [](double ts, const VecX&, const VecX&) {
       if (ts > 1.05) throw Interrupted();
     });
-    EXPECT_TRUE(whole.complete);
+    EXPECT_TRUE(plain.complete);
     EXPECT_FALSE(part.complete);
     ASSERT_EQ(part.t.size(), 11);  // outputs 0, 0.1, ..., 1.0
     EXPECT_EQ(part.q.rows(), 11);
-    EXPECT_LT((part.q - whole.q.topRows(11)).norm(), 1e-12 * whole.q.norm());
+    EXPECT_LT((part.q - plain.q.topRows(11)).norm(), 1e-12 * plain.q.norm());
   }
 }

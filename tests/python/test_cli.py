@@ -180,7 +180,7 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     assert s["complete"] is False and 0.0 < s["t_end_s"] < 40000.0
     assert "# incomplete" in stem.with_suffix(".csv").read_text()[-200:]
     assert np.load(stem.with_suffix(".npz"))["t"][-1] == pytest.approx(s["t_end_s"])
-    assert not list(tmp_path.glob("*.partial"))
+    assert not list(tmp_path.glob("*.partial*"))
 
 
 @pytest.mark.parametrize("out, message", [("", "empty"), ("FILE/sub", "is a file")])
