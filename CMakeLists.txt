@@ -41,6 +41,15 @@ target_link_libraries(bench_capi PRIVATE postcapture_core)
 target_compile_definitions(bench_capi PRIVATE
   POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
 
+# libFuzzer harness of the scenario reader (clang; make libfuzz sets the sanitizer flags).
+option(POSTCAPTURE_LIBFUZZER "Build the libFuzzer harness of the scenario reader" OFF)
+if(POSTCAPTURE_LIBFUZZER)
+  add_executable(scenario_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/scenario_fuzzer.cpp)
+  target_link_libraries(scenario_fuzzer PRIVATE postcapture_core)
+  target_compile_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
+
 if(POSTCAPTURE_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)

@@ -6,7 +6,7 @@ BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
 PY_PACKAGES := numpy matplotlib pytest pin exudyn scikit-build-core pybind11 cmake ninja
 
-.PHONY: deps build test demo bench sanitize fuzz clean
+.PHONY: deps build test demo bench sanitize fuzz libfuzz clean
 
 deps: build/.deps
 build/.deps:
@@ -51,6 +51,21 @@ sanitize: deps
 FUZZ_CASES ?= 30000
 fuzz: build
 	cd tests/python && for seed in 1 2 3; do $(PYTHON) scenario_fuzz.py --seed $$seed --count $(FUZZ_CASES) 2>/dev/null; done
+
+# Coverage-guided fuzzing of the scenario reader with libFuzzer (clang-14 from
+# Debian), seeded with the shipped scenarios; LIBFUZZ_SECONDS of fuzzing.
+LIBFUZZ_SECONDS ?= 120
+LIBFUZZ_FLAGS := -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+libfuzz: deps
+	@command -v clang++-14 >/dev/null && dpkg -s libomp-14-dev >/dev/null 2>&1 || { SUDO=$$(command -v sudo >/dev/null && [ "$$(id -u)" != 0 ] && echo sudo); \
+	  $$SUDO apt-get install -y -qq clang-14 libclang-rt-14-dev libomp-14-dev; }
+	cmake -S . -B build/libfuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_C_COMPILER=clang-14 -DPOSTCAPTURE_TESTS=OFF -DPOSTCAPTURE_LIBFUZZER=ON \
+	  -DCMAKE_CXX_FLAGS="$(LIBFUZZ_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null
+	cmake --build build/libfuzz -j2 --target scenario_fuzzer
+	mkdir -p build/libfuzz/corpus && cp python/postcapture/scenarios/*.toml build/libfuzz/corpus/
+	build/libfuzz/scenario_fuzzer -max_total_time=$(LIBFUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	  -artifact_prefix=build/libfuzz/ build/libfuzz/corpus
 
 bench: build
 	$(PYTHON) bench/bench_dynamics.py

@@ -224,6 +224,7 @@ void discretize(const Body& body, BeamDiscretization& d) {
   if (b.geometric_stiffening) {
     auto flatten = [&](int count, MatX& out) {
       out.resize(nk, count * count);
+      if (count == 0) return;  // no rows to address in an empty matrix
       for (int k = 0; k < nk; ++k)
         out.row(k) = slope_products(b, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
     };
