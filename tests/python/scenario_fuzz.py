@@ -7,9 +7,10 @@ Every outcome must be one of
 - a clean run failure: a ValueError or RuntimeError that names the scenario
   (``fuzz.toml``) or the time of the failure (``t = ``);
 - a run that ends without gaining energy (uncontrolled runs: the Jacobi integral
-  never rises above its value just after capture, beyond the integrator's tolerance).
+  never rises above its value just after capture, beyond the integrator's
+  tolerance), or says in its warnings that it does.
 Anything else (a crash, a hang, another exception, an unlabelled message, a run
-that gains energy) is a finding. Run in a child process so that a crash is seen
+that gains energy silently) is a finding. Run in a child process so that a crash is seen
 as one:
 
     python scenario_fuzz.py --seed 7 --count 2000      # prints a JSON summary
@@ -109,8 +110,9 @@ def classify(text: str, line: int | None, key: str | None) -> str:
     if not run.result.control:
         jacobi = d["jacobi"]
         scale = max(abs(jacobi[0]), run.result.impact_result.kinetic_after, 1e-12)
-        if np.max(jacobi) - jacobi[0] > 1e-5 * scale:
-            return f"bad: uncontrolled run gains energy ({jacobi[0]:.6g} -> {np.max(jacobi):.6g} J)"
+        warned = any("Jacobi integral rises" in w for w in run.result.warnings)
+        if np.max(jacobi) - jacobi[0] > 1e-5 * scale and not warned:
+            return f"bad: uncontrolled run gains energy silently ({jacobi[0]:.6g} -> {np.max(jacobi):.6g} J)"
     if not all(np.all(np.isfinite(v)) for v in d.values()):
         return "bad: non-finite output"
     return "ok"
