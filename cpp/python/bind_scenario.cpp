@@ -49,6 +49,8 @@ void bind_scenario(py::module_& m) {
       .def_readonly("flexible_bodies", &Extremes::flexible_bodies, "Body indices of the flexible bodies.")
       .def_readonly("peak_root_moment", &Extremes::peak_root_moment, "Per flexible body: max hypot of the bending moments, N m.")
       .def_readonly("peak_tip_deflection", &Extremes::peak_tip_deflection, "Per flexible body: max hypot of the tip deflections, m.")
+      .def_readonly("root_moment_envelope", &Extremes::root_moment_envelope,
+                    "Rows: output times; columns: flexible bodies; the max bending moment since the previous output, N m.")
       .def_readonly("attitude_excursion", &Extremes::attitude_excursion, "Max |pitch, roll, yaw - initial|, rad.")
       .def_readonly("joints", &Extremes::joints, "Body indices of the revolute joints.")
       .def_readonly("joint_excursion", &Extremes::joint_excursion, "Per joint: max |angle - initial|, rad.")

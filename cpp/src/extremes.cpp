@@ -7,7 +7,7 @@
 
 namespace postcapture {
 
-ExtremesTracker::ExtremesTracker(const Model& model) : model_(model), data_(model) {
+ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out) : model_(model), t_out_(t_out), data_(model) {
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];
     if (b.flexible) e_.flexible_bodies.push_back(static_cast<int>(i));
@@ -21,6 +21,7 @@ ExtremesTracker::ExtremesTracker(const Model& model) : model_(model), data_(mode
   e_.peak_joint_torque = VecX::Zero(e_.joint_excursion.size());
   e_.peak_joint_rate = VecX::Zero(e_.joint_excursion.size());
   e_.peak_deflection_per_length = VecX::Zero(e_.peak_root_moment.size());
+  e_.root_moment_envelope = MatX::Zero(t_out.size(), e_.peak_root_moment.size());
 }
 
 void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX& applied) {
@@ -30,10 +31,14 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
     angle0_.resize(e_.joint_excursion.size());
     for (Eigen::Index k = 0; k < angle0_.size(); ++k) angle0_[k] = q[model_.bodies[e_.joints[k]].idx_q];
   }
+  while (row_ + 1 < t_out_.size() && t > t_out_[row_]) ++row_;
   for (Eigen::Index k = 0; k < e_.peak_root_moment.size(); ++k) {
     const int b = e_.flexible_bodies[static_cast<size_t>(k)];
     const Vec3 m = root_moment(model_, b, q), d = tip_deflection(model_, b, q);
-    e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], std::hypot(m.x(), m.y()));
+    const double moment = std::hypot(m.x(), m.y());
+    e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], moment);
+    if (row_ < e_.root_moment_envelope.rows())
+      e_.root_moment_envelope(row_, k) = std::max(e_.root_moment_envelope(row_, k), moment);
     e_.peak_tip_deflection[k] = std::max(e_.peak_tip_deflection[k], std::hypot(d.x(), d.y()));
     e_.peak_deflection_per_length[k] = e_.peak_tip_deflection[k] / model_.bodies[b].beam.length;
   }

@@ -192,7 +192,7 @@ RunResult run(const Scenario& s, const RunOptions& o) {
   }
   // Peaks and crossings from every point the integrator observes, with the
   // torques the controller applies there.
-  ExtremesTracker tracker(m);
+  ExtremesTracker tracker(m, t_out);
   VecX applied = VecX::Zero(m.nv);
   const VecX none;
   auto next_poll = std::chrono::steady_clock::now();

@@ -424,17 +424,18 @@ def initial_joint_rate(run_) -> float:
 
 
 def peak_moment_away_from_singular(run_, margin=None):
-    """Peak root bending moment over the output times more than ``margin`` s from
-    any passage of the elbow through 0 or 180 deg (None if no such time)."""
+    """Peak root bending moment of the continuous solution over the output
+    intervals (t_k-1, t_k] lying wholly more than ``margin`` s from any passage of
+    the elbow through 0 or 180 deg (None if there is none)."""
     margin = SINGULAR_MARGIN if margin is None else margin
     t = run_.data["t"]
+    start = np.concatenate([[t[0]], t[:-1]])
     calm = np.ones(t.size, dtype=bool)
     for tc in pipeline.singular_crossings(run_)["times_s"]:
-        calm &= np.abs(t - tc) > margin
+        calm &= (start > tc + margin) | (t < tc - margin)
     if not calm.any():
         return None
-    return max(float(np.max(np.hypot(run_.data[f"moment_y_{b}"], run_.data[f"moment_z_{b}"])[calm]))
-               for b in pipeline.flexible_bodies(run_))
+    return float(np.max(np.asarray(run_.result.extremes.root_moment_envelope)[calm]))
 
 
 def oscillation_note(run_) -> str:

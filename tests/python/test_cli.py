@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postcapture import cli, pipeline
+from postcapture import cli, pipeline, report
 
 
 def read_csv(path):
@@ -76,6 +76,10 @@ def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
     for key in ("peak_root_moment_Nm", "peak_tip_deflection_m", "joint_excursion_deg", "max_attitude_excursion_deg"):
         for name, value in fast[key].items():
             assert slow[key][name] == pytest.approx(value, rel=5e-3, abs=1e-12), (key, name)
+    # The report's peak moment away from the straight-arm passages (output intervals
+    # wholly 2 s from them) takes the continuous solution's maximum in each interval.
+    away = [report.peak_moment_away_from_singular(r) for r in runs]
+    assert away[0] == pytest.approx(away[1], rel=5e-3) and away[1] > 0.0
     s_slow, s_fast = slow["singular_crossings"], fast["singular_crossings"]
     assert s_slow["kinds"] == s_fast["kinds"] and len(s_fast["kinds"]) >= 1
     assert s_slow["times_s"] == pytest.approx(s_fast["times_s"], abs=1e-3)

@@ -13,6 +13,9 @@ namespace postcapture {
 struct Extremes {
   std::vector<int> flexible_bodies;  // body indices, in model order
   VecX peak_root_moment;             // per flexible body: max of hypot(bending toward y, toward z), N m
+  // Row k, column b: that maximum over (t_out[k-1], t_out[k]] (row 0: at t_out[0]),
+  // so that a peak over any window of outputs comes from the continuous solution.
+  MatX root_moment_envelope;
   VecX peak_tip_deflection;          // per flexible body: max of hypot(tip y, tip z), m
   Vec3 attitude_excursion = Vec3::Zero();  // max |pitch, roll, yaw - their initial values|, rad
   std::vector<int> joints;           // revolute bodies, in model order
@@ -39,12 +42,15 @@ struct Extremes {
 // acting at that state (empty: none).
 class ExtremesTracker {
  public:
-  explicit ExtremesTracker(const Model& model);
+  // t_out: the output times whose intervals root_moment_envelope bins by.
+  ExtremesTracker(const Model& model, const VecX& t_out);
   void observe(double t, const VecX& q, const VecX& v, const VecX& applied);
   const Extremes& result() const { return e_; }
 
  private:
   const Model& model_;
+  const VecX t_out_;
+  Eigen::Index row_ = 0;  // the envelope row of the latest observed time
   Data data_;
   Extremes e_;
   Vec3 attitude0_ = Vec3::Zero();
