@@ -62,12 +62,9 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };
-    const pc::RunResult r = pc::run_scenario(s, o);
+    // Rows are streamed to the CSV as they are computed: memory does not grow with t_end.
+    const pc::RunResult r = out == "-" ? pc::run_scenario_to_csv(s, o, std::cout) : pc::run_scenario_to_csv(s, o, out);
     for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
-    if (out == "-")
-      pc::write_csv(r, std::cout);
-    else
-      pc::write_csv(r, out);
     if (!r.complete) {
       std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]
                 << " s; the CSV holds the rows reached and says it is incomplete\n";

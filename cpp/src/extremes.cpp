@@ -31,7 +31,7 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
     angle0_.resize(e_.joint_excursion.size());
     for (Eigen::Index k = 0; k < angle0_.size(); ++k) angle0_[k] = q[model_.bodies[e_.joints[k]].idx_q];
   }
-  while (row_ + 1 < t_out_.size() && t > t_out_[row_]) ++row_;
+  while (row_ + 1 < t_out_.size() && t > t_out_[row_]) ++row_;  // t_out_ empty: no envelope
   for (Eigen::Index k = 0; k < e_.peak_root_moment.size(); ++k) {
     const int b = e_.flexible_bodies[static_cast<size_t>(k)];
     const Vec3 m = root_moment(model_, b, q), d = tip_deflection(model_, b, q);

@@ -166,14 +166,16 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
 
 }  // namespace
 
-std::string sampling_problem(double t_end, double output_rate, double rk4_step) {
+std::string sampling_problem(double t_end, double output_rate, double rk4_step, bool streamed) {
   using L = IntegratorLimits;
   std::ostringstream os;
   if (!(t_end > 0.0 && t_end <= L::t_end_max)) os << "t_end = " << t_end << " s: expected (0, " << L::t_end_max << "] s";
   else if (!(output_rate > 0.0 && std::isfinite(output_rate))) os << "output rate = " << output_rate << " Hz: expected a positive rate";
-  else if (t_end * output_rate > L::rows_max)
-    os << "t_end x output rate = " << t_end * output_rate << " output rows: expected at most " << L::rows_max
-       << " (every row is held in memory; lower the output rate or t_end)";
+  else if (t_end * output_rate > (streamed ? L::streamed_rows_max : L::rows_max))
+    os << "t_end x output rate = " << t_end * output_rate << " output rows: expected at most "
+       << (streamed ? L::streamed_rows_max : L::rows_max)
+       << (streamed ? "" : " held in memory (postcapture-sim streams up to 1e9 to its CSV)")
+       << "; lower the output rate or t_end";
   else if (rk4_step > 0.0 && t_end / rk4_step > L::rk4_steps_max)
     os << "t_end / step = " << t_end / rk4_step << " RK4 steps: expected at most " << L::rk4_steps_max;
   return os.str();

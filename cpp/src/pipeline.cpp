@@ -150,66 +150,10 @@ void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, d
                                     " s): the integrator's tolerances are too loose for this system"));
 }
 
-RunResult run(const Scenario& s, const RunOptions& o) {
-  RunResult r;
-  r.impact = o.impact.value_or(s.impact);
-  r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
-  if (r.impact_model != "flexible" && r.impact_model != "rigid")
-    throw std::invalid_argument("impact model = \"" + r.impact_model + "\": expected \"flexible\" or \"rigid\"");
-  r.control = o.control.value_or(s.control.enabled);
-  const double t_end = o.t_end.value_or(s.t_end);
-  const double rate = o.output_rate.value_or(s.output_rate);
-  IntegratorOptions io = s.integrator;
-  if (o.method) io.method = *o.method;
-  if (o.step) io.step = *o.step;
-  if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0); !why.empty())
-    throw std::invalid_argument(s.source + ": " + why);
-
-  const PreImpact pre = pre_impact_state(s, r.impact);
-  ImpactOptions impact_options = s.impact_options;
-  impact_options.flexible_chaser = r.impact_model == "flexible";
-  r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
-  for (const Body& b : s.chaser.bodies)
-    if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
-      r.warnings.push_back(describe("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
-                                    "rad/s before the impact: the arm is near a singular configuration"));
-  if (r.impact_result.condition_number > Envelope::impact_condition)
-    r.warnings.push_back(describe("the impact problem's condition number is", r.impact_result.condition_number,
-                                  ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
-  r.system = capture(pre.chaser, pre.payload, r.impact_result);
-  const Model& m = r.system.model;
-
-  // Output times 0, 1/rate, ..., with t_end as the last one.
-  const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
-  VecX t_out(n + 1);
-  for (long k = 0; k <= n; ++k) t_out[k] = std::min(t_end, static_cast<double>(k) / rate);
-
-  std::optional<FeedbackLinearization> controller;
-  ForceLaw force;
-  if (r.control) {
-    controller.emplace(m, controller_config(s, r.system));
-    force = std::ref(*controller);
-  }
-  // Peaks and crossings from every point the integrator observes, with the
-  // torques the controller applies there.
-  ExtremesTracker tracker(m, t_out);
-  VecX applied = VecX::Zero(m.nv);
-  const VecX none;
-  auto next_poll = std::chrono::steady_clock::now();
-  const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
-    if (controller) (*controller)(t, q, v, applied);
-    tracker.observe(t, q, v, controller ? applied : none);
-    if (o.interrupted && std::chrono::steady_clock::now() >= next_poll) {
-      next_poll += std::chrono::milliseconds(100);
-      if (o.interrupted()) throw Interrupted();
-    }
-  };
-  r.trajectory = simulate(m, r.system.q, r.system.v, t_out, io, force, {}, observe);
-  r.complete = r.trajectory.complete;
-  r.extremes = tracker.result();
-  add_envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after, r.warnings);
+// The per-output histories of r.trajectory: energies and outputs, joint angles and
+// rates, and the torques the controller (if any) applies.
+void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& controller, RunResult& r) {
   r.history = derive_history(m, r.trajectory);
-
   r.joints = revolute_bodies(m);
   const Eigen::Index nt = r.trajectory.t.size(), nj = static_cast<Eigen::Index>(r.joints.size());
   r.joint_angles.resize(nt, nj);
@@ -229,6 +173,89 @@ RunResult run(const Scenario& s, const RunOptions& o) {
     if (m.bodies[0].joint == JointType::Free) r.base_torque.row(k) = f.segment<3>(3).transpose();
     for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = f[m.bodies[r.joints[j]].idx_v];
   }
+}
+
+// The whole run in one chunk (no sink), or in chunks handed to `sink`.
+RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
+  RunResult r;
+  r.impact = o.impact.value_or(s.impact);
+  r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
+  if (r.impact_model != "flexible" && r.impact_model != "rigid")
+    throw std::invalid_argument("impact model = \"" + r.impact_model + "\": expected \"flexible\" or \"rigid\"");
+  r.control = o.control.value_or(s.control.enabled);
+  const double t_end = o.t_end.value_or(s.t_end);
+  const double rate = o.output_rate.value_or(s.output_rate);
+  IntegratorOptions io = s.integrator;
+  if (o.method) io.method = *o.method;
+  if (o.step) io.step = *o.step;
+  const bool streamed = static_cast<bool>(sink);
+  if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0, streamed);
+      !why.empty())
+    throw std::invalid_argument(s.source + ": " + why);
+  if (streamed && o.chunk_rows < 2)
+    throw std::invalid_argument("chunk_rows = " + std::to_string(o.chunk_rows) + ": expected at least 2 outputs per chunk");
+
+  const PreImpact pre = pre_impact_state(s, r.impact);
+  ImpactOptions impact_options = s.impact_options;
+  impact_options.flexible_chaser = r.impact_model == "flexible";
+  r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
+  for (const Body& b : s.chaser.bodies)
+    if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
+      r.warnings.push_back(describe("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
+                                    "rad/s before the impact: the arm is near a singular configuration"));
+  if (r.impact_result.condition_number > Envelope::impact_condition)
+    r.warnings.push_back(describe("the impact problem's condition number is", r.impact_result.condition_number,
+                                  ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
+  r.system = capture(pre.chaser, pre.payload, r.impact_result);
+  const Model& m = r.system.model;
+
+  // Output times k / rate, k = 0..n, with t_end as the last one.
+  const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
+  auto output_time = [&](long k) { return std::min(t_end, static_cast<double>(k) / rate); };
+  const long chunk = streamed ? o.chunk_rows : n + 1;
+
+  std::optional<FeedbackLinearization> controller;
+  ForceLaw force;
+  if (r.control) {
+    controller.emplace(m, controller_config(s, r.system));
+    force = std::ref(*controller);
+  }
+  // Peaks and crossings from every point the integrator observes, with the
+  // torques the controller applies there; the per-output envelope only when the
+  // outputs are all kept.
+  VecX all_outputs;
+  if (!streamed) {
+    all_outputs.resize(n + 1);
+    for (long k = 0; k <= n; ++k) all_outputs[k] = output_time(k);
+  }
+  ExtremesTracker tracker(m, all_outputs);
+  VecX applied = VecX::Zero(m.nv);
+  const VecX none;
+  auto next_poll = std::chrono::steady_clock::now();
+  const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
+    if (controller) (*controller)(t, q, v, applied);
+    tracker.observe(t, q, v, controller ? applied : none);
+    if (o.interrupted && std::chrono::steady_clock::now() >= next_poll) {
+      next_poll += std::chrono::milliseconds(100);
+      if (o.interrupted()) throw Interrupted();
+    }
+  };
+  VecX q = r.system.q, v = r.system.v;
+  for (long first = 0;;) {
+    const long last = std::min(n, first + chunk - 1);
+    VecX t_out(last - first + 1);
+    for (long k = first; k <= last; ++k) t_out[k - first] = output_time(k);
+    r.trajectory = simulate(m, q, v, t_out, io, force, {}, observe);
+    r.complete = r.trajectory.complete;
+    derive_outputs(m, controller, r);
+    if (sink) sink(r, first == 0);
+    if (!r.complete || last == n) break;
+    q = r.trajectory.q.bottomRows<1>().transpose();
+    v = r.trajectory.v.bottomRows<1>().transpose();
+    first = last;
+  }
+  r.extremes = tracker.result();
+  add_envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after, r.warnings);
   return r;
 }
 
@@ -240,17 +267,19 @@ std::string with_source(const Scenario& s, const std::exception& e) {
 
 }  // namespace
 
-RunResult run_scenario(const Scenario& s, const RunOptions& o) {
+RunResult run_scenario(const Scenario& s, const RunOptions& o) { return run_scenario(s, o, ChunkSink{}); }
+
+RunResult run_scenario(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   if (o.geometric_stiffening) {
     Scenario changed = s;
     set_geometric_stiffening(changed, *o.geometric_stiffening);
     RunOptions rest = o;
     rest.geometric_stiffening.reset();
-    return run_scenario(changed, rest);
+    return run_scenario(changed, rest, sink);
   }
   // Every failure names the scenario; an integration failure keeps its type and time.
   try {
-    return run(s, o);
+    return run(s, o, sink);
   } catch (const IntegrationError&) {
     throw;
   } catch (const std::invalid_argument& e) {
@@ -300,40 +329,76 @@ MatX csv_table(const RunResult& r) {
   return out;
 }
 
-void write_csv(const RunResult& r, std::ostream& out) {
+namespace {
+
+void write_header(const RunResult& r, std::ostream& out) {
   const std::vector<std::string> cols = csv_columns(r);
-  const MatX table = csv_table(r);
   for (size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
   out << "\n";
-  // 17 significant digits: the text reads back to the same doubles.
+}
+
+// Rows from `first` on; 17 significant digits read back to the same doubles.
+void write_rows(const RunResult& r, Eigen::Index first, std::ostream& out) {
+  const MatX table = csv_table(r);
   out << std::setprecision(17);
-  for (Eigen::Index k = 0; k < table.rows(); ++k) {
+  for (Eigen::Index k = first; k < table.rows(); ++k) {
     for (Eigen::Index j = 0; j < table.cols(); ++j) out << (j ? "," : "") << table(k, j);
     out << "\n";
   }
-  // A comment line (numpy's loadtxt and pandas' comment='#' skip it).
+}
+
+// A comment line (numpy's loadtxt and pandas' comment='#' skip it).
+void write_end(const RunResult& r, std::ostream& out) {
   if (!r.complete) out << "# incomplete: interrupted; the rows end at the last output reached\n";
 }
 
-// Written under a temporary name and renamed when complete, so that a file of
-// this name is never half-written (a killed or failed write leaves only the
-// temporary, which is removed on failure).
-void write_csv(const RunResult& r, const std::string& path) {
+// Writes a file under a temporary name and renames it when complete, so that a
+// file of this name is never half-written (a killed or failed write leaves only
+// the temporary, which is removed on failure).
+template <class Write>
+auto write_file_atomically(const std::string& path, Write&& write) {
   const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial);
-    if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
-    write_csv(r, out);
-    out.close();
-    if (!out) {
-      std::remove(partial.c_str());
-      throw std::runtime_error("writing CSV file '" + path + "' failed");
-    }
+  std::ofstream out(partial);
+  if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
+  auto result = write(out);
+  out.close();
+  if (!out) {
+    std::remove(partial.c_str());
+    throw std::runtime_error("writing CSV file '" + path + "' failed");
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) {
     std::remove(partial.c_str());
     throw std::runtime_error("cannot rename '" + partial + "' to '" + path + "'");
   }
+  return result;
+}
+
+}  // namespace
+
+void write_csv(const RunResult& r, std::ostream& out) {
+  write_header(r, out);
+  write_rows(r, 0, out);
+  write_end(r, out);
+}
+
+void write_csv(const RunResult& r, const std::string& path) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    write_csv(r, out);
+    return 0;
+  });
+}
+
+RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostream& out) {
+  RunResult r = run_scenario(s, o, [&](const RunResult& chunk, bool first) {
+    if (first) write_header(chunk, out);
+    write_rows(chunk, first ? 0 : 1, out);  // a later chunk's first row is the previous one's last
+  });
+  write_end(r, out);
+  return r;
+}
+
+RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, const std::string& path) {
+  return write_file_atomically(path, [&](std::ostream& out) { return run_scenario_to_csv(s, o, out); });
 }
 
 }  // namespace postcapture

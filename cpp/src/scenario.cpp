@@ -564,7 +564,7 @@ void read_simulation(Reader r, Scenario& s) {
   if (s.t_end > IntegratorLimits::t_end_max)
     r.fail("t_end", r.find("t_end"), "a positive number of seconds, at most 1e7 (116 days)");
   s.output_rate = r.positive("output_rate", "Hz");
-  if (const std::string why = sampling_problem(s.t_end, s.output_rate); !why.empty())
+  if (const std::string why = sampling_problem(s.t_end, s.output_rate, 0.0, true); !why.empty())
     r.fail("output_rate", r.find("output_rate"), why);
   const std::string method = r.choice("integrator", {"cvode-adams", "cvode-bdf", "rk4"}, "cvode-adams");
   s.integrator.method = parse_method(method);
@@ -573,7 +573,7 @@ void read_simulation(Reader r, Scenario& s) {
   s.integrator.atol = r.within("atol", s.integrator.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
   s.integrator.step = r.within("step", s.integrator.step, lim::step_min, lim::step_max, "RK4 step, s");
   if (s.integrator.method == Method::RK4)
-    if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator.step); !why.empty())
+    if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator.step, true); !why.empty())
       r.fail("step", r.find("step"), why);
   s.integrator.max_step = r.within("max_step", 0.0, 0.0, 1e6, "s; 0 for no limit");
   s.integrator.max_steps = r.count("max_steps", static_cast<int>(s.integrator.max_steps), 1, 100000000,

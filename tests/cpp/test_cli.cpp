@@ -94,3 +94,33 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   EXPECT_NE(read_text(err).find("--impact-model"), std::string::npos);
   std::remove(err.c_str());
 }
+
+// A streamed run writes the same rows as the in-memory run (to the integrator's
+// tolerance: it restarts at every chunk) while holding only one chunk.
+TEST(Cli, StreamedRunMatchesTheInMemoryRun) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  pc::RunOptions o;
+  o.t_end = 5.0;
+  o.output_rate = 10.0;
+  o.chunk_rows = 7;
+  const pc::RunResult whole = pc::run_scenario(s, o);
+  std::ostringstream csv;
+  const pc::RunResult streamed = pc::run_scenario_to_csv(s, o, csv);
+  EXPECT_LE(streamed.trajectory.t.size(), 7);
+  const std::string path = temp_path("streamed.csv");
+  std::ofstream(path) << csv.str();
+  const auto rows = read_csv(path);
+  const pc::MatX table = pc::csv_table(whole);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(table.rows()) + 1);
+  EXPECT_EQ(rows[0], pc::csv_columns(whole));
+  const auto cols = pc::csv_columns(whole);
+  for (int k = 0; k < table.rows(); ++k)
+    for (size_t j = 0; j < cols.size(); ++j) {
+      const double x = std::stod(rows[k + 1][j]), y = table(k, static_cast<int>(j));
+      // rtol 1e-8 and atol 1e-10 on the state; momenta carry the 1.1e4 kg of the system.
+      EXPECT_NEAR(x, y, 1e-5 + 1e-6 * table.col(static_cast<int>(j)).cwiseAbs().maxCoeff()) << cols[j] << " row " << k;
+    }
+  EXPECT_NEAR(streamed.extremes.peak_root_moment.maxCoeff(), whole.extremes.peak_root_moment.maxCoeff(),
+              1e-6 * whole.extremes.peak_root_moment.maxCoeff());
+  std::remove(path.c_str());
+}

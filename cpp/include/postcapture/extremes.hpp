@@ -42,7 +42,8 @@ struct Extremes {
 // acting at that state (empty: none).
 class ExtremesTracker {
  public:
-  // t_out: the output times whose intervals root_moment_envelope bins by.
+  // t_out: the output times whose intervals root_moment_envelope bins by (empty:
+  // no envelope, as for a streamed run).
   ExtremesTracker(const Model& model, const VecX& t_out);
   void observe(double t, const VecX& q, const VecX& v, const VecX& applied);
   const Extremes& result() const { return e_; }

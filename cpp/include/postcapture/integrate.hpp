@@ -23,13 +23,15 @@ struct IntegratorLimits {
   static constexpr double rtol_min = 1e-14, atol_min = 1e-16, tol_max = 0.1;
   static constexpr double step_min = 1e-7, step_max = 1.0;  // RK4 step, s
   static constexpr double t_end_max = 1e7;                  // s
-  static constexpr double rows_max = 1e6;                   // output times of a run (all held in memory)
+  static constexpr double rows_max = 1e6;                   // output times of a run held in memory
+  static constexpr double streamed_rows_max = 1e9;          // output times of a run streamed to a file
   static constexpr double rk4_steps_max = 1e9;              // RK4 steps of a run
 };
 
 // Why a run of t_end seconds written at output_rate Hz (and, for RK4, stepped at
-// rk4_step seconds) is out of bounds, or "" if it is not.
-std::string sampling_problem(double t_end, double output_rate, double rk4_step = 0.0);
+// rk4_step seconds; its rows held in memory or streamed) is out of bounds, or ""
+// if it is not.
+std::string sampling_problem(double t_end, double output_rate, double rk4_step = 0.0, bool streamed = false);
 
 struct IntegratorOptions {
   Method method = Method::Adams;

@@ -29,6 +29,7 @@ struct RunOptions {
   // Polled about ten times a second during the simulation; true stops it and the
   // result holds the outputs reached (complete = false).
   std::function<bool()> interrupted;
+  long chunk_rows = 10000;                  // outputs per chunk of a streamed run
 };
 
 // Where a run leaves the model's validity envelope (a warning), and above which
@@ -67,6 +68,20 @@ struct RunResult {
 };
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
+
+// A streamed run: the outputs come chunk by chunk (RunOptions::chunk_rows outputs;
+// the integrator restarts from the state at each chunk's first output, which
+// repeats the previous chunk's last), each as a RunResult with that chunk's
+// trajectory and histories, so that memory does not grow with t_end; `first`
+// marks the first chunk. The returned result holds the whole run's impact,
+// extremes and warnings, and the last chunk's histories.
+using ChunkSink = std::function<void(const RunResult& chunk, bool first)>;
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options, const ChunkSink& sink);
+
+// The run streamed into a CSV file (written under a temporary name, renamed when
+// complete) or stream: memory independent of t_end.
+RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, const std::string& path);
+RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, std::ostream& out);
 
 // CSV of a run: one row per output time, SI units, angles in rad. Columns:
 //   t                                   s, from capture
