@@ -195,3 +195,28 @@ def test_bad_output_folder_fails_before_the_run(tmp_path, out, message):
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and message in r.stderr, r.stderr
 
+
+def test_sigkill_never_leaves_a_file_that_looks_complete(tmp_path):
+    """Killed (SIGKILL) at any moment of a run and its saving: a file of a final
+    name is complete (the CSV ends with the last output, the NPZ loads with every
+    column up to t_end, the JSON parses and says complete); partial writes have
+    temporary names only."""
+    t_end = 3000.0
+    for k, delay in enumerate((0.3, 1.0, 1.8, 2.6, 3.4, 4.2)):
+        out = tmp_path / f"kill{k}"
+        proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", str(t_end),
+                                 "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        proc.kill()
+        proc.wait()
+        stem = out / "scenario1_hard_flexible_uncontrolled"
+        csv, npz, js = (stem.with_suffix(x) for x in (".csv", ".npz", ".json"))
+        if csv.exists():
+            last = csv.read_text().rstrip("\n").rsplit("\n", 1)[-1]
+            assert float(last.split(",")[0]) == pytest.approx(t_end)
+        if npz.exists():
+            data = np.load(npz)
+            assert data["t"][-1] == pytest.approx(t_end) and "jacobi" in data
+        if js.exists():
+            assert json.loads(js.read_text())["complete"] is True
+
