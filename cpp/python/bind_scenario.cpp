@@ -71,6 +71,7 @@ void bind_scenario(py::module_& m) {
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
       .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")
       .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
+      .def_readonly("rows", &RunResult::rows, "Output rows of the whole run (all chunks of a streamed one).")
       .def_readonly("warnings", &RunResult::warnings, "Where the run left the model's validity envelope.")
       .def_readonly("impact", &RunResult::impact)
       .def_readonly("impact_model", &RunResult::impact_model)
@@ -100,29 +101,66 @@ void bind_scenario(py::module_& m) {
       .def("write_csv", py::overload_cast<const RunResult&, const std::string&>(&write_csv), py::arg("path"),
            "Write the same CSV as postcapture-sim.");
 
+  // The run options of the Python calls; Ctrl-C: Python's handler only sets a flag
+  // while the core runs, and polling it stops the run with the outputs reached
+  // (RunResult.complete is then False).
+  auto options = [](std::optional<std::string> impact, std::optional<std::string> impact_model,
+                    std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
+                    std::optional<std::string> integrator, std::optional<double> step,
+                    std::optional<bool> geometric_stiffening) {
+    RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening, {}};
+    if (integrator) o.method = parse_method(*integrator);
+    o.interrupted = [] {
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() == 0) return false;
+      PyErr_Clear();
+      return true;
+    };
+    return o;
+  };
+  // Docstrings live as long as the module (static).
+  static const std::string options_doc =
+      "None keeps the file's value; impact 'soft'|'hard', impact_model 'flexible'|'rigid',\n"
+      "integrator 'cvode-adams'|'cvode-bdf'|'rk4'; geometric_stiffening True|False sets every beam\n"
+      "(False: the paper's linear beams).";
+  static const std::string run_doc = "Impact, capture and post-capture simulation of a scenario, held in memory. " + options_doc;
+  static const std::string stream_doc =
+      "The run streamed into the CSV at path (memory independent of t_end); returns (result, kept):\n"
+      "the result with the last chunk's histories, and every keep_every-th CSV row (and the last). " + options_doc;
   m.def(
       "run_scenario",
-      [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
-         std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
-         std::optional<std::string> integrator, std::optional<double> step,
-         std::optional<bool> geometric_stiffening) {
-        RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening, {}};
-        if (integrator) o.method = parse_method(*integrator);
-        // Ctrl-C: Python's handler only sets a flag while the core runs; polling it here
-        // stops the run with the outputs reached (RunResult.complete is then False).
-        o.interrupted = [] {
-          py::gil_scoped_acquire gil;
-          if (PyErr_CheckSignals() == 0) return false;
-          PyErr_Clear();
-          return true;
-        };
+      [options](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
+                std::optional<bool> control, std::optional<double> t_end, std::optional<double> output_rate,
+                std::optional<std::string> integrator, std::optional<double> step,
+                std::optional<bool> geometric_stiffening) {
+        const RunOptions o = options(impact, impact_model, control, t_end, output_rate, integrator, step,
+                                     geometric_stiffening);
         py::gil_scoped_release release;
         return run_scenario(s, o);
       },
       py::arg("scenario"), py::arg("impact") = py::none(), py::arg("impact_model") = py::none(),
       py::arg("control") = py::none(), py::arg("t_end") = py::none(), py::arg("output_rate") = py::none(),
       py::arg("integrator") = py::none(), py::arg("step") = py::none(), py::arg("geometric_stiffening") = py::none(),
-      "Impact, capture and post-capture simulation of a scenario. None keeps the file's value;\n"
-      "impact 'soft'|'hard', impact_model 'flexible'|'rigid', integrator 'cvode-adams'|'cvode-bdf'|'rk4';\n"
-      "geometric_stiffening True|False sets every beam (False: the paper's linear beams).");
+      run_doc.c_str());
+  m.def(
+      "run_scenario_to_csv",
+      [options](const Scenario& s, const std::string& path, long keep_every, std::optional<std::string> impact,
+                std::optional<std::string> impact_model, std::optional<bool> control, std::optional<double> t_end,
+                std::optional<double> output_rate, std::optional<std::string> integrator, std::optional<double> step,
+                std::optional<bool> geometric_stiffening) {
+        const RunOptions o = options(impact, impact_model, control, t_end, output_rate, integrator, step,
+                                     geometric_stiffening);
+        MatX kept;
+        RunResult r;
+        {
+          py::gil_scoped_release release;
+          r = run_scenario_to_csv(s, o, path, keep_every, &kept);
+        }
+        return py::make_tuple(std::move(r), std::move(kept));
+      },
+      py::arg("scenario"), py::arg("path"), py::arg("keep_every"), py::arg("impact") = py::none(),
+      py::arg("impact_model") = py::none(), py::arg("control") = py::none(), py::arg("t_end") = py::none(),
+      py::arg("output_rate") = py::none(), py::arg("integrator") = py::none(), py::arg("step") = py::none(),
+      py::arg("geometric_stiffening") = py::none(),
+      stream_doc.c_str());
 }

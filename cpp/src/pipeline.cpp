@@ -247,6 +247,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
     for (long k = first; k <= last; ++k) t_out[k - first] = output_time(k);
     r.trajectory = simulate(m, q, v, t_out, io, force, {}, observe);
     r.complete = r.trajectory.complete;
+    r.rows = first + r.trajectory.t.size();
     derive_outputs(m, controller, r);
     if (sink) sink(r, first == 0);
     if (!r.complete || last == n) break;
@@ -388,17 +389,34 @@ void write_csv(const RunResult& r, const std::string& path) {
   });
 }
 
-RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostream& out) {
+RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostream& out, long keep_every,
+                              MatX* kept) {
+  std::vector<VecX> rows;
+  VecX last;
+  long row = 0;  // index of the next row written
   RunResult r = run_scenario(s, o, [&](const RunResult& chunk, bool first) {
     if (first) write_header(chunk, out);
-    write_rows(chunk, first ? 0 : 1, out);  // a later chunk's first row is the previous one's last
+    const Eigen::Index from = first ? 0 : 1;  // a later chunk's first row is the previous one's last
+    write_rows(chunk, from, out);
+    if (!kept || keep_every <= 0) return;
+    const MatX table = csv_table(chunk);
+    for (Eigen::Index k = from; k < table.rows(); ++k, ++row) {
+      last = table.row(k).transpose();
+      if (row % keep_every == 0) rows.push_back(last);
+    }
   });
   write_end(r, out);
+  if (kept && keep_every > 0) {
+    if ((row - 1) % keep_every != 0 && last.size()) rows.push_back(last);
+    kept->resize(static_cast<Eigen::Index>(rows.size()), last.size());
+    for (size_t k = 0; k < rows.size(); ++k) kept->row(static_cast<Eigen::Index>(k)) = rows[k].transpose();
+  }
   return r;
 }
 
-RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, const std::string& path) {
-  return write_file_atomically(path, [&](std::ostream& out) { return run_scenario_to_csv(s, o, out); });
+RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, const std::string& path, long keep_every,
+                              MatX* kept) {
+  return write_file_atomically(path, [&](std::ostream& out) { return run_scenario_to_csv(s, o, out, keep_every, kept); });
 }
 
 }  // namespace postcapture

@@ -55,19 +55,24 @@ def _run(args) -> int:
     scenario = pipeline.load(args.scenario)
     control = None if args.control is None else args.control == "on"
     stiffening = None if args.geometric_stiffening is None else args.geometric_stiffening == "on"
-    pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
+    out = pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
+    stem = pipeline.run_stem(scenario, args.impact, args.impact_model, control, stiffening)
+    # A run too long to hold in memory streams its rows to the CSV.
+    rows = (args.t_end or scenario.t_end) * scenario.output_rate
+    stream_to = out / f"{stem}.csv" if rows > pipeline.MEMORY_ROWS else None
     interrupted = None
     try:
         result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
-                              t_end=args.t_end, geometric_stiffening=stiffening, progress=True)
+                              t_end=args.t_end, geometric_stiffening=stiffening, stream_to=stream_to, progress=True)
     except pipeline.Interrupted as stop:  # keep what was reached, marked incomplete
         result, interrupted = stop.run, stop
     r = result.result
-    stem = f"{scenario.name}_{r.impact}_{r.impact_model}_{'controlled' if r.control else 'uncontrolled'}"
-    if result.beams == "linear":
-        stem += "_linear"
-    paths = pipeline.save(result, args.out, stem)
-    figures = plots.run_figures(result.data, args.out, stem, result.label)
+    paths = pipeline.save(result, out, stem)
+    label = result.label + (f" (every {result.keep_every}th output)" if result.keep_every > 1 else "")
+    figures = plots.run_figures(result.data, out, stem, label)
+    if result.streamed is not None:
+        print(f"postcapture run: {r.rows} rows streamed to {result.streamed}; no NPZ (it would hold them all); "
+              f"figures show every {result.keep_every}th output", file=sys.stderr)
     s = pipeline.summary(result)
     print(json.dumps({"peak_root_moment_Nm": s["peak_root_moment_Nm"],
                       "attitude_drift_deg": s["attitude_drift_deg"],

@@ -83,15 +83,25 @@ def load(name_or_path, modes: int | None = None, damping: float | None = None):
     return _core.parse_scenario(text, label)
 
 
+# Output rows a run may hold in memory (the core's bound); longer runs are streamed
+# to a CSV, keeping about FIGURE_ROWS of them for figures.
+MEMORY_ROWS = 1_000_000
+FIGURE_ROWS = 100_000
+
+
 @dataclass
 class Run:
     """A finished capture run: ``data`` maps each CSV column to an array (SI, rad);
-    ``result`` is the C++ ``RunResult`` (model, trajectory, impact result)."""
+    ``result`` is the C++ ``RunResult`` (model, trajectory, impact result). A
+    streamed run's CSV is ``streamed`` and ``data`` holds every ``keep_every``-th
+    row of it (and the last)."""
 
     scenario: object
     result: object
     data: dict = field(repr=False)
     elapsed: float = 0.0
+    streamed: Path | None = None
+    keep_every: int = 1
 
     @property
     def model(self):
@@ -110,6 +120,20 @@ class Run:
         r = self.result
         text = f"{self.scenario.name} {r.impact} {r.impact_model} {'controlled' if r.control else 'uncontrolled'}"
         return text + (", linear beams" if self.beams == "linear" else "")
+
+
+def run_stem(scenario, impact=None, impact_model=None, control=None, geometric_stiffening=None) -> str:
+    """The file stem of a run's outputs, e.g. ``scenario1_hard_flexible_uncontrolled``
+    (``_linear`` appended for the paper's linear beams); None keeps the file's choice."""
+    impact = impact or scenario.impact
+    impact_model = impact_model or ("flexible" if scenario.flexible_impact else "rigid")
+    control = scenario.control_enabled if control is None else control
+    if geometric_stiffening is None:
+        linear = {beam_model(scenario.chaser), beam_model(scenario.payload)} - {"none"} == {"linear"}
+    else:
+        linear = not geometric_stiffening
+    return f"{scenario.name}_{impact}_{impact_model}_{'controlled' if control else 'uncontrolled'}" + \
+        ("_linear" if linear else "")
 
 
 def beam_model(model) -> str:
@@ -156,24 +180,36 @@ class _Ticker:
 
 
 def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, output_rate=None,
-        geometric_stiffening=None, progress: bool | str = False) -> Run:
+        geometric_stiffening=None, stream_to=None, progress: bool | str = False) -> Run:
     """Run a scenario (a ``_core.Scenario``, a shipped name or a path). None keeps
     the file's choice; ``impact`` is "soft"/"hard", ``impact_model``
     "flexible"/"rigid", ``control`` a bool, ``geometric_stiffening`` a bool for
-    every beam (False: the paper's linear beams). ``progress`` (True or a label)
-    ticks the elapsed time on stderr."""
+    every beam (False: the paper's linear beams). With ``stream_to`` (a CSV path)
+    the rows go to that file as they are computed and only about FIGURE_ROWS of
+    them stay in ``data``, so memory does not grow with t_end. ``progress`` (True
+    or a label) ticks the elapsed time on stderr. Raises ``Interrupted`` (with
+    the outputs reached) on Ctrl-C."""
     if not hasattr(scenario, "chaser"):
         scenario = load(scenario)
     start = time.monotonic()
+    options = dict(impact=impact, impact_model=impact_model, control=control, t_end=t_end, output_rate=output_rate,
+                   geometric_stiffening=geometric_stiffening)
+    keep_every = 1
+    if stream_to is not None:
+        rows = (t_end if t_end is not None else scenario.t_end) * (output_rate or scenario.output_rate)
+        keep_every = max(1, int(np.ceil(rows / FIGURE_ROWS)))
 
     def go():
-        return _core.run_scenario(scenario, impact=impact, impact_model=impact_model, control=control,
-                                  t_end=t_end, output_rate=output_rate, geometric_stiffening=geometric_stiffening)
+        if stream_to is None:
+            result = _core.run_scenario(scenario, **options)
+            return result, np.asarray(result.table)
+        return _core.run_scenario_to_csv(scenario, str(stream_to), keep_every, **options)
 
-    def finish(result):
-        table = np.asarray(result.table)
-        data = {name: table[:, k].copy() for k, name in enumerate(result.columns)}
-        out = Run(scenario, result, data, time.monotonic() - start)
+    def finish(outcome):
+        result, table = outcome
+        data = {name: np.asarray(table)[:, k].copy() for k, name in enumerate(result.columns)}
+        out = Run(scenario, result, data, time.monotonic() - start,
+                  Path(stream_to) if stream_to is not None else None, keep_every)
         if not result.complete:
             raise Interrupted(out)
         return out
@@ -244,7 +280,7 @@ def summary(run_: Run) -> dict:
         "complete": bool(r.complete),
         "warnings": list(r.warnings),
         "t_end_s": float(d["t"][-1]),
-        "samples": int(d["t"].size),
+        "samples": int(r.rows),
         "elapsed_s": round(run_.elapsed, 3),
         "impact_result": {
             "kinetic_before_J": float(ir.kinetic_before),
@@ -294,6 +330,11 @@ def save(run_: Run, out_dir, stem: str) -> dict:
     Returns the paths by kind."""
     out = output_folder(out_dir)
     paths = {"csv": out / f"{stem}.csv", "npz": out / f"{stem}.npz", "json": out / f"{stem}.json"}
+    if run_.streamed is not None:
+        # Its CSV is written already; an NPZ of every row would not fit in memory.
+        paths = {"csv": run_.streamed, "json": out / f"{stem}.json"}
+        write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
+        return paths
     replaced = [str(p) for p in paths.values() if p.exists()]
     if replaced:
         sys.stderr.write(f"  replacing the earlier run's {', '.join(replaced)}\n")

@@ -220,3 +220,23 @@ def test_sigkill_never_leaves_a_file_that_looks_complete(tmp_path):
         if js.exists():
             assert json.loads(js.read_text())["complete"] is True
 
+
+def test_a_run_too_long_for_memory_streams_its_rows(tmp_path, monkeypatch, run_dir):
+    """Beyond MEMORY_ROWS outputs `postcapture run` streams the CSV as it is
+    computed, keeps about FIGURE_ROWS rows for the figures, writes no NPZ, and
+    summarizes the whole run (its peaks from the continuous solution)."""
+    monkeypatch.setattr(pipeline, "MEMORY_ROWS", 20)
+    monkeypatch.setattr(pipeline, "FIGURE_ROWS", 8)
+    assert cli.main(["run", "scenario1", "--impact", "hard", "--t-end", "3", "--out", str(tmp_path)]) == 0
+    stem = "scenario1_hard_flexible_uncontrolled"
+    header, table = read_csv(tmp_path / f"{stem}.csv")
+    assert table.shape[0] == 31 and table[-1, 0] == pytest.approx(3.0)
+    assert not (tmp_path / f"{stem}.npz").exists() and (tmp_path / f"{stem}_tips.png").exists()
+    streamed = json.loads((tmp_path / f"{stem}.json").read_text())
+    held = json.loads((run_dir / f"{stem}.json").read_text())  # the same run in memory
+    assert streamed["samples"] == held["samples"] == 31
+    for link, value in held["peak_root_moment_Nm"].items():
+        assert streamed["peak_root_moment_Nm"][link] == pytest.approx(value, rel=1e-6)
+    in_memory = np.loadtxt(run_dir / f"{stem}.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(table[:, 0], in_memory[:, 0])
+

@@ -64,6 +64,7 @@ struct RunResult {
   MatX base_torque;                         // N x 3, applied to the base, body axes, N m
   MatX joint_torque;                        // N x joints, N m (zero on passive joints)
   bool complete = true;                     // false: interrupted, the histories end at the last output reached
+  long rows = 0;                            // output rows of the whole run (all chunks of a streamed one)
   std::vector<std::string> warnings;        // where the run left the model's validity envelope
 };
 
@@ -79,9 +80,13 @@ using ChunkSink = std::function<void(const RunResult& chunk, bool first)>;
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options, const ChunkSink& sink);
 
 // The run streamed into a CSV file (written under a temporary name, renamed when
-// complete) or stream: memory independent of t_end.
-RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, const std::string& path);
-RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, std::ostream& out);
+// complete) or stream: memory independent of t_end. With keep_every > 0, every
+// keep_every-th row (and the last) is also kept in *kept (CSV columns), for
+// figures of a run too long to hold.
+RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, const std::string& path,
+                              long keep_every = 0, MatX* kept = nullptr);
+RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, std::ostream& out,
+                              long keep_every = 0, MatX* kept = nullptr);
 
 // CSV of a run: one row per output time, SI units, angles in rad. Columns:
 //   t                                   s, from capture
