@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
+#include <vector>
 
 #include "postcapture/integrate.hpp"
 #include "postcapture/kinematics.hpp"
@@ -111,12 +112,15 @@ class Reader {
 
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
-  // "file:line: key = value: expected ..."; a missing key is placed at its table's line.
+  // "file:line: key = value: expected ..."; a missing key is placed at its table's
+  // line, or at the line of a key of the table spelt like it (a likely misspelling).
   [[noreturn]] void fail(const std::string& key, const toml::node* node, const std::string& expected) const {
     std::ostringstream os;
-    os << *source_ << ":" << (node ? node->source().begin.line : line()) << ": " << key_path(key);
+    const std::string near = node ? "" : similar_key(key);
+    const toml::node* at = node ? node : near.empty() ? nullptr : table_->get(near);
+    os << *source_ << ":" << (at ? at->source().begin.line : line()) << ": " << key_path(key);
     if (node) os << " = " << show(*node) << ":";
-    else os << " is missing:";
+    else os << " is missing" << (near.empty() ? "" : " (is '" + near + "' here misspelt?)") << ":";
     os << " expected " << expected;
     throw std::invalid_argument(os.str());
   }
@@ -322,6 +326,20 @@ class Reader {
     return out;
   }
 
+  // A key of this table that `key` begins, or that begins `key`, within three
+  // characters ("" if none): a likely misspelling of it. (Nearer matches in
+  // general would name real keys, e.g. ei_z for a missing ei_y.)
+  std::string similar_key(const std::string& key) const {
+    for (auto&& [k, v] : *table_) {
+      const std::string name(k.str());
+      const std::string& shorter = name.size() < key.size() ? name : key;
+      const std::string& longer = name.size() < key.size() ? key : name;
+      if (name != key && !shorter.empty() && longer.size() - shorter.size() <= 3 && longer.rfind(shorter, 0) == 0)
+        return name;
+    }
+    return "";
+  }
+
   const toml::table* table_;
   std::string path_;
   const std::string* source_;
@@ -346,8 +364,9 @@ Mat3 read_rotation(Reader r) {
 }
 
 // A frame on a named body of `model`: body, station (beams), offset, rotation.
-FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, bool need_body) {
+FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, bool need_body, int body = -1) {
   FrameRef f;
+  f.body = body;
   if (need_body) {
     const std::string name = r.string(body_key);
     f.body = -1;
@@ -360,6 +379,16 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
     }
   }
   f.station = r.nonnegative("station", 0.0, "m");
+  // On a beam parent, a station within its length (checked here, so that the message names this key).
+  if (f.body >= 0 && model.bodies[static_cast<size_t>(f.body)].flexible) {
+    const Body& parent = model.bodies[static_cast<size_t>(f.body)];
+    if (f.station > parent.beam.length) {
+      std::ostringstream expected;
+      expected << "a station on the beam of '" << parent.name << "', from 0 to its beam.length = " << parent.beam.length
+               << " m";
+      r.fail("station", r.find("station"), expected.str());
+    }
+  }
   f.offset = r.vec3("offset", Vec3::Zero());
   if (r.has("rotation")) f.rotation = read_rotation(r.table("rotation"));
   return f;
@@ -440,8 +469,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
           for (const Body& b : s.model.bodies) known += (known.empty() ? "" : ", ") + b.name;
           r.fail("parent", r.find("parent"), "the name of an earlier body (one of: " + known + ")");
         }
-        frame = read_frame(mount, s.model, "", false);
-        frame.body = idx;
+        frame = read_frame(mount, s.model, "", false, idx);
         mount.finish();
       }
       const std::string joint = r.choice("joint", {"revolute", "fixed"});
@@ -633,12 +661,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
   Reader payload = top.table("payload");
   read_side(payload, false, s.payload, s.payload_q0, s.payload_contact);
+  unsigned spin_line = 0;
   {
     Reader init = payload.table("initial");
     s.payload_velocity = init.vec3("velocity", Vec3::Zero());
     if (s.payload_velocity.cwiseAbs().maxCoeff() > 1e4)
       init.fail("velocity", init.find("velocity"), "3 numbers of magnitude at most 1e4 (m/s)");
     if (!init.has("spin_rate_rpm")) init.fail("spin_rate_rpm", nullptr, "a number (rpm)");
+    spin_line = init.find("spin_rate_rpm")->source().begin.line;
     const double spin = init.within("spin_rate_rpm", 0.0, -1e4, 1e4, "rpm") * kRpm;
     s.payload_spin = spin * init.direction("spin_axis", Vec3::UnitY());
     init.finish();
@@ -656,7 +686,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     for (const Approach* ap : {&s.soft, &s.hard})
       if (ap->kind != ApproachKind::Matched && s.payload_spin.norm() == 0.0)
         a.fail(ap == &s.soft ? "soft.kind" : "hard.kind", nullptr,
-               "\"matched\" when the payload does not spin (the angle is measured from the grapple point's tangential velocity)");
+               "\"matched\" when the payload does not spin (payload.initial.spin_rate_rpm = 0 at line " +
+                   std::to_string(spin_line) + "; the angle is measured from the grapple point's tangential velocity)");
     a.finish();
   }
   {

@@ -401,3 +401,17 @@ TEST(RunEnvelope, WarningsAndInterruption) {
   pc::write_csv(stopped, csv);
   EXPECT_NE(csv.str().find("# incomplete"), std::string::npos);
 }
+
+// A missing key spelt like one present points at that one's line; a check that
+// depends on another key names it.
+TEST(ScenarioErrors, MisspeltAndDependentKeysNameTheirLines) {
+  std::string e = error_of_edit("mass = 10000.0", "massx = 10000.0");
+  EXPECT_NE(e.find("chaser.bodies[0].mass is missing (is 'massx' here misspelt?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("edited.toml:36:"), std::string::npos) << e;  // the line of massx
+  e = error_of_edit("spin_rate_rpm = 0.5", "spin_rate_rpm = 0.0");
+  EXPECT_NE(e.find("payload.initial.spin_rate_rpm = 0 at line"), std::string::npos) << e;
+  e = error_of_edit("length = 8.13\nmass = 20.0\nei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\n# Out",
+                    "length = 1.0\nmass = 20.0\nei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\n# Out");
+  EXPECT_NE(e.find("chaser.bodies[2].mount.station = 8.13"), std::string::npos) << e;
+  EXPECT_NE(e.find("beam.length = 1"), std::string::npos) << e;
+}

@@ -3,7 +3,8 @@ through the C++ reader and, when accepted, a short capture run.
 
 Every outcome must be one of
 - a clean rejection: a ValueError whose message starts with ``fuzz.toml:<line>:``
-  (the reader's `file:line: key = value: expected ...`);
+  (the reader's `file:line: key = value: expected ...`), for a single-value edit
+  naming the edited line or key;
 - a clean run failure: a ValueError or RuntimeError that names the scenario
   (``fuzz.toml``) or the time of the failure (``t = ``);
 - a run that ends without gaining energy (uncontrolled runs: the Jacobi integral
@@ -91,9 +92,7 @@ def classify(text: str, line: int | None, key: str | None) -> str:
         if not re.match(rf"{re.escape(SOURCE)}:\d+:", message):
             return f"bad: rejection without file:line: {message[:200]}"
         if line is not None and not (message.startswith(f"{SOURCE}:{line}:") or key in message):
-            # The edit may break a later check (the line of another key is named then).
-            if not re.search(r"[a-z_]+(\.[a-z_\[\]0-9]+)+", message):
-                return f"bad: rejection names no key: {message[:200]}"
+            return f"bad: a single-value edit rejected without its line or key: {message[:200]}"
         return "rejected"
     except Exception as e:  # noqa: BLE001 - any other exception is a finding
         return f"bad: {type(e).__name__} from the reader: {str(e)[:200]}"
