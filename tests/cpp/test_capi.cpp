@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 #include <thread>
@@ -260,4 +261,96 @@ TEST(CApi, ConcurrentReadsOfOneHandle) {
     });
   for (std::thread& t : readers) t.join();
   EXPECT_EQ(mismatches.load(), 0);
+}
+
+namespace {
+// Everything a caller can observe of a handle.
+struct Snapshot {
+  int captured = -1;
+  pc_sizes sizes{};
+  double t = -1.0;
+  std::vector<double> q, v;
+  bool operator==(const Snapshot& o) const {
+    return captured == o.captured && sizes.nq == o.sizes.nq && sizes.nv == o.sizes.nv &&
+           sizes.n_joints == o.sizes.n_joints && sizes.n_flexible == o.sizes.n_flexible && t == o.t && q == o.q &&
+           v == o.v;
+  }
+};
+Snapshot snapshot(const pc_sim* sim) {
+  Snapshot s;
+  pc_is_captured(sim, &s.captured);
+  pc_get_sizes(sim, &s.sizes);
+  pc_get_time(sim, &s.t);
+  s.q.resize(s.sizes.nq);
+  s.v.resize(s.sizes.nv);
+  pc_get_state(sim, s.q.data(), s.q.size(), s.v.data(), s.v.size());
+  return s;
+}
+}  // namespace
+
+// Every entry point, called so that it fails, before and after the capture:
+// an error status, a message, and the handle exactly as before.
+TEST(CApi, EveryFailingCallLeavesTheHandleUnchanged) {
+  Sim sim("scenario1");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int phase = 0; phase < 2; ++phase) {
+    pc_sim* p = sim.p;
+    const pc_sizes n = sim.sizes();
+    std::vector<double> small(1), torques(static_cast<size_t>(n.n_joints), 0.0);
+    const char* name = nullptr;
+    double three[3], nine[9];
+    const std::vector<std::pair<const char*, std::function<pc_status()>>> calls = {
+        {"pc_capture bad impact", [&] { return pc_capture(p, "medium", -1); }},
+        {"pc_capture bad flexible", [&] { return pc_capture(p, "hard", 7); }},
+        {"pc_is_captured NULL", [&] { return pc_is_captured(p, nullptr); }},
+        {"pc_get_sizes NULL", [&] { return pc_get_sizes(p, nullptr); }},
+        {"pc_joint_name index", [&] { return pc_joint_name(p, 99, &name); }},
+        {"pc_joint_name NULL", [&] { return pc_joint_name(p, 0, nullptr); }},
+        {"pc_flexible_name index", [&] { return pc_flexible_name(p, -1, &name); }},
+        {"pc_step dt", [&] { return pc_step(p, -1.0, nullptr, 0, nullptr); }},
+        {"pc_step nan torque",
+         [&] {
+           torques.assign(torques.size(), nan);
+           return pc_step(p, 0.01, torques.data(), torques.size(), nullptr);
+         }},
+        {"pc_step torque count", [&] { return pc_step(p, 0.01, small.data(), 1, nullptr); }},
+        {"pc_step nan base torque", [&] {
+           const double base[3] = {0.0, nan, 0.0};
+           return pc_step(p, 0.01, nullptr, 0, base);
+         }},
+        {"pc_get_time NULL", [&] { return pc_get_time(p, nullptr); }},
+        {"pc_get_state size", [&] { return pc_get_state(p, small.data(), 1, small.data(), 1); }},
+        {"pc_get_base_attitude NULL", [&] { return pc_get_base_attitude(p, nullptr); }},
+        {"pc_get_joint_angles size", [&] { return pc_get_joint_angles(p, small.data(), 99); }},
+        {"pc_get_joint_rates NULL", [&] { return pc_get_joint_rates(p, nullptr, 3); }},
+        {"pc_get_tip_deflections size", [&] { return pc_get_tip_deflections(p, small.data(), 1); }},
+        {"pc_get_root_moments size", [&] { return pc_get_root_moments(p, small.data(), 1); }},
+        {"pc_get_end_effector_pose NULL", [&] { return pc_get_end_effector_pose(p, three, nullptr); }},
+        {"pc_get_end_effector_pose NULL position", [&] { return pc_get_end_effector_pose(p, nullptr, nine); }},
+    };
+    for (const auto& [what, call] : calls) {
+      const Snapshot before = snapshot(p);
+      const pc_status status = call();
+      const std::string message = pc_last_error();
+      if (phase == 0 && std::string(what).rfind("pc_step", 0) == 0) {
+        EXPECT_EQ(status, PC_ERR_PHASE) << what;  // not captured yet
+      } else {
+        EXPECT_NE(status, PC_OK) << what << " (phase " << phase << ")";
+      }
+      EXPECT_FALSE(message.empty()) << what;
+      EXPECT_TRUE(snapshot(p) == before) << what << " changed the handle (phase " << phase << ")";
+    }
+    if (phase == 0) {
+      ASSERT_EQ(pc_capture(p, "hard", -1), PC_OK);
+      ASSERT_EQ(pc_step(p, 0.01, nullptr, 0, nullptr), PC_OK);
+      // A second capture is refused and changes nothing.
+      const Snapshot before = snapshot(p);
+      EXPECT_EQ(pc_capture(p, "hard", -1), PC_ERR_PHASE);
+      EXPECT_TRUE(snapshot(p) == before);
+    }
+  }
+  EXPECT_EQ(pc_create_from_string(nullptr, nullptr), PC_ERR_NULL);
+  pc_sim* none = reinterpret_cast<pc_sim*>(0x1);
+  EXPECT_EQ(pc_create_from_string("not = [toml", &none), PC_ERR_SCENARIO);
+  EXPECT_EQ(none, nullptr);  // *out is NULL after a failed create
 }
