@@ -99,9 +99,9 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
   // Twisting slices (with torsion modes); without, their inertia is a rigid element.
   if (nt > 0) m.block<3, 3>(3, 3) += in.polar * ax * ax.transpose();
   // A bending mode's columns: sum m S_j and sum m s x S_j, S_j = d(s_dot)/d(eta_dot_j).
-  auto mode_column = [&](int j, int g_row, Vec3 lin, Vec3 ang) {
+  auto mode_column = [&](int j, Vec3 lin, Vec3 ang) {  // j: bending mode, y modes then z modes
     if (foreshortened) {
-      const auto gm = s.g_moments.row(g_row);
+      const auto gm = s.g_moments.row(j);
       lin.x() -= gm[0];
       ang += Vec3(0.0, -gm[3], gm[2]);
     }
@@ -109,10 +109,10 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
     m.block<3, 1>(3, 6 + j) += rot * ang;
   };
   for (int j = 0; j < ny; ++j)
-    mode_column(j, j, Vec3(0.0, in.ay[j], 0.0),
+    mode_column(j, Vec3(0.0, in.ay[j], 0.0),
                 Vec3(-s.myz_ez[j], 0.0, in.by[j] + (foreshortened ? s.phi_u_y[j] : 0.0)));
   for (int j = 0; j < nz; ++j)
-    mode_column(ny + j, ny + j, Vec3(0.0, 0.0, in.az[j]),
+    mode_column(ny + j, Vec3(0.0, 0.0, in.az[j]),
                 Vec3(s.mzy_ey[j], -in.bz[j] - (foreshortened ? s.phi_u_z[j] : 0.0), 0.0));
   for (int j = 0; j < nt; ++j) m.block<3, 1>(3, 6 + ny + nz + j) += ax * in.ct[j];
   m.bottomLeftCorner(ny + nz + nt, 6) = m.topRightCorner(6, ny + nz + nt).transpose();

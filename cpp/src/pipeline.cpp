@@ -338,9 +338,8 @@ void write_header(const RunResult& r, std::ostream& out) {
   out << "\n";
 }
 
-// Rows from `first` on; 17 significant digits read back to the same doubles.
-void write_rows(const RunResult& r, Eigen::Index first, std::ostream& out) {
-  const MatX table = csv_table(r);
+// Rows of csv_table from `first` on; 17 significant digits read back to the same doubles.
+void write_rows(const MatX& table, Eigen::Index first, std::ostream& out) {
   out << std::setprecision(17);
   for (Eigen::Index k = first; k < table.rows(); ++k) {
     for (Eigen::Index j = 0; j < table.cols(); ++j) out << (j ? "," : "") << table(k, j);
@@ -361,7 +360,15 @@ auto write_file_atomically(const std::string& path, Write&& write) {
   const std::string partial = path + ".partial";
   std::ofstream out(partial);
   if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
-  auto result = write(out);
+  auto result = [&] {
+    try {
+      return write(out);
+    } catch (...) {  // e.g. the run failed: no temporary is left behind
+      out.close();
+      std::remove(partial.c_str());
+      throw;
+    }
+  }();
   out.close();
   if (!out) {
     std::remove(partial.c_str());
@@ -378,7 +385,7 @@ auto write_file_atomically(const std::string& path, Write&& write) {
 
 void write_csv(const RunResult& r, std::ostream& out) {
   write_header(r, out);
-  write_rows(r, 0, out);
+  write_rows(csv_table(r), 0, out);
   write_end(r, out);
 }
 
@@ -397,9 +404,9 @@ RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostre
   RunResult r = run_scenario(s, o, [&](const RunResult& chunk, bool first) {
     if (first) write_header(chunk, out);
     const Eigen::Index from = first ? 0 : 1;  // a later chunk's first row is the previous one's last
-    write_rows(chunk, from, out);
-    if (!kept || keep_every <= 0) return;
     const MatX table = csv_table(chunk);
+    write_rows(table, from, out);
+    if (!kept || keep_every <= 0) return;
     for (Eigen::Index k = from; k < table.rows(); ++k, ++row) {
       last = table.row(k).transpose();
       if (row % keep_every == 0) rows.push_back(last);

@@ -58,8 +58,7 @@ def _run(args) -> int:
     out = pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
     stem = pipeline.run_stem(scenario, args.impact, args.impact_model, control, stiffening)
     # A run too long to hold in memory streams its rows to the CSV.
-    rows = (args.t_end or scenario.t_end) * scenario.output_rate
-    stream_to = out / f"{stem}.csv" if rows > pipeline.MEMORY_ROWS else None
+    stream_to = out / f"{stem}.csv" if pipeline.output_rows(scenario, args.t_end) > pipeline.MEMORY_ROWS else None
     interrupted = None
     try:
         result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,

@@ -179,6 +179,11 @@ class _Ticker:
         sys.stderr.flush()
 
 
+def output_rows(scenario, t_end=None, output_rate=None) -> float:
+    """Output rows of a run of ``scenario`` (None keeps the file's t_end and rate)."""
+    return (t_end if t_end is not None else scenario.t_end) * (output_rate or scenario.output_rate)
+
+
 def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, output_rate=None,
         geometric_stiffening=None, stream_to=None, progress: bool | str = False) -> Run:
     """Run a scenario (a ``_core.Scenario``, a shipped name or a path). None keeps
@@ -196,8 +201,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
                    geometric_stiffening=geometric_stiffening)
     keep_every = 1
     if stream_to is not None:
-        rows = (t_end if t_end is not None else scenario.t_end) * (output_rate or scenario.output_rate)
-        keep_every = max(1, int(np.ceil(rows / FIGURE_ROWS)))
+        keep_every = max(1, int(np.ceil(output_rows(scenario, t_end, output_rate) / FIGURE_ROWS)))
 
     def go():
         if stream_to is None:

@@ -217,8 +217,9 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
         k = run_key(scenario, "hard", control)
         compare = [Case("linear beams (paper)", d[k], LINEAR_STYLE), Case("geometric stiffening", d_stiff[k], HARD)]
         _, panels, title = specs[key]
+        # The case only ("Scenario 1, uncontrolled"): the full title would run under the legend.
         out[key + STIFFENED] = plots.history_figure(compare, panels, fig_dir / f"{key}{STIFFENED}.png",
-                                                    f"{title}, hard impact: linear beams vs geometric stiffening")
+                                                    f"{title.split(':')[0]}, hard impact: linear vs stiffened beams")
     colors = ["k", "tab:blue", "tab:orange", "tab:green"]
     for name in ("scenario1", "scenario3"):
         mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)],
