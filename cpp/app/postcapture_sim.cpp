@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "postcapture/pipeline.hpp"
 #include "postcapture/scenario.hpp"
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, out = "-";
   std::optional<double> t_end, output_rate, step;
   std::optional<std::string> integrator, impact, impact_model, control, stiffening;
+  std::vector<std::string> assignments;
   app.add_option("scenario", scenario_path, "Scenario TOML file")->required();
   app.add_option("-o,--out", out, "CSV output file ('-' for standard output)");
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
@@ -42,6 +44,10 @@ int main(int argc, char** argv) {
   app.add_option("--geometric-stiffening", stiffening,
                  "Foreshortening beams for every beam (on), or the paper's linear beams (off) (default: the file's)")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--set", assignments,
+                 "key=value: a scenario value changed before the file is read, e.g. approach.hard.speed=0.15 or "
+                 "chaser.bodies[*].beam.modes_z=2 (repeatable; validated as the file is)")
+      ->allow_extra_args(false);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -49,7 +55,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const pc::Scenario s = pc::load_scenario(scenario_path);
+    std::vector<pc::Override> overrides;
+    for (const std::string& a : assignments) overrides.push_back(pc::parse_override(a));
+    const pc::Scenario s = pc::load_scenario(scenario_path, overrides);
     pc::RunOptions o;
     o.t_end = t_end;
     o.output_rate = output_rate;

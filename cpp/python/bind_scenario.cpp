@@ -13,18 +13,52 @@
 namespace py = pybind11;
 using namespace postcapture;
 
+namespace {
+// Overrides cross the binding as (key, TOML value text) pairs.
+using OverridePairs = std::vector<std::pair<std::string, std::string>>;
+
+std::vector<Override> to_overrides(const OverridePairs& pairs) {
+  std::vector<Override> out;
+  for (const auto& [key, value] : pairs) out.push_back({key, value});
+  return out;
+}
+
+OverridePairs to_pairs(const std::vector<Override>& overrides) {
+  OverridePairs out;
+  for (const Override& o : overrides) out.emplace_back(o.key, o.value);
+  return out;
+}
+}  // namespace
+
 void bind_scenario(py::module_& m) {
-  py::class_<Scenario>(m, "Scenario", "A capture scenario read from a TOML file (see the shipped scenarios).")
+  py::enum_<ApproachKind>(m, "ApproachKind")
+      .value("MATCHED", ApproachKind::Matched)
+      .value("ABSOLUTE", ApproachKind::Absolute)
+      .value("RELATIVE", ApproachKind::Relative);
+  py::class_<Approach>(m, "Approach", "How the end effector moves just before contact (approach.soft / approach.hard).")
+      .def_readonly("kind", &Approach::kind)
+      .def_readonly("speed", &Approach::speed, "m/s")
+      .def_readonly("angle", &Approach::angle, "rad, about the payload spin axis from the grapple point's tangential velocity");
+
+  py::class_<Scenario>(m, "Scenario",
+                       "A capture scenario read from a TOML file (see the shipped scenarios). Pickles as its text, "
+                       "source label and overrides, read again on unpickling.")
       .def_readonly("name", &Scenario::name)
       .def_readonly("description", &Scenario::description)
       .def_readonly("source", &Scenario::source)
+      .def_readonly("text", &Scenario::text, "The TOML text read, before the overrides.")
+      .def_property_readonly("overrides", [](const Scenario& s) { return to_pairs(s.overrides); },
+                             "The overrides applied, in order: (key path, TOML value text) pairs.")
       .def_readonly("chaser", &Scenario::chaser)
       .def_readonly("payload", &Scenario::payload)
       .def_readonly("chaser_q0", &Scenario::chaser_q0)
       .def_readonly("payload_q0", &Scenario::payload_q0)
       .def_readonly("chaser_contact", &Scenario::chaser_contact)
       .def_readonly("payload_contact", &Scenario::payload_contact)
-      .def_readonly("payload_spin", &Scenario::payload_spin)
+      .def_readonly("payload_spin", &Scenario::payload_spin, "Payload angular velocity, orbital axes, rad/s.")
+      .def_readonly("payload_velocity", &Scenario::payload_velocity, "Payload base origin velocity, orbital axes, m/s.")
+      .def_readonly("soft", &Scenario::soft)
+      .def_readonly("hard", &Scenario::hard)
       .def_readonly("impact", &Scenario::impact)
       .def_readonly("flexible_impact", &Scenario::flexible_impact)
       .def_readonly("impact_options", &Scenario::impact_options)
@@ -36,12 +70,26 @@ void bind_scenario(py::module_& m) {
              const PreImpact p = pre_impact_state(s, impact);
              return py::make_tuple(p.chaser, p.payload);
            },
-           py::arg("impact"), "(chaser, payload) ImpactBody pair just before contact for 'soft' or 'hard'.");
+           py::arg("impact"), "(chaser, payload) ImpactBody pair just before contact for 'soft' or 'hard'.")
+      .def(py::pickle([](const Scenario& s) { return py::make_tuple(s.text, s.source, to_pairs(s.overrides)); },
+                      [](const py::tuple& t) {
+                        return parse_scenario(t[0].cast<std::string>(), t[1].cast<std::string>(),
+                                              to_overrides(t[2].cast<OverridePairs>()));
+                      }));
 
-  m.def("load_scenario", &load_scenario, py::arg("path"),
-        "Read and validate a scenario file; ValueError names the key path, the value and what was expected.");
-  m.def("parse_scenario", &parse_scenario, py::arg("text"), py::arg("source") = "<string>",
-        "Parse and validate scenario TOML text.");
+  m.def("load_scenario",
+        [](const std::string& path, const OverridePairs& overrides) { return load_scenario(path, to_overrides(overrides)); },
+        py::arg("path"), py::arg("overrides") = OverridePairs{},
+        "Read and validate a scenario file, with (key path, TOML value text) overrides applied to its parsed text; "
+        "ValueError names the file and line (or the override), the key path, the value and what was expected.");
+  m.def("parse_scenario",
+        [](const std::string& text, const std::string& source, const OverridePairs& overrides) {
+          return parse_scenario(text, source, to_overrides(overrides));
+        },
+        py::arg("text"), py::arg("source") = "<string>", py::arg("overrides") = OverridePairs{},
+        "Parse and validate scenario TOML text, with (key path, TOML value text) overrides.");
+  m.def("parse_override", [](const std::string& a) { const Override o = parse_override(a); return py::make_tuple(o.key, o.value); },
+        py::arg("assignment"), "'key=value' as given to --set -> (key, value text); ValueError without '='.");
 
   py::class_<Extremes>(m, "Extremes",
                        "Peaks and crossings of a run from the continuous solution (every internal integrator step), "

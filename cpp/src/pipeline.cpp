@@ -113,7 +113,9 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
   if (!(residual <= 1e-8 * std::max(1.0, rhs.norm()))) {
     std::ostringstream os;
     os << s.source << ": approach." << impact << ": the chaser cannot give its end effector the velocity "
-       << target.transpose() << " (residual " << residual << "): the arm is at or near a singular configuration";
+       << target.transpose() << " (linear, angular; residual " << residual
+       << "): the arm is at or near a singular configuration, or its joints cannot turn the end effector that way "
+          "(a planar arm cannot follow a spin out of its plane)";
     throw std::invalid_argument(os.str());
   }
   for (size_t k = 0; k < cols.size(); ++k) pre.chaser.v[cols[k]] = x[static_cast<Eigen::Index>(k)];

@@ -12,6 +12,7 @@
 
 #include "postcapture/integrate.hpp"
 #include "postcapture/kinematics.hpp"
+#include "scenario_overrides.hpp"
 #include "spatial.hpp"
 
 namespace postcapture {
@@ -118,7 +119,10 @@ class Reader {
     std::ostringstream os;
     const std::string near = node ? "" : similar_key(key);
     const toml::node* at = node ? node : near.empty() ? nullptr : table_->get(near);
-    os << *source_ << ":" << (at ? at->source().begin.line : line()) << ": " << key_path(key);
+    // A value brought in by an override has the override's label for its source.
+    if (at && at->source().path && *at->source().path != *source_) os << *at->source().path;
+    else os << *source_ << ":" << (at ? at->source().begin.line : line());
+    os << ": " << key_path(key);
     if (node) os << " = " << show(*node) << ":";
     else os << " is missing" << (near.empty() ? "" : " (is '" + near + "' here misspelt?)") << ":";
     os << " expected " << expected;
@@ -627,7 +631,18 @@ std::string method_name(Method method) {
   return "?";
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& source) {
+Override parse_override(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--set " + assignment + ": expected key=value, e.g. approach.hard.speed=0.15");
+  auto trim = [](std::string t) {
+    const size_t b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  return {trim(assignment.substr(0, eq)), trim(assignment.substr(eq + 1))};
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<Override>& overrides) {
   prescan(text, source);
   toml::table root;
   try {
@@ -638,8 +653,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
        << e.description();
     throw std::invalid_argument(os.str());
   }
+  apply_overrides(root, overrides, source);
   Scenario s;
   s.source = source;
+  s.text = text;
+  s.overrides = overrides;
   Reader top(root, "", source);
   s.name = top.string("name");
   s.description = top.string("description", "");
@@ -713,12 +731,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   return s;
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("cannot open scenario file '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  return parse_scenario(text.str(), path, overrides);
 }
 
 void set_geometric_stiffening(Scenario& scenario, bool on) {

@@ -49,5 +49,6 @@ from ._core import (  # noqa: F401
 from . import control, impact  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import SimulationResult, simulate  # noqa: F401
-from ._core import RunResult, Scenario, load_scenario, parse_scenario, run_scenario  # noqa: F401,E402
+from ._core import RunResult, Scenario, parse_scenario, run_scenario  # noqa: F401,E402
+from .scenario import load_scenario, shipped_scenarios  # noqa: F401,E402
 from .pipeline import Run, run, summary  # noqa: F401,E402

@@ -25,7 +25,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="postcapture",
         description="Post-capture dynamics of a spacecraft, its flexible manipulator and a captured payload "
                     "(Cyril & Misra, JGCD 2000).")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce,campaign}")
 
     run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",
                          description="Impact, capture and post-capture simulation of one scenario.")
@@ -39,6 +39,9 @@ def _parser() -> argparse.ArgumentParser:
                           "(default: the file's, on unless it says otherwise)")
     run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
     run.add_argument("--out", default="out", help="output folder (default: out)")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="change a scenario value before the file is read, e.g. approach.hard.speed=0.15 or "
+                          "chaser.bodies[*].beam.modes_z=2 (repeatable; the value is TOML, a bare word a string)")
 
     rep = sub.add_parser("reproduce", help="run every case of the paper and write report.md and report.html",
                          description="Reproduce the paper's study: all scenarios and variants, figures, "
@@ -46,13 +49,65 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="out", help="output folder (default: out)")
     rep.add_argument("--quick", action="store_true", help="short horizons (a smoke test; the comparison with the "
                                                           "paper needs the full run)")
+    camp = sub.add_parser("campaign", help="run a sweep or Monte-Carlo campaign: results.parquet and report.html",
+                          description="Run every case of a campaign file (a shipped name such as envelope, or a "
+                                      "TOML path) on all local cores or a Dask cluster.")
+    camp.add_argument("campaign", help="a shipped campaign (envelope, montecarlo, reconstruction) or a TOML file")
+    camp.add_argument("--out", help="output folder (default: out/<campaign name>)")
+    camp.add_argument("--workers", type=_count, help="local worker processes (default: every core; 1: this process)")
+    camp.add_argument("--scheduler", metavar="ADDRESS",
+                      help="run on the dask.distributed cluster of this scheduler (e.g. tcp://host:8786)")
+    camp.add_argument("--resume", action="store_true", help="continue an interrupted campaign in --out")
+    camp.add_argument("--limit", type=_count, help="stop after this many more cases (--resume continues)")
+    camp.add_argument("--case", type=_index, help="re-run one case: its full histories and figures into --out")
     return parser
+
+
+def _count(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive integer")
+    return int(text)
+
+
+def _index(text: str) -> int:
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a case index (0, 1, ...)")
+    return int(text)
+
+
+def _campaign(args) -> int:
+    from . import campaign
+
+    c = campaign.load_campaign(campaign.campaign_path(args.campaign))
+    out = Path(args.out) if args.out else Path("out") / Path(c.label).stem
+    if args.case is not None:
+        if args.case >= c.cases:
+            raise ValueError(f"--case {args.case}: the campaign has cases 0 to {c.cases - 1}")
+        for p in campaign.write_case(c, args.case, out):
+            print(p)
+        return 0
+    outcome = campaign.run_campaign(c, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                                    limit=args.limit)
+    table = campaign.read_results(outcome.results)
+    kept = campaign.retained(c, table.to_pylist()) if outcome.complete else []
+    for case in kept:
+        campaign.write_case(c, case, out / "cases" / f"case{case}", figures=False)
+    report = campaign.write_report(c, table, out, outcome.elapsed)
+    print(f"postcapture campaign: {outcome.cases} of {c.cases} cases, {outcome.passed} passed, "
+          f"{outcome.failed} failed to run, {outcome.elapsed:.1f} s" +
+          (f"; histories of {len(kept)} cases in {out / 'cases'}" if kept else ""), file=sys.stderr)
+    print(outcome.results)
+    print(report)
+    if not outcome.complete:
+        print("postcapture campaign: stopped after --limit; --resume continues", file=sys.stderr)
+    return 0
 
 
 def _run(args) -> int:
     from . import pipeline, plots
+    from .scenario import load_with_assignments
 
-    scenario = pipeline.load(args.scenario)
+    scenario = load_with_assignments(args.scenario, args.set)
     control = None if args.control is None else args.control == "on"
     stiffening = None if args.geometric_stiffening is None else args.geometric_stiffening == "on"
     out = pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
@@ -100,7 +155,7 @@ def main(argv=None) -> int:
     """Entry point of the ``postcapture`` command; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        return _run(args) if args.command == "run" else _reproduce(args)
+        return {"run": _run, "reproduce": _reproduce, "campaign": _campaign}[args.command](args)
     except (ValueError, FileNotFoundError, RuntimeError) as error:
         print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
         return 2

@@ -18,3 +18,19 @@ def write_atomically(path, write) -> Path:
     finally:
         partial.unlink(missing_ok=True)
     return path
+
+
+def shipped_names(folder: Path) -> list[str]:
+    """Names (stems) of the TOML files shipped in a package folder."""
+    return sorted(p.stem for p in Path(folder).glob("*.toml"))
+
+
+def shipped_or_path(name_or_path, folder: Path, kind: str) -> Path:
+    """The TOML file of a shipped name in ``folder``, or a path; ValueError naming
+    the shipped ones if it is neither."""
+    text = str(name_or_path)
+    if text in shipped_names(folder):
+        return Path(folder) / f"{text}.toml"
+    if Path(text).is_file():
+        return Path(text)
+    raise ValueError(f"{kind} {text!r}: not a shipped {kind} ({', '.join(shipped_names(folder))}) and no such file")

@@ -11,7 +11,6 @@ JSON.
 from __future__ import annotations
 
 import json
-import re
 import sys
 import threading
 import time
@@ -22,66 +21,7 @@ import numpy as np
 
 from . import _core
 from .files import write_atomically
-
-SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
-
-
-def shipped_scenarios() -> list[str]:
-    """Names of the scenario files shipped with the package (e.g. ``scenario1``)."""
-    return sorted(p.stem for p in SCENARIO_DIR.glob("*.toml"))
-
-
-def scenario_path(name_or_path) -> Path:
-    """The TOML file for a shipped scenario name or a path; ValueError if neither exists."""
-    text = str(name_or_path)
-    if text in shipped_scenarios():
-        return SCENARIO_DIR / f"{text}.toml"
-    path = Path(text)
-    if path.is_file():
-        return path
-    raise ValueError(f"scenario {text!r}: not a shipped scenario ({', '.join(shipped_scenarios())}) "
-                     f"and no such file")
-
-
-_MODES = re.compile(r"^(\s*modes_z\s*=\s*)\d+", re.MULTILINE)
-_DAMPING = re.compile(r"^(\s*damping_ratio\s*=\s*)[-+0-9.eE]+", re.MULTILINE)
-
-
-def with_modes(text: str, modes: int) -> str:
-    """Scenario TOML text with every beam's in-plane mode count (``modes_z``) set to
-    ``modes``. ValueError if the text has no such key."""
-    if int(modes) < 1:
-        raise ValueError(f"modes = {modes!r}: expected a positive number of modes per beam")
-    out, n = _MODES.subn(lambda m: f"{m.group(1)}{int(modes)}", text)
-    if n == 0:
-        raise ValueError("scenario text has no 'modes_z = <n>' line to change")
-    return out
-
-
-def with_damping(text: str, ratio: float) -> str:
-    """Scenario TOML text with every beam's structural damping ratio set to ``ratio``."""
-    out, n = _DAMPING.subn(lambda m: f"{m.group(1)}{float(ratio)!r}", text)
-    if n == 0:
-        raise ValueError("scenario text has no 'damping_ratio = <x>' line to change")
-    return out
-
-
-def load(name_or_path, modes: int | None = None, damping: float | None = None):
-    """Read and validate a scenario (``_core.Scenario``), optionally with every
-    beam's in-plane mode count or damping ratio replaced in the file's text."""
-    path = scenario_path(name_or_path)
-    if modes is None and damping is None:
-        return _core.load_scenario(str(path))
-    text = path.read_text()
-    label = path.name
-    if modes is not None:
-        text = with_modes(text, modes)
-        label += f" [modes_z = {int(modes)}]"
-    if damping is not None:
-        text = with_damping(text, damping)
-        label += f" [damping_ratio = {float(damping)}]"
-    return _core.parse_scenario(text, label)
-
+from .scenario import load_scenario
 
 # Output rows a run may hold in memory (the core's bound); longer runs are streamed
 # to a CSV, keeping about FIGURE_ROWS of them for figures.
@@ -195,7 +135,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
     or a label) ticks the elapsed time on stderr. Raises ``Interrupted`` (with
     the outputs reached) on Ctrl-C."""
     if not hasattr(scenario, "chaser"):
-        scenario = load(scenario)
+        scenario = load_scenario(scenario)
     start = time.monotonic()
     options = dict(impact=impact, impact_model=impact_model, control=control, t_end=t_end, output_rate=output_rate,
                    geometric_stiffening=geometric_stiffening)

@@ -22,6 +22,7 @@ from . import _core, animation, pipeline, plots
 from .document import Document
 from .files import write_atomically
 from .plots import DEG, HARD, SOFT, Case, Panel
+from .scenario import every_beam, load_scenario
 
 MODES = (1, 2, 3, 4)
 QUICK_T_END = 3.0     # s, every case in --quick
@@ -36,7 +37,8 @@ SINGULAR_MARGIN = 2.0  # s, around a straight-arm passage
 
 @dataclass
 class Spec:
-    """One case: scenario, variant and the text overrides of its TOML file."""
+    """One case: scenario, variant, and every beam's mode count or damping ratio
+    when they differ from its file's."""
 
     key: str
     scenario: str
@@ -47,6 +49,15 @@ class Spec:
     damping: float | None = None
     output_rate: float | None = None   # Hz; None: the file's
     geometric_stiffening: bool = False  # False: the paper's linear beams
+
+    def overrides(self) -> dict:
+        """The scenario overrides of this case."""
+        out = {}
+        if self.modes is not None:
+            out.update(every_beam(self.scenario, "modes_z", self.modes))
+        if self.damping is not None:
+            out.update(every_beam(self.scenario, "damping_ratio", self.damping))
+        return out
 
 
 STIFFENED = "_stiffened"  # key suffix of the runs with geometric stiffening
@@ -80,7 +91,7 @@ def run_cases(specs, out_dir: Path, t_end=None, progress=True) -> dict:
     for k, spec in enumerate(specs, 1):
         if progress:
             sys.stderr.write(f"[{k}/{len(specs)}] {spec.key}\n")
-        scenario = pipeline.load(spec.scenario, modes=spec.modes, damping=spec.damping)
+        scenario = load_scenario(spec.scenario, spec.overrides())
         runs[spec.key] = pipeline.run(scenario, impact=spec.impact, impact_model=spec.impact_model,
                                       control=spec.control, t_end=t_end, output_rate=spec.output_rate,
                                       geometric_stiffening=spec.geometric_stiffening,

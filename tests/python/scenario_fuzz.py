@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from postcapture import _core, pipeline
+from postcapture.scenario import scenario_path, shipped_scenarios
 
 SOURCE = "fuzz.toml"
 VALUE_LINE = re.compile(r"^(\s*)([A-Za-z_][A-Za-z0-9_]*)(\s*=\s*)(.+?)\s*(#.*)?$")
@@ -124,7 +125,7 @@ def main(argv=None) -> int:
     parser.add_argument("--write", metavar="DIR", help="write the cases as DIR/case<N>.toml instead of running them")
     args = parser.parse_args(argv)
     rng = random.Random(args.seed)
-    texts = [pipeline.scenario_path(n).read_text() for n in pipeline.shipped_scenarios()]
+    texts = [scenario_path(n).read_text() for n in shipped_scenarios()]
     if args.write:
         out = Path(args.write)
         out.mkdir(parents=True, exist_ok=True)

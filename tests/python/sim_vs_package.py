@@ -9,13 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
-from postcapture import _core, pipeline
+from postcapture import _core
+from postcapture.scenario import scenario_path
 
 
 def main(exe: str) -> int:
     failures = 0
     for scenario in ("scenario1", "scenario3"):
-        path = pipeline.scenario_path(scenario)
+        path = scenario_path(scenario)
         with tempfile.TemporaryDirectory() as tmp:
             csv = Path(tmp) / "run.csv"
             subprocess.run([exe, str(path), "--integrator", "rk4", "--step", "1e-3", "--t-end", "3",

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from postcapture import cli, pipeline, report
+from postcapture.scenario import every_beam, load_scenario, scenario_path
 
 
 def read_csv(path):
@@ -109,20 +110,24 @@ def test_singular_crossings_are_sign_changes_of_the_elbow():
     assert pipeline.zero_crossings(t, np.cos(t)) == pytest.approx([np.pi / 2, 3 * np.pi / 2, 5 * np.pi / 2], abs=2e-3)
 
 
-def test_mode_count_rewrite_reaches_the_model():
-    text = pipeline.scenario_path("scenario1").read_text()
-    scenario = pipeline.load("scenario1", modes=3)
+def test_every_beam_override_reaches_the_model():
+    scenario = load_scenario("scenario1", every_beam("scenario1", "modes_z", 3))
     assert [b.n_modes for b in scenario.chaser.bodies if b.flexible] == [3, 3]
-    assert pipeline.with_damping(text, 0.0).count("damping_ratio = 0.0") == 2
-    with pytest.raises(ValueError, match="modes"):
-        pipeline.with_modes(text, 0)
+    assert every_beam("scenario1", "damping_ratio", 0.0) == {"chaser.bodies[*].beam.damping_ratio": 0.0}
+    both = every_beam("scenario2", "damping_ratio", 0.0)  # its payload has a flexible appendage
+    assert set(both) == {"chaser.bodies[*].beam.damping_ratio", "payload.bodies[*].beam.damping_ratio"}
+    undamped = load_scenario("scenario2", both)
+    assert all(b.beam.damping_ratio == 0.0 for m in (undamped.chaser, undamped.payload) for b in m.bodies if b.flexible)
+    with pytest.raises(ValueError, match=r"\(override\): chaser.bodies\[1\].beam.modes_z = 0"):
+        load_scenario("scenario1", every_beam("scenario1", "modes_z", 0))
 
 
 def test_damping_override_reaches_the_dynamics():
     # Without damping or applied forces the Jacobi integral is conserved; with the
     # file's 2 % it can only decrease after the hard impact.
-    free = pipeline.run(pipeline.load("scenario1", damping=0.0), impact="hard", t_end=5.0).data["jacobi"]
-    damped = pipeline.run(pipeline.load("scenario1"), impact="hard", t_end=5.0).data["jacobi"]
+    free = pipeline.run(load_scenario("scenario1", every_beam("scenario1", "damping_ratio", 0.0)), impact="hard",
+                        t_end=5.0).data["jacobi"]
+    damped = pipeline.run(load_scenario("scenario1"), impact="hard", t_end=5.0).data["jacobi"]
     assert free[0] == pytest.approx(damped[0], rel=1e-12)
     assert np.max(np.abs(free - free[0])) < 1e-6 * free[0]
     assert damped[-1] < damped[0] - 1e-3 * damped[0]
@@ -161,7 +166,7 @@ def test_bad_arguments_fail_with_a_message(args, message):
 
 
 def test_malformed_scenario_file_names_the_key(tmp_path):
-    text = pipeline.scenario_path("scenario1").read_text().replace("mass = 10000.0", "mass = -5.0", 1)
+    text = scenario_path("scenario1").read_text().replace("mass = 10000.0", "mass = -5.0", 1)
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
     p = cli_process("run", str(bad), "--t-end", "1", "--out", str(tmp_path))

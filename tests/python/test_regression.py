@@ -10,14 +10,14 @@ same run without structural damping conserves the Jacobi integral.
 
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from postcapture import _core, pipeline
+from postcapture import pipeline
+from postcapture.scenario import every_beam, load_scenario
 
 STORE = Path(__file__).with_name("regression_summaries.json")
 T_END = 60.0
@@ -70,9 +70,8 @@ def physics_checks(case, run_):
         assert pipeline.summary(run_)["energy_J"]["dissipated"] >= -1e-6 * scale, "energy created"
     if not case[2]:
         # Without damping, at tight tolerances, so that the integrator's error is small.
-        text = pipeline.with_damping(pipeline.scenario_path(case[0]).read_text(), 0.0)
-        text = re.sub(r"(?m)^rtol = .*$", "rtol = 1e-11", re.sub(r"(?m)^atol = .*$", "atol = 1e-13", text))
-        undamped = pipeline.run(_core.parse_scenario(text, case[0] + " undamped"), impact=case[1], control=False,
+        overrides = {**every_beam(case[0], "damping_ratio", 0.0), "simulation.rtol": 1e-11, "simulation.atol": 1e-13}
+        undamped = pipeline.run(load_scenario(case[0], overrides), impact=case[1], control=False,
                                 t_end=T_END, geometric_stiffening=case[3]).data["jacobi"]
         assert np.ptp(undamped) <= 1e-6 * max(abs(undamped[0]), scale), "undamped Jacobi integral drifted"
 

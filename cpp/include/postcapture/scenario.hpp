@@ -44,9 +44,25 @@ struct ControlSpec {
   std::vector<double> frequency, damping, torque_limit;  // one per theta entry
 };
 
+// A change to a scenario before it is read: `key` is a key path as the reader's
+// messages spell it (approach.hard.speed, payload.bodies[0].mass; [*] for every
+// element of an array that has the rest of the path, e.g.
+// chaser.bodies[*].beam.modes_z), `value` the text of one TOML value (0.15,
+// "soft", [1.0, 0.0, 0.0]; a bare word such as soft is taken as a string). The
+// value is validated as if it stood in the file; a key that does not exist in the
+// scenario's format is an error naming it.
+struct Override {
+  std::string key, value;
+};
+
+// "key=value" as given to --set; std::invalid_argument if there is no '='.
+Override parse_override(const std::string& assignment);
+
 struct Scenario {
   std::string name, description;
   std::string source;                 // file path or the label given to parse_scenario
+  std::string text;                   // the TOML text read (before the overrides)
+  std::vector<Override> overrides;    // applied to it, in order
 
   Model chaser, payload;              // finalized, same orbit
   VecX chaser_q0, payload_q0;         // the payload placed so the contact frames coincide
@@ -70,13 +86,15 @@ struct Scenario {
   IntegratorOptions integrator;
 };
 
-// Reads and validates a scenario. Throws std::invalid_argument naming the key path
-// (e.g. chaser.bodies[2].beam.ei_z), the value and what was expected.
-Scenario load_scenario(const std::string& path);
+// Reads and validates a scenario, with the overrides applied to its parsed text.
+// Throws std::invalid_argument naming the file and line (or the override), the key
+// path (e.g. chaser.bodies[2].beam.ei_z), the value and what was expected.
+Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
 
 // Sets every beam's geometric_stiffening in both systems (and refinalizes them).
 void set_geometric_stiffening(Scenario& scenario, bool on);
-Scenario parse_scenario(const std::string& text, const std::string& source = "<string>");
+Scenario parse_scenario(const std::string& text, const std::string& source = "<string>",
+                        const std::vector<Override>& overrides = {});
 
 // Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
 Method parse_method(const std::string& name);
