@@ -4,7 +4,8 @@ PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
-PY_PACKAGES := numpy matplotlib pytest pin exudyn scikit-build-core pybind11 cmake ninja
+PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
+  scikit-build-core pybind11 cmake ninja
 
 .PHONY: deps build test demo bench sanitize fuzz libfuzz clean
 
@@ -18,7 +19,9 @@ build/.deps:
 	$(PIP) install -q $(PY_PACKAGES)
 	@mkdir -p build && touch $@
 
+# COMMIT records the commit built (with +dirty for local changes) for the outputs' provenance.
 build: deps
+	@c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; echo $${c:-unknown} > python/postcapture/COMMIT
 	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
 
 test: build

@@ -1,0 +1,89 @@
+"""The numbers a campaign keeps of each case, taken from the continuous solution
+(``RunResult.extremes``: every internal integrator step), so that they do not
+depend on the output rate.
+
+Families and their columns (``<body>``: each flexible body, ``<joint>``: each
+revolute joint of the captured system):
+
+====================  =================================================  ========
+family                columns                                            unit
+====================  =================================================  ========
+peak_root_moment      peak_root_moment_<body>                            N m
+peak_tip_deflection   peak_tip_deflection_<body>                         m
+attitude_excursion    attitude_excursion_{pitch,roll,yaw} (max |change|) deg
+attitude_drift        attitude_drift_{pitch,roll,yaw} (end - start)      deg
+peak_joint_torque     peak_joint_torque_<joint>                          N m
+peak_base_torque      peak_base_torque_{x,y,z} (body axes)               N m
+contact_impulse       contact_impulse, contact_impulse_moment (norms)    N s, N m s
+energy_dissipated     impact_energy_loss, energy_dissipated (after)      J
+straight_arm          straight_arm_passages, first_straight_arm_s        1, s
+====================  =================================================  ========
+
+``energy_dissipated`` is the fall of the Jacobi integral over the run plus the
+work of the applied torques; ``first_straight_arm_s`` is NaN if the elbow never
+straightens.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+FAMILIES = ("peak_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
+            "peak_joint_torque", "peak_base_torque", "contact_impulse", "energy_dissipated", "straight_arm")
+ANGLES = ("pitch", "roll", "yaw")
+
+
+@dataclass(frozen=True)
+class Column:
+    name: str
+    family: str
+    unit: str
+
+
+def columns(result) -> tuple:
+    """Every metric column of a run's captured system (a ``RunResult``), in order."""
+    names = [b.name for b in result.system.model.bodies]
+    e = result.extremes
+    flexible = [names[b] for b in e.flexible_bodies]
+    joints = [names[j] for j in e.joints]
+    out = [Column(f"peak_root_moment_{b}", "peak_root_moment", "N m") for b in flexible]
+    out += [Column(f"peak_tip_deflection_{b}", "peak_tip_deflection", "m") for b in flexible]
+    out += [Column(f"attitude_excursion_{a}", "attitude_excursion", "deg") for a in ANGLES]
+    out += [Column(f"attitude_drift_{a}", "attitude_drift", "deg") for a in ANGLES]
+    out += [Column(f"peak_joint_torque_{j}", "peak_joint_torque", "N m") for j in joints]
+    out += [Column(f"peak_base_torque_{a}", "peak_base_torque", "N m") for a in "xyz"]
+    out += [Column("contact_impulse", "contact_impulse", "N s"), Column("contact_impulse_moment", "contact_impulse", "N m s")]
+    out += [Column("impact_energy_loss", "energy_dissipated", "J"), Column("energy_dissipated", "energy_dissipated", "J")]
+    out += [Column("straight_arm_passages", "straight_arm", "1"), Column("first_straight_arm_s", "straight_arm", "s")]
+    return tuple(out)
+
+
+def evaluate(result) -> dict:
+    """Every metric of a finished run, by column name (floats)."""
+    names = [b.name for b in result.system.model.bodies]
+    e = result.extremes
+    ir = result.impact_result
+    attitude = np.degrees(np.asarray(result.attitude))
+    jacobi = np.asarray(result.jacobi)
+    out = {}
+    for b, m, d in zip(e.flexible_bodies, e.peak_root_moment, e.peak_tip_deflection):
+        out[f"peak_root_moment_{names[b]}"] = float(m)
+        out[f"peak_tip_deflection_{names[b]}"] = float(d)
+    for k, a in enumerate(ANGLES):
+        out[f"attitude_excursion_{a}"] = float(np.degrees(e.attitude_excursion[k]))
+        out[f"attitude_drift_{a}"] = float(attitude[-1, k] - attitude[0, k])
+    for j, tau in zip(e.joints, e.peak_joint_torque):
+        out[f"peak_joint_torque_{names[j]}"] = float(tau)
+    for k, a in enumerate("xyz"):
+        out[f"peak_base_torque_{a}"] = float(e.peak_base_torque[k])
+    out["contact_impulse"] = float(np.linalg.norm(ir.impulse_force))
+    out["contact_impulse_moment"] = float(np.linalg.norm(ir.impulse_moment))
+    out["impact_energy_loss"] = float(ir.kinetic_before - ir.kinetic_after)
+    out["energy_dissipated"] = float(jacobi[0] - jacobi[-1] + e.applied_work)
+    straight = list(e.straight_times)
+    out["straight_arm_passages"] = float(len(straight))
+    out["first_straight_arm_s"] = float(straight[0]) if straight else math.nan
+    return out

@@ -1,0 +1,207 @@
+"""The campaign report: one self-contained HTML file (figures embedded as PNG
+data), written beside the results table.
+
+It shows the provenance and the campaign file, counts of passed and failed
+cases, a histogram of each metric with its allowables, each metric against each
+scalar parameter, contour maps over two-parameter grids with the allowable's
+level drawn, the worst cases with the command that re-runs each, and the
+failures with their messages.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import math
+import shlex
+from pathlib import Path
+
+import jinja2
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..files import write_atomically  # noqa: E402
+
+WORST = 5
+PAGE = jinja2.Template("""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{{ title }}</title>
+<style>
+body { font-family: sans-serif; max-width: 1200px; margin: 2em auto; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; } td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; }
+th { background: #f0f0f0; } pre { background: #f7f7f7; padding: 1em; overflow-x: auto; }
+img { max-width: 100%; } .fail { color: #b00; } code { font-size: 0.9em; }
+</style></head><body>
+<h1>{{ title }}</h1>
+<p>{{ counts }}</p>
+<h2>Provenance</h2>
+<table>{% for k, v in provenance %}<tr><th>{{ k }}</th><td>{{ v }}</td></tr>{% endfor %}</table>
+<details><summary>Campaign file</summary><pre>{{ campaign_text }}</pre></details>
+{% if allowables %}<h2>Allowables</h2>
+<table><tr><th>metric</th><th>min</th><th>max</th><th>cases outside</th></tr>
+{% for a in allowables %}<tr><td>{{ a[0] }}</td><td>{{ a[1] }}</td><td>{{ a[2] }}</td><td>{{ a[3] }}</td></tr>{% endfor %}
+</table>{% endif %}
+{% for section, figures in sections %}<h2>{{ section }}</h2>
+{% for caption, png in figures %}<figure><img alt="{{ caption }}" src="data:image/png;base64,{{ png }}">
+<figcaption>{{ caption }}</figcaption></figure>{% endfor %}{% endfor %}
+{% for caption, header, rows in tables %}<h2>{{ caption }}</h2>
+<table><tr>{% for h in header %}<th>{{ h }}</th>{% endfor %}</tr>
+{% for row in rows %}<tr>{% for c in row %}<td>{{ c }}</td>{% endfor %}</tr>{% endfor %}</table>{% endfor %}
+</body></html>
+""", autoescape=True)
+
+
+def _png(fig) -> str:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=90)
+    plt.close(fig)
+    return base64.b64encode(buffer.getvalue()).decode()
+
+
+def _grid(n: int):
+    cols = min(4, max(1, n))
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False, constrained_layout=True)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
+def _label(field) -> str:
+    unit = (field.metadata or {}).get(b"unit", b"").decode()
+    return f"{field.name} ({unit})" if unit and unit != "1" else field.name
+
+
+def _scalar_parameters(table):
+    out = []
+    for f in table.schema:
+        if (f.metadata or {}).get(b"role") == b"parameter" and str(f.type) == "double":
+            out.append(f)
+    return out
+
+
+def _metrics(table):
+    return [f for f in table.schema if (f.metadata or {}).get(b"role") == b"metric"]
+
+
+def _bounds(campaign, column):
+    return [(a.low, a.high) for a in campaign.allowables if a.column == column]
+
+
+def _histograms(table, campaign, ok):
+    fields = _metrics(table)
+    fig, axes = _grid(len(fields))
+    for ax, f in zip(axes, fields):
+        x = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float)[ok]
+        x = x[np.isfinite(x)]
+        if x.size:
+            ax.hist(x, bins=min(40, max(5, int(np.sqrt(x.size)))), color="tab:blue")
+        for low, high in _bounds(campaign, f.name):
+            for b in (low, high):
+                if math.isfinite(b):
+                    ax.axvline(b, color="tab:red", ls="--", label="allowable")
+        ax.set_xlabel(_label(f), fontsize=8)
+        ax.tick_params(labelsize=7)
+    return [("Each metric over the cases that ran (dashed: allowables)", _png(fig))]
+
+
+def _scatters(table, campaign, ok, passed):
+    figures = []
+    fields = _metrics(table)
+    for p in _scalar_parameters(table):
+        x = np.asarray(table.column(p.name).to_numpy(zero_copy_only=False), dtype=float)
+        fig, axes = _grid(len(fields))
+        for ax, f in zip(axes, fields):
+            y = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float)
+            ax.scatter(x[ok & passed], y[ok & passed], s=6, color="tab:blue", label="passed")
+            ax.scatter(x[ok & ~passed], y[ok & ~passed], s=6, color="tab:red", label="outside an allowable")
+            for low, high in _bounds(campaign, f.name):
+                for b in (low, high):
+                    if math.isfinite(b):
+                        ax.axhline(b, color="tab:red", ls="--")
+            ax.set_xlabel(_label(p), fontsize=7)
+            ax.set_ylabel(_label(f), fontsize=7)
+            ax.tick_params(labelsize=7)
+        figures.append((f"Each metric against {p.name} (red: cases outside an allowable)", _png(fig)))
+    return figures
+
+
+def _contours(table, campaign):
+    grid = [p for p in campaign.parameters if p.distribution == "grid" and not p.relative]
+    if len(grid) != 2 or campaign.cases != len(grid[0].values) * len(grid[1].values):
+        return []
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for p in grid for v in p.values):
+        return []
+    a, b = grid
+    shape = (len(a.values), len(b.values))
+    if min(shape) < 2:
+        return []
+    fields = _metrics(table)
+    fig, axes = _grid(len(fields))
+    for ax, f in zip(axes, fields):
+        z = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float).reshape(shape)
+        if np.isfinite(z).any() and np.nanmax(z) > np.nanmin(z):
+            cs = ax.contourf(b.values, a.values, z, levels=12, cmap="viridis")
+            fig.colorbar(cs, ax=ax, shrink=0.8).ax.tick_params(labelsize=6)
+            for low, high in _bounds(campaign, f.name):
+                levels = [v for v in (low, high) if math.isfinite(v) and np.nanmin(z) < v < np.nanmax(z)]
+                if levels:
+                    ax.contour(b.values, a.values, z, levels=levels, colors="red", linewidths=1.5)
+        ax.set_title(_label(f), fontsize=7)
+        ax.set_xlabel(b.key, fontsize=7)
+        ax.set_ylabel(a.key, fontsize=7)
+        ax.tick_params(labelsize=7)
+    return [(f"Each metric over the grid of {a.key} and {b.key} (red line: an allowable)", _png(fig))]
+
+
+def _rerun(campaign, case, out) -> str:
+    return " ".join(["postcapture", "campaign", shlex.quote(campaign.label), "--case", str(case), "--out",
+                     shlex.quote(str(Path(out) / f"case{case}"))])
+
+
+def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
+    """Write ``out/report.html`` for a campaign's results table; returns its path."""
+    out = Path(out)
+    rows = table.to_pylist()
+    ok = np.array([r["status"] == "ok" for r in rows], dtype=bool)
+    passed = np.array([bool(r["passed"]) for r in rows], dtype=bool)
+    meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
+    counts = (f"{len(rows)} of {campaign.cases} cases: {int(passed.sum())} passed, "
+              f"{int((ok & ~passed).sum())} outside an allowable, {int((~ok).sum())} failed to run"
+              + (f"; {elapsed:.1f} s" if elapsed is not None else "") + ".")
+    provenance = [(k, meta[k]) for k in ("postcapture_version", "commit", "date", "python", "platform", "campaign",
+                                         "scenario", "seed", "cases", "digest") if k in meta]
+    allowables = [(a.column, a.low, a.high, sum(1 for r in rows if r["status"] == "ok" and not a.holds(r[a.column])))
+                  for a in campaign.allowables]
+    sections = [("Distributions", _histograms(table, campaign, ok)),
+                ("Metrics against parameters", _scatters(table, campaign, ok, passed)),
+                ("Maps over the grid", _contours(table, campaign))]
+    sections = [(s, f) for s, f in sections if f]
+    tables = []
+    keys = [p.key for p in campaign.parameters]
+    for column in dict.fromkeys([a.column for a in campaign.allowables] + ([campaign.retain_by] if campaign.retain_by else [])):
+        worst = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-r[column], r["case"]))[:WORST]
+        tables.append((f"Worst cases by {column}", ["case", column, *keys, "re-run"],
+                       [[r["case"], f"{r[column]:.6g}", *[_fmt(r[k]) for k in keys], _rerun(campaign, r["case"], out)]
+                        for r in worst]))
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        tables.append(("Cases that failed to run", ["case", "error", *keys, "re-run"],
+                       [[r["case"], r["error"], *[_fmt(r[k]) for k in keys], _rerun(campaign, r["case"], out)]
+                        for r in failed[:50]]))
+    page = PAGE.render(title=f"Campaign {Path(campaign.label).name}: {campaign.scenario_name}", counts=counts,
+                       provenance=provenance, campaign_text=campaign.text, allowables=allowables,
+                       sections=sections, tables=tables)
+    path = out / "report.html"
+    write_atomically(path, lambda p: Path(p).write_text(page))
+    return path
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
+    return str(value)

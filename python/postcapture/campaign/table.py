@@ -1,0 +1,79 @@
+"""The results table of a campaign: one row per case, as Parquet (pyarrow), with
+the units of every column in its field metadata and the provenance (package
+version, commit, campaign and scenario text, seed, platform) in the schema's.
+
+Columns: ``case`` (0-based), ``status`` ("ok" or "failed"), ``error`` (the
+failure's message), ``passed`` (status ok and every allowable met),
+``warnings`` (where the run left the model's validity envelope), one column per
+parameter named by its key path (the value applied), then one per metric.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from ..files import write_atomically
+from ..provenance import provenance
+
+_UNITS = (("_deg", "deg"), ("_rpm", "rpm"), ("_km", "km"), ("speed", "m/s"), ("velocity", "m/s"),
+          ("mass", "kg"), ("inertia", "kg m^2"), ("ei_y", "N m^2"), ("ei_z", "N m^2"), ("gj", "N m^2"),
+          ("length", "m"), ("damping_ratio", "1"), ("axis", "1 (direction)"), ("t_end", "s"))
+
+
+def parameter_unit(key: str) -> str:
+    """The unit of a scenario key, from its name (as documented in the scenario files)."""
+    leaf = key.rsplit(".", 1)[-1]
+    for suffix, unit in _UNITS:
+        if leaf.endswith(suffix):
+            return unit
+    return "" if key.startswith("run.") else "as in the scenario file"
+
+
+def _parameter_type(p):
+    values = list(p.values) or [p.base]
+    if p.distribution == "cone" or any(isinstance(v, list) for v in values):
+        return pa.list_(pa.float64())
+    if p.distribution in ("choice", "grid") and not p.relative:
+        if all(isinstance(v, bool) for v in values):
+            return pa.bool_()
+        if all(isinstance(v, str) for v in values):
+            return pa.string()
+    return pa.float64()
+
+
+def schema(campaign) -> pa.Schema:
+    """The table's schema, fixed by the campaign alone (so every part agrees)."""
+    def field(name, kind, unit, **extra):
+        return pa.field(name, kind, metadata={"unit": unit, **extra})
+
+    fields = [field("case", pa.int64(), "1"), field("status", pa.string(), ""), field("error", pa.string(), ""),
+              field("passed", pa.bool_(), ""), field("warnings", pa.string(), "")]
+    fields += [field(p.key, _parameter_type(p), parameter_unit(p.key), role="parameter", distribution=p.distribution)
+               for p in campaign.parameters]
+    fields += [field(c.name, pa.float64(), c.unit, role="metric", family=c.family) for c in campaign.columns]
+    meta = {**provenance(), "campaign": campaign.label, "campaign_text": campaign.text,
+            "scenario": campaign.scenario_name, "scenario_text": campaign.scenario_text,
+            "seed": str(campaign.seed), "cases": str(campaign.cases), "digest": campaign.digest,
+            "allowables": json.dumps([[a.column, a.low, a.high] for a in campaign.allowables])}
+    return pa.schema(fields, metadata=meta)
+
+
+def to_table(campaign, rows) -> pa.Table:
+    """Rows (dicts from execute.run_case) as a table in case order."""
+    s = schema(campaign)
+    rows = sorted(rows, key=lambda r: r["case"])
+    columns = {f.name: [r.get(f.name, math.nan if f.type == pa.float64() else None) for r in rows] for f in s}
+    return pa.Table.from_pydict(columns, schema=s)
+
+
+def write(table: pa.Table, path) -> None:
+    """Write a table as Parquet, atomically (complete or absent)."""
+    write_atomically(path, lambda tmp: pq.write_table(table, tmp))
+
+
+def read(path) -> pa.Table:
+    return pq.read_table(path)
