@@ -7,7 +7,7 @@ APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev l
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
   scikit-build-core pybind11 cmake ninja
 
-.PHONY: deps build test demo bench sanitize fuzz libfuzz clean
+.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz clean
 
 deps: build/.deps
 build/.deps:
@@ -30,6 +30,10 @@ test: build
 
 demo: build
 	$(PYTHON) -m postcapture reproduce --out out
+
+# The shipped campaigns (envelope, Monte Carlo, scenario-3 reconstruction) into out/campaigns/.
+campaigns: build
+	for c in envelope montecarlo reconstruction; do $(PYTHON) -m postcapture campaign $$c --out out/campaigns/$$c || exit 1; done
 
 # The C++ suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
 # in its own build folder; capi_no_alloc replaces malloc and cannot run under ASan.
@@ -72,6 +76,7 @@ libfuzz: deps
 
 bench: build
 	$(PYTHON) bench/bench_dynamics.py
+	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi
 
 clean:

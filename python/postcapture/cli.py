@@ -96,6 +96,8 @@ def _campaign(args) -> int:
     print(f"postcapture campaign: {outcome.cases} of {c.cases} cases, {outcome.passed} passed, "
           f"{outcome.failed} failed to run, {outcome.elapsed:.1f} s" +
           (f"; histories of {len(kept)} cases in {out / 'cases'}" if kept else ""), file=sys.stderr)
+    for name, unit, lo, mid, hi in campaign.metric_ranges(table):
+        print(f"  {name:32s} {lo:11.4g} {mid:11.4g} {hi:11.4g}  {unit}  (min, median, max)", file=sys.stderr)
     print(outcome.results)
     print(report)
     if not outcome.complete:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import functools
 import platform
 import subprocess
 from pathlib import Path
@@ -10,6 +11,7 @@ from pathlib import Path
 from . import _core
 
 
+@functools.lru_cache(maxsize=1)
 def commit() -> str:
     """The git commit the package was built from: the COMMIT file that ``make
     build`` writes beside this module, else the commit of the source tree it runs

@@ -16,7 +16,7 @@ from pathlib import Path
 from ..files import shipped_names, shipped_or_path
 from .cases import retained, write_case  # noqa: F401
 from .execute import Outcome, run_campaign, run_case  # noqa: F401
-from .report import write_report  # noqa: F401
+from .report import metric_ranges, write_report  # noqa: F401
 from .spec import Campaign, CampaignError, load_campaign, parse_campaign  # noqa: F401
 from .table import read as read_results  # noqa: F401
 

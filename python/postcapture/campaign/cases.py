@@ -36,12 +36,12 @@ def write_case(campaign, case: int, folder, figures: bool = True) -> list:
     stem = f"case{case}"
     spec = {"campaign": campaign.label, "case": case, "seed": campaign.seed, "values": values,
             "overrides": override_pairs({k: v for k, v in values.items() if not k.startswith("run.")}),
-            "run_options": campaign.run_options(case)}
+            "run_options": campaign.run_options(case, values)}
     written = [write_atomically(folder / f"{stem}_case.json",
                                 lambda p: Path(p).write_text(json.dumps(spec, indent=1) + "\n"))]
-    options = {k: v for k, v in campaign.run_options(case).items() if k != "output_rate"}
+    options = {k: v for k, v in campaign.run_options(case, values).items() if k != "output_rate"}
     try:
-        run = pipeline.run(campaign.scenario(case), **options)
+        run = pipeline.run(campaign.scenario(case, values), **options)
     except (ValueError, RuntimeError) as error:
         written.append(write_atomically(folder / f"{stem}_error.txt",
                                         lambda p: Path(p).write_text(f"{type(error).__name__}: {error}\n")))

@@ -39,7 +39,7 @@ def run_case(campaign, case: int) -> dict:
     try:
         values = campaign.values(case)
         row.update(values)
-        result = _core.run_scenario(campaign.scenario(case), **campaign.run_options(case))
+        result = _core.run_scenario(campaign.scenario(case, values), **campaign.run_options(case, values))
         if not result.complete:
             raise KeyboardInterrupt(f"case {case} interrupted")
         row.update(metrics.evaluate(result))
@@ -78,6 +78,7 @@ class _Journal:
 
     def __init__(self, campaign, out: Path, resume: bool):
         self.campaign, self.dir = campaign, out / JOURNAL
+        self.schema = table.schema(campaign)
         self.rows = []
         if self.dir.exists() and not resume:
             raise ValueError(f"{out} holds an unfinished campaign ({self.dir}): continue it with --resume, "
@@ -100,7 +101,8 @@ class _Journal:
 
     def add(self, rows) -> None:
         first, last = rows[0]["case"], rows[-1]["case"]
-        table.write(table.to_table(self.campaign, rows), self.dir / f"cases-{first:09d}-{last:09d}.parquet")
+        table.write(table.to_table(self.campaign, rows, self.schema),
+                    self.dir / f"cases-{first:09d}-{last:09d}.parquet")
         self.rows += rows
 
     def close(self) -> None:

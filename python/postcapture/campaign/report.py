@@ -36,6 +36,7 @@ img { max-width: 100%; } .fail { color: #b00; } code { font-size: 0.9em; }
 </style></head><body>
 <h1>{{ title }}</h1>
 <p>{{ counts }}</p>
+{% if notes %}<p>Not drawn:</p><ul>{% for n in notes %}<li>{{ n }}</li>{% endfor %}</ul>{% endif %}
 <h2>Provenance</h2>
 <table>{% for k, v in provenance %}<tr><th>{{ k }}</th><td>{{ v }}</td></tr>{% endfor %}</table>
 <details><summary>Campaign file</summary><pre>{{ campaign_text }}</pre></details>
@@ -69,8 +70,12 @@ def _grid(n: int):
     return fig, list(axes.flat[:n])
 
 
+def _unit(field) -> str:
+    return (field.metadata or {}).get(b"unit", b"").decode()
+
+
 def _label(field) -> str:
-    unit = (field.metadata or {}).get(b"unit", b"").decode()
+    unit = _unit(field)
     return f"{field.name} ({unit})" if unit and unit != "1" else field.name
 
 
@@ -82,19 +87,51 @@ def _scalar_parameters(table):
     return out
 
 
+def _values(table, name) -> np.ndarray:
+    return np.asarray(table.column(name).to_numpy(zero_copy_only=False), dtype=float)
+
+
 def _metrics(table):
-    return [f for f in table.schema if (f.metadata or {}).get(b"role") == b"metric"]
+    """The metric fields that vary over the cases that ran (the figures show these)."""
+    return [f for f in table.schema if (f.metadata or {}).get(b"role") == b"metric" and _note(table, f) is None]
+
+
+def _note(table, field):
+    """Why a metric is not drawn: the same in every case that ran, or zero to
+    round-off (e.g. roll and yaw of a planar motion); None if it varies."""
+    x = _values(table, field.name)
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return f"{field.name}: no finite value"
+    if np.max(np.abs(x)) <= 1e-12:
+        return f"{field.name}: zero to round-off in every case (below 1e-12 {_unit(field)})"
+    if np.ptp(x) == 0.0:
+        return f"{field.name}: {x[0]:.6g} in every case"
+    return None
 
 
 def _bounds(campaign, column):
     return [(a.low, a.high) for a in campaign.allowables if a.column == column]
 
 
+def metric_ranges(table) -> list:
+    """(metric, unit, min, median, max) over the cases that ran, for the metrics
+    that vary."""
+    ok = np.array([s == "ok" for s in table.column("status").to_pylist()], dtype=bool)
+    out = []
+    for f in _metrics(table):
+        x = _values(table, f.name)[ok]
+        x = x[np.isfinite(x)]
+        if x.size:
+            out.append((f.name, _unit(f), float(np.min(x)), float(np.median(x)), float(np.max(x))))
+    return out
+
+
 def _histograms(table, campaign, ok):
     fields = _metrics(table)
     fig, axes = _grid(len(fields))
     for ax, f in zip(axes, fields):
-        x = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float)[ok]
+        x = _values(table, f.name)[ok]
         x = x[np.isfinite(x)]
         if x.size:
             ax.hist(x, bins=min(40, max(5, int(np.sqrt(x.size)))), color="tab:blue")
@@ -111,10 +148,10 @@ def _scatters(table, campaign, ok, passed):
     figures = []
     fields = _metrics(table)
     for p in _scalar_parameters(table):
-        x = np.asarray(table.column(p.name).to_numpy(zero_copy_only=False), dtype=float)
+        x = _values(table, p.name)
         fig, axes = _grid(len(fields))
         for ax, f in zip(axes, fields):
-            y = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float)
+            y = _values(table, f.name)
             ax.scatter(x[ok & passed], y[ok & passed], s=6, color="tab:blue", label="passed")
             ax.scatter(x[ok & ~passed], y[ok & ~passed], s=6, color="tab:red", label="outside an allowable")
             for low, high in _bounds(campaign, f.name):
@@ -141,7 +178,7 @@ def _contours(table, campaign):
     fields = _metrics(table)
     fig, axes = _grid(len(fields))
     for ax, f in zip(axes, fields):
-        z = np.asarray(table.column(f.name).to_numpy(zero_copy_only=False), dtype=float).reshape(shape)
+        z = _values(table, f.name).reshape(shape)
         if np.isfinite(z).any() and np.nanmax(z) > np.nanmin(z):
             cs = ax.contourf(b.values, a.values, z, levels=12, cmap="viridis")
             fig.colorbar(cs, ax=ax, shrink=0.8).ax.tick_params(labelsize=6)
@@ -179,7 +216,8 @@ def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
                 ("Metrics against parameters", _scatters(table, campaign, ok, passed)),
                 ("Maps over the grid", _contours(table, campaign))]
     sections = [(s, f) for s, f in sections if f]
-    tables = []
+    tables = [("Metric ranges over the cases that ran", ["metric", "unit", "min", "median", "max"],
+               [[name, unit, f"{lo:.4g}", f"{mid:.4g}", f"{hi:.4g}"] for name, unit, lo, mid, hi in metric_ranges(table)])]
     keys = [p.key for p in campaign.parameters]
     for column in dict.fromkeys([a.column for a in campaign.allowables] + ([campaign.retain_by] if campaign.retain_by else [])):
         worst = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-r[column], r["case"]))[:WORST]
@@ -191,7 +229,8 @@ def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
         tables.append(("Cases that failed to run", ["case", "error", *keys, "re-run"],
                        [[r["case"], r["error"], *[_fmt(r[k]) for k in keys], _rerun(campaign, r["case"], out)]
                         for r in failed[:50]]))
-    page = PAGE.render(title=f"Campaign {Path(campaign.label).name}: {campaign.scenario_name}", counts=counts,
+    notes = [n for f in table.schema if (f.metadata or {}).get(b"role") == b"metric" for n in [_note(table, f)] if n]
+    page = PAGE.render(title=f"Campaign {Path(campaign.label).name}: {campaign.scenario_name}", counts=counts, notes=notes,
                        provenance=provenance, campaign_text=campaign.text, allowables=allowables,
                        sections=sections, tables=tables)
     path = out / "report.html"

@@ -102,16 +102,17 @@ class Campaign:
         campaign, its seed and the case index)."""
         return sampling.draw(self.parameters, self.seed, case)
 
-    def scenario(self, case: int):
-        """The case's scenario: the base scenario with the case's values applied."""
-        overrides = {k: v for k, v in self.values(case).items() if not k.startswith("run.")}
+    def scenario(self, case: int, values: dict | None = None):
+        """The case's scenario: the base scenario with the case's values applied
+        (``values``: the case's, if already drawn)."""
+        values = self.values(case) if values is None else values
+        overrides = {k: v for k, v in values.items() if not k.startswith("run.")}
         return _core.parse_scenario(self.scenario_text, self.scenario_label, override_pairs(overrides))
 
-    def run_options(self, case: int) -> dict:
+    def run_options(self, case: int, values: dict | None = None) -> dict:
         """Options of the case's run: the campaign's, then the case's run.* values."""
-        options = dict(self.run)
-        options.update({k[4:]: v for k, v in self.values(case).items() if k.startswith("run.")})
-        return options
+        values = self.values(case) if values is None else values
+        return {**self.run, **{k[4:]: v for k, v in values.items() if k.startswith("run.")}}
 
 
 def _line_of(text: str, table: tuple, key: str | None = None) -> int:

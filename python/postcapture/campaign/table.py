@@ -62,9 +62,10 @@ def schema(campaign) -> pa.Schema:
     return pa.schema(fields, metadata=meta)
 
 
-def to_table(campaign, rows) -> pa.Table:
-    """Rows (dicts from execute.run_case) as a table in case order."""
-    s = schema(campaign)
+def to_table(campaign, rows, schema_=None) -> pa.Table:
+    """Rows (dicts from execute.run_case) as a table in case order (``schema_``:
+    the campaign's schema, if formed already)."""
+    s = schema(campaign) if schema_ is None else schema_
     rows = sorted(rows, key=lambda r: r["case"])
     columns = {f.name: [r.get(f.name, math.nan if f.type == pa.float64() else None) for r in rows] for f in s}
     return pa.Table.from_pydict(columns, schema=s)

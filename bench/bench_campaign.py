@@ -1,0 +1,79 @@
+"""Campaign throughput: captures per minute on the local pool, the campaign
+machinery's own cost against the cases' run time, and a Dask LocalCluster
+against the local pool.
+
+Rounds are interleaved and the best of each is kept (the machine is shared):
+
+- bare runs: the cases' scenarios parsed beforehand, then only `run_scenario`
+  (CPU time of this process): the reference;
+- serial campaign: `run_campaign(workers=1)` on the same cases (CPU time): its
+  excess over the reference is the machinery's overhead (overrides, metrics,
+  journal, table);
+- local pool and Dask `LocalCluster` with as many worker processes as cores
+  (wall time; captures per minute are counted on the pool).
+
+    python bench/bench_campaign.py [--cases 200] [--rounds 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from postcapture import _core, campaign
+
+
+def timed(f, clock):
+    start = clock()
+    f()
+    return clock() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", type=int, default=200, help="cases of the scenario-1 envelope measured")
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args()
+    from dask.distributed import Client, LocalCluster
+
+    c = campaign.load_campaign(campaign.campaign_path("envelope"))
+    n = min(args.cases, c.cases)
+    workers = os.cpu_count() or 1
+    scenarios = [(c.scenario(i), c.run_options(i)) for i in range(n)]
+    tmp = Path(tempfile.mkdtemp())
+    best = {}
+
+    def keep(name, value):
+        best[name] = min(best.get(name, float("inf")), value)
+
+    def campaign_run(folder, **kw):
+        shutil.rmtree(tmp / folder, ignore_errors=True)
+        campaign.run_campaign(c, tmp / folder, limit=n, progress=False, **kw)
+
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        campaign_run("warm", scheduler=client)  # workers import the package once
+        for _ in range(args.rounds):
+            keep("bare", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
+            keep("serial", timed(lambda: campaign_run("serial", workers=1), time.process_time))
+            keep("pool", timed(lambda: campaign_run("pool", workers=workers), time.perf_counter))
+            keep("dask", timed(lambda: campaign_run("dask", scheduler=client), time.perf_counter))
+    shutil.rmtree(tmp, ignore_errors=True)
+
+    t_end = c.run.get("t_end", scenarios[0][0].t_end)
+    print(f"scenario-1 envelope, {n} cases of {t_end:g} s ({workers} cores)")
+    print(f"bare run_scenario, CPU per case              {1e3 * best['bare'] / n:8.2f} ms")
+    print(f"serial campaign, CPU per case                {1e3 * best['serial'] / n:8.2f} ms")
+    print(f"campaign machinery overhead (serial / bare)  {100 * (best['serial'] / best['bare'] - 1):8.1f} %")
+    print(f"local pool ({workers} processes), wall          {best['pool']:8.2f} s   "
+          f"{60 * n / best['pool']:8.0f} captures/min")
+    print(f"Dask LocalCluster ({workers} processes), wall   {best['dask']:8.2f} s   "
+          f"ratio Dask / pool {best['dask'] / best['pool']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
