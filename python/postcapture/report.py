@@ -11,6 +11,7 @@ report is written.
 from __future__ import annotations
 
 import math
+import shutil
 import sys
 import time
 from dataclasses import dataclass, replace
@@ -18,10 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, animation, pipeline, plots
+from . import _core, animation, campaign, pipeline, plots
 from .document import Document
 from .files import write_atomically
 from .plots import DEG, HARD, SOFT, Case, Panel
+from .campaign.metrics import PASSAGE_MARGIN, calm_root_moment
 from .scenario import every_beam, load_scenario
 
 MODES = (1, 2, 3, 4)
@@ -32,7 +34,6 @@ SETTLE_FRACTION = 0.02  # settling: error within 2 % of its peak
 # 5.5 Hz, so the files' 10 Hz would undersample its peaks.
 MODE_OUTPUT_RATE = 50.0
 PERIOD_WINDOW = 20.0  # s, where the impact-excited vibration is measured
-SINGULAR_MARGIN = 2.0  # s, around a straight-arm passage
 
 
 @dataclass
@@ -255,9 +256,15 @@ def mode_key(scenario, n):
 
 # ------------------------------------------------------------ report sections
 
-def comparison_rows(runs) -> list[list[str]]:
-    """The table of the paper's stated results beside ours, with the physics of each difference."""
+def comparison_rows(runs, reconstruction=None) -> list[list[str]]:
+    """The table of the paper's stated results beside ours, with the physics of each
+    difference; with ``reconstruction`` (values of the scenario-3 reconstruction
+    campaign) scenario 3's statements are also given as the band over it."""
     rows = []
+    recon = {} if reconstruction is None else {
+        "pitch": f"; over the reconstructions: {band(reconstruction['pitch'])} deg",
+        "moment": f"; over the reconstructions: {band(reconstruction['peak'])} N m, away from the passages "
+                  f"{band(reconstruction['calm'])} N m"}
     s1h, s1s = runs["scenario1_hard_uncontrolled"], runs["scenario1_soft_uncontrolled"]
     sum1h, sum1s = pipeline.summary(s1h), pipeline.summary(s1s)
     budget = energy_budget(s1h)
@@ -358,7 +365,8 @@ def comparison_rows(runs) -> list[list[str]]:
     else:
         trigger = ""
     rows.append([f"Scenario 3 uncontrolled: station pitch after {g(T)} s", "about 6.6 deg at 100 s",
-                 f"{g(math.degrees(pitch_T))} deg (soft: {g(math.degrees(s3s.data['pitch'][-1] - s3s.data['pitch'][0]))} deg)",
+                 f"{g(math.degrees(pitch_T))} deg (soft: {g(math.degrees(s3s.data['pitch'][-1] - s3s.data['pitch'][0]))} deg)"
+                 + recon.get("pitch", ""),
                  f"Momentum budget: the shuttle's spin carries I omega = {g(h_spin)} N m s about its CM. A mean station "
                  f"pitch rate theta/T needs I_station theta/T: the paper's 6.6 deg in 100 s is "
                  f"{i_station * paper_pitch / 100.0 / h_spin:.1%} of the spin momentum, ours "
@@ -370,10 +378,11 @@ def comparison_rows(runs) -> list[list[str]]:
     b3 = body(s3h.model, "link1")
     calm = peak_moment_away_from_singular(s3h)
     calm_text = "" if calm is None else (
-        f"More than {g(SINGULAR_MARGIN)} s away from the straight-arm passages our peak root moment is {g(calm)} N m "
+        f"More than {g(PASSAGE_MARGIN)} s away from the straight-arm passages our peak root moment is {g(calm)} N m "
         f"({calm / 15.0:.2g} times the paper's 15 N m), {m3 / calm:.2g} times less than at the passages. ")
     rows.append(["Scenario 3 uncontrolled: max root bending moment", "about 15 N m",
-                 f"{g(m3)} N m (soft: {g(max(pipeline.summary(s3s)['peak_root_moment_Nm'].values()))} N m)",
+                 f"{g(m3)} N m (soft: {g(max(pipeline.summary(s3s)['peak_root_moment_Nm'].values()))} N m)"
+                 + recon.get("moment", ""),
                  calm_text + "The large peaks come at the passages through the straight arm, where the arm is fully "
                  f"extended and the shuttle's ({g(sc.payload.bodies[0].rigid.mass / 1000.0)} t) motion along it is "
                  "arrested by the booms within a fraction of a second; the stiff booms (EI "
@@ -416,6 +425,98 @@ def comparison_rows(runs) -> list[list[str]]:
     return rows
 
 
+# ------------------------------------------------- scenario 3 reconstruction
+
+PAPER_PITCH_DEG = 6.6    # scenario 3 uncontrolled, station pitch after 100 s
+PAPER_MOMENT = 15.0      # N m, scenario 3 uncontrolled root bending moment
+# Agreement in magnitude, as the paper's numbers are read off its figures: the
+# pitch within a factor 1.5, the root moment away from the passages within 3.
+PITCH_FACTOR, MOMENT_FACTOR = 1.5, 3.0
+
+
+def run_reconstruction(out: Path, t_end=None, progress=True) -> dict:
+    """The shipped scenario-3 reconstruction campaign with each beam model: results
+    tables by "linear" and "stiffened", each with its campaign report in ``out``."""
+    c = campaign.load_campaign(campaign.campaign_path("reconstruction"))
+    tables = {}
+    for name, stiffening in (("linear", False), ("stiffened", True)):
+        run = {**c.run, "geometric_stiffening": stiffening, **({} if t_end is None else {"t_end": t_end})}
+        variant = replace(c, run=run)
+        folder = out / name
+        shutil.rmtree(folder, ignore_errors=True)
+        outcome = campaign.run_campaign(variant, folder, progress=progress)
+        tables[name] = (variant, campaign.read_results(outcome.results))
+        campaign.write_report(variant, tables[name][1], folder, outcome.elapsed)
+    return tables
+
+
+def reconstruction_values(table) -> dict:
+    """Per case that ran: station pitch after the run (deg), peak and calm root
+    moments (N m, every link), straight-arm passages."""
+    rows = [r for r in table.to_pylist() if r["status"] == "ok"]
+    peak = [max(v for k, v in r.items() if k.startswith("peak_root_moment_")) for r in rows]
+    return {"rows": rows, "pitch": np.array([r["attitude_drift_pitch"] for r in rows]),
+            "peak": np.array(peak), "calm": np.array([r["calm_root_moment"] for r in rows]),
+            "passages": np.array([r["straight_arm_passages"] for r in rows])}
+
+
+def band(x) -> str:
+    """min to max (median) of the finite values."""
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return "none" if x.size == 0 else f"{g(np.min(x))} to {g(np.max(x))} (median {g(np.median(x))}, {x.size} cases)"
+
+
+def consistent(values) -> dict:
+    """Which reconstructions agree with each of the paper's scenario-3 statements."""
+    pitch = np.abs(values["pitch"])
+    pitch_ok = (pitch >= PAPER_PITCH_DEG / PITCH_FACTOR) & (pitch <= PAPER_PITCH_DEG * PITCH_FACTOR)
+    calm = values["calm"]
+    moment_ok = np.isfinite(calm) & (calm >= PAPER_MOMENT / MOMENT_FACTOR) & (calm <= PAPER_MOMENT * MOMENT_FACTOR)
+    return {"pitch": pitch_ok, "moment": moment_ok, "both": pitch_ok & moment_ok}
+
+
+def reconstruction_section(doc, tables) -> None:
+    variant, _ = tables["linear"]
+    doc.heading("Scenario 3 over the unknowns of its reconstruction")
+    swept = "; ".join(f"`{p.key}`: {', '.join(str(v) for v in p.values)}" for p in variant.parameters)
+    doc.paragraph("The paper does not give scenario 3's configuration at capture, the grapple side, the approach "
+                  "direction, whether the station floats free or is held, or the altitude. Rather than one "
+                  f"reconstruction, the shipped campaign `reconstruction` sweeps them ({variant.cases} hard captures, "
+                  f"uncontrolled): {swept}. Each statement of the paper is compared with the band over these "
+                  "reconstructions, for both beam models.")
+    vals = {name: reconstruction_values(t) for name, (_, t) in tables.items()}
+    ok = {name: consistent(v) for name, v in vals.items()}
+    doc.table(["Quantity", "Paper", "Band, linear beams", "Band, geometric stiffening"], [
+        ["Station pitch after the run (deg)", f"about {PAPER_PITCH_DEG:g}", band(vals["linear"]["pitch"]),
+         band(vals["stiffened"]["pitch"])],
+        ["Peak root moment, any link (N m)", f"about {PAPER_MOMENT:g}", band(vals["linear"]["peak"]),
+         band(vals["stiffened"]["peak"])],
+        [f"Peak root moment more than {g(PASSAGE_MARGIN)} s from the straight-arm passages (N m)",
+         f"about {PAPER_MOMENT:g}", band(vals["linear"]["calm"]), band(vals["stiffened"]["calm"])],
+        ["Straight-arm passages", "not stated", band(vals["linear"]["passages"]), band(vals["stiffened"]["passages"])],
+        [f"Cases with |pitch| within a factor {PITCH_FACTOR:g} of {PAPER_PITCH_DEG:g} deg", "",
+         str(int(ok["linear"]["pitch"].sum())), str(int(ok["stiffened"]["pitch"].sum()))],
+        [f"Cases with the moment away from passages within a factor {MOMENT_FACTOR:g} of {PAPER_MOMENT:g} N m", "",
+         str(int(ok["linear"]["moment"].sum())), str(int(ok["stiffened"]["moment"].sum()))],
+        ["Cases consistent with both statements at once", "", str(int(ok["linear"]["both"].sum())),
+         str(int(ok["stiffened"]["both"].sum()))],
+    ])
+    for name in ("linear", "stiffened"):
+        rows = [r for r, good in zip(vals[name]["rows"], ok[name]["both"]) if good]
+        if rows:
+            keys = [p.key for p in variant.parameters]
+            doc.paragraph(f"Reconstructions consistent with both statements ({name} beams), first ten:")
+            doc.table(["case", *keys, "pitch (deg)", "moment away from passages (N m)"],
+                      [[str(r["case"]), *[str(r[k]) for k in keys], g(r["attitude_drift_pitch"]),
+                        g(r["calm_root_moment"])] for r in rows[:10]])
+        else:
+            doc.paragraph(f"No reconstruction is consistent with both statements at once with {name} beams: where the "
+                          "pitch agrees, the booms' moments away from the passages are larger than the paper's.")
+    doc.paragraph("The campaign reports (`reconstruction/linear/report.html`, `reconstruction/stiffened/report.html`) "
+                  "show each metric against each unknown; `postcapture campaign reconstruction --case N` re-runs a case.")
+
+
 def tip_period(run_, window_s=None):
     """Mean oscillation period of link 1's tip deflection in the first seconds
     (twice the mean spacing of its zero crossings), or None."""
@@ -437,17 +538,10 @@ def initial_joint_rate(run_) -> float:
 
 def peak_moment_away_from_singular(run_, margin=None):
     """Peak root bending moment of the continuous solution over the output
-    intervals (t_k-1, t_k] lying wholly more than ``margin`` s from any passage of
-    the elbow through 0 or 180 deg (None if there is none)."""
-    margin = SINGULAR_MARGIN if margin is None else margin
-    t = run_.data["t"]
-    start = np.concatenate([[t[0]], t[:-1]])
-    calm = np.ones(t.size, dtype=bool)
-    for tc in pipeline.singular_crossings(run_)["times_s"]:
-        calm &= (start > tc + margin) | (t < tc - margin)
-    if not calm.any():
-        return None
-    return float(np.max(np.asarray(run_.result.extremes.root_moment_envelope)[calm]))
+    intervals lying wholly more than ``margin`` s from any passage of the elbow
+    through 0 or 180 deg (None if there is none)."""
+    value = calm_root_moment(run_.result, PASSAGE_MARGIN if margin is None else margin)
+    return None if math.isnan(value) else value
 
 
 def oscillation_note(run_) -> str:
@@ -646,12 +740,13 @@ def stiffening_section(doc, runs, stiffened):
     doc.table(["Case", "Quantity", "Linear beams", "Geometric stiffening", "Change"], stiffening_rows(runs, stiffened))
 
 
-def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path:
+def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float, reconstruction=None) -> Path:
     """report.md and report.html in ``out`` from the runs and figures."""
     def rel(p):
         return str(Path(p).relative_to(out)) if p else None
 
     runs, stiffened = beam_view(all_runs, False), beam_view(all_runs, True)
+    recon_values = {} if reconstruction is None else {k: reconstruction_values(t) for k, (_, t) in reconstruction.items()}
 
     doc = Document("Post-capture dynamics of a spacecraft-manipulator-payload system: reproduction of Cyril & Misra (2000)")
     t_end = runs["scenario1_hard_uncontrolled"].data["t"][-1]
@@ -668,7 +763,8 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path
                   "tuned to match a number. The right column explains each difference by physics.")
     doc.table(["Quantity", "Paper", "Ours, linear beams (the paper's model)", "Ours, geometric stiffening",
                "Why they differ (or agree)"],
-              [[*lin[:3], stiff[2], lin[3]] for lin, stiff in zip(comparison_rows(runs), comparison_rows(stiffened))])
+              [[*lin[:3], stiff[2], lin[3]] for lin, stiff in zip(
+                  comparison_rows(runs, recon_values.get("linear")), comparison_rows(stiffened, recon_values.get("stiffened")))])
     doc.paragraph("The right column explains the linear-beam values against the paper; the section on geometric "
                   "stiffening below explains how and why the stiffened beams differ.")
 
@@ -720,7 +816,7 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path
     doc.image(rel(figs["impact_model_scenario1"]), "Post-capture response after a rigid and a flexible impact model.")
 
     doc.heading("Convergence in the number of modes per beam")
-    doc.paragraph("The in-plane mode count (`modes_z`) of every beam is rewritten in the scenario text before parsing; "
+    doc.paragraph("The in-plane mode count of every beam is set by an override (`chaser.bodies[*].beam.modes_z`); "
                   "everything else is unchanged. Clamped-free modes converge slowly when the joints are free, so the "
                   "paper's one mode per link is checked here. Root moments depend on curvature, which assumed modes "
                   "converge more slowly than displacement.")
@@ -733,6 +829,8 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float) -> Path
         doc.image(rel(figs[f"modes_{name}"]), f"{name}: response with 1 to 4 modes per beam.")
 
     stiffening_section(doc, runs, stiffened)
+    if reconstruction is not None:
+        reconstruction_section(doc, reconstruction)
 
     doc.heading("Motion of scenario 1 after the hard impact")
     doc.image(rel(figs["snapshots_scenario1"]), "Configurations in the orbital x-z plane (faint: early, dark: late); rigid bodies "
@@ -754,8 +852,12 @@ def reproduce(out, quick: bool = False, progress: bool = True) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
-    runs = run_cases(cases(), out / "runs", t_end=QUICK_T_END if quick else None, progress=progress)
+    t_end = QUICK_T_END if quick else None
+    runs = run_cases(cases(), out / "runs", t_end=t_end, progress=progress)
+    if progress:
+        sys.stderr.write("scenario 3 reconstruction campaign\n")
+    reconstruction = run_reconstruction(out / "reconstruction", t_end=t_end, progress=progress)
     if progress:
         sys.stderr.write("figures and report\n")
     figs = figures(runs, out / "figures", GIF_FRAMES // 4 if quick else GIF_FRAMES)
-    return write_report(runs, figs, out, quick, time.monotonic() - start)
+    return write_report(runs, figs, out, quick, time.monotonic() - start, reconstruction)

@@ -42,11 +42,13 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
   return rows;
 }
 
-// The executable's CSV for `flags` equals the in-process run with options `o`.
-void expect_csv_matches_in_process_run(const std::string& flags, const pc::RunOptions& o) {
+// The executable's CSV for `flags` equals the in-process run with options `o` of
+// the scenario with `overrides`.
+void expect_csv_matches_in_process_run(const std::string& flags, const pc::RunOptions& o,
+                                       const std::vector<pc::Override>& overrides = {}) {
   const std::string out = temp_path("cli_scenario2.csv");
   ASSERT_EQ(run(scenario_path("scenario2") + " " + flags + " --out " + out), 0);
-  const pc::RunResult r = pc::run_scenario(pc::load_scenario(scenario_path("scenario2")), o);
+  const pc::RunResult r = pc::run_scenario(pc::load_scenario(scenario_path("scenario2"), overrides), o);
   const std::vector<std::string> cols = pc::csv_columns(r);
   const pc::MatX table = pc::csv_table(r);
   const auto csv = read_csv(out);
@@ -79,6 +81,9 @@ TEST(Cli, CsvMatchesTheInProcessRk4Run) {
   expect_csv_matches_in_process_run(flags, o);
   o.geometric_stiffening = false;
   expect_csv_matches_in_process_run(flags + " --geometric-stiffening off", o);
+  expect_csv_matches_in_process_run(flags + " --geometric-stiffening off --set approach.hard.speed=0.12 --set "
+                                    "'chaser.bodies[*].beam.damping_ratio = 0.01'", o,
+                                    {{"approach.hard.speed", "0.12"}, {"chaser.bodies[*].beam.damping_ratio", "0.01"}});
 }
 
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {

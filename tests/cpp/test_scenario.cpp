@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "postcapture/dynamics.hpp"
 #include "postcapture/energy.hpp"
@@ -414,4 +415,64 @@ TEST(ScenarioErrors, MisspeltAndDependentKeysNameTheirLines) {
                     "length = 1.0\nmass = 20.0\nei_z = 881.0\nmodes_z = 1\ndamping_ratio = 0.02\n# Out");
   EXPECT_NE(e.find("chaser.bodies[2].mount.station = 8.13"), std::string::npos) << e;
   EXPECT_NE(e.find("beam.length = 1"), std::string::npos) << e;
+}
+
+namespace {
+std::string error_of_overrides(const std::vector<pc::Override>& overrides) {
+  try {
+    pc::load_scenario(scenario_path("scenario1"), overrides);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(Overrides, ReachTheModelAsTheSameEditOfTheFileWould) {
+  std::string text = read_text(scenario_path("scenario1"));
+  const std::string from = "mass = 1000.0", to = "mass = 1250.0";
+  text.replace(text.find(from), from.size(), to);
+  const pc::Scenario edited = pc::parse_scenario(text, "edited.toml");
+  const pc::Scenario over = pc::load_scenario(scenario_path("scenario1"), {{"payload.bodies[0].mass", "1250.0"}});
+  EXPECT_EQ(pc::total_mass(over.payload), 1250.0);
+  EXPECT_EQ(pc::total_mass(over.payload), pc::total_mass(edited.payload));
+  pc::Model a = over.payload, b = edited.payload;
+  pc::Data da(a), db(b);
+  EXPECT_EQ(pc::mass_matrix(a, da, over.payload_q0), pc::mass_matrix(b, db, edited.payload_q0));
+  EXPECT_EQ(over.text, read_text(scenario_path("scenario1")));  // the text read, before the overrides
+  ASSERT_EQ(over.overrides.size(), 1u);
+}
+
+TEST(Overrides, WildcardSetsEveryElementThatHasThePath) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"), {{"chaser.bodies[*].beam.modes_z", "3"},
+                                                                       {"impact.default", "soft"}});
+  int beams = 0;
+  for (const pc::Body& b : s.chaser.bodies) {
+    if (!b.flexible) continue;
+    EXPECT_EQ(b.beam.modes_z, 3);
+    ++beams;
+  }
+  EXPECT_EQ(beams, 2);
+  EXPECT_EQ(s.impact, "soft");  // a bare word is a string
+}
+
+TEST(Overrides, BadOnesNameTheOverrideKeyAndExpectation) {
+  const std::string label = scenario_path("scenario1") + " (override): ";
+  EXPECT_EQ(error_of_overrides({{"approach.hard.speed", "-1"}}),
+            label + "approach.hard.speed = -1: expected a number from 0 to 10000 (m/s)");
+  EXPECT_EQ(error_of_overrides({{"approach.hardd.speed", "1"}}),
+            label + "approach.hardd.speed = 1: no key 'hardd' in approach");
+  EXPECT_EQ(error_of_overrides({{"chaser.bodies[4].mass", "1"}}),
+            label + "chaser.bodies[4].mass = 1: chaser.bodies has 4 elements (indices from 0)");
+  EXPECT_EQ(error_of_overrides({{"payload.bodies[*].beam.modes_z", "1"}}),
+            label + "payload.bodies[*].beam.modes_z = 1: no element of the arrays marked [*] has this key path");
+  EXPECT_NE(error_of_overrides({{"approach.hard.sped", "1"}}).find("approach.hard.sped = 1: expected no such key"),
+            std::string::npos);
+  EXPECT_NE(error_of_overrides({{"approach.hard.speed", "1\nx = 2"}}).find("expected a value on one line"),
+            std::string::npos);
+  EXPECT_NE(error_of_overrides({{"approach..speed", "1"}}).find("expected a key path like"), std::string::npos);
+  EXPECT_THROW(pc::parse_override("approach.hard.speed"), std::invalid_argument);
+  const pc::Override o = pc::parse_override(" approach.hard.speed = 0.15 ");
+  EXPECT_EQ(o.key, "approach.hard.speed");
+  EXPECT_EQ(o.value, "0.15");
 }

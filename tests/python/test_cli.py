@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postcapture import cli, pipeline, report
+from postcapture import campaign, cli, pipeline, report
 from postcapture.scenario import every_beam, load_scenario, scenario_path
 
 
@@ -147,6 +147,12 @@ def test_reproduce_quick_writes_report_and_figures(tmp_path):
         assert (tmp_path / image).stat().st_size > 1000, image
     assert "230" in md and "6.6" in md  # the comparison with the paper
     assert len(list((tmp_path / "runs").glob("*.csv"))) == len(list((tmp_path / "runs").glob("*.json")))
+    # Scenario 3's statements as bands over the reconstruction campaign, both beam models.
+    assert "Scenario 3 over the unknowns of its reconstruction" in md and "over the reconstructions:" in md
+    for beams in ("linear", "stiffened"):
+        table = campaign.read_results(tmp_path / "reconstruction" / beams / "results.parquet")
+        assert table.num_rows == 144 and set(table.column("status").to_pylist()) == {"ok"}
+        assert (tmp_path / "reconstruction" / beams / "report.html").exists()
 
 
 def cli_process(*args):

@@ -43,8 +43,8 @@ def write_case(campaign, case: int, folder, figures: bool = True) -> list:
     try:
         run = pipeline.run(campaign.scenario(case, values), **options)
     except (ValueError, RuntimeError) as error:
-        written.append(write_atomically(folder / f"{stem}_error.txt",
-                                        lambda p: Path(p).write_text(f"{type(error).__name__}: {error}\n")))
+        message = f"{type(error).__name__}: {error}\n"
+        written.append(write_atomically(folder / f"{stem}_error.txt", lambda p: Path(p).write_text(message)))
         return written
     written += list(pipeline.save(run, folder, stem).values())
     if figures:

@@ -9,6 +9,7 @@ revolute joint of the captured system):
 family                columns                                            unit
 ====================  =================================================  ========
 peak_root_moment      peak_root_moment_<body>                            N m
+calm_root_moment      calm_root_moment (every body, 2 s from passages)   N m
 peak_tip_deflection   peak_tip_deflection_<body>                         m
 attitude_excursion    attitude_excursion_{pitch,roll,yaw} (max |change|) deg
 attitude_drift        attitude_drift_{pitch,roll,yaw} (end - start)      deg
@@ -19,9 +20,12 @@ energy_dissipated     impact_energy_loss, energy_dissipated (after)      J
 straight_arm          straight_arm_passages, first_straight_arm_s        1, s
 ====================  =================================================  ========
 
-``energy_dissipated`` is the fall of the Jacobi integral over the run plus the
-work of the applied torques; ``first_straight_arm_s`` is NaN if the elbow never
-straightens.
+``calm_root_moment`` is the largest root moment of any beam over the output
+intervals lying wholly more than ``PASSAGE_MARGIN`` s from every passage of the
+elbow through the straight or folded arm (NaN if there is no such interval): the
+load away from those singular moments. ``energy_dissipated`` is the fall of the
+Jacobi integral over the run plus the work of the applied torques;
+``first_straight_arm_s`` is NaN if the elbow never straightens.
 """
 
 from __future__ import annotations
@@ -31,9 +35,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FAMILIES = ("peak_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
+FAMILIES = ("peak_root_moment", "calm_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
             "peak_joint_torque", "peak_base_torque", "contact_impulse", "energy_dissipated", "straight_arm")
 ANGLES = ("pitch", "roll", "yaw")
+PASSAGE_MARGIN = 2.0  # s, around a passage through the straight or folded arm
 
 
 @dataclass(frozen=True)
@@ -50,6 +55,7 @@ def columns(result) -> tuple:
     flexible = [names[b] for b in e.flexible_bodies]
     joints = [names[j] for j in e.joints]
     out = [Column(f"peak_root_moment_{b}", "peak_root_moment", "N m") for b in flexible]
+    out += [Column("calm_root_moment", "calm_root_moment", "N m")] if flexible else []
     out += [Column(f"peak_tip_deflection_{b}", "peak_tip_deflection", "m") for b in flexible]
     out += [Column(f"attitude_excursion_{a}", "attitude_excursion", "deg") for a in ANGLES]
     out += [Column(f"attitude_drift_{a}", "attitude_drift", "deg") for a in ANGLES]
@@ -59,6 +65,22 @@ def columns(result) -> tuple:
     out += [Column("impact_energy_loss", "energy_dissipated", "J"), Column("energy_dissipated", "energy_dissipated", "J")]
     out += [Column("straight_arm_passages", "straight_arm", "1"), Column("first_straight_arm_s", "straight_arm", "s")]
     return tuple(out)
+
+
+def calm_root_moment(result, margin: float = PASSAGE_MARGIN) -> float:
+    """The peak root moment of any beam over the output intervals (t_k-1, t_k]
+    lying wholly more than ``margin`` s from every straight or folded passage of
+    the elbow, from the continuous solution; NaN if there is no such interval."""
+    e = result.extremes
+    t = np.asarray(result.t)
+    start = np.concatenate([[t[0]], t[:-1]])
+    calm = np.ones(t.size, dtype=bool)
+    for tc in [*e.straight_times, *e.folded_times]:
+        calm &= (start > tc + margin) | (t < tc - margin)
+    envelope = np.asarray(e.root_moment_envelope)
+    if not calm.any() or envelope.size == 0:
+        return math.nan
+    return float(np.max(envelope[calm]))
 
 
 def evaluate(result) -> dict:
@@ -72,6 +94,8 @@ def evaluate(result) -> dict:
     for b, m, d in zip(e.flexible_bodies, e.peak_root_moment, e.peak_tip_deflection):
         out[f"peak_root_moment_{names[b]}"] = float(m)
         out[f"peak_tip_deflection_{names[b]}"] = float(d)
+    if e.flexible_bodies:
+        out["calm_root_moment"] = calm_root_moment(result)
     for k, a in enumerate(ANGLES):
         out[f"attitude_excursion_{a}"] = float(np.degrees(e.attitude_excursion[k]))
         out[f"attitude_drift_{a}"] = float(attitude[-1, k] - attitude[0, k])

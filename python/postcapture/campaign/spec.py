@@ -94,8 +94,10 @@ class Campaign:
 
     @property
     def digest(self) -> str:
-        """SHA-256 of the campaign and scenario texts: a resumed campaign must match."""
-        return hashlib.sha256((self.text + "\0" + self.scenario_text).encode()).hexdigest()
+        """SHA-256 of the campaign and scenario texts and the run options: a
+        resumed campaign must match."""
+        run = repr(sorted(self.run.items()))
+        return hashlib.sha256("\0".join((self.text, self.scenario_text, run)).encode()).hexdigest()
 
     def values(self, case: int) -> dict:
         """The parameter values of one case, by key path (a pure function of the
