@@ -15,6 +15,7 @@
 
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
+#include "postcapture/state_jacobian.hpp"
 
 namespace postcapture {
 
@@ -36,9 +37,24 @@ struct Rhs {
   const ForceLaw& force;
   Data data;
   VecX q, v, f, qdot;
+  StateJacobian jacobian;
   std::exception_ptr error;
   std::string cvode_message;
-  Rhs(const Model& m, const ForceLaw& fl) : model(m), force(fl), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq) {}
+  Rhs(const Model& m, const ForceLaw& fl)
+      : model(m), force(fl), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), jacobian(m) {}
+
+  int jacobian_at(double t, const double* y, double* jac) {
+    try {
+      q = Eigen::Map<const VecX>(y, model.nq);
+      v = Eigen::Map<const VecX>(y + model.nq, model.nv);
+      const int n = model.nq + model.nv;
+      jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
+      return 0;
+    } catch (...) {
+      error = std::current_exception();
+      return -1;
+    }
+  }
 
   int eval(double t, const double* y, double* ydot) {
     try {
@@ -63,6 +79,10 @@ struct Rhs {
 
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<Rhs*>(user)->eval(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int cvode_jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix jac, void* user, N_Vector, N_Vector, N_Vector) {
+  return static_cast<Rhs*>(user)->jacobian_at(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
 }
 
 void cvode_error(int, const char*, const char* function, char* msg, void* user) {
@@ -118,6 +138,18 @@ void check_options(const IntegratorOptions& o) {
   if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
 }
 
+SolverStats cvode_stats(void* mem) {
+  SolverStats s;
+  CVodeGetNumSteps(mem, &s.steps);
+  CVodeGetNumRhsEvals(mem, &s.rhs);
+  CVodeGetNumLinRhsEvals(mem, &s.rhs_jacobian);
+  CVodeGetNumJacEvals(mem, &s.jacobians);
+  CVodeGetNumNonlinSolvIters(mem, &s.newton_iterations);
+  CVodeGetNumNonlinSolvConvFails(mem, &s.convergence_failures);
+  CVodeGetNumErrTestFails(mem, &s.error_test_failures);
+  return s;
+}
+
 // Sets output row k of `tr` (rows before `filled` are set), then reports progress,
 // which may throw an Interrupted.
 void record(Trajectory& tr, int k, const VecX& q, const VecX& v, int& filled,
@@ -130,7 +162,7 @@ void record(Trajectory& tr, int k, const VecX& q, const VecX& v, int& filled,
 
 // The outputs of `tr` before row `reached`, marked incomplete (an Interrupted stopped them).
 Trajectory truncated(const Trajectory& tr, int reached) {
-  return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached), false};
+  return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached), false, tr.stats};
 }
 
 Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
@@ -152,6 +184,8 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
       const double h = (t_out[k] - t) / n;
       for (long i = 0; i < n; ++i) {
         rk4_step(model, ws, t, q, v, h, force);
+        ++tr.stats.steps;
+        tr.stats.rhs += 4;
         t = i + 1 == n ? t_out[k] : t + h;
         if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
         if (observer) observer(t, q, v);
@@ -220,12 +254,13 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
 
   if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
-  // Newton iterations with a dense difference-quotient Jacobian for both methods:
-  // on these systems they take far fewer right-hand sides than fixed-point
-  // iteration, whose rate of convergence the modal frequencies limit.
+  // Newton iterations with a dense Jacobian for both methods: on these systems
+  // they take far fewer right-hand sides than fixed-point iteration, whose rate
+  // of convergence the modal frequencies limit.
   cv.a = SUNDenseMatrix(n, n, cv.ctx);
   cv.ls = SUNLinSol_Dense(cv.y, cv.a, cv.ctx);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
+  if (o.jacobian == NewtonJacobian::Structured) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   VecX q = q0, v = v0;
@@ -279,8 +314,10 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
       record(tr, k, q, v, filled, progress);
     }
   } catch (const Interrupted&) {
-    return truncated(tr, filled);
+    tr = truncated(tr, filled);
   }
+  tr.stats = cvode_stats(cv.mem);
+  tr.stats.jacobian_passes = rhs.jacobian.dynamics_passes;
   return tr;
 }
 

@@ -10,9 +10,20 @@ using namespace postcapture;
 
 namespace {
 
-Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n_out, double rtol = 1e-12) {
+// An implicit integrator path: CVODE's method and its Newton Jacobian.
+struct Path {
+  Method method;
+  NewtonJacobian jacobian;
+};
+const Path kPaths[] = {{Method::Adams, NewtonJacobian::DifferenceQuotient},
+                       {Method::Adams, NewtonJacobian::Structured},
+                       {Method::BDF, NewtonJacobian::Structured}};
+
+Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n_out, double rtol = 1e-12,
+               const Path& path = kPaths[0]) {
   IntegratorOptions o;
-  o.method = Method::Adams;
+  o.method = path.method;
+  o.jacobian = path.jacobian;
   o.rtol = rtol;
   o.atol = 1e-13;
   return simulate(m, q, v, VecX::LinSpaced(n_out, 0.0, t_end), o);
@@ -20,16 +31,18 @@ Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n
 
 }  // namespace
 
-// Both beam models: geometric stiffening (the default) and the paper's linear beams.
-class Conservation : public ::testing::TestWithParam<bool> {};
+// Both beam models, geometric stiffening (the default) and the paper's linear
+// beams, with every implicit integrator path.
+class Conservation : public ::testing::TestWithParam<std::tuple<bool, Path>> {};
 
 TEST_P(Conservation, FreeSpaceEnergyAndMomentum) {
   std::mt19937 rng(11);
-  Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, true, GetParam());
+  const auto [stiffened, path] = GetParam();
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 0.0, true, stiffened);
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
-  const Trajectory tr = run(m, q, v, 100.0, 11);
+  const Trajectory tr = run(m, q, v, 100.0, 11, 1e-12, path);
   const Energies e0 = energies(m, d, q, v);
   const Momentum h0 = momentum(m, d, q, v);
   for (int k = 1; k < tr.t.size(); ++k) {
@@ -47,11 +60,12 @@ TEST_P(Conservation, FreeSpaceEnergyAndMomentum) {
 TEST_P(Conservation, OrbitJacobiIntegral) {
   std::mt19937 rng(12);
   // Without torsion modes: the slices' polar inertia is then one rigid element.
-  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false, GetParam());
+  const auto [stiffened, path] = GetParam();
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false, stiffened);
   Data d(m);
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
-  const Trajectory tr = run(m, q, v, 100.0, 11);
+  const Trajectory tr = run(m, q, v, 100.0, 11, 1e-12, path);
   const double h0 = energies(m, d, q, v).jacobi;
   const double scale = energies(m, d, q, v).kinetic;
   for (int k = 1; k < tr.t.size(); ++k) {
@@ -60,8 +74,14 @@ TEST_P(Conservation, OrbitJacobiIntegral) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BeamModel, Conservation, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "stiffened" : "linear"; });
+INSTANTIATE_TEST_SUITE_P(BeamModelAndPath, Conservation,
+                         ::testing::Combine(::testing::Values(true, false), ::testing::ValuesIn(kPaths)),
+                         [](const auto& info) {
+                           const Path& p = std::get<1>(info.param);
+                           return std::string(std::get<0>(info.param) ? "stiffened" : "linear") +
+                                  (p.method == Method::Adams ? "_adams" : "_bdf") +
+                                  (p.jacobian == NewtonJacobian::Structured ? "_structured" : "_dq");
+                         });
 
 TEST(Dissipation, DampingNeverIncreasesEnergy) {
   std::mt19937 rng(13);

@@ -17,6 +17,10 @@ using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX
 
 enum class Method { Adams, BDF, RK4 };
 
+// The Jacobian of CVODE's Newton iterations: StateJacobian (state_jacobian.hpp),
+// or CVODE's difference quotients of the whole right-hand side (kept to compare).
+enum class NewtonJacobian { Structured, DifferenceQuotient };
+
 // Bounds of the integrator options and of a run's sampling: tolerances CVODE can
 // meet in double precision, RK4 steps and output rows that fit in time and memory.
 struct IntegratorLimits {
@@ -40,12 +44,25 @@ struct IntegratorOptions {
   double max_step = 0.0;       // 0: no limit (CVODE)
   double step = 1e-3;          // RK4 step, s
   long max_steps = 500000;     // CVODE steps between two outputs
+  NewtonJacobian jacobian = NewtonJacobian::Structured;
+};
+
+// What an integration cost: CVODE's counters (zero for RK4 but rhs, its stages).
+struct SolverStats {
+  long steps = 0;
+  long rhs = 0;                // right-hand sides asked by the method
+  long rhs_jacobian = 0;       // right-hand sides of difference-quotient Jacobians
+  long jacobians = 0;          // Jacobian evaluations
+  long jacobian_passes = 0;    // mass-matrix and bias evaluations of structured Jacobians
+  long newton_iterations = 0;
+  long convergence_failures = 0, error_test_failures = 0;
 };
 
 struct Trajectory {
   VecX t;                      // output times
   MatX q, v;                   // rows: times
   bool complete = true;        // false: stopped by an Interrupted, rows up to the last output reached
+  SolverStats stats{};
 };
 
 // Failure with the time reached and the integrator's reason.

@@ -1,0 +1,103 @@
+// The Newton Jacobian of the integrators against fourth-order central differences
+// of the first-order right-hand side, written here from its definition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "postcapture/dynamics.hpp"
+#include "postcapture/kinematics.hpp"
+#include "postcapture/state_jacobian.hpp"
+#include "test_support.hpp"
+
+using namespace postcapture;
+
+namespace {
+
+constexpr double kStabilization = 10.0;
+
+// y_dot = (q_dot of the raw q, v_dot at the normalized q with the forces there).
+VecX rhs(const Model& m, Data& d, const ForceLaw& force, const VecX& y) {
+  VecX q = y.head(m.nq), v = y.tail(m.nv), qdot, f = VecX::Zero(m.nv);
+  configuration_rate(m, q, v, qdot, kStabilization);
+  normalize_configuration(m, q);
+  if (force) force(0.3, q, v, f);
+  VecX out(m.nq + m.nv);
+  out << qdot, forward_dynamics(m, d, q, v, f);
+  return out;
+}
+
+// Largest error of the four blocks (d q_dot, d v_dot by d q, d v), each relative
+// to its block's norm.
+double block_error(const Model& m, const VecX& q, const VecX& v, const ForceLaw& force = {}) {
+  const int n = m.nq + m.nv;
+  Data d(m);
+  VecX y(n);
+  y << q, v;
+  MatX numeric(n, n);
+  // Fourth-order central differences.
+  auto at = [&](int j, double dx) {
+    VecX yd = y;
+    yd[j] += dx;
+    return rhs(m, d, force, yd);
+  };
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-3 * std::max(1.0, std::abs(y[j]));
+    numeric.col(j) = (8.0 * (at(j, h) - at(j, -h)) - (at(j, 2.0 * h) - at(j, -2.0 * h))) / (12.0 * h);
+  }
+  StateJacobian jacobian(m);
+  MatX analytic(n, n);
+  jacobian.evaluate(m, 0.3, q, v, force, kStabilization, analytic);
+  double worst = 0.0;
+  for (int r : {0, m.nq})
+    for (int c : {0, m.nq}) {
+      const int rows = r == 0 ? m.nq : m.nv, cols = c == 0 ? m.nq : m.nv;
+      const MatX expected = numeric.block(r, c, rows, cols);
+      worst = std::max(worst, (analytic.block(r, c, rows, cols) - expected).norm() / std::max(expected.norm(), 1e-300));
+    }
+  return worst;
+}
+
+struct Case {
+  double orbit_rate, damping;
+  bool stiffening;
+};
+
+}  // namespace
+
+class StateJacobianCase : public ::testing::TestWithParam<Case> {};
+
+// Random trees and states, the base quaternion off the unit sphere (its pull back
+// enters the q_dot rows).
+TEST_P(StateJacobianCase, MatchesFiniteDifferences) {
+  const Case c = GetParam();
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Model m = test::random_tree(rng, JointType::Free, c.damping, c.orbit_rate, true, c.stiffening);
+    VecX q, v;
+    test::random_state(m, rng, q, v);
+    q.segment<4>(3) *= 1.01;
+    EXPECT_LT(block_error(m, q, v), 1e-6) << "trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, StateJacobianCase,
+                         ::testing::Values(Case{0.0, 0.0, true}, Case{0.0, 0.0, false}, Case{1.1e-3, 0.0, true},
+                                           Case{1.1e-3, 0.0, false}, Case{0.0, 0.05, true}, Case{1.1e-3, 0.05, true},
+                                           Case{1.1e-3, 0.05, false}),
+                         [](const auto& info) {
+                           const Case& c = info.param;
+                           return std::string(c.orbit_rate > 0 ? "orbit" : "free_space") +
+                                  (c.damping > 0 ? "_damped" : "_undamped") + (c.stiffening ? "_stiffened" : "_linear");
+                         });
+
+// A fixed root (q_dot = v) and an applied force law that depends on q and v.
+TEST(StateJacobian, FixedRootWithForceLaw) {
+  std::mt19937 rng(22);
+  const Model m = test::random_tree(rng, JointType::Fixed, 0.02, 1.1e-3);
+  VecX q, v;
+  test::random_state(m, rng, q, v);
+  const ForceLaw law = [](double t, const VecX& q, const VecX& v, VecX& f) {
+    for (int i = 0; i < f.size(); ++i) f[i] = -0.4 * v[i] * std::abs(v[i]) + 0.7 * std::sin(q[i] + t);
+  };
+  EXPECT_LT(block_error(m, q, v, law), 1e-6);
+}
