@@ -41,6 +41,12 @@ target_link_libraries(bench_capi PRIVATE postcapture_core)
 target_compile_definitions(bench_capi PRIVATE
   POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
 
+# Integrator cost against the modes per link (scenario-1 arm, 60 s).
+add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
+target_link_libraries(bench_solver PRIVATE postcapture_core)
+target_compile_definitions(bench_solver PRIVATE
+  POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+
 # libFuzzer harness of the scenario reader (clang; make libfuzz sets the sanitizer flags).
 option(POSTCAPTURE_LIBFUZZER "Build the libFuzzer harness of the scenario reader" OFF)
 if(POSTCAPTURE_LIBFUZZER)

@@ -17,9 +17,11 @@ using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX
 
 enum class Method { Adams, BDF, RK4 };
 
-// The Jacobian of CVODE's Newton iterations: StateJacobian (state_jacobian.hpp),
-// or CVODE's difference quotients of the whole right-hand side (kept to compare).
-enum class NewtonJacobian { Structured, DifferenceQuotient };
+// The Jacobian of CVODE's Newton iterations: CVODE's difference quotients of the
+// whole right-hand side, or StateJacobian (state_jacobian.hpp). On the scenario-1
+// arm they cost the same within the machine's noise (bench/bench_solver.cpp), so
+// the default stays CVODE's.
+enum class NewtonJacobian { DifferenceQuotient, Structured };
 
 // Bounds of the integrator options and of a run's sampling: tolerances CVODE can
 // meet in double precision, RK4 steps and output rows that fit in time and memory.
@@ -44,7 +46,7 @@ struct IntegratorOptions {
   double max_step = 0.0;       // 0: no limit (CVODE)
   double step = 1e-3;          // RK4 step, s
   long max_steps = 500000;     // CVODE steps between two outputs
-  NewtonJacobian jacobian = NewtonJacobian::Structured;
+  NewtonJacobian jacobian = NewtonJacobian::DifferenceQuotient;
 };
 
 // What an integration cost: CVODE's counters (zero for RK4 but rhs, its stages).

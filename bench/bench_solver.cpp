@@ -1,0 +1,203 @@
+// Cost of 60 s of the scenario-1 arm after the hard capture with 1 to 4 bending
+// modes per link, per integrator and tolerance: CPU time (best of interleaved
+// repetitions, getrusage), steps, right-hand sides, Jacobians, and the largest
+// joint-angle error against a tight-tolerance reference of the same model. Two
+// arms: the shipped scenario (orbit, 2 % modal damping) and the same arm undamped
+// in free space. The target: at a tolerance that keeps the joint angles within
+// 1e-6 rad, 4 modes cost at most 2x the 1-mode run and take at most 1.5x its
+// right-hand sides.
+//
+//   bench_solver [SCENARIO_DIR] [repetitions]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "postcapture/impact.hpp"
+#include "postcapture/integrate.hpp"
+#include "postcapture/pipeline.hpp"
+#include "postcapture/scenario.hpp"
+
+using namespace postcapture;
+
+namespace {
+
+constexpr double kTEnd = 60.0, kRate = 10.0, kJointTolerance = 1e-6;
+
+double cpu_seconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Every occurrence of `from` in `text` replaced by `to`; fails if there is none.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  size_t at = text.find(from);
+  if (at == std::string::npos) {
+    std::fprintf(stderr, "bench_solver: \"%s\" not in the scenario text\n", from.c_str());
+    std::exit(1);
+  }
+  for (; at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
+struct Arm {
+  std::string name;
+  int modes;
+  CapturedSystem system;
+  std::vector<int> joints;  // v indices of the revolute joints
+  MatX reference;           // joint angles at the outputs, tight tolerance
+};
+
+Arm captured_arm(const std::string& name, std::string text, int modes) {
+  text = replaced(text, "modes_z = 1", "modes_z = " + std::to_string(modes));
+  const Scenario s = parse_scenario(text, name);
+  const PreImpact pre = pre_impact_state(s, "hard");
+  ImpactOptions io = s.impact_options;
+  io.flexible_chaser = true;
+  Arm arm{name, modes, capture(pre.chaser, pre.payload, solve_impact(pre.chaser, pre.payload, io)), {}, {}};
+  for (const Body& b : arm.system.model.bodies)
+    if (b.joint == JointType::Revolute) arm.joints.push_back(b.idx_q);
+  return arm;
+}
+
+MatX joint_angles(const Arm& arm, const Trajectory& tr) {
+  MatX out(tr.t.size(), arm.joints.size());
+  for (size_t j = 0; j < arm.joints.size(); ++j) out.col(j) = tr.q.col(arm.joints[j]);
+  return out;
+}
+
+const VecX& output_times() {
+  static const VecX t = VecX::LinSpaced(static_cast<Eigen::Index>(kTEnd * kRate) + 1, 0.0, kTEnd);
+  return t;
+}
+
+struct Config {
+  std::string method;
+  NewtonJacobian jacobian;
+  double rtol;
+  std::string label() const {
+    return method + (jacobian == NewtonJacobian::DifferenceQuotient ? " dq" : "");
+  }
+};
+
+struct Result {
+  double cpu = 1e300, error = 0.0;
+  SolverStats stats;
+};
+
+Result run(const Arm& arm, const Config& c) {
+  IntegratorOptions o;
+  o.method = parse_method(c.method);
+  o.jacobian = c.jacobian;
+  o.rtol = c.rtol;
+  o.atol = 1e-2 * c.rtol;  // the shipped scenarios' ratio
+  const double t0 = cpu_seconds();
+  const Trajectory tr = simulate(arm.system.model, arm.system.q, arm.system.v, output_times(), o);
+  Result r;
+  r.cpu = cpu_seconds() - t0;
+  r.stats = tr.stats;
+  r.error = (joint_angles(arm, tr) - arm.reference).cwiseAbs().maxCoeff();
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : POSTCAPTURE_SCENARIO_DIR;
+  const int repetitions = argc > 2 ? std::atoi(argv[2]) : 3;
+  std::ifstream in(dir + "/scenario1.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) {
+    std::fprintf(stderr, "bench_solver: cannot read %s/scenario1.toml\n", dir.c_str());
+    return 1;
+  }
+  const std::string shipped = text.str();
+  std::string free_space = replaced(shipped, "altitude_km = 400.0", "free_space = true");
+  free_space = replaced(free_space, "damping_ratio = 0.02", "damping_ratio = 0.0");
+
+  std::vector<Arm> arms;
+  for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("scenario 1", shipped, modes));
+  for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("undamped, free space", free_space, modes));
+  for (Arm& a : arms) {
+    IntegratorOptions tight;
+    tight.method = Method::BDF;
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    a.reference = joint_angles(a, simulate(a.system.model, a.system.q, a.system.v, output_times(), tight));
+  }
+
+  std::vector<Config> configs;
+  const std::vector<double> tolerances{1e-7, 1e-8};
+  for (double rtol : tolerances)
+    for (const char* method : {"cvode-adams", "cvode-bdf"})
+      for (NewtonJacobian j : {NewtonJacobian::DifferenceQuotient, NewtonJacobian::Structured})
+        configs.push_back({method, j, rtol});
+
+  // results[c][a]: best CPU time of the repetitions, interleaved over everything.
+  std::vector<std::vector<Result>> results(configs.size(), std::vector<Result>(arms.size()));
+  for (int rep = 0; rep < repetitions; ++rep)
+    for (size_t c = 0; c < configs.size(); ++c)
+      for (size_t a = 0; a < arms.size(); ++a) {
+        const Result r = run(arms[a], configs[c]);
+        if (r.cpu < results[c][a].cpu) results[c][a] = r;
+      }
+
+  std::printf("60 s after the hard capture, joint-angle error against rtol 1e-12 (BDF), atol = rtol/100,\n"
+              "CPU time best of %d interleaved runs; x1: against 1 mode, same integrator and tolerance;\n"
+              "dq: CVODE's difference-quotient Jacobian (shipped), else the structured one;\n"
+              "evals: all dynamics evaluations (right-hand sides, difference quotients, Jacobian passes)\n\n",
+              repetitions);
+  std::printf("%-21s %-15s %6s %5s %9s %6s %7s %7s %5s %7s %5s %9s\n", "arm", "integrator", "rtol", "modes",
+              "cpu ms", "x1", "steps", "rhs", "jac", "evals", "x1", "error rad");
+  auto evals = [](const Result& r) { return r.stats.rhs + r.stats.rhs_jacobian + r.stats.jacobian_passes; };
+  for (size_t c = 0; c < configs.size(); ++c)
+    for (size_t a = 0; a < arms.size(); ++a) {
+      const Result& r = results[c][a];
+      const Result& one = results[c][a - (arms[a].modes - 1)];
+      std::printf("%-21s %-15s %6.0e %5d %9.2f %6.2f %7ld %7ld %5ld %7ld %5.2f %9.1e%s\n", arms[a].name.c_str(),
+                  configs[c].label().c_str(), configs[c].rtol, arms[a].modes, 1e3 * r.cpu, r.cpu / one.cpu,
+                  r.stats.steps, r.stats.rhs, r.stats.jacobians, evals(r),
+                  static_cast<double>(evals(r)) / evals(one), r.error, r.error > kJointTolerance ? "  *" : "");
+    }
+  std::printf("\n* joint-angle error above %.0e rad\n", kJointTolerance);
+
+  // Targets: at the loosest tolerance keeping every mode count within 1e-6 rad,
+  // 4 modes cost <= 2x and evaluate <= 1.5x the dynamics of 1 mode. Honest error
+  // control: the structured Jacobian's error is not above the shipped one's.
+  std::printf("\ntargets at the loosest tolerance within %.0e rad (4 modes against 1: cpu <= 2, evals <= 1.5)\n",
+              kJointTolerance);
+  const size_t per_tolerance = configs.size() / tolerances.size();
+  for (size_t a0 = 0; a0 < arms.size(); a0 += 4)
+    for (size_t path = 0; path < per_tolerance; ++path) {
+      int chosen = -1;
+      for (size_t k = 0; k < tolerances.size() && chosen < 0; ++k) {
+        bool within = true;
+        for (size_t a = a0; a < a0 + 4; ++a) within = within && results[k * per_tolerance + path][a].error <= kJointTolerance;
+        if (within) chosen = static_cast<int>(k * per_tolerance + path);
+      }
+      if (chosen < 0) {
+        std::printf("%-21s %-15s no tolerance of the ladder within %.0e rad\n", arms[a0].name.c_str(),
+                    configs[path].label().c_str(), kJointTolerance);
+        continue;
+      }
+      const Result &one = results[chosen][a0], &four = results[chosen][a0 + 3];
+      const double cpu = four.cpu / one.cpu, ev = static_cast<double>(evals(four)) / evals(one);
+      std::printf("%-21s %-15s rtol %.0e: cpu x%.2f (%s), evals x%.2f (%s), 4 modes %.2f ms\n", arms[a0].name.c_str(),
+                  configs[chosen].label().c_str(), configs[chosen].rtol, cpu, cpu <= 2.0 ? "met" : "not met", ev,
+                  ev <= 1.5 ? "met" : "not met", 1e3 * four.cpu);
+    }
+  double worst = 0.0;
+  for (size_t c = 0; c < configs.size(); ++c)
+    if (configs[c].jacobian == NewtonJacobian::Structured)
+      for (size_t a = 0; a < arms.size(); ++a) worst = std::max(worst, results[c][a].error / results[c - 1][a].error);
+  std::printf("largest joint-angle error of the structured Jacobian against CVODE's at the same tolerance: x%.2f\n",
+              worst);
+  return 0;
+}
