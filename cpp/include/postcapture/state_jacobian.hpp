@@ -17,7 +17,7 @@ namespace postcapture {
 // M depends on q alone, so one Cholesky of M serves every column; the v columns
 // are M^-1 d(c + f)/dv with c quadratic in v (central differences are exact for
 // it) and need no mass matrix; the q columns are M^-1 d(c + f - M a)/dq at the
-// fixed acceleration a; a free base in free space has no dependence on its
+// fixed acceleration a, by central differences; a free base in free space has no dependence on its
 // position (no columns to form).
 class StateJacobian {
  public:
