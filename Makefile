@@ -78,6 +78,7 @@ bench: build
 	$(PYTHON) bench/bench_dynamics.py
 	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi
+	$(BUILD)/bench_solver
 
 clean:
 	rm -rf build out
