@@ -3,7 +3,8 @@
 PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
-APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
+APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
+  chromium-headless-shell
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
   scikit-build-core pybind11 cmake ninja
 

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import base64
 import html
 import re
+from pathlib import Path
+
+_MIME = {".png": "image/png", ".gif": "image/gif", ".jpg": "image/jpeg", ".svg": "image/svg+xml"}
 
 
 class Document:
@@ -53,8 +57,10 @@ class Document:
                 out += [f"![{b[2]}]({b[1]})", "", f"*{b[2]}*", ""]
         return "\n".join(out)
 
-    def html(self) -> str:
-        """The document as a standalone HTML page (images by relative path)."""
+    def html(self, base=None) -> str:
+        """The document as a standalone HTML page. With ``base`` (the folder image
+        paths are relative to) the images are embedded as data, so that the page
+        needs no other file; without it they are linked by relative path."""
         body = [f"<h1>{_inline(self.title)}</h1>"]
         for b in self.blocks:
             kind = b[0]
@@ -69,7 +75,7 @@ class Document:
                 rows = "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in b[2])
                 body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
             elif kind == "img":
-                body.append(f'<figure><img src="{html.escape(b[1])}" alt="{html.escape(b[2])}">'
+                body.append(f'<figure><img src="{_source(b[1], base)}" alt="{html.escape(b[2])}">'
                             f"<figcaption>{_inline(b[2])}</figcaption></figure>")
         style = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.45;padding:0 1em}"
                  "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
@@ -84,3 +90,10 @@ def _inline(text: str) -> str:
     text = html.escape(text)
     text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
     return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", text)
+
+
+def _source(path: str, base) -> str:
+    if base is None:
+        return html.escape(path)
+    data = (Path(base) / path).read_bytes()
+    return f"data:{_MIME[Path(path).suffix.lower()]};base64,{base64.b64encode(data).decode()}"

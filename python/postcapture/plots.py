@@ -27,12 +27,28 @@ SOFT = {"color": "tab:blue", "linestyle": "--", "linewidth": 1.2}
 @dataclass
 class Panel:
     """One axes: a column scaled by ``scale`` (e.g. ``DEG``) against time, or
-    ``offset=True`` to plot the change from its first value."""
+    ``offset=True`` to plot the change from its first value. ``clip``: the axis
+    spans this quantile of |y| (times 1.3), so that a few short spikes do not
+    flatten the rest; the clipped peak is written in the panel. ``envelope``
+    (s): plot the maximum over windows of that length, for a fast oscillation
+    over a long run that would otherwise fill a band."""
 
     column: str
     ylabel: str
     scale: float = 1.0
     offset: bool = False
+    clip: float | None = None
+    envelope: float | None = None
+
+
+def _window_max(t, y, width: float):
+    """(window end times, max of y in each window of ``width`` s)."""
+    edges = np.arange(t[0], t[-1] + width, width)
+    index = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, edges.size - 1)
+    peaks = np.full(edges.size, -np.inf)
+    np.maximum.at(peaks, index, y)
+    keep = np.isfinite(peaks)
+    return np.minimum(edges[keep] + width, t[-1]), peaks[keep]
 
 
 @dataclass
@@ -52,13 +68,24 @@ def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path
     height = 2.4 * nrows + 0.6
     fig, axes = plt.subplots(nrows, ncols, figsize=(5.0 * ncols, height), squeeze=False, sharex=True)
     for ax, panel in zip(axes.flat, panels):
+        spans, peak = [], 0.0
         for case in cases:
             if panel.column not in case.data:
                 continue
+            t = np.asarray(case.data["t"])
             y = np.asarray(case.data[panel.column]) * panel.scale
             if panel.offset:
                 y = y - y[0]
-            ax.plot(case.data["t"], y, label=case.label, **case.style)
+            if panel.envelope:
+                t, y = _window_max(t, y, panel.envelope)
+            ax.plot(t, y, label=case.label, **case.style)
+            if panel.clip is not None and y.size:
+                spans.append(np.quantile(np.abs(y), panel.clip))
+                peak = max(peak, float(np.max(np.abs(y))))
+        if spans and max(spans) > 0 and peak > 1.3 * max(spans):
+            limit = 1.3 * max(spans)
+            ax.set_ylim(-limit, limit)
+            ax.text(0.02, 0.95, f"clipped: peaks up to {peak:.3g}", transform=ax.transAxes, fontsize=7, va="top")
         ax.set_ylabel(panel.ylabel)
         ax.grid(True, alpha=0.3)
     for ax in axes.flat[len(panels):]:
@@ -85,11 +112,18 @@ def bodies_with(data, prefix: str) -> list[str]:
     return [c[len(prefix):] for c in data if c.startswith(prefix)]
 
 
-def angle_panels(data=None, names=None) -> list[Panel]:
+def angle_panels(data=None, names=None, symbols=None) -> list[Panel]:
     """Base pitch and the angles (deg) of the joints ``names`` (default: every
-    ``theta_`` column of ``data``)."""
+    ``theta_`` column of ``data``); ``symbols`` maps "pitch" and joint names to the
+    paper's symbols (e.g. θ1, θ2) put before the labels."""
     names = bodies_with(data, "theta_") if names is None else names
-    return [Panel("pitch", "pitch (deg)", DEG)] + [Panel(f"theta_{n}", f"theta {n} (deg)", DEG) for n in names]
+    symbols = symbols or {}
+
+    def label(key, text):
+        return f"{symbols[key]} {text}" if key in symbols else text
+
+    return [Panel("pitch", label("pitch", "pitch (deg)"), DEG)] + [
+        Panel(f"theta_{n}", label(n, f"{n} (deg)"), DEG) for n in names]
 
 
 def tip_panels(data=None, names=None) -> list[Panel]:
@@ -98,10 +132,11 @@ def tip_panels(data=None, names=None) -> list[Panel]:
     return [Panel(f"tip_z_{n}", f"tip deflection {n} (m)") for n in names]
 
 
-def moment_panels(data=None, names=None) -> list[Panel]:
-    """In-plane root bending moment (N m) of the flexible bodies ``names`` (default: all in ``data``)."""
+def moment_panels(data=None, names=None, clip=None) -> list[Panel]:
+    """In-plane root bending moment (N m) of the flexible bodies ``names`` (default:
+    all in ``data``); ``clip`` as in Panel."""
     names = bodies_with(data, "moment_z_") if names is None else names
-    return [Panel(f"moment_z_{n}", f"root moment {n} (N m)") for n in names]
+    return [Panel(f"moment_z_{n}", f"root moment {n} (N m)", clip=clip) for n in names]
 
 
 def torque_panels(data=None, names=None) -> list[Panel]:
@@ -111,10 +146,14 @@ def torque_panels(data=None, names=None) -> list[Panel]:
     return [Panel("tau_base_y", "base pitch torque (N m)")] + [Panel(f"tau_{n}", f"torque {n} (N m)") for n in names]
 
 
-def energy_panels() -> list[Panel]:
-    """Total (Jacobi) energy, its change, and the elastic energy."""
+def energy_panels(envelope=None) -> list[Panel]:
+    """Total (Jacobi) energy, its change, and the elastic and kinetic energies;
+    ``envelope`` (s): those two as their maxima over windows of that length (they
+    exchange energy at the modal frequency, a band over a long run)."""
+    over = f", max over {envelope:g} s" if envelope else ""
     return [Panel("jacobi", "Jacobi energy (J)"), Panel("jacobi", "change of Jacobi energy (J)", offset=True),
-            Panel("elastic", "elastic energy (J)"), Panel("kinetic", "kinetic energy (J)")]
+            Panel("elastic", f"elastic energy{over} (J)", envelope=envelope),
+            Panel("kinetic", f"kinetic energy{over} (J)", envelope=envelope)]
 
 
 def run_figures(data, out_dir, stem: str, label: str = "") -> list[Path]:

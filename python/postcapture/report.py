@@ -22,7 +22,7 @@ import numpy as np
 from . import _core, animation, campaign, pipeline, plots
 from .document import Document
 from .files import write_atomically
-from .plots import DEG, HARD, SOFT, Case, Panel
+from .plots import DEG, HARD, SOFT, Case
 from .campaign.metrics import PASSAGE_MARGIN, calm_root_moment
 from .scenario import every_beam, load_scenario
 
@@ -62,6 +62,9 @@ class Spec:
 
 
 STIFFENED = "_stiffened"  # key suffix of the runs with geometric stiffening
+# The paper's symbols of the plotted angles (pitch of the mother spacecraft, then
+# the joints from the shoulder; theta5 is scenario 2's appendage hinge).
+PAPER_SYMBOLS = {"pitch": "θ1", "link1": "θ2", "link2": "θ3", "end_effector": "θ4", "appendage": "θ5"}
 
 
 def cases() -> list[Spec]:
@@ -204,9 +207,11 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
                 Case("soft impact", d[f"{scenario}_soft_{suffix}"], SOFT)]
 
     arm, links = ["link1", "link2", "end_effector"], ["link1", "link2"]
-    angles, tips, moments, torques = (plots.angle_panels(names=arm), plots.tip_panels(names=links),
-                                      plots.moment_panels(names=links), plots.torque_panels(names=arm))
-    theta5 = Panel("theta_appendage", "theta5 appendage (deg)", DEG)
+    angles, tips, torques = (plots.angle_panels(names=arm, symbols=PAPER_SYMBOLS), plots.tip_panels(names=links),
+                             plots.torque_panels(names=arm))
+    theta5 = plots.angle_panels(names=["appendage"], symbols=PAPER_SYMBOLS)[1]
+    # Scenario 3's straight-arm passages spike to 1e5 N m for a fraction of a second.
+    moments = plots.moment_panels(names=links, clip=0.99)
     specs = {
         "fig3_scenario1": (pair("scenario1", False), angles + tips,
                            "Scenario 1, uncontrolled: joint rotations and tip deflections"),
@@ -219,7 +224,7 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
         "fig8_scenario3_controlled": (pair("scenario3", True), angles + torques, "Scenario 3, controlled: joints and torques"),
         "energy_scenario1": ([Case("2 % damping", d["scenario1_hard_uncontrolled"], HARD),
                     Case("no damping", d["scenario1_hard_undamped"], {"color": "tab:red", "linestyle": "-.", "linewidth": 0.6})],
-                   plots.energy_panels(), "Scenario 1, hard impact: energy check"),
+                   plots.energy_panels(envelope=1.0), "Scenario 1, hard impact: energy check"),
         "impact_model_scenario1": ([Case("flexible impact", d["scenario1_hard_uncontrolled"], HARD),
                           Case("rigid impact", d["scenario1_hard_rigid_impact"], {"color": "tab:green", "linestyle": ":"})],
                          angles + tips, "Scenario 1, hard impact: rigid versus flexible impact model"),
@@ -232,13 +237,17 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
         # The case only ("Scenario 1, uncontrolled"): the full title would run under the legend.
         out[key + STIFFENED] = plots.history_figure(compare, panels, fig_dir / f"{key}{STIFFENED}.png",
                                                     f"{title.split(':')[0]}, hard impact: linear vs stiffened beams")
-    colors = ["k", "tab:blue", "tab:orange", "tab:green"]
+    # Curves that nearly coincide stay apart by line style and width as well as colour.
+    styles = [{"color": "k", "linewidth": 2.4, "linestyle": "-", "alpha": 0.5},
+              {"color": "tab:blue", "linewidth": 1.4, "linestyle": "--"},
+              {"color": "tab:orange", "linewidth": 1.2, "linestyle": "-."},
+              {"color": "tab:green", "linewidth": 1.0, "linestyle": ":"}]
     for name in ("scenario1", "scenario3"):
-        mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)],
-                           {"color": colors[n - 1], "linewidth": 1.0}) for n in MODES]
+        mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)], styles[n - 1]) for n in MODES]
         out[f"modes_{name}"] = plots.history_figure(
-            mode_cases, [Panel("pitch", "pitch (deg)", DEG), Panel("theta_link2", "theta link2 (deg)", DEG)]
-            + plots.tip_panels(names=["link1", "link2"]) + plots.moment_panels(names=["link1", "link2"]),
+            mode_cases, plots.angle_panels(names=["link2"], symbols=PAPER_SYMBOLS)
+            + plots.tip_panels(names=["link1", "link2"])
+            + plots.moment_panels(names=["link1", "link2"], clip=0.99 if name == "scenario3" else None),
             fig_dir / f"modes_{name}.png", f"{name.capitalize()}, hard impact: modes per beam 1 to 4")
     base = runs["scenario1_hard_uncontrolled"]
     motion = (base.model, base.data["t"], base.result.q)
@@ -842,7 +851,7 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float, reconst
 
     md = out / "report.md"
     write_atomically(md, lambda p: p.write_text(doc.markdown()))
-    write_atomically(md.with_suffix(".html"), lambda p: p.write_text(doc.html()))
+    write_atomically(md.with_suffix(".html"), lambda p: p.write_text(doc.html(base=out)))
     return md
 
 

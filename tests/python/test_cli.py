@@ -1,8 +1,10 @@
 """The command line: `run` outputs agree with each other, `reproduce --quick`
 writes the whole report, bad arguments fail clearly."""
 
+import base64
 import json
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -134,17 +136,26 @@ def test_damping_override_reaches_the_dynamics():
     assert np.all(np.diff(damped) < 1e-9 * damped[0])
 
 
-def test_reproduce_quick_writes_report_and_figures(tmp_path):
-    assert cli.main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    assert cli.main(["reproduce", "--quick", "--out", str(out)]) == 0
+    return out
+
+
+def test_reproduce_quick_writes_report_and_figures(reproduced):
+    tmp_path = reproduced
     md = (tmp_path / "report.md").read_text()
     page = (tmp_path / "report.html").read_text()
     for name in ("fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "energy", "impact_model", "modes_scenario1",
                  "modes_scenario3", "snapshots"):
         assert name in md
+        assert (tmp_path / re.search(rf"\]\((figures/{name}[^)]*)\)", md).group(1)).stat().st_size > 1000, name
+    # The HTML page carries its figures as data: it needs no other file.
     images = re.findall(r'<img src="([^"]+)"', page)
     assert len(images) >= 12
     for image in images:
-        assert (tmp_path / image).stat().st_size > 1000, image
+        assert image.startswith("data:image/") and len(base64.b64decode(image.split(",", 1)[1])) > 1000
     assert "230" in md and "6.6" in md  # the comparison with the paper
     assert len(list((tmp_path / "runs").glob("*.csv"))) == len(list((tmp_path / "runs").glob("*.json")))
     # Scenario 3's statements as bands over the reconstruction campaign, both beam models.
@@ -153,6 +164,38 @@ def test_reproduce_quick_writes_report_and_figures(tmp_path):
         table = campaign.read_results(tmp_path / "reconstruction" / beams / "results.parquet")
         assert table.num_rows == 144 and set(table.column("status").to_pylist()) == {"ok"}
         assert (tmp_path / "reconstruction" / beams / "report.html").exists()
+
+
+BROWSER = shutil.which("chromium-headless-shell")
+# Appended to a copy of a page: after loading, the title counts its images and
+# those the browser could not decode.
+IMAGE_PROBE = ("<script>window.addEventListener('load', () => { const i = [...document.images]; "
+               "document.title = 'images ' + i.length + ' broken ' + "
+               "i.filter(x => !(x.complete && x.naturalWidth > 0)).length; });</script>")
+
+
+def images_in_browser(page: Path, tmp_path: Path) -> tuple[int, int]:
+    """(images, broken images) of a page opened alone, from a folder with nothing
+    else in it, in a real browser (Debian's chromium-headless-shell)."""
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    copy = alone / "page.html"
+    copy.write_text(page.read_text().replace("</body>", IMAGE_PROBE + "</body>"))
+    dom = subprocess.run([BROWSER, "--no-sandbox", "--disable-gpu", "--virtual-time-budget=20000", "--dump-dom",
+                          copy.as_uri()], capture_output=True, text=True, timeout=120).stdout
+    found = re.search(r"<title>images (\d+) broken (\d+)</title>", dom)
+    assert found, dom[:500]
+    return int(found.group(1)), int(found.group(2))
+
+
+@pytest.mark.skipif(BROWSER is None, reason="chromium-headless-shell is not installed (make deps installs it)")
+def test_reports_are_self_contained_in_a_browser(reproduced, tmp_path):
+    (tmp_path / "main").mkdir()
+    images, broken = images_in_browser(reproduced / "report.html", tmp_path / "main")
+    assert images >= 12 and broken == 0
+    (tmp_path / "camp").mkdir()
+    images, broken = images_in_browser(reproduced / "reconstruction" / "stiffened" / "report.html", tmp_path / "camp")
+    assert images >= 2 and broken == 0
 
 
 def cli_process(*args):
