@@ -15,9 +15,23 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode)
 find_package(tomlplusplus REQUIRED)
 
+# The shipped scenario files, built into the core so that every front end loads
+# them by name (configure reruns when one changes).
+set(POSTCAPTURE_SHIPPED_SCENARIOS "")
+file(GLOB SHIPPED_SCENARIO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/*.toml)
+list(SORT SHIPPED_SCENARIO_FILES)
+foreach(file ${SHIPPED_SCENARIO_FILES})
+  get_filename_component(name ${file} NAME_WE)
+  file(READ ${file} text)
+  string(APPEND POSTCAPTURE_SHIPPED_SCENARIOS "      {\"${name}\", R\"postcapture_toml(${text})postcapture_toml\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+endforeach()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/shipped_scenarios.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scenarios.cpp @ONLY)
+
 # The core: one static library that every front end (Python, CLI, C API) links.
 file(GLOB POSTCAPTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
-add_library(postcapture_core STATIC ${POSTCAPTURE_SOURCES})
+add_library(postcapture_core STATIC ${POSTCAPTURE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scenarios.cpp)
 target_include_directories(postcapture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
 target_link_libraries(postcapture_core PUBLIC Eigen3::Eigen SUNDIALS::cvode PRIVATE tomlplusplus::tomlplusplus)

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -18,6 +19,15 @@ namespace {
 // Set by Ctrl-C (SIGINT) or SIGTERM; the run polls it and stops with what it reached.
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
+// --out as a file: itself if it names a .csv file, '-' or a device; otherwise a
+// folder (created if missing) and the run's CSV in it.
+std::string csv_path(const std::string& out, const std::string& stem) {
+  namespace fs = std::filesystem;
+  const fs::path p(out);
+  if (p.extension() == ".csv" || (fs::exists(p) && !fs::is_directory(p))) return out;
+  fs::create_directories(p);
+  return (p / (stem + ".csv")).string();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,12 +39,18 @@ int main(int argc, char** argv) {
   std::optional<double> t_end, output_rate, step;
   std::optional<std::string> integrator, impact, impact_model, control, stiffening;
   std::vector<std::string> assignments;
-  app.add_option("scenario", scenario_path, "Scenario TOML file")->required();
-  app.add_option("-o,--out", out, "CSV output file ('-' for standard output)");
+  std::string shipped;
+  for (const std::string& n : pc::shipped_scenarios()) shipped += (shipped.empty() ? "" : ", ") + n;
+  app.add_option("scenario", scenario_path, "Scenario TOML file, or a shipped scenario by name (" + shipped + ")")
+      ->required();
+  app.add_option("-o,--out", out,
+                 "Output: a folder (created if missing; the CSV is named by the run, e.g. "
+                 "scenario1_hard_flexible_uncontrolled.csv, as by `postcapture run`), a .csv file, or '-' for "
+                 "standard output (the default)");
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--integrator", integrator, "Integrator (default: the file's)")
-      ->check(CLI::IsMember({"cvode-adams", "cvode-bdf", "rk4"}));
+      ->check(CLI::IsMember(pc::method_names()));
   app.add_option("--step", step, "RK4 step, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--impact", impact, "Pre-impact variant (default: the file's)")->check(CLI::IsMember({"soft", "hard"}));
   app.add_option("--impact-model", impact_model, "Arm model during the impact (default: the file's)")
@@ -71,7 +87,8 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };
     // Rows are streamed to the CSV as they are computed: memory does not grow with t_end.
-    const pc::RunResult r = out == "-" ? pc::run_scenario_to_csv(s, o, std::cout) : pc::run_scenario_to_csv(s, o, out);
+    const pc::RunResult r = out == "-" ? pc::run_scenario_to_csv(s, o, std::cout)
+                                       : pc::run_scenario_to_csv(s, o, csv_path(out, pc::run_stem(s, o)));
     for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
     if (!r.complete) {
       std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]

@@ -88,6 +88,21 @@ void bind_scenario(py::module_& m) {
         },
         py::arg("text"), py::arg("source") = "<string>", py::arg("overrides") = OverridePairs{},
         "Parse and validate scenario TOML text, with (key path, TOML value text) overrides.");
+  m.def("shipped_scenarios", &shipped_scenarios, "Names of the scenarios built into the core (load_scenario takes them).");
+  m.def("method_names", &method_names, "Names of the integrators (simulation.integrator, --integrator).");
+  m.def(
+      "run_stem",
+      [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
+         std::optional<bool> control, std::optional<bool> geometric_stiffening) {
+        RunOptions o;
+        o.impact = impact, o.impact_model = impact_model, o.control = control;
+        o.geometric_stiffening = geometric_stiffening;
+        return run_stem(s, o);
+      },
+      py::arg("scenario"), py::arg("impact") = py::none(), py::arg("impact_model") = py::none(),
+      py::arg("control") = py::none(), py::arg("geometric_stiffening") = py::none(),
+      "File stem of a run's outputs, e.g. scenario1_hard_flexible_uncontrolled (_linear for the paper's linear "
+      "beams); None keeps the file's choice.");
   m.def("parse_override", [](const std::string& a) { const Override o = parse_override(a); return py::make_tuple(o.key, o.value); },
         py::arg("assignment"), "'key=value' as given to --set -> (key, value text); ValueError without '='.");
 

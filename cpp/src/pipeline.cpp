@@ -428,4 +428,21 @@ RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, const std:
   return write_file_atomically(path, [&](std::ostream& out) { return run_scenario_to_csv(s, o, out, keep_every, kept); });
 }
 
+std::string run_stem(const Scenario& scenario, const RunOptions& options) {
+  const bool control = options.control.value_or(scenario.control.enabled);
+  bool linear = false;
+  if (options.geometric_stiffening) {
+    linear = !*options.geometric_stiffening;
+  } else {
+    int beams = 0, stiffened = 0;
+    for (const Model* m : {&scenario.chaser, &scenario.payload})
+      for (const Body& b : m->bodies)
+        if (b.flexible) ++beams, stiffened += b.beam.geometric_stiffening;
+    linear = beams > 0 && stiffened == 0;
+  }
+  return scenario.name + "_" + options.impact.value_or(scenario.impact) + "_" +
+         options.impact_model.value_or(scenario.flexible_impact ? "flexible" : "rigid") + "_" +
+         (control ? "controlled" : "uncontrolled") + (linear ? "_linear" : "");
+}
+
 }  // namespace postcapture

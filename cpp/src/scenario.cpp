@@ -615,19 +615,29 @@ void read_simulation(Reader r, Scenario& s) {
 
 }  // namespace
 
+namespace {
+const std::pair<Method, const char*> kMethods[] = {
+    {Method::Adams, "cvode-adams"}, {Method::BDF, "cvode-bdf"}, {Method::RK4, "rk4"}};
+}  // namespace
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> out;
+  for (const auto& [method, name] : kMethods) out.emplace_back(name);
+  return out;
+}
+
 Method parse_method(const std::string& name) {
-  if (name == "cvode-adams") return Method::Adams;
-  if (name == "cvode-bdf") return Method::BDF;
-  if (name == "rk4") return Method::RK4;
-  throw std::invalid_argument("integrator = \"" + name + "\": expected one of \"cvode-adams\" \"cvode-bdf\" \"rk4\"");
+  std::string expected;
+  for (const auto& [method, known] : kMethods) {
+    if (name == known) return method;
+    expected += std::string(expected.empty() ? "" : " ") + "\"" + known + "\"";
+  }
+  throw std::invalid_argument("integrator = \"" + name + "\": expected one of " + expected);
 }
 
 std::string method_name(Method method) {
-  switch (method) {
-    case Method::Adams: return "cvode-adams";
-    case Method::BDF: return "cvode-bdf";
-    case Method::RK4: return "rk4";
-  }
+  for (const auto& [known, name] : kMethods)
+    if (known == method) return name;
   return "?";
 }
 
@@ -731,12 +741,20 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   return s;
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open scenario file '" + path + "'");
+Scenario load_scenario(const std::string& path_or_name, const std::vector<Override>& overrides) {
+  std::ifstream in(path_or_name);
+  if (!in) {
+    const std::vector<std::string> names = shipped_scenarios();
+    if (std::find(names.begin(), names.end(), path_or_name) != names.end())
+      return parse_scenario(shipped_scenario_text(path_or_name), path_or_name + ".toml", overrides);
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("cannot open scenario file '" + path_or_name + "' (nor is it a shipped scenario: " +
+                                known + ")");
+  }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scenario(text.str(), path, overrides);
+  return parse_scenario(text.str(), path_or_name, overrides);
 }
 
 void set_geometric_stiffening(Scenario& scenario, bool on) {

@@ -6,8 +6,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
+
+from . import _core
 
 
 def _positive(text: str) -> float:
@@ -25,7 +28,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="postcapture",
         description="Post-capture dynamics of a spacecraft, its flexible manipulator and a captured payload "
                     "(Cyril & Misra, JGCD 2000).")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce,campaign}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce,campaign,scenarios,show,sim}")
 
     run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",
                          description="Impact, capture and post-capture simulation of one scenario.")
@@ -38,6 +41,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="every beam foreshortens as it bends (on) or is the paper's linear beam (off) "
                           "(default: the file's, on unless it says otherwise)")
     run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
+    run.add_argument("--output-rate", type=_positive, help="output rows per second, Hz (default: the file's)")
+    run.add_argument("--integrator", choices=_core.method_names(), help="integrator (default: the file's)")
+    run.add_argument("--step", type=_positive, help="fixed step of rk4, s (default: the file's)")
     run.add_argument("--out", default="out", help="output folder (default: out)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="change a scenario value before the file is read, e.g. approach.hard.speed=0.15 or "
@@ -60,6 +66,14 @@ def _parser() -> argparse.ArgumentParser:
     camp.add_argument("--resume", action="store_true", help="continue an interrupted campaign in --out")
     camp.add_argument("--limit", type=_count, help="stop after this many more cases (--resume continues)")
     camp.add_argument("--case", type=_index, help="re-run one case: its full histories and figures into --out")
+    sub.add_parser("scenarios", help="list the shipped scenarios and campaigns",
+                   description="The shipped scenario and campaign files, by the names the commands take.")
+    show = sub.add_parser("show", help="print a shipped scenario or campaign file (to copy and edit)",
+                          description="Print a shipped scenario or campaign file, e.g. postcapture show scenario1 > "
+                                      "mine.toml.")
+    show.add_argument("name", help="a shipped scenario or campaign name")
+    sub.add_parser("sim", add_help=False, help="the standalone C++ executable postcapture-sim (same options as it)",
+                   description="Runs postcapture-sim with the arguments given (postcapture sim --help lists them).")
     return parser
 
 
@@ -105,6 +119,46 @@ def _campaign(args) -> int:
     return 0
 
 
+def _scenarios(args) -> int:
+    from . import campaign, scenario
+
+    print("scenarios:")
+    for name in scenario.shipped_scenarios():
+        print(f"  {name:16s} {scenario.load_scenario(name).description}")
+    print("campaigns:")
+    for name in campaign.shipped_campaigns():
+        print(f"  {name:16s} {campaign.load_campaign(campaign.campaign_path(name)).description}")
+    return 0
+
+
+def _show(args) -> int:
+    from . import campaign, scenario
+
+    if args.name in scenario.shipped_scenarios():
+        sys.stdout.write(scenario.scenario_path(args.name).read_text())
+    elif args.name in campaign.shipped_campaigns():
+        sys.stdout.write(campaign.campaign_path(args.name).read_text())
+    else:
+        raise ValueError(f"{args.name!r} is neither a shipped scenario ({', '.join(scenario.shipped_scenarios())}) "
+                         f"nor a shipped campaign ({', '.join(campaign.shipped_campaigns())})")
+    return 0
+
+
+def sim_executable() -> str:
+    """The postcapture-sim installed with this package (beside the Python scripts)."""
+    import shutil
+    import sysconfig
+
+    for folder in (sysconfig.get_path("scripts"), str(Path(sys.executable).parent)):
+        candidate = Path(folder) / "postcapture-sim"
+        if candidate.is_file():
+            return str(candidate)
+    found = shutil.which("postcapture-sim")
+    if found is None:
+        raise FileNotFoundError("postcapture-sim is not installed beside this Python (pip install builds it)")
+    return found
+
+
 def _run(args) -> int:
     from . import pipeline, plots
     from .scenario import load_with_assignments
@@ -115,11 +169,12 @@ def _run(args) -> int:
     out = pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
     stem = pipeline.run_stem(scenario, args.impact, args.impact_model, control, stiffening)
     # A run too long to hold in memory streams its rows to the CSV.
-    stream_to = out / f"{stem}.csv" if pipeline.output_rows(scenario, args.t_end) > pipeline.MEMORY_ROWS else None
+    stream_to = out / f"{stem}.csv" if pipeline.output_rows(scenario, args.t_end, args.output_rate) > pipeline.MEMORY_ROWS else None
     interrupted = None
     try:
         result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
-                              t_end=args.t_end, geometric_stiffening=stiffening, stream_to=stream_to, progress=True)
+                              t_end=args.t_end, output_rate=args.output_rate, geometric_stiffening=stiffening,
+                              integrator=args.integrator, step=args.step, stream_to=stream_to, progress=True)
     except pipeline.Interrupted as stop:  # keep what was reached, marked incomplete
         result, interrupted = stop.run, stop
     r = result.result
@@ -155,9 +210,14 @@ def _reproduce(args) -> int:
 
 def main(argv=None) -> int:
     """Entry point of the ``postcapture`` command; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["sim"]:  # everything after it is postcapture-sim's: this process becomes it
+        exe = sim_executable()
+        os.execv(exe, [exe, *argv[1:]])
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run, "reproduce": _reproduce, "campaign": _campaign}[args.command](args)
+        return {"run": _run, "reproduce": _reproduce, "campaign": _campaign, "scenarios": _scenarios,
+                "show": _show}[args.command](args)
     except (ValueError, FileNotFoundError, RuntimeError) as error:
         print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
         return 2

@@ -62,18 +62,7 @@ class Run:
         return text + (", linear beams" if self.beams == "linear" else "")
 
 
-def run_stem(scenario, impact=None, impact_model=None, control=None, geometric_stiffening=None) -> str:
-    """The file stem of a run's outputs, e.g. ``scenario1_hard_flexible_uncontrolled``
-    (``_linear`` appended for the paper's linear beams); None keeps the file's choice."""
-    impact = impact or scenario.impact
-    impact_model = impact_model or ("flexible" if scenario.flexible_impact else "rigid")
-    control = scenario.control_enabled if control is None else control
-    if geometric_stiffening is None:
-        linear = {beam_model(scenario.chaser), beam_model(scenario.payload)} - {"none"} == {"linear"}
-    else:
-        linear = not geometric_stiffening
-    return f"{scenario.name}_{impact}_{impact_model}_{'controlled' if control else 'uncontrolled'}" + \
-        ("_linear" if linear else "")
+run_stem = _core.run_stem
 
 
 def beam_model(model) -> str:
@@ -125,11 +114,12 @@ def output_rows(scenario, t_end=None, output_rate=None) -> float:
 
 
 def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, output_rate=None,
-        geometric_stiffening=None, stream_to=None, progress: bool | str = False) -> Run:
+        geometric_stiffening=None, integrator=None, step=None, stream_to=None, progress: bool | str = False) -> Run:
     """Run a scenario (a ``_core.Scenario``, a shipped name or a path). None keeps
     the file's choice; ``impact`` is "soft"/"hard", ``impact_model``
     "flexible"/"rigid", ``control`` a bool, ``geometric_stiffening`` a bool for
-    every beam (False: the paper's linear beams). With ``stream_to`` (a CSV path)
+    every beam (False: the paper's linear beams), ``integrator`` one of
+    ``_core.method_names()`` and ``step`` its fixed step (s, rk4). With ``stream_to`` (a CSV path)
     the rows go to that file as they are computed and only about FIGURE_ROWS of
     them stay in ``data``, so memory does not grow with t_end. ``progress`` (True
     or a label) ticks the elapsed time on stderr. Raises ``Interrupted`` (with
@@ -138,7 +128,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
         scenario = load_scenario(scenario)
     start = time.monotonic()
     options = dict(impact=impact, impact_model=impact_model, control=control, t_end=t_end, output_rate=output_rate,
-                   geometric_stiffening=geometric_stiffening)
+                   geometric_stiffening=geometric_stiffening, integrator=integrator, step=step)
     keep_every = 1
     if stream_to is not None:
         keep_every = max(1, int(np.ceil(output_rows(scenario, t_end, output_rate) / FIGURE_ROWS)))

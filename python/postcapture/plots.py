@@ -42,8 +42,9 @@ class Panel:
 
 
 def _window_max(t, y, width: float):
-    """(window end times, max of y in each window of ``width`` s)."""
-    edges = np.arange(t[0], t[-1] + width, width)
+    """(window end times, max of y in each window of ``width`` s; the last window
+    ends at t[-1])."""
+    edges = np.arange(t[0], t[-1], width) if t[-1] > t[0] else np.array([t[0]])
     index = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, edges.size - 1)
     peaks = np.full(edges.size, -np.inf)
     np.maximum.at(peaks, index, y)

@@ -211,7 +211,7 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
                              plots.torque_panels(names=arm))
     theta5 = plots.angle_panels(names=["appendage"], symbols=PAPER_SYMBOLS)[1]
     # Scenario 3's straight-arm passages spike to 1e5 N m for a fraction of a second.
-    moments = plots.moment_panels(names=links, clip=0.99)
+    moments = plots.moment_panels(names=links, clip=0.95)
     specs = {
         "fig3_scenario1": (pair("scenario1", False), angles + tips,
                            "Scenario 1, uncontrolled: joint rotations and tip deflections"),
@@ -247,7 +247,7 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
         out[f"modes_{name}"] = plots.history_figure(
             mode_cases, plots.angle_panels(names=["link2"], symbols=PAPER_SYMBOLS)
             + plots.tip_panels(names=["link1", "link2"])
-            + plots.moment_panels(names=["link1", "link2"], clip=0.99 if name == "scenario3" else None),
+            + plots.moment_panels(names=["link1", "link2"], clip=0.95 if name == "scenario3" else None),
             fig_dir / f"modes_{name}.png", f"{name.capitalize()}, hard impact: modes per beam 1 to 4")
     base = runs["scenario1_hard_uncontrolled"]
     motion = (base.model, base.data["t"], base.result.q)

@@ -86,6 +86,14 @@ TEST(Cli, CsvMatchesTheInProcessRk4Run) {
                                     {{"approach.hard.speed", "0.12"}, {"chaser.bodies[*].beam.damping_ratio", "0.01"}});
 }
 
+TEST(Cli, ShippedNameAndOutputFolder) {
+  const std::string dir = temp_path("cli_folder");
+  ASSERT_EQ(run("scenario1 --t-end 0.5 --geometric-stiffening off --out " + dir), 0);
+  const auto rows = read_csv(dir + "/scenario1_hard_flexible_uncontrolled_linear.csv");  // named as postcapture run names it
+  ASSERT_GT(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "t");
+}
+
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   const std::string err = temp_path("cli_err.txt");
   EXPECT_NE(run("no/such/file.toml --out " + temp_path("x.csv") + " 2> " + err), 0);

@@ -476,3 +476,20 @@ TEST(Overrides, BadOnesNameTheOverrideKeyAndExpectation) {
   EXPECT_EQ(o.key, "approach.hard.speed");
   EXPECT_EQ(o.value, "0.15");
 }
+
+TEST(Scenario, ShippedOnesLoadByNameAsTheirFiles) {
+  EXPECT_EQ(pc::shipped_scenarios(), (std::vector<std::string>{"scenario1", "scenario2", "scenario3"}));
+  for (const std::string& name : pc::shipped_scenarios()) {
+    EXPECT_EQ(pc::shipped_scenario_text(name), read_text(scenario_path(name))) << name;  // built from the files
+    const pc::Scenario by_name = pc::load_scenario(name), by_file = pc::load_scenario(scenario_path(name));
+    EXPECT_EQ(by_name.source, name + ".toml");
+    EXPECT_EQ(by_name.chaser_q0, by_file.chaser_q0);
+  }
+  try {
+    pc::load_scenario("scenario9");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nor is it a shipped scenario: scenario1, scenario2, scenario3"),
+              std::string::npos) << e.what();
+  }
+}

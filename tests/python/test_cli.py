@@ -294,3 +294,43 @@ def test_a_run_too_long_for_memory_streams_its_rows(tmp_path, monkeypatch, run_d
     in_memory = np.loadtxt(run_dir / f"{stem}.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(table[:, 0], in_memory[:, 0])
 
+
+
+def test_scenarios_show_and_sim_work_by_name(tmp_path):
+    listing = cli_process("scenarios")
+    assert listing.returncode == 0
+    for name in ("scenario1", "scenario2", "scenario3", "envelope", "montecarlo", "reconstruction"):
+        assert name in listing.stdout
+    shown = cli_process("show", "scenario2")
+    assert shown.returncode == 0 and shown.stdout == scenario_path("scenario2").read_text()
+    mine = tmp_path / "mine.toml"
+    mine.write_text(shown.stdout.replace('name = "scenario2"', 'name = "mine"'))
+    assert cli_process("run", str(mine), "--t-end", "0.5", "--out", str(tmp_path)).returncode == 0
+    assert (tmp_path / "mine_hard_flexible_uncontrolled.csv").exists()
+    bad = cli_process("show", "scenario9")
+    assert bad.returncode == 2 and "neither a shipped scenario" in bad.stderr
+    # postcapture sim is the C++ executable, which takes shipped names too; --out a
+    # folder names the CSV as postcapture run does.
+    sim = cli_process("sim", "scenario1", "--t-end", "1", "--output-rate", "4", "--out", str(tmp_path / "sim"))
+    assert sim.returncode == 0, sim.stderr
+    header, table = read_csv(tmp_path / "sim" / "scenario1_hard_flexible_uncontrolled.csv")
+    assert header[0] == "t" and table.shape[0] == 5
+    assert "postcapture-sim" in cli_process("sim", "--version").stdout
+
+
+def test_run_takes_the_integrator_step_and_output_rate(tmp_path):
+    args = ["run", "scenario1", "--t-end", "2", "--output-rate", "5"]
+    assert cli.main(args + ["--out", str(tmp_path / "cvode")]) == 0
+    assert cli.main(args + ["--integrator", "rk4", "--step", "0.002", "--out", str(tmp_path / "rk4")]) == 0
+    stem = "scenario1_hard_flexible_uncontrolled.csv"
+    header, cvode = read_csv(tmp_path / "cvode" / stem)
+    _, rk4 = read_csv(tmp_path / "rk4" / stem)
+    assert cvode.shape[0] == rk4.shape[0] == 11  # 2 s at 5 Hz
+    # The same motion by two integrators: equal to their accuracy (1e-5 of each
+    # angle, rate, deflection and moment history's size), not to the bit.
+    motion = [k for k, c in enumerate(header) if c == "pitch" or c.split("_")[0] in ("theta", "rate", "tip", "moment")]
+    scale = np.abs(cvode[:, motion]).max(axis=0) + 1e-12
+    assert np.all(np.abs(cvode[:, motion] - rk4[:, motion]) <= 1e-5 * scale)
+    assert not np.array_equal(cvode, rk4)
+    p = cli_process("run", "scenario1", "--integrator", "euler")
+    assert p.returncode != 0 and "euler" in p.stderr

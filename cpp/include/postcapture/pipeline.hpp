@@ -70,6 +70,10 @@ struct RunResult {
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
 
+// The file stem of a run's outputs: <name>_<impact>_<impact model>_<controlled or
+// uncontrolled>, with _linear when every beam is the paper's linear beam.
+std::string run_stem(const Scenario& scenario, const RunOptions& options = {});
+
 // A streamed run: the outputs come chunk by chunk (RunOptions::chunk_rows outputs;
 // the integrator restarts from the state at each chunk's first output, which
 // repeats the previous chunk's last), each as a RunResult with that chunk's

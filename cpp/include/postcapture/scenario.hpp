@@ -86,10 +86,17 @@ struct Scenario {
   IntegratorOptions integrator;
 };
 
-// Reads and validates a scenario, with the overrides applied to its parsed text.
-// Throws std::invalid_argument naming the file and line (or the override), the key
-// path (e.g. chaser.bodies[2].beam.ei_z), the value and what was expected.
-Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
+// Reads and validates a scenario -- a file, or else a shipped scenario by name
+// (scenario1, ...: their texts are built into the library) --, with the overrides
+// applied to its parsed text. Throws std::invalid_argument naming the file and
+// line (or the override), the key path (e.g. chaser.bodies[2].beam.ei_z), the
+// value and what was expected.
+Scenario load_scenario(const std::string& path_or_name, const std::vector<Override>& overrides = {});
+
+// Names of the shipped scenarios (python/postcapture/scenarios/*.toml when built),
+// and the text of one (std::invalid_argument naming the shipped ones if unknown).
+std::vector<std::string> shipped_scenarios();
+const std::string& shipped_scenario_text(const std::string& name);
 
 // Sets every beam's geometric_stiffening in both systems (and refinalizes them).
 void set_geometric_stiffening(Scenario& scenario, bool on);
@@ -99,5 +106,6 @@ Scenario parse_scenario(const std::string& text, const std::string& source = "<s
 // Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
 Method parse_method(const std::string& name);
 std::string method_name(Method method);
+std::vector<std::string> method_names();  // every name parse_method accepts
 
 }  // namespace postcapture

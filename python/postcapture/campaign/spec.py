@@ -3,6 +3,7 @@
 A campaign file is TOML::
 
     [campaign]
+    description = "..."        # optional, one line
     scenario = "scenario1"     # a shipped name or a path (relative to the campaign file)
     impact = "hard"            # optional run choices, as for `postcapture run`:
                                # impact, impact_model, control, geometric_stiffening, t_end
@@ -78,6 +79,7 @@ class Campaign:
 
     label: str                       # the campaign file as given (messages, provenance)
     text: str                        # its TOML text
+    description: str
     scenario_name: str
     scenario_label: str              # source label of the scenario (its file name)
     scenario_text: str
@@ -255,6 +257,9 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
             value = c.choice(key, accepted)
         run[key] = value
     run.setdefault("output_rate", 1.0)  # metrics come from the continuous solution
+    description = c.get("description", "")
+    if not isinstance(description, str):
+        c.fail("description", "a string", description)
     seed = c.integer("seed", 0, 2**63 - 1)
 
     parameters = []
@@ -316,7 +321,7 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
     r.finish()
     top.finish()
 
-    campaign = Campaign(label=label, text=text, scenario_name=str(name), scenario_label=spath.name,
+    campaign = Campaign(label=label, text=text, description=description, scenario_name=str(name), scenario_label=spath.name,
                         scenario_text=scenario_text, run=run, cases=cases, seed=seed, parameters=parameters,
                         metric_families=families, allowables=tuple(allowables), retain=retain,
                         retain_count=count, retain_by=by, columns=columns)
