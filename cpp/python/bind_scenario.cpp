@@ -90,6 +90,7 @@ void bind_scenario(py::module_& m) {
         "Parse and validate scenario TOML text, with (key path, TOML value text) overrides.");
   m.def("shipped_scenarios", &shipped_scenarios, "Names of the scenarios built into the core (load_scenario takes them).");
   m.def("method_names", &method_names, "Names of the integrators (simulation.integrator, --integrator).");
+  m.def("method_name", &method_name, py::arg("method"), "The name of an integrator Method (e.g. cvode-adams).");
   m.def(
       "run_stem",
       [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
@@ -160,6 +161,7 @@ void bind_scenario(py::module_& m) {
       .def_readonly("base_torque", &RunResult::base_torque)
       .def_readonly("joint_torque", &RunResult::joint_torque)
       .def_property_readonly("columns", &csv_columns, "CSV column names (documented in pipeline.hpp).")
+      .def_property_readonly("units", &csv_units, "Unit of each CSV column (s, rad, rad/s, m, N m, J, kg m/s, ...).")
       .def_property_readonly("table", &csv_table, "The CSV values, one row per output time.")
       .def("write_csv", py::overload_cast<const RunResult&, const std::string&>(&write_csv), py::arg("path"),
            "Write the same CSV as postcapture-sim.");

@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "postcapture/control.hpp"
 #include "postcapture/dynamics.hpp"
@@ -294,20 +295,37 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const ChunkSink& 
   }
 }
 
-std::vector<std::string> csv_columns(const RunResult& r) {
+namespace {
+// The CSV's columns with their units, in order.
+std::vector<std::pair<std::string, std::string>> csv_fields(const RunResult& r) {
   const Model& m = r.system.model;
-  std::vector<std::string> c = {"t", "pitch", "roll", "yaw"};
-  for (int j : r.joints) c.push_back("theta_" + m.bodies[j].name);
-  for (int j : r.joints) c.push_back("rate_" + m.bodies[j].name);
+  std::vector<std::pair<std::string, std::string>> c = {{"t", "s"}, {"pitch", "rad"}, {"roll", "rad"}, {"yaw", "rad"}};
+  for (int j : r.joints) c.emplace_back("theta_" + m.bodies[j].name, "rad");
+  for (int j : r.joints) c.emplace_back("rate_" + m.bodies[j].name, "rad/s");
   for (int b : r.history.flexible_bodies)
-    for (const char* p : {"tip_y_", "tip_z_", "tip_twist_"}) c.push_back(p + m.bodies[b].name);
+    for (auto [p, unit] : {std::pair{"tip_y_", "m"}, {"tip_z_", "m"}, {"tip_twist_", "rad"}})
+      c.emplace_back(p + m.bodies[b].name, unit);
   for (int b : r.history.flexible_bodies)
-    for (const char* p : {"moment_y_", "moment_z_", "torsion_"}) c.push_back(p + m.bodies[b].name);
-  for (const char* e : {"kinetic", "elastic", "gravitational", "jacobi", "p_x", "p_y", "p_z", "h_x", "h_y", "h_z",
-                        "tau_base_x", "tau_base_y", "tau_base_z"})
-    c.push_back(e);
-  for (int j : r.joints) c.push_back("tau_" + m.bodies[j].name);
+    for (const char* p : {"moment_y_", "moment_z_", "torsion_"}) c.emplace_back(p + m.bodies[b].name, "N m");
+  for (const char* e : {"kinetic", "elastic", "gravitational", "jacobi"}) c.emplace_back(e, "J");
+  for (const char* e : {"p_x", "p_y", "p_z"}) c.emplace_back(e, "kg m/s");
+  for (const char* e : {"h_x", "h_y", "h_z"}) c.emplace_back(e, "kg m^2/s");
+  for (const char* e : {"tau_base_x", "tau_base_y", "tau_base_z"}) c.emplace_back(e, "N m");
+  for (int j : r.joints) c.emplace_back("tau_" + m.bodies[j].name, "N m");
   return c;
+}
+}  // namespace
+
+std::vector<std::string> csv_columns(const RunResult& r) {
+  std::vector<std::string> out;
+  for (auto& [name, unit] : csv_fields(r)) out.push_back(name);
+  return out;
+}
+
+std::vector<std::string> csv_units(const RunResult& r) {
+  std::vector<std::string> out;
+  for (auto& [name, unit] : csv_fields(r)) out.push_back(unit);
+  return out;
 }
 
 MatX csv_table(const RunResult& r) {

@@ -10,6 +10,7 @@ JSON.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 import threading
@@ -21,6 +22,7 @@ import numpy as np
 
 from . import _core
 from .files import write_atomically
+from .provenance import provenance
 from .scenario import load_scenario
 
 # Output rows a run may hold in memory (the core's bound); longer runs are streamed
@@ -42,6 +44,12 @@ class Run:
     elapsed: float = 0.0
     streamed: Path | None = None
     keep_every: int = 1
+    options: dict = field(default_factory=dict)  # the run options given (None: the file's)
+
+    @property
+    def units(self) -> dict:
+        """Unit of each ``data`` column (s, rad, rad/s, m, N m, J, ...)."""
+        return dict(zip(self.result.columns, self.result.units))
 
     @property
     def model(self):
@@ -143,7 +151,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
         result, table = outcome
         data = {name: np.asarray(table)[:, k].copy() for k, name in enumerate(result.columns)}
         out = Run(scenario, result, data, time.monotonic() - start,
-                  Path(stream_to) if stream_to is not None else None, keep_every)
+                  Path(stream_to) if stream_to is not None else None, keep_every, options)
         if not result.complete:
             raise Interrupted(out)
         return out
@@ -194,8 +202,42 @@ def control_work(run_: Run) -> float:
     return float(run_.result.extremes.applied_work)
 
 
+# Values this far from zero in their unit are round-off (the shipped tolerances are
+# rtol 1e-8 and atol 1e-10 on the state), e.g. roll and yaw of a planar motion;
+# the summary writes them as 0.
+ZERO = 1e-12
+
+
+def provenance_of(run_: Run) -> dict:
+    """Where a run came from: package version and commit, the scenario (file name,
+    SHA-256 of its text, overrides), the integrator and run options, the date."""
+    s = run_.scenario
+    method = run_.options.get("integrator") or _core.method_name(s.integrator.method)
+    return {**provenance(), "scenario": s.name, "scenario_file": Path(s.source).name,
+            "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(), "overrides": [list(o) for o in s.overrides],
+            "integrator": {"method": method, "rtol": s.integrator.rtol, "atol": s.integrator.atol,
+                           "step_s": run_.options.get("step") or s.integrator.step},
+            "options": {k: v for k, v in run_.options.items() if v is not None}}
+
+
+def _zeroed(value):
+    """``value`` with floats within ZERO of zero written as 0.0, recursively."""
+    if isinstance(value, float):
+        return 0.0 if abs(value) < ZERO else value
+    if isinstance(value, dict):
+        return {k: _zeroed(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_zeroed(v) for v in value]
+    return value
+
+
 def summary(run_: Run) -> dict:
-    """The run's engineering numbers (SI units, angles in degrees), JSON-ready."""
+    """The run's engineering numbers (SI units, angles in degrees; values within
+    ZERO of zero written as 0), with its provenance, JSON-ready."""
+    return _zeroed(_summary(run_))
+
+
+def _summary(run_: Run) -> dict:
     d = run_.data
     r = run_.result
     ir = r.impact_result
@@ -206,7 +248,8 @@ def summary(run_: Run) -> dict:
     names = [b.name for b in run_.model.bodies]
     return {
         "scenario": run_.scenario.name,
-        "source": run_.scenario.source,
+        "source": Path(run_.scenario.source).name,  # no machine paths in outputs
+        "provenance": provenance_of(run_),
         "impact": r.impact,
         "impact_model": r.impact_model,
         "control": bool(r.control),
@@ -276,8 +319,10 @@ def save(run_: Run, out_dir, stem: str) -> dict:
     paths["json"].unlink(missing_ok=True)
     run_.result.write_csv(str(paths["csv"]))  # the C++ writer renames when complete
     def npz(path):
+        # "meta": a JSON string (units of every column, provenance), readable without pickle.
+        meta = json.dumps({"units": run_.units, "provenance": provenance_of(run_)})
         with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
-            np.savez_compressed(f, **run_.data)
+            np.savez_compressed(f, meta=np.array(meta), **run_.data)
 
     write_atomically(paths["npz"], npz)
     write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))

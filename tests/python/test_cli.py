@@ -35,13 +35,24 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
     stem = "scenario1_hard_flexible_uncontrolled"
     header, table = read_csv(run_dir / f"{stem}.csv")
     npz = np.load(run_dir / f"{stem}.npz")
-    assert header == list(npz.keys())
+    assert header == [k for k in npz.keys() if k != "meta"]
+    meta = json.loads(str(npz["meta"]))
+    assert set(meta["units"]) == set(header) and meta["units"]["t"] == "s" and meta["units"]["moment_z_link1"] == "N m"
     for k, name in enumerate(header):
         np.testing.assert_allclose(table[:, k], npz[name], rtol=1e-15, atol=0, err_msg=name)
     col = {name: table[:, k] for k, name in enumerate(header)}
     assert col["t"][0] == 0.0 and col["t"][-1] == pytest.approx(3.0)
 
-    s = json.loads((run_dir / f"{stem}.json").read_text())
+    text = (run_dir / f"{stem}.json").read_text()
+    s = json.loads(text)
+    # Provenance, and no path of this machine.
+    p = s["provenance"]
+    assert p["postcapture_version"] and p["scenario_file"] == "scenario1.toml" and len(p["scenario_sha256"]) == 64
+    assert p["integrator"]["method"] == "cvode-adams" and p["options"]["t_end"] == 3.0
+    assert str(run_dir) not in text and str(Path.home()) not in text
+    undated = [{k: v for k, v in q.items() if k != "date"} for q in (p, meta["provenance"])]
+    assert undated[0] == undated[1]
+    assert s["attitude_drift_deg"]["roll"] == 0.0  # round-off of a planar motion, written as 0
     # The summary's peaks come from the continuous solution: at least the sampled
     # peaks (to the dense output's accuracy), and near them at this output rate.
     for link in ("link1", "link2"):

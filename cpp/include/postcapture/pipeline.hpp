@@ -103,6 +103,7 @@ RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& option
 //   tau_base_x, tau_base_y, tau_base_z  applied base torque, body axes
 //   tau_<body>                          applied joint torque
 std::vector<std::string> csv_columns(const RunResult& result);
+std::vector<std::string> csv_units(const RunResult& result);  // of each column: s, rad, rad/s, m, N m, J, ...
 MatX csv_table(const RunResult& result);
 void write_csv(const RunResult& result, std::ostream& out);
 void write_csv(const RunResult& result, const std::string& path);
