@@ -5,7 +5,7 @@ PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
   chromium-headless-shell
-PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
+PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
   scikit-build-core pybind11 cmake ninja
 
 .PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz clean

@@ -46,7 +46,7 @@ from ._core import (  # noqa: F401
     simulate_controlled,
     solve_impact,
 )
-from . import control, impact  # noqa: F401
+from . import control, impact, results  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import SimulationResult, simulate  # noqa: F401
 from ._core import RunResult, Scenario, parse_scenario, run_scenario  # noqa: F401,E402

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
+from . import _core, results
 from .files import write_atomically
 from .provenance import provenance
 from .scenario import load_scenario
@@ -50,6 +50,12 @@ class Run:
     def units(self) -> dict:
         """Unit of each ``data`` column (s, rad, rad/s, m, N m, J, ...)."""
         return dict(zip(self.result.columns, self.result.units))
+
+    @property
+    def dataset(self):
+        """The histories as an ``xarray.Dataset`` (``postcapture.results``) with
+        units, and the provenance and run label in its attributes."""
+        return results.dataset(self.data, self.units, {"label": self.label, **provenance_of(self)})
 
     @property
     def model(self):

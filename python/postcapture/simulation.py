@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, results
+from .provenance import provenance
 
 _METHODS = {"adams": _core.Method.ADAMS, "bdf": _core.Method.BDF, "rk4": _core.Method.RK4}
 
@@ -34,6 +35,28 @@ class SimulationResult:
     attitude: np.ndarray
     tip_deflection: dict = field(default_factory=dict)
     root_moment: dict = field(default_factory=dict)
+
+    @property
+    def dataset(self):
+        """The histories as an ``xarray.Dataset`` (``postcapture.results``), named
+        and in units as the CSV columns of a scenario run, with q and v as
+        (t, index) variables."""
+        columns = {"t": self.t, **dict(zip(("pitch", "roll", "yaw"), self.attitude.T))}
+        units = {"t": "s", "pitch": "rad", "roll": "rad", "yaw": "rad"}
+        for name, d in self.tip_deflection.items():
+            for kind, unit, values in zip(("tip_y_", "tip_z_", "tip_twist_"), ("m", "m", "rad"), d.T):
+                columns[kind + name], units[kind + name] = values, unit
+        for name, d in self.root_moment.items():
+            for kind, values in zip(("moment_y_", "moment_z_", "torsion_"), d.T):
+                columns[kind + name], units[kind + name] = values, "N m"
+        for name in ("kinetic", "elastic", "gravitational", "jacobi"):
+            columns[name], units[name] = getattr(self, name), "J"
+        for k, axis in enumerate("xyz"):
+            columns[f"p_{axis}"], units[f"p_{axis}"] = self.linear_momentum[:, k], "kg m/s"
+            columns[f"h_{axis}"], units[f"h_{axis}"] = self.angular_momentum[:, k], "kg m^2/s"
+        matrices = {"q": (self.q, "m, quaternion, rad, m (see postcapture's q layout)"),
+                    "v": (self.v, "m/s, rad/s, rad/s, m/s (see postcapture's v layout)")}
+        return results.dataset(columns, units, provenance(), matrices)
 
     @classmethod
     def from_trajectory(cls, model, t, q, v) -> "SimulationResult":
