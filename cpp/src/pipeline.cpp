@@ -107,7 +107,9 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
   MatX a_mat = MatX::Zero(rows, static_cast<Eigen::Index>(cols.size()));
   VecX rhs = VecX::Zero(rows);
   a_mat.topRows(6) = jc(Eigen::all, cols);
-  rhs.head<6>() = target;
+  if (cm.bodies[0].joint == JointType::Free && s.chaser_base == ChaserBase::InertiallyFixed)
+    pre.chaser.v.segment<3>(3) = base_rotation(cm, s.chaser_q0).transpose() * Vec3(0.0, -cm.orbit.rate, 0.0);
+  rhs.head<6>() = target - jc * pre.chaser.v;  // the joints add to the base's own motion
   if (floating) a_mat.bottomRows(6) = mass_matrix(cm, cd, s.chaser_q0).topRows(6)(Eigen::all, cols);
   const VecX x = a_mat.completeOrthogonalDecomposition().solve(rhs);
   const double residual = (a_mat * x - rhs).norm();

@@ -706,9 +706,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
 
   {
     Reader a = top.table("approach");
-    s.chaser_base = a.choice("chaser_base", {"zero-momentum", "at-rest"}, "zero-momentum") == "zero-momentum"
-                        ? ChaserBase::ZeroMomentum
-                        : ChaserBase::AtRest;
+    const std::string base = a.choice("chaser_base", {"zero-momentum", "at-rest", "inertially-fixed"}, "zero-momentum");
+    s.chaser_base = base == "zero-momentum" ? ChaserBase::ZeroMomentum
+                    : base == "at-rest"     ? ChaserBase::AtRest
+                                            : ChaserBase::InertiallyFixed;
     s.soft = read_approach(a.table("soft"));
     s.hard = read_approach(a.table("hard"));
     for (const Approach* ap : {&s.soft, &s.hard})

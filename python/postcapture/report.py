@@ -490,7 +490,8 @@ def reconstruction_section(doc, tables) -> None:
     doc.heading("Scenario 3 over the unknowns of its reconstruction")
     swept = "; ".join(f"`{p.key}`: {', '.join(str(v) for v in p.values)}" for p in variant.parameters)
     doc.paragraph("The paper does not give scenario 3's configuration at capture, the grapple side, the approach "
-                  "direction, whether the station floats free or is held, or the altitude. Rather than one "
+                  "direction, the station's initial rate (free with zero momentum, co-rotating with the orbital frame "
+                  "or inertially fixed), or the altitude. Rather than one "
                   f"reconstruction, the shipped campaign `reconstruction` sweeps them ({variant.cases} hard captures, "
                   f"uncontrolled): {swept}. Each statement of the paper is compared with the band over these "
                   "reconstructions, for both beam models.")

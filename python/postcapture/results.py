@@ -14,7 +14,6 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import xarray as xr
 
 
 def _attr(value):
@@ -26,6 +25,7 @@ def dataset(columns: dict, units: dict, attrs: dict | None = None, matrices: dic
     """A Dataset of 1-D histories ``columns`` (``t`` among them) with ``units`` by
     name, dataset ``attrs``, and ``matrices``: name -> (array N x k, unit) for
     histories of vectors (e.g. q and v), with a dimension of their own."""
+    import xarray as xr  # here: it takes most of a second to import, and few runs need it
     t = np.asarray(columns["t"])
     variables = {name: xr.Variable("t", np.asarray(values), {"units": units[name]})
                  for name, values in columns.items() if name != "t"}

@@ -13,6 +13,7 @@
 #include "postcapture/dynamics.hpp"
 #include "postcapture/energy.hpp"
 #include "postcapture/kinematics.hpp"
+#include "postcapture/outputs.hpp"
 #include "postcapture/pipeline.hpp"
 #include "postcapture/scenario.hpp"
 
@@ -492,4 +493,30 @@ TEST(Scenario, ShippedOnesLoadByNameAsTheirFiles) {
     EXPECT_NE(std::string(e.what()).find("nor is it a shipped scenario: scenario1, scenario2, scenario3"),
               std::string::npos) << e.what();
   }
+}
+
+// The three base conditions give the end effector the same velocity (the approach
+// asks for it); the base's own motion differs: zero momentum, at rest in the
+// orbital frame, or not turning in inertial space (-orbital rate about y).
+TEST(Scenario, ChaserBaseConditions) {
+  const std::string path = scenario_path("scenario3");
+  const pc::Scenario s = pc::load_scenario(path);
+  Eigen::Matrix<double, 6, 1> twist[3];
+  int k = 0;
+  for (const char* base : {"\"zero-momentum\"", "\"at-rest\"", "\"inertially-fixed\""}) {
+    const pc::Scenario sb = pc::load_scenario(path, {{"approach.chaser_base", base}});
+    const pc::PreImpact pre = pc::pre_impact_state(sb, "hard");
+    const VecX& v = pre.chaser.v;
+    const pc::FrameState f = frame(sb.chaser, sb.chaser_q0, v, sb.chaser_contact);
+    twist[k] << f.velocity, f.omega;
+    const pc::Vec3 w_orbital = pc::base_rotation(sb.chaser, sb.chaser_q0) * v.segment<3>(3);
+    if (k == 1) EXPECT_EQ(v.head<6>().norm(), 0.0);
+    if (k == 2) {
+      EXPECT_NEAR((w_orbital - pc::Vec3(0.0, -s.chaser.orbit.rate, 0.0)).norm(), 0.0, 1e-15);
+      EXPECT_EQ(v.head<3>().norm(), 0.0);
+    }
+    ++k;
+  }
+  EXPECT_LT((twist[1] - twist[0]).norm(), 1e-10 * twist[0].norm());
+  EXPECT_LT((twist[2] - twist[0]).norm(), 1e-10 * twist[0].norm());
 }

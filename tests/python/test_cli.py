@@ -173,7 +173,7 @@ def test_reproduce_quick_writes_report_and_figures(reproduced):
     assert "Scenario 3 over the unknowns of its reconstruction" in md and "over the reconstructions:" in md
     for beams in ("linear", "stiffened"):
         table = campaign.read_results(tmp_path / "reconstruction" / beams / "results.parquet")
-        assert table.num_rows == 144 and set(table.column("status").to_pylist()) == {"ok"}
+        assert table.num_rows == 216 and set(table.column("status").to_pylist()) == {"ok"}
         assert (tmp_path / "reconstruction" / beams / "report.html").exists()
 
 
@@ -240,7 +240,8 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     rows reached and say so (summary complete = false), exit status 130."""
     proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "40000",
                              "--out", str(tmp_path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    time.sleep(2.5)
+    proc.stderr.read(1)  # the run's progress ticker has started: the C++ run is under way
+    time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err[-1000:]

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+import xarray as xr
 
 import postcapture as pc
 from postcapture import pipeline, plots
@@ -28,7 +29,7 @@ def test_run_dataset_holds_every_column_with_its_unit(run, tmp_path):
     assert frame.shape == (run.data["t"].size, len(run.data) - 1)
     path = tmp_path / "run.nc"
     ds.to_netcdf(path, engine="scipy")
-    back = pc.results.xr.open_dataset(path, engine="scipy")
+    back = xr.open_dataset(path, engine="scipy")
     assert np.array_equal(back["theta_link2"].values, ds["theta_link2"].values)
     assert back.attrs["scenario_sha256"] == ds.attrs["scenario_sha256"]
 

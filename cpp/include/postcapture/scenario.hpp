@@ -30,8 +30,9 @@ struct Approach {
 
 // The chaser's pre-impact motion apart from its end effector.
 enum class ChaserBase {
-  ZeroMomentum,  // free floating with zero momentum relative to the orbital frame
-  AtRest,        // base held at rest in the orbital frame
+  ZeroMomentum,     // free floating with zero momentum relative to the orbital frame
+  AtRest,           // base at rest in the orbital frame (turning with it, at the orbital rate)
+  InertiallyFixed,  // base not turning in inertial space: -orbital rate about the orbit normal
 };
 
 // The feedback-linearization controller, with joints named by body; resolved
