@@ -1,8 +1,12 @@
-"""Build and run bench_dynamics.cpp against the core library and Pinocchio's headers.
+"""Build and run bench_dynamics.cpp against the core library and Pinocchio's headers,
+then time the Python binding's pc.forward_dynamics against the C++ call
+(bench_binding.cpp, loaded into this process), their windows interleaved.
 
 Usage: python bench/bench_dynamics.py   (after `make build`; needs the `pin` wheel)
 """
 
+import ctypes
+import os
 import pathlib
 import subprocess
 import sys
@@ -32,3 +36,50 @@ subprocess.run([
     "-lpinocchio_default", "-lsundials_cvode", "-lsundials_nvecserial", "-o", str(exe),
 ], check=True)
 subprocess.run([str(exe)], check=True)
+
+# The C++ side as a shared library with its own copy of the core (its symbols kept
+# local, so that they cannot interpose on the extension module's).
+binding_lib = root / "build" / "bench_binding.so"
+subprocess.run([
+    "g++", "-O3", "-DNDEBUG", "-std=c++17", "-shared", "-fPIC", str(root / "bench" / "bench_binding.cpp"),
+    f"-I{root / 'cpp' / 'include'}", "-I/usr/include/eigen3", str(library), "-Wl,--exclude-libs,ALL",
+    "-ltomlplusplus", "-lsundials_cvode", "-lsundials_nvecserial", "-o", str(binding_lib),
+], check=True)
+# Process CPU time counts every thread: keep numpy's BLAS threads from spinning.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+import postcapture as pc  # noqa: E402
+
+scenario = root / "python" / "postcapture" / "scenarios" / "scenario1.toml"
+cpp = ctypes.CDLL(str(binding_lib))
+cpp.forward_dynamics_seconds.restype = ctypes.c_double
+cpp.forward_dynamics_seconds.argtypes = [ctypes.c_char_p, ctypes.c_long]
+s = pc.load_scenario(str(scenario))
+model, q, v = s.chaser, np.array(s.chaser_q0), np.full(s.chaser.nv, 0.01)
+
+
+def python_seconds(calls):
+    t0 = time.process_time()
+    for _ in range(calls):
+        pc.forward_dynamics(model, q, v)
+    return time.process_time() - t0
+
+
+def cpp_seconds(calls):
+    return cpp.forward_dynamics_seconds(str(scenario).encode(), calls)
+
+
+# Windows of at least 0.1 s of CPU time, best of seven, alternating.
+calls = 1000
+while python_seconds(calls) < 0.1:
+    calls *= 2
+best_py = best_cpp = float("inf")
+for _ in range(7):
+    best_py = min(best_py, python_seconds(calls) / calls)
+    best_cpp = min(best_cpp, cpp_seconds(calls) / calls)
+print(f"scenario-1 chaser: nv = {model.nv}")
+print(f"{'forward_dynamics, C++':44s} {1e6 * best_cpp:10.3f} us")
+print(f"{'pc.forward_dynamics, Python':44s} {1e6 * best_py:10.3f} us")
+print(f"{'ratio Python / C++':44s} {best_py / best_cpp:10.2f}")

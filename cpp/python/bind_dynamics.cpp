@@ -1,7 +1,12 @@
 // Per-state algorithms: kinematics, M, c, forward dynamics, energies, outputs.
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <unordered_map>
 
 #include "postcapture/dynamics.hpp"
 #include "postcapture/energy.hpp"
@@ -13,16 +18,101 @@ using namespace postcapture;
 
 namespace {
 
-// Python callers may pass a model still being built: finalize it, check the state,
-// and give each call its own workspace (the C++ API reuses one across calls).
+// One workspace per model, reused across calls: building a Data, and converting
+// the state into freshly allocated vectors, cost about as much as a
+// forward-dynamics call. A Data depends on its model only through the number
+// of bodies and nv, and every algorithm overwrites what it reads, so a
+// workspace stays valid while the model keeps that shape and is rebuilt when a
+// model grows. The slot is dropped when the model's Python object dies. The
+// table is used only with the GIL held; a slot already in use (a call re-entered
+// by Python code that runs during it, e.g. a garbage-collector callback) gives
+// the second caller a workspace of its own.
+struct Work {
+  explicit Work(const Model& m) : data(m), q(m.nq), v(m.nv) {}
+  bool fits(const Model& m) const { return data.body.size() == m.bodies.size() && data.mass_matrix.rows() == m.nv; }
+  Data data;
+  VecX q, v;  // the call's state
+};
+
+struct Slot {
+  std::unique_ptr<Work> work;
+  bool busy = false;
+};
+
+using Slots = std::unordered_map<const Model*, std::shared_ptr<Slot>>;
+
+Slots& slots() {
+  static auto* s = new Slots();  // never destroyed: weakref callbacks may run at interpreter exit
+  return *s;
+}
+
+// The model's slot, or null for a model without a Python object (no death to watch).
+std::shared_ptr<Slot> slot_of(const Model& m) {
+  if (auto found = slots().find(&m); found != slots().end()) return found->second;
+  const py::handle self = py::detail::get_object_handle(&m, py::detail::get_type_info(typeid(Model)));
+  if (!self) return nullptr;
+  const Model* key = &m;
+  py::weakref(self, py::cpp_function([key](py::handle ref) {
+                slots().erase(key);
+                ref.dec_ref();
+              }))
+      .release();  // the weak reference frees itself in its callback
+  return slots().emplace(key, std::make_shared<Slot>()).first->second;
+}
+
+// A state vector from Python: numpy float64 arrays are read in place.
+using Vector = Eigen::Ref<const VecX>;
+
+// The workspace of one call at (q, v) (v null: zero): the model's if free, else a
+// private one, with the state copied in and checked. Python callers may pass a
+// model still being built: it is finalized first.
+class Workspace {
+ public:
+  Workspace(Model& m, const Vector& q, const Vector* v) {
+    finalize(m);
+    std::shared_ptr<Slot> slot = slot_of(m);
+    if (!slot || slot->busy) {
+      own_ = std::make_unique<Work>(m);
+      work_ = own_.get();
+    } else {
+      if (!slot->work || !slot->work->fits(m)) slot->work = std::make_unique<Work>(m);
+      work_ = slot->work.get();
+    }
+    work_->q = q;
+    if (v) work_->v = *v;
+    else work_->v.setZero(m.nv);
+    check_state(m, work_->q, work_->v);
+    if (!own_) {  // last: a constructor that throws leaves the slot free
+      slot->busy = true;
+      slot_ = std::move(slot);
+    }
+  }
+  ~Workspace() {
+    if (slot_) slot_->busy = false;
+  }
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+  Data& data() { return work_->data; }
+  const VecX& q() const { return work_->q; }
+  const VecX& v() const { return work_->v; }
+
+ private:
+  std::shared_ptr<Slot> slot_;
+  std::unique_ptr<Work> own_;
+  Work* work_ = nullptr;
+};
+
+// A copy as a new numpy array (one allocation; a returned Eigen object costs three).
+py::array_t<double> to_numpy(const VecX& x) { return py::array_t<double>(x.size(), x.data()); }
+py::array_t<double> to_numpy(const MatX& x) {
+  const auto d = static_cast<py::ssize_t>(sizeof(double));
+  return py::array_t<double>({x.rows(), x.cols()}, {d, d * x.rows()}, x.data());
+}
+
+// Python callers may pass a model still being built: finalize it and check the state.
 void checked(Model& m, const VecX& q, const VecX& v) {
   finalize(m);
   check_state(m, q, v);
-}
-
-Data prepared(Model& m, const VecX& q, const VecX& v) {
-  checked(m, q, v);
-  return Data(m);
 }
 
 VecX zero_v(Model& m) {
@@ -44,56 +134,55 @@ py::dict frame_dict(const FrameState& f) {
 }  // namespace
 
 void bind_dynamics(py::module_& m) {
-  m.def("mass_matrix", [](Model& md, const VecX& q) {
-          Data d = prepared(md, q, zero_v(md));
-          return MatX(mass_matrix(md, d, q));
+  m.def("mass_matrix", [](Model& md, const Vector& q) {
+          Workspace w(md, q, nullptr);
+          return to_numpy(mass_matrix(md, w.data(), w.q()));
         },
         py::arg("model"), py::arg("q"), "Generalized mass matrix M(q) (nv x nv).");
-  m.def("bias_force", [](Model& md, const VecX& q, const VecX& v) {
-          Data d = prepared(md, q, v);
-          return VecX(bias_force(md, d, q, v));
+  m.def("bias_force", [](Model& md, const Vector& q, const Vector& v) {
+          Workspace w(md, q, &v);
+          return to_numpy(bias_force(md, w.data(), w.q(), w.v()));
         },
         py::arg("model"), py::arg("q"), py::arg("v"),
         "c(q, v) of M v_dot = c + f: Coriolis, centrifugal, elastic, damping, orbital and gravity terms.");
   m.def("forward_dynamics",
-        [](Model& md, const VecX& q, const VecX& v, std::optional<VecX> f) {
-          Data d = prepared(md, q, v);
-          const VecX force = f ? *f : VecX::Zero(md.nv);
-          if (force.size() != md.nv)
-            throw std::invalid_argument("f has size " + std::to_string(force.size()) + ", expected nv = " + std::to_string(md.nv));
-          if (!force.allFinite()) throw std::invalid_argument("f has a non-finite entry");
-          return VecX(forward_dynamics(md, d, q, v, force));
+        [](Model& md, const Vector& q, const Vector& v, const std::optional<VecX>& f) {
+          Workspace w(md, q, &v);
+          if (f && f->size() != md.nv)
+            throw std::invalid_argument("f has size " + std::to_string(f->size()) + ", expected nv = " + std::to_string(md.nv));
+          if (f && !f->allFinite()) throw std::invalid_argument("f has a non-finite entry");
+          return to_numpy(forward_dynamics(md, w.data(), w.q(), w.v(), f ? *f : VecX()));  // empty: no applied force
         },
         py::arg("model"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(), "v_dot = M^-1 (c + f).");
   m.def("frame_state",
-        [](Model& md, const VecX& q, const VecX& v, const FrameRef& frame) {
-          Data d = prepared(md, q, v);
-          forward_kinematics(md, d, q, v);
+        [](Model& md, const Vector& q, const Vector& v, const FrameRef& frame) {
+          Workspace w(md, q, &v);
+          forward_kinematics(md, w.data(), w.q(), w.v());
           FrameState fs;
-          frame_kinematics(md, d, frame, q, v, fs);
+          frame_kinematics(md, w.data(), frame, w.q(), w.v(), fs);
           return frame_dict(fs);
         },
         py::arg("model"), py::arg("q"), py::arg("v"), py::arg("frame"),
         "Pose, velocity, 6 x nv Jacobian (rows: linear, angular; orbital axes) and bias acceleration of a frame.");
   m.def("frame_jacobian",
-        [](Model& md, const VecX& q, const FrameRef& frame) {
-          Data d = prepared(md, q, zero_v(md));
-          return MatX(frame_jacobian(md, d, q, frame));
+        [](Model& md, const Vector& q, const FrameRef& frame) {
+          Workspace w(md, q, nullptr);
+          return MatX(frame_jacobian(md, w.data(), w.q(), frame));
         },
         py::arg("model"), py::arg("q"), py::arg("frame"), "6 x nv Jacobian of a frame (paper Eqs. 4-7).");
   m.def("body_states",
-        [](Model& md, const VecX& q, const VecX& v) {
-          Data d = prepared(md, q, v);
-          forward_kinematics(md, d, q, v);
+        [](Model& md, const Vector& q, const Vector& v) {
+          Workspace w(md, q, &v);
+          forward_kinematics(md, w.data(), w.q(), w.v());
           py::list out;
-          for (const FrameState& f : d.body) out.append(frame_dict(f));
+          for (const FrameState& f : w.data().body) out.append(frame_dict(f));
           return out;
         },
         py::arg("model"), py::arg("q"), py::arg("v"), "Kinematics of every body frame (after its joint).");
   m.def("energies",
-        [](Model& md, const VecX& q, const VecX& v) {
-          Data d = prepared(md, q, v);
-          const Energies e = energies(md, d, q, v);
+        [](Model& md, const Vector& q, const Vector& v) {
+          Workspace w(md, q, &v);
+          const Energies e = energies(md, w.data(), w.q(), w.v());
           py::dict out;
           out["kinetic"] = e.kinetic;
           out["elastic"] = e.elastic;
@@ -104,9 +193,9 @@ void bind_dynamics(py::module_& m) {
         py::arg("model"), py::arg("q"), py::arg("v"),
         "Kinetic (relative to the orbital frame), elastic and gravitational energy and the Jacobi integral, J.");
   m.def("momentum",
-        [](Model& md, const VecX& q, const VecX& v) {
-          Data d = prepared(md, q, v);
-          const Momentum h = momentum(md, d, q, v);
+        [](Model& md, const Vector& q, const Vector& v) {
+          Workspace w(md, q, &v);
+          const Momentum h = momentum(md, w.data(), w.q(), w.v());
           return py::make_tuple(h.linear, h.angular);
         },
         py::arg("model"), py::arg("q"), py::arg("v"),
