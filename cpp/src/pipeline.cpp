@@ -2,12 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -338,13 +338,27 @@ void write_header(const RunResult& r, std::ostream& out) {
   out << "\n";
 }
 
-// Rows of csv_table from `first` on; 17 significant digits read back to the same doubles.
+// Rows of csv_table from `first` on, each number the shortest text that reads
+// back to the same double (std::to_chars: several times faster than a stream's
+// formatting, which took a quarter of a run), written in blocks of rows.
 void write_rows(const MatX& table, Eigen::Index first, std::ostream& out) {
-  out << std::setprecision(17);
+  constexpr size_t kNumber = 24, kBlock = 1 << 16;  // 24: "-2.2250738585072014e-308", the longest
+  std::string text;
+  text.reserve(kBlock + static_cast<size_t>(table.cols()) * (kNumber + 1));
+  auto flush = [&] {
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    text.clear();
+  };
   for (Eigen::Index k = first; k < table.rows(); ++k) {
-    for (Eigen::Index j = 0; j < table.cols(); ++j) out << (j ? "," : "") << table(k, j);
-    out << "\n";
+    for (Eigen::Index j = 0; j < table.cols(); ++j) {
+      char number[kNumber + 1];
+      char* end = std::to_chars(number, number + kNumber, table(k, j)).ptr;
+      *end = j + 1 < table.cols() ? ',' : '\n';
+      text.append(number, end + 1);
+    }
+    if (text.size() >= kBlock) flush();
   }
+  flush();
 }
 
 // A comment line (numpy's loadtxt and pandas' comment='#' skip it).
