@@ -70,6 +70,7 @@ libfuzz: deps
 bench: build
 	$(PYTHON) bench/bench_dynamics.py
 	$(BUILD)/bench_capi
+	$(PYTHON) bench/bench_sim.py
 
 clean:
 	rm -rf build out

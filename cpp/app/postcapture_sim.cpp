@@ -1,5 +1,5 @@
 // postcapture-sim: runs one capture scenario and writes its time histories as CSV
-// (the columns are documented in postcapture/pipeline.hpp).
+// or as a NumPy .npy file (the columns are documented in postcapture/pipeline.hpp).
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -21,14 +21,16 @@ extern "C" void on_signal(int) { g_stop = 1; }
 
 int main(int argc, char** argv) {
   CLI::App app{"Post-capture dynamics of a spacecraft-manipulator-payload system: runs a scenario file "
-               "(impact, capture, post-capture simulation) and writes the time histories as CSV.",
+               "(impact, capture, post-capture simulation) and writes the time histories as CSV or NumPy .npy.",
                "postcapture-sim"};
   app.set_version_flag("--version", std::string("postcapture-sim ") + POSTCAPTURE_VERSION);
   std::string scenario_path, out = "-";
   std::optional<double> t_end, output_rate, step;
-  std::optional<std::string> integrator, impact, impact_model, control, stiffening;
+  std::optional<std::string> integrator, impact, impact_model, control, stiffening, format;
   app.add_option("scenario", scenario_path, "Scenario TOML file")->required();
-  app.add_option("-o,--out", out, "CSV output file ('-' for standard output)");
+  app.add_option("-o,--out", out, "Output file ('-' for standard output, CSV only)");
+  app.add_option("--format", format, "Output format (default: npy for an --out ending in .npy, else csv)")
+      ->check(CLI::IsMember({"csv", "npy"}));
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--integrator", integrator, "Integrator (default: the file's)")
@@ -62,12 +64,16 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };
-    // Rows are streamed to the CSV as they are computed: memory does not grow with t_end.
-    const pc::RunResult r = out == "-" ? pc::run_scenario_to_csv(s, o, std::cout) : pc::run_scenario_to_csv(s, o, out);
+    const bool npy = format ? *format == "npy" : out.size() > 4 && out.compare(out.size() - 4, 4, ".npy") == 0;
+    if (npy && out == "-") throw std::invalid_argument("--format npy needs an output file (--out PATH.npy)");
+    // Rows are streamed to the file as they are computed: memory does not grow with t_end.
+    const pc::RunResult r = npy          ? pc::run_scenario_to_npy(s, o, out)
+                            : out == "-" ? pc::run_scenario_to_csv(s, o, std::cout)
+                                         : pc::run_scenario_to_csv(s, o, out);
     for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
     if (!r.complete) {
       std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]
-                << " s; the CSV holds the rows reached and says it is incomplete\n";
+                << " s; the output holds the rows reached" << (npy ? "" : " and says it is incomplete") << "\n";
       return 130;
     }
   } catch (const std::exception& e) {

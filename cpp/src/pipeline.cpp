@@ -372,8 +372,8 @@ void write_end(const RunResult& r, std::ostream& out) {
 template <class Write>
 auto write_file_atomically(const std::string& path, Write&& write) {
   const std::string partial = path + ".partial";
-  std::ofstream out(partial);
-  if (!out) throw std::invalid_argument("cannot write CSV file '" + path + "'");
+  std::ofstream out(partial, std::ios::binary);
+  if (!out) throw std::invalid_argument("cannot write file '" + path + "'");
   auto result = [&] {
     try {
       return write(out);
@@ -386,7 +386,7 @@ auto write_file_atomically(const std::string& path, Write&& write) {
   out.close();
   if (!out) {
     std::remove(partial.c_str());
-    throw std::runtime_error("writing CSV file '" + path + "' failed");
+    throw std::runtime_error("writing file '" + path + "' failed");
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) {
     std::remove(partial.c_str());
@@ -410,34 +410,125 @@ void write_csv(const RunResult& r, const std::string& path) {
   });
 }
 
-RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostream& out, long keep_every,
-                              MatX* kept) {
-  std::vector<VecX> rows;
+namespace {
+
+// A run streamed chunk by chunk into `rows(chunk, table, from, first)`: the CSV
+// table of each chunk, written from row `from` (a later chunk's first row is the
+// previous one's last). With keep_every > 0, every keep_every-th row (and the
+// last) is also kept in *kept.
+template <class Rows>
+RunResult stream_table(const Scenario& s, const RunOptions& o, Rows&& rows, long keep_every, MatX* kept) {
+  std::vector<VecX> held;
   VecX last;
   long row = 0;  // index of the next row written
   RunResult r = run_scenario(s, o, [&](const RunResult& chunk, bool first) {
-    if (first) write_header(chunk, out);
-    const Eigen::Index from = first ? 0 : 1;  // a later chunk's first row is the previous one's last
+    const Eigen::Index from = first ? 0 : 1;
     const MatX table = csv_table(chunk);
-    write_rows(table, from, out);
+    rows(chunk, table, from, first);
     if (!kept || keep_every <= 0) return;
     for (Eigen::Index k = from; k < table.rows(); ++k, ++row) {
       last = table.row(k).transpose();
-      if (row % keep_every == 0) rows.push_back(last);
+      if (row % keep_every == 0) held.push_back(last);
     }
   });
-  write_end(r, out);
   if (kept && keep_every > 0) {
-    if ((row - 1) % keep_every != 0 && last.size()) rows.push_back(last);
-    kept->resize(static_cast<Eigen::Index>(rows.size()), last.size());
-    for (size_t k = 0; k < rows.size(); ++k) kept->row(static_cast<Eigen::Index>(k)) = rows[k].transpose();
+    if ((row - 1) % keep_every != 0 && last.size()) held.push_back(last);
+    kept->resize(static_cast<Eigen::Index>(held.size()), last.size());
+    for (size_t k = 0; k < held.size(); ++k) kept->row(static_cast<Eigen::Index>(k)) = held[k].transpose();
   }
+  return r;
+}
+
+// A Python string literal of a column name (the .npy header is a Python dict).
+std::string python_literal(const std::string& name) {
+  std::string out = "'";
+  for (const char c : name) {
+    if (c == '\\' || c == '\'') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+// The header of a .npy file of `rows` records of float64 fields named `columns`,
+// padded to `size` bytes (0: the smallest multiple of 64 with room for any row
+// count, so that the header can be rewritten in place once the rows are known).
+// Format 1.0; 2.0 if the header outgrows its 16-bit length; 3.0 (UTF-8) for
+// names that are not ASCII.
+std::string npy_header(const std::vector<std::string>& columns, long rows, size_t size) {
+  const uint16_t probe = 1;
+  const bool little = *reinterpret_cast<const unsigned char*>(&probe) == 1;
+  std::string dict = "{'descr': [";
+  bool ascii = true;
+  for (const std::string& c : columns) {
+    for (const char ch : c) ascii = ascii && static_cast<unsigned char>(ch) < 0x80;
+    dict += "(" + python_literal(c) + (little ? ", '<f8'), " : ", '>f8'), ");
+  }
+  dict += "], 'fortran_order': False, 'shape': (" + std::to_string(rows) + ",), }";
+  constexpr size_t kRoom = 20;  // digits of any row count
+  const bool wide = !ascii || 10 + dict.size() + kRoom + 64 > 0xffff;
+  const size_t prefix = wide ? 12 : 10;
+  if (size == 0) size = (prefix + dict.size() + kRoom + 1 + 63) / 64 * 64;
+  std::string h = "\x93NUMPY";
+  h += static_cast<char>(!ascii ? 3 : wide ? 2 : 1);
+  h += '\0';
+  const size_t length = size - prefix;
+  for (size_t byte = 0; byte < prefix - 8; ++byte) h += static_cast<char>((length >> (8 * byte)) & 0xff);
+  h += dict;
+  h.append(size - h.size() - 1, ' ');
+  return h + '\n';
+}
+
+}  // namespace
+
+RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, std::ostream& out, long keep_every,
+                              MatX* kept) {
+  auto rows = [&](const RunResult& chunk, const MatX& table, Eigen::Index from, bool first) {
+    if (first) write_header(chunk, out);
+    write_rows(table, from, out);
+  };
+  RunResult r = stream_table(s, o, rows, keep_every, kept);
+  write_end(r, out);
   return r;
 }
 
 RunResult run_scenario_to_csv(const Scenario& s, const RunOptions& o, const std::string& path, long keep_every,
                               MatX* kept) {
   return write_file_atomically(path, [&](std::ostream& out) { return run_scenario_to_csv(s, o, out, keep_every, kept); });
+}
+
+RunResult run_scenario_to_npy(const Scenario& s, const RunOptions& o, const std::string& path) {
+  return write_file_atomically(path, [&](std::ostream& out) {
+    std::vector<std::string> columns;
+    size_t header = 0;
+    long count = 0;
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    auto rows = [&](const RunResult& chunk, const MatX& table, Eigen::Index from, bool first) {
+      if (first) {
+        columns = csv_columns(chunk);
+        for (size_t i = 0; i < columns.size(); ++i)
+          for (size_t j = 0; j < i; ++j)
+            if (columns[i] == columns[j])
+              throw std::invalid_argument("column '" + columns[i] + "' appears twice (a body's name makes another's column): a .npy file needs distinct names");
+        const std::string h = npy_header(columns, 0, 0);
+        header = h.size();
+        out.write(h.data(), static_cast<std::streamsize>(h.size()));
+      }
+      const RowMajor part = table.bottomRows(table.rows() - from);
+      out.write(reinterpret_cast<const char*>(part.data()), static_cast<std::streamsize>(part.size() * sizeof(double)));
+      count += part.rows();
+    };
+    RunResult r = stream_table(s, o, rows, 0, nullptr);
+    const std::string h = npy_header(columns, count, header);  // the row count, now known
+    out.seekp(0);
+    out.write(h.data(), static_cast<std::streamsize>(h.size()));
+    return r;
+  });
 }
 
 }  // namespace postcapture

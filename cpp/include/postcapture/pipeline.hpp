@@ -88,6 +88,13 @@ RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& option
 RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& options, std::ostream& out,
                               long keep_every = 0, MatX* kept = nullptr);
 
+// The run streamed into a NumPy .npy file (written under a temporary name, renamed
+// when complete): one record per output time, of float64 fields named as the CSV
+// columns below, so that numpy.load(path)["t"] is a column and
+// numpy.lib.recfunctions.structured_to_unstructured(numpy.load(path)) the CSV
+// table. An interrupted run's file holds the rows reached.
+RunResult run_scenario_to_npy(const Scenario& scenario, const RunOptions& options, const std::string& path);
+
 // CSV of a run: one row per output time, SI units, angles in rad. Columns:
 //   t                                   s, from capture
 //   pitch, roll, yaw                    base attitude relative to the orbital frame
