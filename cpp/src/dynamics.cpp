@@ -249,13 +249,17 @@ void assemble(const Model& model, int i, const FrameState& root, const LocalMatr
   const int nm = b.n_modes, iv = b.idx_modes_v;
   const auto& j = root.jacobian;
   if (m) {
-    // A free base's translation columns are (e_k, 0) for every body.
+    // A free base's translation columns are (e_k, 0) for every body: their columns
+    // of `work` are columns of the local mass, and their rows of M entries of `work`.
     const bool free_base = model.bodies[0].joint == JointType::Free;
     for (int col : s)
       if (free_base && col < 3) work.col(col) = ml.topLeftCorner<6, 6>().col(col);
       else work.col(col).noalias() = ml.topLeftCorner<6, 6>() * j.col(col);
     for (size_t x = 0; x < s.size(); ++x)
-      for (size_t y = 0; y <= x; ++y) (*m)(s[x], s[y]) += j.col(s[x]).dot(work.col(s[y]));
+      if (free_base && s[x] < 3)
+        for (size_t y = 0; y <= x; ++y) (*m)(s[x], s[y]) += work(s[x], s[y]);
+      else
+        for (size_t y = 0; y <= x; ++y) (*m)(s[x], s[y]) += j.col(s[x]).dot(work.col(s[y]));
     // The body's own modes come after every index of its support.
     for (int k = 0; k < nm; ++k) {
       for (int col : s) (*m)(iv + k, col) += ml.row(6 + k).head<6>().dot(j.col(col));
@@ -278,31 +282,34 @@ void add_elastic_forces(const Model& model, const VecX& q, const VecX& v, VecX& 
   }
 }
 
-// x = A^-1 b for a symmetric positive definite A by Cholesky (l: the factor). Plain
-// loops: at the sizes of these models (n ~ 10-40) Eigen's blocked LLT and
-// triangular solvers spend more in dispatch than in arithmetic.
+// x = A^-1 b for a symmetric positive definite A by Cholesky (l: the lower
+// factor, with 1/L_jj on its diagonal: multiplications in place of all but n
+// divisions). Plain loops: at the sizes of these models (n ~ 10-40) Eigen's
+// blocked LLT and triangular solvers spend more in dispatch than in arithmetic,
+// and the rows of one column here are independent (the up-looking and
+// right-looking orders measured slower).
 void solve_spd(const MatX& a, MatX& l, const VecX& b, VecX& x) {
   const Eigen::Index n = a.rows();
   for (Eigen::Index j = 0; j < n; ++j) {
     double d = a(j, j);
     for (Eigen::Index k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
     if (!(d > 0.0)) throw std::runtime_error("forward_dynamics: mass matrix is not positive definite");
-    const double ljj = std::sqrt(d);
-    l(j, j) = ljj;
+    const double inv = 1.0 / std::sqrt(d);
+    l(j, j) = inv;
     for (Eigen::Index i = j + 1; i < n; ++i) {
       double s = a(i, j);
       for (Eigen::Index k = 0; k < j; ++k) s -= l(i, k) * l(j, k);
-      l(i, j) = s / ljj;
+      l(i, j) = s * inv;
     }
   }
   x = b;
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index k = 0; k < i; ++k) x[i] -= l(i, k) * x[k];
-    x[i] /= l(i, i);
+    x[i] *= l(i, i);
   }
   for (Eigen::Index i = n; i-- > 0;) {
     for (Eigen::Index k = i + 1; k < n; ++k) x[i] -= l(k, i) * x[k];
-    x[i] /= l(i, i);
+    x[i] *= l(i, i);
   }
 }
 

@@ -58,9 +58,11 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
 }
 
 namespace {
-// J of a point at r from a frame with Jacobian j: same angular rows, J_v - [r]x J_w.
+// J of a point at r from a frame with Jacobian j: same angular rows, J_v - [r]x J_w
+// (a copy at r = 0, as for most joints mounted on a beam's station itself).
 void shift_jacobian(const Mat6X& j, const Vec3& r, Mat6X& out) {
   out = j;
+  if (r.isZero(0.0)) return;
   for (int c = 0; c < out.cols(); ++c) out.col(c).template head<3>() -= r.cross(j.col(c).template tail<3>());
 }
 }  // namespace

@@ -34,7 +34,7 @@ struct Data {
   MatX mass_matrix;                     // nv x nv
   VecX bias_force;                      // c(q, v)
   VecX acceleration;                    // forward dynamics result
-  MatX cholesky;                        // lower Cholesky factor of mass_matrix
+  MatX cholesky;                        // lower Cholesky factor L of mass_matrix, 1/L_jj on the diagonal
   VecX generalized_force;               // c + f, scratch of forward dynamics
   VecX zero_velocity;                   // v = 0, for evaluations that do not depend on v
 };
