@@ -80,6 +80,7 @@ bench: build
 	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi
 	$(BUILD)/bench_solver
+	$(PYTHON) bench/bench_sim.py
 
 clean:
 	rm -rf build out

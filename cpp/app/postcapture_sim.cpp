@@ -1,5 +1,5 @@
 // postcapture-sim: runs one capture scenario and writes its time histories as CSV
-// (the columns are documented in postcapture/pipeline.hpp).
+// or as a NumPy .npy file (the columns are documented in postcapture/pipeline.hpp).
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -19,34 +19,37 @@ namespace {
 // Set by Ctrl-C (SIGINT) or SIGTERM; the run polls it and stops with what it reached.
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
-// --out as a file: itself if it names a .csv file, '-' or a device; otherwise a
-// folder (created if missing) and the run's CSV in it.
-std::string csv_path(const std::string& out, const std::string& stem) {
+// --out as a file: itself if it ends in the format's extension or names an
+// existing file or device; otherwise a folder (created if missing) and the run's
+// file in it.
+std::string output_path(const std::string& out, const std::string& stem, const std::string& extension) {
   namespace fs = std::filesystem;
   const fs::path p(out);
-  if (p.extension() == ".csv" || (fs::exists(p) && !fs::is_directory(p))) return out;
+  if (p.extension() == extension || (fs::exists(p) && !fs::is_directory(p))) return out;
   fs::create_directories(p);
-  return (p / (stem + ".csv")).string();
+  return (p / (stem + extension)).string();
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Post-capture dynamics of a spacecraft-manipulator-payload system: runs a scenario file "
-               "(impact, capture, post-capture simulation) and writes the time histories as CSV.",
+               "(impact, capture, post-capture simulation) and writes the time histories as CSV or NumPy .npy.",
                "postcapture-sim"};
   app.set_version_flag("--version", std::string("postcapture-sim ") + POSTCAPTURE_VERSION);
   std::string scenario_path, out = "-";
   std::optional<double> t_end, output_rate, step;
-  std::optional<std::string> integrator, impact, impact_model, control, stiffening;
+  std::optional<std::string> integrator, impact, impact_model, control, stiffening, format;
   std::vector<std::string> assignments;
   std::string shipped;
   for (const std::string& n : pc::shipped_scenarios()) shipped += (shipped.empty() ? "" : ", ") + n;
   app.add_option("scenario", scenario_path, "Scenario TOML file, or a shipped scenario by name (" + shipped + ")")
       ->required();
   app.add_option("-o,--out", out,
-                 "Output: a folder (created if missing; the CSV is named by the run, e.g. "
-                 "scenario1_hard_flexible_uncontrolled.csv, as by `postcapture run`), a .csv file, or '-' for "
-                 "standard output (the default)");
+                 "Output: a folder (created if missing; the file is named by the run, e.g. "
+                 "scenario1_hard_flexible_uncontrolled.csv, as by `postcapture run`), a .csv or .npy file, or '-' "
+                 "for standard output (the default; CSV only)");
+  app.add_option("--format", format, "Output format (default: npy for an --out ending in .npy, else csv)")
+      ->check(CLI::IsMember({"csv", "npy"}));
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--integrator", integrator, "Integrator (default: the file's)")
@@ -86,13 +89,17 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };
-    // Rows are streamed to the CSV as they are computed: memory does not grow with t_end.
-    const pc::RunResult r = out == "-" ? pc::run_scenario_to_csv(s, o, std::cout)
-                                       : pc::run_scenario_to_csv(s, o, csv_path(out, pc::run_stem(s, o)));
+    const bool npy = format ? *format == "npy" : out.size() > 4 && out.compare(out.size() - 4, 4, ".npy") == 0;
+    if (npy && out == "-") throw std::invalid_argument("--format npy needs an output file (--out PATH.npy)");
+    // Rows are streamed to the file as they are computed: memory does not grow with t_end.
+    const std::string stem = pc::run_stem(s, o);
+    const pc::RunResult r = npy          ? pc::run_scenario_to_npy(s, o, output_path(out, stem, ".npy"))
+                            : out == "-" ? pc::run_scenario_to_csv(s, o, std::cout)
+                                         : pc::run_scenario_to_csv(s, o, output_path(out, stem, ".csv"));
     for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
     if (!r.complete) {
       std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]
-                << " s; the CSV holds the rows reached and says it is incomplete\n";
+                << " s; the output holds the rows reached" << (npy ? "" : " and says it is incomplete") << "\n";
       return 130;
     }
   } catch (const std::exception& e) {

@@ -322,7 +322,7 @@ TEST(ScenarioErrors, HostileValuesAreBoundedWhereTheyAreRead) {
     std::initializer_list<const char*> expect;
   };
   const Edit edits[] = {
-      {"t_end = 100.0", "t_end = 1e300", {"edited.toml:178:", "simulation.t_end", "at most"}},
+      {"t_end = 100.0", "t_end = 1e300", {"edited.toml:181:", "simulation.t_end", "at most"}},
       {"t_end = 100.0", "t_end = 1e12", {"simulation.t_end", "at most 1e7"}},
       {"output_rate = 10.0", "output_rate = 1e9", {"simulation.output_rate", "output rows"}},
       {"rtol = 1e-8", "rtol = 2.0", {"simulation.rtol = 2.0", "relative tolerance"}},
