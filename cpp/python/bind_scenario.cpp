@@ -104,6 +104,18 @@ void bind_scenario(py::module_& m) {
       py::arg("control") = py::none(), py::arg("geometric_stiffening") = py::none(),
       "File stem of a run's outputs, e.g. scenario1_hard_flexible_uncontrolled (_linear for the paper's linear "
       "beams); None keeps the file's choice.");
+  py::class_<ScenarioKey>(m, "ScenarioKey", "One key of the scenario-file format (see scenario_keys).")
+      .def_readonly("path", &ScenarioKey::path, "Key path, array elements as [*], e.g. chaser.bodies[*].beam.ei_z.")
+      .def_readonly("type", &ScenarioKey::type, "Kind of TOML value: number, integer, string, boolean, table, ...")
+      .def_readonly("unit", &ScenarioKey::unit, "Unit of the value ('' if none).")
+      .def_readonly("default", &ScenarioKey::default_value, "'required', or the value taken when the key is omitted.")
+      .def_readonly("meaning", &ScenarioKey::meaning, "What the key means.")
+      .def("__repr__", [](const ScenarioKey& k) { return "<ScenarioKey " + k.path + ">"; });
+  m.def("scenario_keys", &scenario_keys,
+        "Every key of the scenario-file format, in the order of a scenario file: the reference the docs are made from.");
+  m.def("scenario_keys_read", &scenario_keys_read, py::arg("text"),
+        "Key paths (array indices as [*]) the reader asks for while it reads scenario TOML text, present or not; "
+        "ValueError as parse_scenario.");
   m.def("parse_override", [](const std::string& a) { const Override o = parse_override(a); return py::make_tuple(o.key, o.value); },
         py::arg("assignment"), "'key=value' as given to --set -> (key, value text); ValueError without '='.");
 

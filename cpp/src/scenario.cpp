@@ -104,6 +104,22 @@ void prescan(const std::string& text, const std::string& source) {
   }
 }
 
+// While scenario_keys_read runs on this thread: the key paths the reader asks for.
+thread_local std::set<std::string>* keys_read = nullptr;
+
+// A key path with its array indices as [*] (chaser.bodies[2].mass -> chaser.bodies[*].mass).
+std::string key_pattern(const std::string& path) {
+  std::string out;
+  for (size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      out += '*';
+      i = path.find(']', i) - 1;
+    }
+  }
+  return out;
+}
+
 // One TOML table at a key path. Every accessor marks its key as used, so that
 // finish() can reject misspelt keys instead of silently ignoring them.
 class Reader {
@@ -132,7 +148,7 @@ class Reader {
   bool has(const std::string& key) const { return table_->get(key) != nullptr; }
 
   const toml::node* find(const std::string& key) {
-    used_.insert(key);
+    mark(key);
     return table_->get(key);
   }
 
@@ -213,7 +229,7 @@ class Reader {
     return *n.value<std::string>();
   }
   std::string string(const std::string& key, const std::string& fallback) {
-    return has(key) ? string(key) : (used_.insert(key), fallback);
+    return has(key) ? string(key) : (mark(key), fallback);
   }
   // One of `options`; `fallback` empty means the key is required.
   std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& fallback = "") {
@@ -311,6 +327,10 @@ class Reader {
   std::string where() const { return *source_ + ":" + std::to_string(line()); }
 
  private:
+  void mark(const std::string& key) {
+    used_.insert(key);
+    if (keys_read) keys_read->insert(key_pattern(key_path(key)));
+  }
   double to_number(const std::string& key, const toml::node& n, const std::string& expected) const {
     if (!n.is_number()) fail(key, &n, expected);
     const double x = as_double(n);
@@ -739,6 +759,16 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   read_simulation(top.table("simulation"), s);
   top.finish();
   return s;
+}
+
+std::vector<std::string> scenario_keys_read(const std::string& text) {
+  std::set<std::string> keys;
+  struct Recording {  // stops recording however parse_scenario ends
+    explicit Recording(std::set<std::string>* k) { keys_read = k; }
+    ~Recording() { keys_read = nullptr; }
+  } recording(&keys);
+  parse_scenario(text);
+  return {keys.begin(), keys.end()};
 }
 
 Scenario load_scenario(const std::string& path_or_name, const std::vector<Override>& overrides) {

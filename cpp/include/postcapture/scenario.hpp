@@ -103,6 +103,23 @@ void set_geometric_stiffening(Scenario& scenario, bool on);
 Scenario parse_scenario(const std::string& text, const std::string& source = "<string>",
                         const std::vector<Override>& overrides = {});
 
+// One key of the scenario-file format: its path as the reader's messages spell it
+// (array elements as [*], e.g. chaser.bodies[*].beam.ei_z), the kind of TOML value,
+// its unit ("" if none), its default ("required", or the value taken when it is
+// omitted) and what it means.
+struct ScenarioKey {
+  std::string path, type, unit, default_value, meaning;
+};
+
+// Every key the reader asks for, in the order of a scenario file: the scenario-file
+// reference (the docs site's is generated from it).
+const std::vector<ScenarioKey>& scenario_keys();
+
+// The key paths (array indices as [*]) the reader asks for while it reads `text`,
+// whether present or not; throws as parse_scenario. What scenario_keys() must
+// list (tests/python/test_scenario_keys.py).
+std::vector<std::string> scenario_keys_read(const std::string& text);
+
 // Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
 Method parse_method(const std::string& name);
 std::string method_name(Method method);

@@ -1,0 +1,169 @@
+"""The scenario-file reference (``_core.scenario_keys()``) agrees with the reader.
+
+The reader records every key path it asks for (``_core.scenario_keys_read``), so a
+key added to the reader but not to the table, or left in the table after the reader
+stopped reading it, fails here.
+"""
+
+import pytest
+
+from postcapture import _core
+
+# scenario1 with every optional key the reader knows set, including a flexible,
+# jointed payload (a payload body's beam, mount and revolute joint are read by the
+# same code as the chaser's, but under payload.bodies[*]).
+EVERY_KEY = """
+name = "every-key"
+description = "every optional key set"
+
+[orbit]
+free_space = false
+altitude_km = 400.0
+
+[[chaser.bodies]]
+name = "spacecraft"
+joint = "free"
+mass = 10000.0
+com = [0.0, 0.0, 0.0]
+inertia = [40000.0, 40000.0, 40000.0]
+position = [0.0, 0.0, 0.0]
+attitude_deg = [0.0, 0.0, 0.0]
+
+[[chaser.bodies]]
+name = "link1"
+parent = "spacecraft"
+joint = "revolute"
+axis = [0.0, 1.0, 0.0]
+mount = { station = 0.0, offset = [0.0, 0.0, 2.45], rotation = { axis = [0.0, 1.0, 0.0], angle_deg = 0.0 } }
+angle_deg = -60.0
+[chaser.bodies.beam]
+length = 8.13
+mass = 20.0
+modes_y = 1
+modes_z = 1
+modes_torsion = 1
+ei_y = 881.0
+ei_z = 881.0
+gj = 677.7
+polar_inertia = 0.0888
+damping_ratio = 0.02
+tip_mass = 1.0
+tip_inertia = [0.1, 0.1, 0.1]
+geometric_stiffening = true
+
+[[chaser.bodies]]
+name = "link2"
+parent = "link1"
+joint = "revolute"
+axis = [0.0, 1.0, 0.0]
+mount = { station = 8.13 }
+angle_deg = 74.0
+mass = 20.0
+inertia = [0.1, 110.0, 110.0]
+
+[chaser.contact]
+body = "link2"
+station = 0.0
+offset = [8.13, 0.0, 0.0]
+rotation = { axis = [0.0, 0.0, 1.0], angle_deg = 0.0 }
+
+[[payload.bodies]]
+name = "satellite"
+joint = "free"
+mass = 1000.0
+inertia = [583.3, 500.0, 583.3]
+
+[[payload.bodies]]
+name = "antenna"
+parent = "satellite"
+joint = "revolute"
+axis = [0.0, 0.0, 1.0]
+mount = { offset = [0.0, 0.0, 1.0], rotation = { axis = [1.0, 0.0, 0.0], angle_deg = 90.0 } }
+angle_deg = 0.0
+[payload.bodies.beam]
+length = 2.0
+mass = 5.0
+modes_z = 1
+ei_z = 100.0
+tip_inertia = [0.01, 0.01, 0.01]
+
+[payload.contact]
+body = "satellite"
+station = 0.0
+offset = [-1.0, 0.0, 0.0]
+rotation = { axis = [0.0, 1.0, 0.0], angle_deg = 0.0 }
+
+[payload.initial]
+velocity = [0.0, 0.0, 0.0]
+spin_rate_rpm = 0.5
+spin_axis = [0.0, 1.0, 0.0]
+
+[approach]
+chaser_base = "zero-momentum"
+[approach.soft]
+kind = "relative"
+speed = 0.0
+angle_deg = 0.0
+[approach.hard]
+kind = "absolute"
+speed = 0.1
+angle_deg = 112.7
+
+[impact]
+default = "hard"
+model = "flexible"
+contact = "weld"
+rank_tolerance = 1e-9
+
+[control]
+enabled = false
+attitude = true
+joints = ["link1", "link2"]
+frequency = 0.5
+damping = 1.0
+torque_limit = 100.0
+
+[simulation]
+t_end = 10.0
+output_rate = 10.0
+integrator = "cvode-adams"
+rtol = 1e-8
+atol = 1e-10
+step = 1e-3
+max_step = 0.0
+max_steps = 500000
+"""
+
+
+def table_paths():
+    return [k.path for k in _core.scenario_keys()]
+
+
+def test_table_lists_each_key_once_with_a_meaning():
+    paths = table_paths()
+    assert len(paths) == len(set(paths))
+    for k in _core.scenario_keys():
+        assert k.type and k.default and k.meaning, k.path
+
+
+def test_every_key_scenario_reads_exactly_the_documented_keys():
+    read = set(_core.scenario_keys_read(EVERY_KEY))
+    documented = set(table_paths())
+    assert read - documented == set(), "read but not in scenario_keys()"
+    assert documented - read == set(), "in scenario_keys() but not read"
+
+
+@pytest.mark.parametrize("name", _core.shipped_scenarios())
+def test_shipped_scenarios_read_only_documented_keys(name):
+    read = set(_core.scenario_keys_read(_core.load_scenario(name).text))
+    assert read <= set(table_paths())
+    # The recorder sees keys asked for but absent (no shipped file sets max_step).
+    assert "simulation.max_step" in read
+
+
+def test_recording_is_off_outside_scenario_keys_read():
+    # A failed read stops the recording too: the next call records only its own keys.
+    with pytest.raises(ValueError):
+        _core.scenario_keys_read(EVERY_KEY.replace("t_end = 10.0", "t_end = -1.0"))
+    _core.parse_scenario(EVERY_KEY.replace('name = "every-key"', 'name = "again"'))
+    assert set(_core.scenario_keys_read(EVERY_KEY)) == set(table_paths())
