@@ -38,13 +38,16 @@ void bind_control(py::module_& m) {
            py::arg("torque_limit") = std::vector<double>{},
            "theta_desired defaults to zero joint angles; attitude_desired is a quaternion (x, y, z, w)\n"
            "relative to the orbital frame; torque_limit empty means no limits (inf: none for one entry).")
-      .def_readwrite("control_attitude", &ControllerConfig::control_attitude)
-      .def_readwrite("joints", &ControllerConfig::joints)
-      .def_readwrite("frequency", &ControllerConfig::frequency)
-      .def_readwrite("damping", &ControllerConfig::damping)
-      .def_readwrite("theta_desired", &ControllerConfig::theta_desired)
-      .def_readwrite("attitude_desired", &ControllerConfig::attitude_desired)
-      .def_readwrite("torque_limit", &ControllerConfig::torque_limit);
+      .def_readwrite("control_attitude", &ControllerConfig::control_attitude,
+                     "True: the base attitude (x, y, z) are the first three controlled coordinates.")
+      .def_readwrite("joints", &ControllerConfig::joints, "Body indices of the controlled revolute joints.")
+      .def_readwrite("frequency", &ControllerConfig::frequency, "Natural frequency per controlled coordinate, rad/s.")
+      .def_readwrite("damping", &ControllerConfig::damping, "Damping ratio per controlled coordinate.")
+      .def_readwrite("theta_desired", &ControllerConfig::theta_desired, "Desired joint angles, rad (one per joint).")
+      .def_readwrite("attitude_desired", &ControllerConfig::attitude_desired,
+                     "Desired base attitude, quaternion (x, y, z, w) relative to the orbital frame.")
+      .def_readwrite("torque_limit", &ControllerConfig::torque_limit,
+                     "Torque limit per controlled coordinate, N m (empty: none; inf: none for that one).");
 
   py::class_<FeedbackLinearization>(
       m, "FeedbackLinearization",
@@ -55,7 +58,8 @@ void bind_control(py::module_& m) {
              finalize(md);
              return new FeedbackLinearization(md, c);
            }),
-           py::arg("model"), py::arg("config"), py::keep_alive<1, 2>())
+           py::arg("model"), py::arg("config"), py::keep_alive<1, 2>(),
+           "The controller of config on model (finalized here; kept alive by the controller).")
       .def("__call__",
            [](FeedbackLinearization& ctl, double t, const VecX& q, const VecX& v) {
              check_state(ctl.model(), q, v);
@@ -63,7 +67,8 @@ void bind_control(py::module_& m) {
              ctl(t, q, v, f);
              return f;
            },
-           py::arg("t"), py::arg("q"), py::arg("v"))
+           py::arg("t"), py::arg("q"), py::arg("v"),
+           "Generalized force f (size nv) at time t (s) and state (q, v): the torques on the controlled coordinates.")
       .def("torque",
            [](FeedbackLinearization& ctl, const VecX& q, const VecX& v) {
              check_state(ctl.model(), q, v);
@@ -86,11 +91,12 @@ void bind_control(py::module_& m) {
            py::arg("q"), py::arg("v"), "Torques along a trajectory (rows of q and v): the applied-torque log.")
       .def_property_readonly("error", [](const FeedbackLinearization& ctl) { return ctl.error(); },
                              "Control error e of the last evaluated state (attitude rotation vector, joint errors).")
-      .def_property_readonly("rate", [](const FeedbackLinearization& ctl) { return ctl.rate(); })
+      .def_property_readonly("rate", [](const FeedbackLinearization& ctl) { return ctl.rate(); },
+                             "Rates theta_dot of the controlled coordinates at the last evaluated state (rad/s).")
       .def_property_readonly("theta", &FeedbackLinearization::theta, "v indices of the controlled coordinates.")
       .def_property_readonly("b", &FeedbackLinearization::b, "v indices of the other coordinates.")
-      .def_property_readonly("size", &FeedbackLinearization::size)
-      .def_property_readonly("config", &FeedbackLinearization::config);
+      .def_property_readonly("size", &FeedbackLinearization::size, "Number of controlled coordinates n_theta.")
+      .def_property_readonly("config", &FeedbackLinearization::config, "The ControllerConfig it was built with.");
 
   m.def("simulate_controlled",
         [](Model& md, const VecX& q0, const VecX& v0, const VecX& t_out, const IntegratorOptions& options,

@@ -11,25 +11,26 @@ namespace py = pybind11;
 using namespace postcapture;
 
 void bind_integrate(py::module_& m) {
-  py::enum_<Method>(m, "Method")
-      .value("ADAMS", Method::Adams)
-      .value("BDF", Method::BDF)
-      .value("RK4", Method::RK4);
+  py::enum_<Method>(m, "Method", "Time integrator (method_name gives its command-line name).")
+      .value("ADAMS", Method::Adams, "SUNDIALS CVODE, variable-order Adams-Moulton, variable step (cvode-adams)")
+      .value("BDF", Method::BDF, "SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)")
+      .value("RK4", Method::RK4, "classical fourth-order Runge-Kutta, fixed step (rk4)");
 
-  py::class_<IntegratorOptions>(m, "IntegratorOptions")
+  py::class_<IntegratorOptions>(m, "IntegratorOptions", "Integrator and its tolerances or step.")
       .def(py::init([](Method method, double rtol, double atol, double max_step, double step, long max_steps) {
              return IntegratorOptions{method, rtol, atol, max_step, step, max_steps};
            }),
            py::arg("method") = Method::Adams, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
-           py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000)
-      .def_readwrite("method", &IntegratorOptions::method)
-      .def_readwrite("rtol", &IntegratorOptions::rtol)
-      .def_readwrite("atol", &IntegratorOptions::atol)
-      .def_readwrite("max_step", &IntegratorOptions::max_step)
-      .def_readwrite("step", &IntegratorOptions::step)
-      .def_readwrite("max_steps", &IntegratorOptions::max_steps);
+           py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000, "See the attributes.")
+      .def_readwrite("method", &IntegratorOptions::method, "The integrator (Method).")
+      .def_readwrite("rtol", &IntegratorOptions::rtol, "CVODE relative tolerance.")
+      .def_readwrite("atol", &IntegratorOptions::atol, "CVODE absolute tolerance (in the units of each coordinate of q and v).")
+      .def_readwrite("max_step", &IntegratorOptions::max_step, "Largest CVODE step, s; 0: no limit.")
+      .def_readwrite("step", &IntegratorOptions::step, "RK4 step, s.")
+      .def_readwrite("max_steps", &IntegratorOptions::max_steps, "Most CVODE steps between two output times.");
 
   static py::exception<IntegrationError> integration_error(m, "IntegrationError", PyExc_RuntimeError);
+  integration_error.doc() = "The integrator failed (CVODE error, step limit, non-finite state); a RuntimeError.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

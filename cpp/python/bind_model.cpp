@@ -59,34 +59,35 @@ Model model_from(const py::tuple& t) {
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::enum_<JointType>(m, "JointType")
-      .value("FREE", JointType::Free)
-      .value("REVOLUTE", JointType::Revolute)
-      .value("FIXED", JointType::Fixed);
+  py::enum_<JointType>(m, "JointType", "How a body is attached to its parent; the root is FREE or FIXED.")
+      .value("FREE", JointType::Free, "6 DoF: position (3) and quaternion (4) in q, velocity and angular velocity in v")
+      .value("REVOLUTE", JointType::Revolute, "1 DoF about the body's axis: angle (rad) in q, rate (rad/s) in v")
+      .value("FIXED", JointType::Fixed, "no DoF: welded to the parent (or to the orbital frame, for a root)");
 
   py::class_<RigidProperties>(m, "RigidProperties", "Mass, centre of mass and inertia (about the centre of mass) in the body frame.")
       .def(py::init([](double mass, const Vec3& com, const Mat3& inertia) { return RigidProperties{mass, com, inertia}; }),
-           py::arg("mass"), py::arg("com") = Vec3::Zero(), py::arg("inertia"))
-      .def_readwrite("mass", &RigidProperties::mass)
-      .def_readwrite("com", &RigidProperties::com)
-      .def_readwrite("inertia", &RigidProperties::inertia)
+           py::arg("mass"), py::arg("com") = Vec3::Zero(), py::arg("inertia"),
+           "mass (kg), centre of mass (m, body frame), inertia about the centre of mass (3 x 3, kg m^2).")
+      .def_readwrite("mass", &RigidProperties::mass, "Mass, kg.")
+      .def_readwrite("com", &RigidProperties::com, "Centre of mass in the body frame, m.")
+      .def_readwrite("inertia", &RigidProperties::inertia, "Inertia about the centre of mass, body axes, kg m^2 (3 x 3).")
       .def(py::pickle(&rigid_state, &rigid_from));
 
   py::class_<BeamProperties>(m, "BeamProperties",
                              "Uniform Euler-Bernoulli beam along local +x, clamped at the body frame origin.")
-      .def(py::init<>())
-      .def_readwrite("length", &BeamProperties::length)
-      .def_readwrite("mass", &BeamProperties::mass)
-      .def_readwrite("ei_y", &BeamProperties::ei_y)
-      .def_readwrite("ei_z", &BeamProperties::ei_z)
-      .def_readwrite("gj", &BeamProperties::gj)
-      .def_readwrite("polar_inertia", &BeamProperties::polar_inertia)
-      .def_readwrite("modes_y", &BeamProperties::modes_y)
-      .def_readwrite("modes_z", &BeamProperties::modes_z)
-      .def_readwrite("modes_torsion", &BeamProperties::modes_torsion)
-      .def_readwrite("damping_ratio", &BeamProperties::damping_ratio)
-      .def_readwrite("tip_mass", &BeamProperties::tip_mass)
-      .def_readwrite("tip_inertia", &BeamProperties::tip_inertia)
+      .def(py::init<>(), "All fields zero (no modes), geometric stiffening on; postcapture.beam(**fields) sets them by name.")
+      .def_readwrite("length", &BeamProperties::length, "Length, m.")
+      .def_readwrite("mass", &BeamProperties::mass, "Total mass, kg (uniform line density mass / length).")
+      .def_readwrite("ei_y", &BeamProperties::ei_y, "Bending stiffness of deflection along local y, N m^2.")
+      .def_readwrite("ei_z", &BeamProperties::ei_z, "Bending stiffness of deflection along local z, N m^2.")
+      .def_readwrite("gj", &BeamProperties::gj, "Torsional stiffness, N m^2.")
+      .def_readwrite("polar_inertia", &BeamProperties::polar_inertia, "Polar mass moment of inertia per unit length, kg m.")
+      .def_readwrite("modes_y", &BeamProperties::modes_y, "Clamped-free bending modes of deflection along local y (0-12).")
+      .def_readwrite("modes_z", &BeamProperties::modes_z, "Clamped-free bending modes of deflection along local z (0-12).")
+      .def_readwrite("modes_torsion", &BeamProperties::modes_torsion, "Clamped-free torsion modes about local x (0-12).")
+      .def_readwrite("damping_ratio", &BeamProperties::damping_ratio, "Modal (structural) damping ratio, fraction of critical.")
+      .def_readwrite("tip_mass", &BeamProperties::tip_mass, "Rigid point mass at the tip, kg.")
+      .def_readwrite("tip_inertia", &BeamProperties::tip_inertia, "Inertia of the tip body about the tip point, tip frame, kg m^2 (3 x 3).")
       .def_readwrite("geometric_stiffening", &BeamProperties::geometric_stiffening,
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
       .def(py::pickle(&beam_state, &beam_from));
@@ -96,51 +97,58 @@ void bind_model(py::module_& m) {
              return FrameRef{body, station, offset, rotation};
            }),
            py::arg("body"), py::arg("station") = 0.0, py::arg("offset") = Vec3::Zero(),
-           py::arg("rotation") = Mat3::Identity())
-      .def_readwrite("body", &FrameRef::body)
-      .def_readwrite("station", &FrameRef::station)
-      .def_readwrite("offset", &FrameRef::offset)
-      .def_readwrite("rotation", &FrameRef::rotation)
+           py::arg("rotation") = Mat3::Identity(),
+           "body index, station along a beam (m), offset (m) and rotation (3 x 3) in the frame at that station.")
+      .def_readwrite("body", &FrameRef::body, "Index of the body in Model.bodies.")
+      .def_readwrite("station", &FrameRef::station, "Position along a beam body, m (ignored for a rigid body).")
+      .def_readwrite("offset", &FrameRef::offset, "Constant offset in the (deformed) frame at the station, m.")
+      .def_readwrite("rotation", &FrameRef::rotation, "Constant rotation after the offset (3 x 3, columns: the frame's axes).")
       .def(py::pickle(&frame_state, &frame_from));
 
   py::class_<Orbit>(m, "Orbit", "Circular reference orbit: rate (rad/s, 0 = free space) and radius (m).")
       .def(py::init([](double rate, double radius) { return Orbit{rate, radius}; }), py::arg("rate") = 0.0,
-           py::arg("radius") = 6.778e6)
-      .def_readwrite("rate", &Orbit::rate)
-      .def_readwrite("radius", &Orbit::radius)
-      .def_property_readonly("mu", &Orbit::mu)
+           py::arg("radius") = 6.778e6, "rate (rad/s; 0: free space, no gravity) and radius (m) of the circular orbit.")
+      .def_readwrite("rate", &Orbit::rate, "Orbital angular rate Omega about the orbit normal (+y), rad/s; 0: free space.")
+      .def_readwrite("radius", &Orbit::radius, "Orbit radius from the Earth's centre, m.")
+      .def_property_readonly("mu", &Orbit::mu, "Gravitational parameter implied by rate and radius, rate^2 radius^3, m^3/s^2.")
       .def(py::pickle([](const Orbit& o) { return py::make_tuple(o.rate, o.radius); },
                       [](const py::tuple& t) { return Orbit{t[0].cast<double>(), t[1].cast<double>()}; }));
 
-  py::class_<Body>(m, "Body")
-      .def_readonly("name", &Body::name)
-      .def_readonly("parent", &Body::parent)
-      .def_readonly("joint", &Body::joint)
-      .def_readonly("axis", &Body::axis)
-      .def_readonly("mount", &Body::mount)
-      .def_readonly("flexible", &Body::flexible)
-      .def_readonly("rigid", &Body::rigid)
-      .def_readonly("beam", &Body::beam)
-      .def_readonly("idx_q", &Body::idx_q)
-      .def_readonly("idx_v", &Body::idx_v)
-      .def_readonly("idx_modes_q", &Body::idx_modes_q)
-      .def_readonly("idx_modes_v", &Body::idx_modes_v)
-      .def_readonly("n_modes", &Body::n_modes);
+  py::class_<Body>(m, "Body", "One body of a Model (read-only; Model.add_* builds them) and where its coordinates sit.")
+      .def_readonly("name", &Body::name, "Name, unique within the model.")
+      .def_readonly("parent", &Body::parent, "Index of the parent body, -1 for the root.")
+      .def_readonly("joint", &Body::joint, "Joint to the parent (JointType).")
+      .def_readonly("axis", &Body::axis, "Unit revolute axis in the joint frame.")
+      .def_readonly("mount", &Body::mount, "Joint frame on the parent (FrameRef; mount.body is the parent).")
+      .def_readonly("flexible", &Body::flexible, "True for a beam body (beam used), False for a rigid one (rigid used).")
+      .def_readonly("rigid", &Body::rigid, "Mass properties of a rigid body (RigidProperties).")
+      .def_readonly("beam", &Body::beam, "Properties of a beam body (BeamProperties).")
+      .def_readonly("idx_q", &Body::idx_q, "First index of the joint's coordinates in q (free: 7, revolute: 1; -1 if none).")
+      .def_readonly("idx_v", &Body::idx_v, "First index of the joint's rates in v (free: 6, revolute: 1; -1 if none).")
+      .def_readonly("idx_modes_q", &Body::idx_modes_q, "First modal amplitude in q (m or rad at the tip; -1 if rigid).")
+      .def_readonly("idx_modes_v", &Body::idx_modes_v, "First modal rate in v (-1 if rigid).")
+      .def_readonly("n_modes", &Body::n_modes, "Number of modal coordinates (modes_y + modes_z + modes_torsion).");
 
   py::class_<Model>(m, "Model", "Constant description of the multibody system. Pickles as its orbit and bodies.")
-      .def(py::init<>())
-      .def_property_readonly("bodies", [](const Model& md) { return md.bodies; })
-      .def_readonly("orbit", &Model::orbit)
-      .def_property_readonly("nq", [](Model& md) { finalize(md); return md.nq; })
-      .def_property_readonly("nv", [](Model& md) { finalize(md); return md.nv; })
-      .def("body_index", &Model::body_index, py::arg("name"))
-      .def("finalize", [](Model& md) { finalize(md); })
-      .def("neutral_configuration", [](Model& md) { finalize(md); return neutral_configuration(md); })
-      .def("total_mass", [](const Model& md) { return total_mass(md); })
-      .def("add_root", &add_root, py::arg("name"), py::arg("joint"), py::arg("rigid"))
+      .def(py::init<>(), "An empty model in free space; add the root first, then bodies parents first.")
+      .def_property_readonly("bodies", [](const Model& md) { return md.bodies; }, "The bodies in order (a copy: list of Body).")
+      .def_readonly("orbit", &Model::orbit, "The circular reference orbit (Orbit).")
+      .def_property_readonly("nq", [](Model& md) { finalize(md); return md.nq; }, "Size of q (= nv + 1 with a free root); finalizes.")
+      .def_property_readonly("nv", [](Model& md) { finalize(md); return md.nv; }, "Size of v; finalizes.")
+      .def("body_index", &Model::body_index, py::arg("name"), "Index of the body called name; ValueError if none.")
+      .def("finalize", [](Model& md) { finalize(md); },
+           "Number the coordinates and precompute the beams' modes (done by every algorithm; idempotent).")
+      .def("neutral_configuration", [](Model& md) { finalize(md); return neutral_configuration(md); },
+           "q with the root at the origin, identity attitude, zero joint angles and modal amplitudes.")
+      .def("total_mass", [](const Model& md) { return total_mass(md); }, "Sum of the bodies' masses (beams with tip masses), kg.")
+      .def("add_root", &add_root, py::arg("name"), py::arg("joint"), py::arg("rigid"),
+           "Add the rigid root (joint FREE or FIXED to the orbital frame); returns its index (0).")
       .def("add_rigid_body", &add_rigid_body, py::arg("name"), py::arg("mount"), py::arg("joint"), py::arg("axis"),
-           py::arg("rigid"))
-      .def("add_beam", &add_beam, py::arg("name"), py::arg("mount"), py::arg("joint"), py::arg("axis"), py::arg("beam"))
-      .def("set_orbit", &set_orbit, py::arg("orbit"))
+           py::arg("rigid"),
+           "Add a rigid body jointed (REVOLUTE about axis, or FIXED) at the frame mount on an earlier body; returns its index.")
+      .def("add_beam", &add_beam, py::arg("name"), py::arg("mount"), py::arg("joint"), py::arg("axis"), py::arg("beam"),
+           "Add a beam body (along its local +x, clamped at its joint frame) jointed at mount; returns its index.\n"
+           "ValueError for an invalid beam (non-positive length or mass, a mode without its stiffness, ...).")
+      .def("set_orbit", &set_orbit, py::arg("orbit"), "Set the circular reference orbit (Orbit; rate 0: free space).")
       .def(py::pickle(&model_state, &model_from));
 }

@@ -31,41 +31,44 @@ OverridePairs to_pairs(const std::vector<Override>& overrides) {
 }  // namespace
 
 void bind_scenario(py::module_& m) {
-  py::enum_<ApproachKind>(m, "ApproachKind")
-      .value("MATCHED", ApproachKind::Matched)
-      .value("ABSOLUTE", ApproachKind::Absolute)
-      .value("RELATIVE", ApproachKind::Relative);
+  py::enum_<ApproachKind>(m, "ApproachKind", "How the end-effector velocity before contact is given (approach.*.kind).")
+      .value("MATCHED", ApproachKind::Matched, "same linear and angular velocity as the grapple point: no impulse")
+      .value("ABSOLUTE", ApproachKind::Absolute, "end-effector speed and angle from the grapple point's tangential velocity")
+      .value("RELATIVE", ApproachKind::Relative, "grapple-point velocity plus a relative velocity (speed, angle)");
   py::class_<Approach>(m, "Approach", "How the end effector moves just before contact (approach.soft / approach.hard).")
-      .def_readonly("kind", &Approach::kind)
+      .def_readonly("kind", &Approach::kind, "ApproachKind.")
       .def_readonly("speed", &Approach::speed, "m/s")
       .def_readonly("angle", &Approach::angle, "rad, about the payload spin axis from the grapple point's tangential velocity");
 
   py::class_<Scenario>(m, "Scenario",
                        "A capture scenario read from a TOML file (see the shipped scenarios). Pickles as its text, "
                        "source label and overrides, read again on unpickling.")
-      .def_readonly("name", &Scenario::name)
-      .def_readonly("description", &Scenario::description)
-      .def_readonly("source", &Scenario::source)
+      .def_readonly("name", &Scenario::name, "The file's name key (names the runs' outputs).")
+      .def_readonly("description", &Scenario::description, "The file's description ('' if none).")
+      .def_readonly("source", &Scenario::source, "File path or label the scenario was read from (used in messages).")
       .def_readonly("text", &Scenario::text, "The TOML text read, before the overrides.")
       .def_property_readonly("overrides", [](const Scenario& s) { return to_pairs(s.overrides); },
                              "The overrides applied, in order: (key path, TOML value text) pairs.")
-      .def_readonly("chaser", &Scenario::chaser)
-      .def_readonly("payload", &Scenario::payload)
-      .def_readonly("chaser_q0", &Scenario::chaser_q0)
-      .def_readonly("payload_q0", &Scenario::payload_q0)
-      .def_readonly("chaser_contact", &Scenario::chaser_contact)
-      .def_readonly("payload_contact", &Scenario::payload_contact)
+      .def_readonly("chaser", &Scenario::chaser, "The chaser Model (finalized; same orbit as the payload).")
+      .def_readonly("payload", &Scenario::payload, "The payload Model (finalized).")
+      .def_readonly("chaser_q0", &Scenario::chaser_q0, "Chaser configuration at contact (nq).")
+      .def_readonly("payload_q0", &Scenario::payload_q0,
+                    "Payload configuration at contact (nq), placed so the contact frames coincide.")
+      .def_readonly("chaser_contact", &Scenario::chaser_contact, "Chaser contact frame (FrameRef).")
+      .def_readonly("payload_contact", &Scenario::payload_contact, "Payload contact frame (FrameRef).")
       .def_readonly("payload_spin", &Scenario::payload_spin, "Payload angular velocity, orbital axes, rad/s.")
       .def_readonly("payload_velocity", &Scenario::payload_velocity, "Payload base origin velocity, orbital axes, m/s.")
-      .def_readonly("soft", &Scenario::soft)
-      .def_readonly("hard", &Scenario::hard)
-      .def_readonly("impact", &Scenario::impact)
-      .def_readonly("flexible_impact", &Scenario::flexible_impact)
-      .def_readonly("impact_options", &Scenario::impact_options)
-      .def_property_readonly("control_enabled", [](const Scenario& s) { return s.control.enabled; })
-      .def_readonly("t_end", &Scenario::t_end)
-      .def_readonly("output_rate", &Scenario::output_rate)
-      .def_readonly("integrator", &Scenario::integrator)
+      .def_readonly("soft", &Scenario::soft, "Approach before the soft impact (approach.soft).")
+      .def_readonly("hard", &Scenario::hard, "Approach before the hard impact (approach.hard).")
+      .def_readonly("impact", &Scenario::impact, "The variant run by default: 'soft' or 'hard'.")
+      .def_readonly("flexible_impact", &Scenario::flexible_impact,
+                    "True: the beams take part in the impact (impact.model = flexible); False: rigid.")
+      .def_readonly("impact_options", &Scenario::impact_options, "ImpactOptions of the capture (a weld).")
+      .def_property_readonly("control_enabled", [](const Scenario& s) { return s.control.enabled; },
+                             "Whether runs are controlled by default (control.enabled).")
+      .def_readonly("t_end", &Scenario::t_end, "Duration simulated after the capture, s.")
+      .def_readonly("output_rate", &Scenario::output_rate, "Output rows per second, Hz.")
+      .def_readonly("integrator", &Scenario::integrator, "IntegratorOptions of the simulation table.")
       .def("pre_impact", [](const Scenario& s, const std::string& impact) {
              const PreImpact p = pre_impact_state(s, impact);
              return py::make_tuple(p.chaser, p.payload);
@@ -135,8 +138,9 @@ void bind_scenario(py::module_& m) {
       .def_readonly("elbow", &Extremes::elbow, "Body index of the elbow (-1: none).")
       .def_readonly("straight_times", &Extremes::straight_times, "Times the elbow passes 0 (straight arm), s.")
       .def_readonly("folded_times", &Extremes::folded_times, "Times the elbow passes 180 deg (folded arm), s.")
-      .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow)
-      .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow)
+      .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow,
+                    "Smallest |sin(elbow angle)| observed: how near the arm came to a singular configuration.")
+      .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow, "Time of min_abs_sin_elbow, s.")
       .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J.")
       .def_readonly("peak_joint_rate", &Extremes::peak_joint_rate, "Per joint: max |rate|, rad/s.")
       .def_readonly("peak_deflection_per_length", &Extremes::peak_deflection_per_length,
@@ -149,29 +153,38 @@ void bind_scenario(py::module_& m) {
       .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
       .def_readonly("rows", &RunResult::rows, "Output rows of the whole run (all chunks of a streamed one).")
       .def_readonly("warnings", &RunResult::warnings, "Where the run left the model's validity envelope.")
-      .def_readonly("impact", &RunResult::impact)
-      .def_readonly("impact_model", &RunResult::impact_model)
-      .def_readonly("control", &RunResult::control)
-      .def_readonly("impact_result", &RunResult::impact_result)
-      .def_readonly("system", &RunResult::system)
-      .def_property_readonly("t", [](const RunResult& r) { return r.trajectory.t; })
-      .def_property_readonly("q", [](const RunResult& r) { return r.trajectory.q; })
-      .def_property_readonly("v", [](const RunResult& r) { return r.trajectory.v; })
-      .def_property_readonly("attitude", [](const RunResult& r) { return r.history.attitude; })
-      .def_property_readonly("kinetic", [](const RunResult& r) { return r.history.kinetic; })
-      .def_property_readonly("elastic", [](const RunResult& r) { return r.history.elastic; })
-      .def_property_readonly("gravitational", [](const RunResult& r) { return r.history.gravitational; })
-      .def_property_readonly("jacobi", [](const RunResult& r) { return r.history.jacobi; })
-      .def_property_readonly("linear_momentum", [](const RunResult& r) { return r.history.linear_momentum; })
-      .def_property_readonly("angular_momentum", [](const RunResult& r) { return r.history.angular_momentum; })
-      .def_property_readonly("flexible_bodies", [](const RunResult& r) { return r.history.flexible_bodies; })
-      .def_property_readonly("tip_deflection", [](const RunResult& r) { return r.history.tip_deflection; })
-      .def_property_readonly("root_moment", [](const RunResult& r) { return r.history.root_moment; })
-      .def_readonly("joints", &RunResult::joints)
-      .def_readonly("joint_angles", &RunResult::joint_angles)
-      .def_readonly("joint_rates", &RunResult::joint_rates)
-      .def_readonly("base_torque", &RunResult::base_torque)
-      .def_readonly("joint_torque", &RunResult::joint_torque)
+      .def_readonly("impact", &RunResult::impact, "The variant run: 'soft' or 'hard'.")
+      .def_readonly("impact_model", &RunResult::impact_model, "'flexible' or 'rigid' impact.")
+      .def_readonly("control", &RunResult::control, "Whether the run was controlled.")
+      .def_readonly("impact_result", &RunResult::impact_result, "The impact (ImpactResult).")
+      .def_readonly("system", &RunResult::system, "The combined system after capture (CapturedSystem).")
+      .def_property_readonly("t", [](const RunResult& r) { return r.trajectory.t; }, "Output times from the capture, s (N).")
+      .def_property_readonly("q", [](const RunResult& r) { return r.trajectory.q; }, "Configurations, N x nq of system.model.")
+      .def_property_readonly("v", [](const RunResult& r) { return r.trajectory.v; }, "Generalized velocities, N x nv.")
+      .def_property_readonly("attitude", [](const RunResult& r) { return r.history.attitude; },
+                             "Base pitch, roll, yaw relative to the orbital frame, rad (N x 3).")
+      .def_property_readonly("kinetic", [](const RunResult& r) { return r.history.kinetic; },
+                             "Kinetic energy relative to the orbital frame, J (N).")
+      .def_property_readonly("elastic", [](const RunResult& r) { return r.history.elastic; }, "Elastic energy, J (N).")
+      .def_property_readonly("gravitational", [](const RunResult& r) { return r.history.gravitational; },
+                             "Gravitational and centrifugal potential energy, J (N).")
+      .def_property_readonly("jacobi", [](const RunResult& r) { return r.history.jacobi; },
+                             "Jacobi integral (kinetic + elastic + gravitational), J (N).")
+      .def_property_readonly("linear_momentum", [](const RunResult& r) { return r.history.linear_momentum; },
+                             "Linear momentum relative to the orbital frame, orbital axes, kg m/s (N x 3).")
+      .def_property_readonly("angular_momentum", [](const RunResult& r) { return r.history.angular_momentum; },
+                             "Angular momentum about the orbital frame origin, kg m^2/s (N x 3).")
+      .def_property_readonly("flexible_bodies", [](const RunResult& r) { return r.history.flexible_bodies; },
+                             "Body indices of the flexible bodies (the order of tip_deflection and root_moment).")
+      .def_property_readonly("tip_deflection", [](const RunResult& r) { return r.history.tip_deflection; },
+                             "Per flexible body: tip deflection y, z (m) and twist (rad) in its root frame (N x 3).")
+      .def_property_readonly("root_moment", [](const RunResult& r) { return r.history.root_moment; },
+                             "Per flexible body: root bending moments y, z and torsion, N m (N x 3).")
+      .def_readonly("joints", &RunResult::joints, "Body indices of the revolute joints of system.model.")
+      .def_readonly("joint_angles", &RunResult::joint_angles, "Joint angles, rad (N x joints).")
+      .def_readonly("joint_rates", &RunResult::joint_rates, "Joint rates, rad/s (N x joints).")
+      .def_readonly("base_torque", &RunResult::base_torque, "Torque applied to the base, body axes, N m (N x 3).")
+      .def_readonly("joint_torque", &RunResult::joint_torque, "Joint torques, N m (N x joints; zero on passive joints).")
       .def_property_readonly("columns", &csv_columns, "CSV column names (documented in pipeline.hpp).")
       .def_property_readonly("units", &csv_units, "Unit of each CSV column (s, rad, rad/s, m, N m, J, kg m/s, ...).")
       .def_property_readonly("table", &csv_table, "The CSV values, one row per output time.")

@@ -486,6 +486,7 @@ def consistent(values) -> dict:
 
 
 def reconstruction_section(doc, tables) -> None:
+    """The section on scenario 3 over the reconstruction campaign (both beam models' tables)."""
     variant, _ = tables["linear"]
     doc.heading("Scenario 3 over the unknowns of its reconstruction")
     swept = "; ".join(f"`{p.key}`: {', '.join(str(v) for v in p.values)}" for p in variant.parameters)

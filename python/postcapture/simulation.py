@@ -37,6 +37,7 @@ class SimulationResult:
 
     @classmethod
     def from_trajectory(cls, model, t, q, v) -> "SimulationResult":
+        """The histories of a trajectory (t, q, v) of model, derived by the C++ core."""
         h = _core.derive_history(model, t, q, v)
         names = [model.bodies[i].name for i in h["flexible_bodies"]]
         return cls(

@@ -43,6 +43,8 @@ PASSAGE_MARGIN = 2.0  # s, around a passage through the straight or folded arm
 
 @dataclass(frozen=True)
 class Column:
+    """One metric column of the results table: its name, the family it belongs to, its unit."""
+
     name: str
     family: str
     unit: str

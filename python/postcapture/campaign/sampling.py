@@ -54,6 +54,7 @@ class Parameter:
     base: object = None       # the scenario file's value at key (None: absent)
 
     def arg(self, name):
+        """The distribution argument called name (low, high, mean, std, ...)."""
         return dict(self.args)[name]
 
 

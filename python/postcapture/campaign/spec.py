@@ -69,6 +69,7 @@ class Allowable:
     high: float = math.inf
 
     def holds(self, value: float) -> bool:
+        """Whether value lies within [low, high]."""
         return self.low <= value <= self.high
 
 

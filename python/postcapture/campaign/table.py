@@ -77,4 +77,5 @@ def write(table: pa.Table, path) -> None:
 
 
 def read(path) -> pa.Table:
+    """A results.parquet as a pyarrow Table (units and provenance in its metadata)."""
     return pq.read_table(path)
