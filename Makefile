@@ -6,9 +6,11 @@ BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
   chromium-headless-shell
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
-  scikit-build-core pybind11 cmake ninja
+  scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0
+# Installs the package from this checkout, reusing the build folder.
+INSTALL := CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
 
-.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz clean
+.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz stubs clean
 
 deps: build/.deps
 build/.deps:
@@ -23,11 +25,18 @@ build/.deps:
 # COMMIT records the commit built (with +dirty for local changes) for the outputs' provenance.
 build: deps
 	@c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; echo $${c:-unknown} > python/postcapture/COMMIT
-	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
+	$(INSTALL)
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j2
 	cd tests/python && $(PYTHON) -m pytest -q
+
+# The type stubs of postcapture._core (committed, shipped with py.typed) from the
+# installed extension, then installed with the package; tests/python/test_stubs.py
+# fails while they are stale.
+stubs: build
+	$(PYTHON) tools/make_stubs.py
+	$(INSTALL)
 
 demo: build
 	$(PYTHON) -m postcapture reproduce --out out
