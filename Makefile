@@ -7,10 +7,12 @@ APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev l
   chromium-headless-shell
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
   scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0
+# The docs site's builders (make docs installs them).
+DOCS_PACKAGES := mkdocs-material "mkdocstrings[python]"
 # Installs the package from this checkout, reusing the build folder.
 INSTALL := CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
 
-.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz stubs clean
+.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz stubs docs clean
 
 deps: build/.deps
 build/.deps:
@@ -37,6 +39,11 @@ test: build
 stubs: build
 	$(PYTHON) tools/make_stubs.py
 	$(INSTALL)
+
+# The docs site into build/site; its Python API is read from the installed package.
+docs: build
+	$(PIP) install -q $(DOCS_PACKAGES)
+	$(PYTHON) -m mkdocs build --strict
 
 demo: build
 	$(PYTHON) -m postcapture reproduce --out out
