@@ -48,7 +48,7 @@ void bind_dynamics(py::module_& m) {
           Data d = prepared(md, q, zero_v(md));
           return MatX(mass_matrix(md, d, q));
         },
-        py::arg("model"), py::arg("q"), "Generalized mass matrix M(q) (nv x nv).");
+        py::arg("model"), py::arg("q"), "Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).");
   m.def("bias_force", [](Model& md, const VecX& q, const VecX& v) {
           Data d = prepared(md, q, v);
           return VecX(bias_force(md, d, q, v));
@@ -64,7 +64,7 @@ void bind_dynamics(py::module_& m) {
           if (!force.allFinite()) throw std::invalid_argument("f has a non-finite entry");
           return VecX(forward_dynamics(md, d, q, v, force));
         },
-        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(), "v_dot = M^-1 (c + f).");
+        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(), "v_dot = M^-1 (c + f); f is the applied generalized force (size nv: N, N m; default zero).");
   m.def("frame_state",
         [](Model& md, const VecX& q, const VecX& v, const FrameRef& frame) {
           Data d = prepared(md, q, v);
@@ -74,7 +74,8 @@ void bind_dynamics(py::module_& m) {
           return frame_dict(fs);
         },
         py::arg("model"), py::arg("q"), py::arg("v"), py::arg("frame"),
-        "Pose, velocity, 6 x nv Jacobian (rows: linear, angular; orbital axes) and bias acceleration of a frame.");
+        "Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian\n"
+        "(rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).");
   m.def("frame_jacobian",
         [](Model& md, const VecX& q, const FrameRef& frame) {
           Data d = prepared(md, q, zero_v(md));
@@ -110,9 +111,9 @@ void bind_dynamics(py::module_& m) {
           return py::make_tuple(h.linear, h.angular);
         },
         py::arg("model"), py::arg("q"), py::arg("v"),
-        "(linear, angular about the orbital frame origin) momentum of the motion relative to the orbital frame.");
+        "(linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.");
   m.def("tip_deflection", [](Model& md, int body, const VecX& q) { checked(md, q, zero_v(md)); return tip_deflection(md, body, q); },
-        py::arg("model"), py::arg("body"), py::arg("q"), "Tip deflection (y, z, twist) of a flexible body in its root frame.");
+        py::arg("model"), py::arg("body"), py::arg("q"), "Tip deflection y, z (m) and twist (rad) of a flexible body in its root frame.");
   m.def("root_moment", [](Model& md, int body, const VecX& q) { checked(md, q, zero_v(md)); return root_moment(md, body, q); },
         py::arg("model"), py::arg("body"), py::arg("q"), "Root bending moments EI w''(0) (y, z) and torsion GJ phi'(0), N m.");
   m.def("base_pitch_roll_yaw", [](Model& md, const VecX& q) { checked(md, q, zero_v(md)); return base_pitch_roll_yaw(md, q); },
@@ -130,5 +131,5 @@ void bind_dynamics(py::module_& m) {
           checked(md, q, v);
           return integrate_configuration(md, q, v, dt);
         },
-        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("dt"), "q advanced by v dt on the configuration manifold.");
+        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("dt"), "q advanced by v dt (s) on the configuration manifold (the quaternion stays unit).");
 }

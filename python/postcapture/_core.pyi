@@ -1382,7 +1382,7 @@ def energies(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
 def forward_dynamics(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
-    v_dot = M^-1 (c + f).
+    v_dot = M^-1 (c + f); f is the applied generalized force (size nv: N, N m; default zero).
     """
 def frame_jacobian(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], frame: FrameRef) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
@@ -1390,11 +1390,12 @@ def frame_jacobian(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     """
 def frame_state(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], frame: FrameRef) -> dict:
     """
-    Pose, velocity, 6 x nv Jacobian (rows: linear, angular; orbital axes) and bias acceleration of a frame.
+    Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian
+    (rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).
     """
 def integrate_configuration(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
-    q advanced by v dt on the configuration manifold.
+    q advanced by v dt (s) on the configuration manifold (the quaternion stays unit).
     """
 def load_scenario(path: str, overrides: collections.abc.Sequence[tuple[str, str]] = []) -> Scenario:
     """
@@ -1402,7 +1403,7 @@ def load_scenario(path: str, overrides: collections.abc.Sequence[tuple[str, str]
     """
 def mass_matrix(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
-    Generalized mass matrix M(q) (nv x nv).
+    Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).
     """
 def method_name(method: Method) -> str:
     """
@@ -1414,7 +1415,7 @@ def method_names() -> list[str]:
     """
 def momentum(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
-    (linear, angular about the orbital frame origin) momentum of the motion relative to the orbital frame.
+    (linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.
     """
 def parse_override(assignment: str) -> tuple[str, str]:
     """
@@ -1481,6 +1482,6 @@ def solve_impact_paper_eq21(chaser: ImpactBody, payload: ImpactBody) -> ImpactRe
     """
 def tip_deflection(model: Model, body: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
-    Tip deflection (y, z, twist) of a flexible body in its root frame.
+    Tip deflection y, z (m) and twist (rad) of a flexible body in its root frame.
     """
 __version__: str = '0.1.0'
