@@ -138,7 +138,7 @@ void bind_dynamics(py::module_& m) {
           Workspace w(md, q, nullptr);
           return to_numpy(mass_matrix(md, w.data(), w.q()));
         },
-        py::arg("model"), py::arg("q"), "Generalized mass matrix M(q) (nv x nv).");
+        py::arg("model"), py::arg("q"), "Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).");
   m.def("bias_force", [](Model& md, const Vector& q, const Vector& v) {
           Workspace w(md, q, &v);
           return to_numpy(bias_force(md, w.data(), w.q(), w.v()));
@@ -153,7 +153,7 @@ void bind_dynamics(py::module_& m) {
           if (f && !f->allFinite()) throw std::invalid_argument("f has a non-finite entry");
           return to_numpy(forward_dynamics(md, w.data(), w.q(), w.v(), f ? *f : VecX()));  // empty: no applied force
         },
-        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(), "v_dot = M^-1 (c + f).");
+        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(), "v_dot = M^-1 (c + f); f is the applied generalized force (size nv: N, N m; default zero).");
   m.def("frame_state",
         [](Model& md, const Vector& q, const Vector& v, const FrameRef& frame) {
           Workspace w(md, q, &v);
@@ -163,7 +163,8 @@ void bind_dynamics(py::module_& m) {
           return frame_dict(fs);
         },
         py::arg("model"), py::arg("q"), py::arg("v"), py::arg("frame"),
-        "Pose, velocity, 6 x nv Jacobian (rows: linear, angular; orbital axes) and bias acceleration of a frame.");
+        "Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian\n"
+        "(rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).");
   m.def("frame_jacobian",
         [](Model& md, const Vector& q, const FrameRef& frame) {
           Workspace w(md, q, nullptr);
@@ -199,9 +200,9 @@ void bind_dynamics(py::module_& m) {
           return py::make_tuple(h.linear, h.angular);
         },
         py::arg("model"), py::arg("q"), py::arg("v"),
-        "(linear, angular about the orbital frame origin) momentum of the motion relative to the orbital frame.");
+        "(linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.");
   m.def("tip_deflection", [](Model& md, int body, const VecX& q) { checked(md, q, zero_v(md)); return tip_deflection(md, body, q); },
-        py::arg("model"), py::arg("body"), py::arg("q"), "Tip deflection (y, z, twist) of a flexible body in its root frame.");
+        py::arg("model"), py::arg("body"), py::arg("q"), "Tip deflection y, z (m) and twist (rad) of a flexible body in its root frame.");
   m.def("root_moment", [](Model& md, int body, const VecX& q) { checked(md, q, zero_v(md)); return root_moment(md, body, q); },
         py::arg("model"), py::arg("body"), py::arg("q"), "Root bending moments EI w''(0) (y, z) and torsion GJ phi'(0), N m.");
   m.def("base_pitch_roll_yaw", [](Model& md, const VecX& q) { checked(md, q, zero_v(md)); return base_pitch_roll_yaw(md, q); },
@@ -219,5 +220,5 @@ void bind_dynamics(py::module_& m) {
           checked(md, q, v);
           return integrate_configuration(md, q, v, dt);
         },
-        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("dt"), "q advanced by v dt on the configuration manifold.");
+        py::arg("model"), py::arg("q"), py::arg("v"), py::arg("dt"), "q advanced by v dt (s) on the configuration manifold (the quaternion stays unit).");
 }

@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 from numpy.lib import recfunctions
 
-from postcapture import pipeline
+from postcapture.scenario import scenario_path
 
 SIM = Path(sysconfig.get_path("scripts")) / "postcapture-sim"  # installed with the package
 
 
 def run(*args):
-    subprocess.run([str(SIM), str(pipeline.scenario_path("scenario1")), *args], check=True, timeout=120)
+    subprocess.run([str(SIM), str(scenario_path("scenario1")), *args], check=True, timeout=120)
 
 
 def test_npy_holds_the_csv_values(tmp_path):
@@ -35,6 +35,6 @@ def test_npy_holds_the_csv_values(tmp_path):
 
 
 def test_npy_to_standard_output_is_refused():
-    r = subprocess.run([str(SIM), str(pipeline.scenario_path("scenario1")), "--format", "npy"],
+    r = subprocess.run([str(SIM), str(scenario_path("scenario1")), "--format", "npy"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 1 and "--out" in r.stderr
