@@ -1356,11 +1356,11 @@ def base_pitch_roll_yaw(model: Model, q: typing.Annotated[numpy.typing.ArrayLike
     """
     Base attitude relative to the orbital frame, R = Ry(pitch) Rx(roll) Rz(yaw), rad.
     """
-def bias_force(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+def bias_force(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
     """
     c(q, v) of M v_dot = c + f: Coriolis, centrifugal, elastic, damping, orbital and gravity terms.
     """
-def body_states(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> list:
+def body_states(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> list:
     """
     Kinematics of every body frame (after its joint).
     """
@@ -1376,19 +1376,19 @@ def derive_history(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, num
     """
     Energies, momenta, base attitude, tip deflections and root moments along a trajectory.
     """
-def energies(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> dict:
+def energies(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> dict:
     """
     Kinetic (relative to the orbital frame), elastic and gravitational energy and the Jacobi integral, J.
     """
-def forward_dynamics(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+def forward_dynamics(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> numpy.typing.NDArray[numpy.float64]:
     """
     v_dot = M^-1 (c + f); f is the applied generalized force (size nv: N, N m; default zero).
     """
-def frame_jacobian(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], frame: FrameRef) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+def frame_jacobian(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], frame: FrameRef) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     6 x nv Jacobian of a frame (paper Eqs. 4-7).
     """
-def frame_state(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], frame: FrameRef) -> dict:
+def frame_state(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], frame: FrameRef) -> dict:
     """
     Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian
     (rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).
@@ -1401,7 +1401,7 @@ def load_scenario(path: str, overrides: collections.abc.Sequence[tuple[str, str]
     """
     Read and validate a scenario file, with (key path, TOML value text) overrides applied to its parsed text; ValueError names the file and line (or the override), the key path, the value and what was expected.
     """
-def mass_matrix(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+def mass_matrix(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).
     """
@@ -1413,7 +1413,7 @@ def method_names() -> list[str]:
     """
     Names of the integrators (simulation.integrator, --integrator).
     """
-def momentum(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+def momentum(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     (linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.
     """

@@ -22,10 +22,10 @@ def test_npy_holds_the_csv_values(tmp_path):
     flags = ["--t-end", "12", "--output-rate", "1000"]
     run(*flags, "--out", str(tmp_path / "run.csv"))
     run(*flags, "--out", str(tmp_path / "run.npy"))
-    run(*flags, "--format", "npy", "--out", str(tmp_path / "named"))
+    run(*flags, "--format", "npy", "--out", str(tmp_path / "folder"))  # a folder: the file named by the run
     header = (tmp_path / "run.csv").read_text().split("\n", 1)[0].split(",")
     csv = np.loadtxt(tmp_path / "run.csv", delimiter=",", skiprows=1)
-    for name in ("run.npy", "named"):
+    for name in ("run.npy", "folder/scenario1_hard_flexible_uncontrolled.npy"):
         records = np.load(tmp_path / name)
         assert list(records.dtype.names) == header
         table = recfunctions.structured_to_unstructured(records)
