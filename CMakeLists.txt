@@ -1,4 +1,7 @@
-cmake_minimum_required(VERSION 3.20)
+# 3.24 for $<LINK_LIBRARY:WHOLE_ARCHIVE,...>.
+cmake_minimum_required(VERSION 3.24)
+# The one version number: pyproject.toml reads it from here, the extension, the
+# executable and pc_version() from POSTCAPTURE_VERSION.
 project(postcapture VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -8,7 +11,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(POSTCAPTURE_TESTS "Build the GoogleTest suite" ON)
+# The developer configuration (make test, make bench, make sanitize): GoogleTest
+# suite, benchmarks and the C example. pip install leaves it out (pyproject.toml).
+option(POSTCAPTURE_TESTS "Build the tests, the benchmarks and the C example" ON)
 option(POSTCAPTURE_PYTHON "Build the Python extension" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,23 +34,59 @@ find_package(CLI11 CONFIG REQUIRED)
 add_executable(postcapture-sim ${CMAKE_CURRENT_SOURCE_DIR}/cpp/app/postcapture_sim.cpp)
 target_link_libraries(postcapture-sim PRIVATE postcapture_core CLI11::CLI11)
 # pip installs it beside the Python scripts (on PATH); a plain CMake install into bin/.
+include(GNUInstallDirs)
 if(SKBUILD)
   install(TARGETS postcapture-sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
 else()
-  install(TARGETS postcapture-sim RUNTIME DESTINATION bin)
+  install(TARGETS postcapture-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Fixed-step C API benchmark (steps per second for scenarios 1 and 3).
-add_executable(bench_capi ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_capi.cpp)
-target_link_libraries(bench_capi PRIVATE postcapture_core)
-target_compile_definitions(bench_capi PRIVATE
-  POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+# The C API for programs built elsewhere: a shared library that exports the pc_*
+# functions only (the core, Eigen and toml++ stay hidden behind the C ABI), so a C
+# consumer links one library, not libstdc++, CVODE and toml++ as a static archive
+# would need, and a wheel can carry its dependencies beside it.
+add_library(postcapture SHARED ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include/postcapture/postcapture.h)
+add_library(postcapture::postcapture ALIAS postcapture)
+target_link_libraries(postcapture PRIVATE $<LINK_LIBRARY:WHOLE_ARCHIVE,postcapture_core>)
+set(POSTCAPTURE_CAPI_SYMBOLS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/postcapture.map)
+target_link_options(postcapture PRIVATE LINKER:--version-script=${POSTCAPTURE_CAPI_SYMBOLS})
+set_target_properties(postcapture PROPERTIES LINKER_LANGUAGE CXX LINK_DEPENDS ${POSTCAPTURE_CAPI_SYMBOLS})
 
-# Integrator cost against the modes per link (scenario-1 arm, 60 s).
-add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
-target_link_libraries(bench_solver PRIVATE postcapture_core)
-target_compile_definitions(bench_solver PRIVATE
-  POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+# Installed as component capi: header, library and the CMake package config
+# (find_package(postcapture CONFIG) -> postcapture::postcapture). A wheel holds them
+# in the package folder, site-packages/postcapture/{include,lib}: auditwheel points
+# the library at its bundled dependencies by a path relative to it, which holds
+# there wherever the wheel is installed, and not in the wheel's data folder.
+if(SKBUILD)
+  set(POSTCAPTURE_CAPI_PREFIX postcapture/)
+  set(POSTCAPTURE_INSTALL_LIBDIR postcapture/lib)
+  set(POSTCAPTURE_INSTALL_INCLUDEDIR postcapture/include)
+else()
+  set(POSTCAPTURE_CAPI_PREFIX "")
+  set(POSTCAPTURE_INSTALL_LIBDIR ${CMAKE_INSTALL_LIBDIR})
+  set(POSTCAPTURE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+  # A wheel holds no symbolic links, so only the system install has versioned names.
+  set_target_properties(postcapture PROPERTIES VERSION ${PROJECT_VERSION}
+                        SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+endif()
+set(POSTCAPTURE_INSTALL_CMAKEDIR ${POSTCAPTURE_INSTALL_LIBDIR}/cmake/postcapture)
+target_include_directories(postcapture PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                              $<INSTALL_INTERFACE:${POSTCAPTURE_INSTALL_INCLUDEDIR}>)
+install(TARGETS postcapture EXPORT postcaptureTargets COMPONENT capi
+        LIBRARY DESTINATION ${POSTCAPTURE_INSTALL_LIBDIR})
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include/postcapture/postcapture.h
+        DESTINATION ${POSTCAPTURE_INSTALL_INCLUDEDIR}/postcapture COMPONENT capi)
+install(EXPORT postcaptureTargets NAMESPACE postcapture:: DESTINATION ${POSTCAPTURE_INSTALL_CMAKEDIR}
+        COMPONENT capi)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/postcaptureConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/postcaptureConfig.cmake INSTALL_DESTINATION ${POSTCAPTURE_INSTALL_CMAKEDIR})
+# Before 1.0 a minor version may change the C API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/postcaptureConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/postcaptureConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/postcaptureConfigVersion.cmake
+        DESTINATION ${POSTCAPTURE_INSTALL_CMAKEDIR} COMPONENT capi)
 
 # libFuzzer harness of the scenario reader (clang; make libfuzz sets the sanitizer flags).
 option(POSTCAPTURE_LIBFUZZER "Build the libFuzzer harness of the scenario reader" OFF)
@@ -95,10 +136,32 @@ if(POSTCAPTURE_TESTS)
                      $<TARGET_FILE:postcapture-sim>)
   endif()
 
-  # The C example: an external PD loop at 100 Hz through the C API.
-  add_executable(pd_loop ${CMAKE_CURRENT_SOURCE_DIR}/examples/pd_loop.c)
-  target_link_libraries(pd_loop PRIVATE postcapture_core m)
-  set_target_properties(pd_loop PROPERTIES LINKER_LANGUAGE CXX)
-  add_test(NAME example_pd_loop COMMAND pd_loop
-           ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario1.toml 30)
+  # The C example as a user builds it: the C API installed into a prefix in the
+  # build folder, then examples/ configured against it (find_package) with this
+  # build's compiler and flags (the sanitizers' too), built, and run: an external
+  # PD loop at 100 Hz.
+  set(CAPI_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/capi-prefix)
+  add_test(NAME capi_install
+           COMMAND ${CMAKE_COMMAND} --install ${CMAKE_CURRENT_BINARY_DIR} --prefix ${CAPI_PREFIX} --component capi)
+  set_tests_properties(capi_install PROPERTIES FIXTURES_SETUP capi_prefix)
+  add_test(NAME example_pd_loop
+           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/examples
+                   ${CMAKE_CURRENT_BINARY_DIR}/capi-consumer --build-generator ${CMAKE_GENERATOR}
+                   --build-options -DCMAKE_PREFIX_PATH=${CAPI_PREFIX}/${POSTCAPTURE_CAPI_PREFIX}
+                     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER}
+                     "-DCMAKE_C_FLAGS=${CMAKE_C_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                   --test-command pd_loop ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios/scenario1.toml 30)
+  set_tests_properties(example_pd_loop PROPERTIES FIXTURES_REQUIRED capi_prefix)
+
+  # Fixed-step C API benchmark (steps per second for scenarios 1 and 3).
+  add_executable(bench_capi ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_capi.cpp)
+  target_link_libraries(bench_capi PRIVATE postcapture_core)
+  target_compile_definitions(bench_capi PRIVATE
+    POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+
+  # Integrator cost against the modes per link (scenario-1 arm, 60 s).
+  add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
+  target_link_libraries(bench_solver PRIVATE postcapture_core)
+  target_compile_definitions(bench_solver PRIVATE
+    POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
 endif()

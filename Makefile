@@ -1,16 +1,20 @@
 # make demo: reproduce the paper's study into out/.  make test: ctest + pytest.
-# Both install what they need first; the build folder build/py is reused.
+# Both install what they need first; the build folder build/py is reused (make
+# test and make bench turn on its tests, benchmarks and examples, which pip
+# install . leaves out; switching reconfigures it and compiles only what is new).
 PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
   scikit-build-core pybind11 cmake ninja
+DEVELOPER := --config-settings=cmake.define.POSTCAPTURE_TESTS=ON
 
 .PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz clean
 
+# Redone when this file (and so a package list) changes.
 deps: build/.deps
-build/.deps:
+build/.deps: Makefile
 	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  SUDO=$$(command -v sudo >/dev/null && [ "$$(id -u)" != 0 ] && echo sudo); \
@@ -20,10 +24,13 @@ build/.deps:
 	@mkdir -p build && touch $@
 
 # COMMIT records the commit built (with +dirty for local changes) for the outputs' provenance.
+STAMP_COMMIT = @c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; \
+  echo $${c:-unknown} > python/postcapture/COMMIT
 build: deps
-	@c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; echo $${c:-unknown} > python/postcapture/COMMIT
-	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
+	$(STAMP_COMMIT)
+	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) .
 
+test bench: CMAKE_SETTINGS := $(DEVELOPER)
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j2
 	cd tests/python && $(PYTHON) -m pytest -q

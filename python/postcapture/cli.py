@@ -9,6 +9,8 @@ import json
 import sys
 from pathlib import Path
 
+from ._core import __version__
+
 
 def _positive(text: str) -> float:
     try:
@@ -25,6 +27,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="postcapture",
         description="Post-capture dynamics of a spacecraft, its flexible manipulator and a captured payload "
                     "(Cyril & Misra, JGCD 2000).")
+    parser.add_argument("--version", action="version", version=f"postcapture {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce,campaign}")
 
     run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",

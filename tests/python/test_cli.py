@@ -1,11 +1,14 @@
 """The command line: `run` outputs agree with each other, `reproduce --quick`
 writes the whole report, bad arguments fail clearly."""
 
+import importlib.metadata
 import json
 import re
+import shutil
 import signal
 import subprocess
 import sys
+import sysconfig
 import time
 from pathlib import Path
 
@@ -169,6 +172,19 @@ def test_bad_arguments_fail_with_a_message(args, message):
     p = cli_process(*args)
     assert p.returncode != 0
     assert message in p.stderr
+
+
+def test_both_command_lines_print_the_version_of_cmakelists():
+    """One version source: CMake's project version reaches the package metadata,
+    the extension and both executables (a stale install fails here too)."""
+    root = Path(__file__).resolve().parents[2]
+    version = re.search(r"project\(postcapture VERSION ([0-9.]+)", (root / "CMakeLists.txt").read_text())[1]
+    assert importlib.metadata.version("postcapture") == version
+    assert cli_process("--version").stdout == f"postcapture {version}\n"
+    sim = shutil.which("postcapture-sim", path=sysconfig.get_path("scripts"))
+    assert sim, "postcapture-sim is not installed beside the Python scripts"
+    out = subprocess.run([sim, "--version"], capture_output=True, text=True, timeout=30)
+    assert out.stdout == f"postcapture-sim {version}\n"
 
 
 def test_malformed_scenario_file_names_the_key(tmp_path):
