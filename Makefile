@@ -7,10 +7,11 @@ PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build
 PY_PACKAGES := numpy matplotlib scipy pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
-  scikit-build-core pybind11 cmake ninja
+  scikit-build-core pybind11 cmake ninja auditwheel patchelf
 DEVELOPER := --config-settings=cmake.define.POSTCAPTURE_TESTS=ON
+WHEELHOUSE := build/wheelhouse
 
-.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz clean
+.PHONY: deps build wheel test demo campaigns bench sanitize fuzz libfuzz clean
 
 # Redone when this file (and so a package list) changes.
 deps: build/.deps
@@ -30,10 +31,21 @@ build: deps
 	$(STAMP_COMMIT)
 	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) .
 
+# A wheel from the same build folder, repaired by auditwheel: the libraries outside
+# the manylinux policy (CVODE, toml++) copied into it, its tag manylinux_2_X for
+# this machine's glibc. Written to $(WHEELHOUSE), which holds only that wheel.
+wheel: deps
+	$(STAMP_COMMIT)
+	rm -rf build/dist $(WHEELHOUSE)
+	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) wheel -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) -w build/dist .
+	$(PYTHON) -m auditwheel repair -w $(WHEELHOUSE) build/dist/postcapture-*.whl
+
+# pytest includes the wheel's test (tests/python/test_wheel.py: a fresh virtual
+# environment, the system's copies of the bundled libraries hidden; about 30 s).
 test bench: CMAKE_SETTINGS := $(DEVELOPER)
-test: build
+test: build wheel
 	ctest --test-dir $(BUILD) --output-on-failure -j2
-	cd tests/python && $(PYTHON) -m pytest -q
+	cd tests/python && POSTCAPTURE_WHEEL=$$(ls $(CURDIR)/$(WHEELHOUSE)/postcapture-*.whl) $(PYTHON) -m pytest -q
 
 demo: build
 	$(PYTHON) -m postcapture reproduce --out out

@@ -1,0 +1,147 @@
+"""The repaired wheel on its own (make test builds it): installed with its dependencies
+into a fresh virtual environment without the system's site packages, then run with
+the system's copies of the libraries auditwheel bundled (CVODE, toml++) hidden by
+empty files bind-mounted over them in a private mount namespace, so that only the
+wheel's copies can load. The extension runs a capture, both command lines run, and
+the C example builds against the wheel's CMake package and runs."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+WHEEL = os.environ.get("POSTCAPTURE_WHEEL")
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+pytestmark = [
+    pytest.mark.wheel,
+    pytest.mark.skipif(not WHEEL, reason="POSTCAPTURE_WHEEL (the repaired wheel) not given; make test gives it"),
+]
+
+# Outside the manylinux policy, so the wheel must carry them.
+MUST_BUNDLE = ("libsundials_cvode", "libtomlplusplus")
+
+# Mounts an empty file over each path given before "--", then runs the command after it.
+MASK = 'e=$1; shift; while [ "$1" != -- ]; do mount --bind "$e" "$1" || exit 97; shift; done; shift; exec "$@"'
+
+
+def _mount_namespace_available():
+    try:
+        return subprocess.run(["unshare", "--mount", "--propagation", "private", "true"],
+                              capture_output=True).returncode == 0
+    except FileNotFoundError:
+        return False
+
+
+class Env:
+    """The virtual environment and the system libraries to hide while it runs."""
+
+    def __init__(self, root: Path, work: Path):
+        self.root, self.work = root, work
+        self.python = root / "bin" / "python"
+        self.site = Path(self._out([str(self.python), "-c", "import sysconfig; print(sysconfig.get_path('platlib'))"]))
+        libs = self.site / "postcapture.libs"
+        self.bundled = sorted(p.name for p in libs.iterdir()) if libs.is_dir() else []
+        # auditwheel renames libX.so.N to libX-<hash>.so.N; the system's copies are
+        # every libX.so* in the loader's cache. CVODE's and toml++'s are hidden even
+        # if the wheel lacks them, so that such a wheel fails to run.
+        self.bases = sorted({name.split(".")[0].rsplit("-", 1)[0] for name in self.bundled} | set(MUST_BUNDLE))
+        cache = self._out(["ldconfig", "-p"])
+        entries = re.findall(r"^\s*(\S+) \(.*\) => (\S+)$", cache, re.MULTILINE)
+        self.system_sonames = sorted({so for so, _ in entries if any(so.startswith(b + ".so") for b in self.bases)})
+        self.hidden = sorted({os.path.realpath(path) for so, path in entries if so in self.system_sonames})
+        self.empty = work / "empty"
+        self.empty.touch()
+        # No variable that could lead the loader or Python back to the system's or the checkout's copies.
+        self.environ = {k: v for k, v in os.environ.items()
+                        if k not in ("LD_LIBRARY_PATH", "LD_PRELOAD", "PYTHONPATH", "PYTHONHOME")}
+        self.environ["PATH"] = f"{root / 'bin'}{os.pathsep}{os.environ['PATH']}"
+        self.environ["VIRTUAL_ENV"] = str(root)
+
+    @staticmethod
+    def _out(cmd):
+        return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.strip()
+
+    def run(self, *cmd, timeout=300):
+        """cmd in the environment with the system's copies hidden, from the work folder."""
+        masked = ["unshare", "--mount", "--propagation", "private", "sh", "-c", MASK, "sh", str(self.empty),
+                  *self.hidden, "--", *map(str, cmd)]
+        return subprocess.run(masked, cwd=self.work, env=self.environ, capture_output=True, text=True,
+                              timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory):
+    if not _mount_namespace_available():
+        pytest.skip("needs a private mount namespace (root) to hide the system's libraries")
+    root = tmp_path_factory.mktemp("venv")
+    # The outer pip installs into the new environment, which saves ensurepip's copy of pip.
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(root)], check=True)
+    assert "include-system-site-packages = false" in (root / "pyvenv.cfg").read_text()
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(root / "bin" / "python"), "install", "-q",
+                    "--disable-pip-version-check", WHEEL], check=True)
+    return Env(root, tmp_path_factory.mktemp("work"))
+
+
+def test_bundles_cvode_and_tomlplusplus_and_hides_the_systems(env):
+    assert {name.split("-")[0] for name in env.bundled} >= set(MUST_BUNDLE), env.bundled
+    assert env.hidden, "no system copy of the bundled libraries to hide"
+    # The mask bites: in the namespace, the system's copies cannot be loaded.
+    for soname in env.system_sonames:
+        r = env.run(env.python, "-c", f"import ctypes; ctypes.CDLL({soname!r})")
+        assert r.returncode != 0, f"{soname} still loads"
+
+
+CAPTURE = """
+import json, math, os
+import postcapture
+r = postcapture.run("scenario1", impact="hard", t_end=2.0)
+maps = {line.split()[-1] for line in open("/proc/self/maps") if "/" in line}
+print(json.dumps({"module": postcapture.__file__, "version": postcapture.__version__,
+                  "rows": len(r.data["t"]), "t_end": float(r.data["t"][-1]),
+                  "finite": all(math.isfinite(x) for col in r.data.values() for x in col),
+                  "maps": sorted(maps)}))
+"""
+
+
+def test_extension_runs_a_capture_on_the_bundled_libraries(env):
+    r = env.run(env.python, "-c", CAPTURE)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.splitlines()[-1])
+    assert Path(out["module"]).is_relative_to(env.site)
+    assert out["rows"] > 10 and out["t_end"] == pytest.approx(2.0) and out["finite"]
+    loaded = [m for m in out["maps"] if any(Path(m).name.startswith(b) for b in env.bases)]
+    assert {Path(m).name for m in loaded} == set(env.bundled), loaded
+    assert all(Path(m).parent == env.site / "postcapture.libs" for m in loaded), loaded
+
+
+def test_command_lines_run_and_agree_on_the_version(env):
+    version = Path(WHEEL).name.split("-")[1]
+    py = env.run("postcapture", "--version")
+    sim = env.run("postcapture-sim", "--version")
+    assert (py.returncode, py.stdout.strip()) == (0, f"postcapture {version}"), py.stderr
+    assert (sim.returncode, sim.stdout.strip()) == (0, f"postcapture-sim {version}"), sim.stderr
+    scenario = env.site / "postcapture" / "scenarios" / "scenario1.toml"
+    r = env.run("postcapture-sim", scenario, "--t-end", "1", "--out", "s1.csv")
+    assert r.returncode == 0, r.stderr
+    rows = [line for line in (env.work / "s1.csv").read_text().splitlines() if line and not line.startswith("#")]
+    assert rows[0].startswith("t,") and len(rows) > 5
+
+
+def test_c_example_builds_against_the_wheel_and_runs(env):
+    cmake = shutil.which("cmake")
+    if cmake is None:
+        pytest.skip("no cmake")
+    build = env.work / "examples"
+    r = env.run(cmake, "-S", EXAMPLES, "-B", build, f"-DCMAKE_PREFIX_PATH={env.site / 'postcapture'}")
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = env.run(cmake, "--build", build)
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = env.run(build / "pd_loop", env.site / "postcapture" / "scenarios" / "scenario1.toml", "30")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "joint error" in r.stdout
