@@ -1,21 +1,27 @@
 # make demo: reproduce the paper's study into out/.  make test: ctest + pytest.
-# Both install what they need first; the build folder build/py is reused.
+# Both install what they need first; the build folder build/py is reused (make
+# test and make bench turn on its tests, benchmarks and examples, which pip
+# install . leaves out; switching reconfigures it and compiles only what is new).
 PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
   chromium-headless-shell
 PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
-  scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0
+  scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0 auditwheel patchelf
 # The docs site's builders (make docs installs them).
 DOCS_PACKAGES := mkdocs-material "mkdocstrings[python]"
-# Installs the package from this checkout, reusing the build folder.
-INSTALL := CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps .
+DEVELOPER := --config-settings=cmake.define.POSTCAPTURE_TESTS=ON
+WHEELHOUSE := build/wheelhouse
+# Installs the package from this checkout, reusing the build folder (with the
+# developer configuration where a target sets CMAKE_SETTINGS).
+INSTALL = CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) .
 
-.PHONY: deps build test demo campaigns bench sanitize fuzz libfuzz stubs docs clean
+.PHONY: deps build wheel test demo campaigns bench sanitize fuzz libfuzz stubs docs clean
 
+# Redone when this file (and so a package list) changes.
 deps: build/.deps
-build/.deps:
+build/.deps: Makefile
 	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  SUDO=$$(command -v sudo >/dev/null && [ "$$(id -u)" != 0 ] && echo sudo); \
@@ -25,13 +31,27 @@ build/.deps:
 	@mkdir -p build && touch $@
 
 # COMMIT records the commit built (with +dirty for local changes) for the outputs' provenance.
+STAMP_COMMIT = @c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; \
+  echo $${c:-unknown} > python/postcapture/COMMIT
 build: deps
-	@c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; echo $${c:-unknown} > python/postcapture/COMMIT
+	$(STAMP_COMMIT)
 	$(INSTALL)
 
-test: build
+# A wheel from the same build folder, repaired by auditwheel: the libraries outside
+# the manylinux policy (CVODE, toml++) copied into it, its tag manylinux_2_X for
+# this machine's glibc. Written to $(WHEELHOUSE), which holds only that wheel.
+wheel: deps
+	$(STAMP_COMMIT)
+	rm -rf build/dist $(WHEELHOUSE)
+	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) wheel -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) -w build/dist .
+	$(PYTHON) -m auditwheel repair -w $(WHEELHOUSE) build/dist/postcapture-*.whl
+
+# pytest includes the wheel's test (tests/python/test_wheel.py: a fresh virtual
+# environment, the system's copies of the bundled libraries hidden; about 30 s).
+test bench: CMAKE_SETTINGS := $(DEVELOPER)
+test: build wheel
 	ctest --test-dir $(BUILD) --output-on-failure -j2
-	cd tests/python && $(PYTHON) -m pytest -q
+	cd tests/python && POSTCAPTURE_WHEEL=$$(ls $(CURDIR)/$(WHEELHOUSE)/postcapture-*.whl) $(PYTHON) -m pytest -q
 
 # The type stubs of postcapture._core (committed, shipped with py.typed) from the
 # installed extension, then installed with the package; tests/python/test_stubs.py

@@ -28,6 +28,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="postcapture",
         description="Post-capture dynamics of a spacecraft, its flexible manipulator and a captured payload "
                     "(Cyril & Misra, JGCD 2000).")
+    parser.add_argument("--version", action="version", version=f"postcapture {_core.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="{run,reproduce,campaign,scenarios,show,sim}")
 
     run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",
