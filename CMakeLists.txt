@@ -33,8 +33,8 @@ target_compile_definitions(postcapture_core PUBLIC POSTCAPTURE_VERSION="${PROJEC
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(postcapture-sim ${CMAKE_CURRENT_SOURCE_DIR}/cpp/app/postcapture_sim.cpp)
 target_link_libraries(postcapture-sim PRIVATE postcapture_core CLI11::CLI11)
-# pip installs it beside the Python scripts (on PATH); a plain CMake install into bin/.
 include(GNUInstallDirs)
+# pip installs it beside the Python scripts (on PATH); a plain CMake install into bin/.
 if(SKBUILD)
   install(TARGETS postcapture-sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
 else()
@@ -46,7 +46,6 @@ endif()
 # consumer links one library, not libstdc++, CVODE and toml++ as a static archive
 # would need, and a wheel can carry its dependencies beside it.
 add_library(postcapture SHARED ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include/postcapture/postcapture.h)
-add_library(postcapture::postcapture ALIAS postcapture)
 target_link_libraries(postcapture PRIVATE $<LINK_LIBRARY:WHOLE_ARCHIVE,postcapture_core>)
 set(POSTCAPTURE_CAPI_SYMBOLS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/postcapture.map)
 target_link_options(postcapture PRIVATE LINKER:--version-script=${POSTCAPTURE_CAPI_SYMBOLS})
