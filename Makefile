@@ -74,6 +74,8 @@ campaigns: build
 
 # The C++ suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
 # in its own build folder; capi_no_alloc replaces malloc and cannot run under ASan.
+# The 100 s conservation runs take minutes each under the sanitizers: there they run
+# with the stiffened beams and Adams only, once per Jacobian (the same code paths).
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 sanitize: deps
 	cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -81,7 +83,8 @@ sanitize: deps
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" > /dev/null
 	cmake --build build/sanitize -j2
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build/sanitize --output-on-failure -j2 -E 'capi_no_alloc|sim_vs_python_package'
+	  ctest --test-dir build/sanitize --output-on-failure -j2 \
+	    -E 'capi_no_alloc|sim_vs_python_package|Conservation\..*/(linear_|stiffened_bdf)'
 	@# A fuzz sample through the sanitized postcapture-sim: a rejection exits 1, a
 	@# sanitizer report 99, a crash with a signal (> 128).
 	rm -rf build/sanitize/fuzz && $(PYTHON) tests/python/scenario_fuzz.py --seed 5 --count 300 --write build/sanitize/fuzz
