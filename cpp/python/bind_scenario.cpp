@@ -153,6 +153,9 @@ void bind_scenario(py::module_& m) {
       .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
       .def_readonly("rows", &RunResult::rows, "Output rows of the whole run (all chunks of a streamed one).")
       .def_readonly("warnings", &RunResult::warnings, "Where the run left the model's validity envelope.")
+      .def_readonly("provenance", &RunResult::provenance,
+                    "Where the run came from (version, scenario file name and overrides, variant, beams, integrator "
+                    "and tolerances, UTC date): the CSV's second comment line.")
       .def_readonly("impact", &RunResult::impact, "The variant run: 'soft' or 'hard'.")
       .def_readonly("impact_model", &RunResult::impact_model, "'flexible' or 'rigid' impact.")
       .def_readonly("control", &RunResult::control, "Whether the run was controlled.")

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -180,6 +182,28 @@ void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& contro
   }
 }
 
+// The provenance line of a run (no machine path: the scenario's file name only).
+std::string provenance(const Scenario& s, const RunResult& r, const IntegratorOptions& io) {
+  std::ostringstream os;
+  os << "postcapture " << POSTCAPTURE_VERSION << "; scenario " << s.name << " ("
+     << std::filesystem::path(s.source).filename().string();
+  for (const Override& v : s.overrides) os << ", " << v.key << " = " << v.value;
+  int beams = 0, stiffened = 0;
+  for (const Model* m : {&s.chaser, &s.payload})
+    for (const Body& b : m->bodies)
+      if (b.flexible) ++beams, stiffened += b.beam.geometric_stiffening;
+  os << "); " << r.impact << " impact, " << r.impact_model << " impact model, control " << (r.control ? "on" : "off")
+     << "; beams " << (beams == 0 ? "none" : stiffened == beams ? "stiffened" : stiffened == 0 ? "linear" : "mixed")
+     << "; integrator " << method_name(io.method);
+  if (io.method == Method::RK4) os << " step " << io.step << " s";
+  else os << " rtol " << io.rtol << " atol " << io.atol;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  os << "; written " << date;
+  return os.str();
+}
+
 // The whole run in one chunk (no sink), or in chunks handed to `sink`.
 RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   RunResult r;
@@ -193,6 +217,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   IntegratorOptions io = s.integrator;
   if (o.method) io.method = *o.method;
   if (o.step) io.step = *o.step;
+  r.provenance = provenance(s, r, io);
   const bool streamed = static_cast<bool>(sink);
   if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0, streamed);
       !why.empty())
@@ -354,10 +379,14 @@ MatX csv_table(const RunResult& r) {
 
 namespace {
 
+// The column names, then their units and the provenance as comment lines (which
+// numpy's loadtxt and pandas' comment='#' skip).
 void write_header(const RunResult& r, std::ostream& out) {
-  const std::vector<std::string> cols = csv_columns(r);
+  const std::vector<std::string> cols = csv_columns(r), units = csv_units(r);
   for (size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
-  out << "\n";
+  out << "\n# units: ";
+  for (size_t i = 0; i < units.size(); ++i) out << (i ? "," : "") << units[i];
+  out << "\n# " << r.provenance << "\n";
 }
 
 // Rows of csv_table from `first` on, each number the shortest text that reads

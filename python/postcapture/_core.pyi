@@ -1303,6 +1303,11 @@ class RunResult:
         Linear momentum relative to the orbital frame, orbital axes, kg m/s (N x 3).
         """
     @property
+    def provenance(self) -> str:
+        """
+        Where the run came from (version, scenario file name and overrides, variant, beams, integrator and tolerances, UTC date): the CSV's second comment line.
+        """
+    @property
     def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Configurations, N x nq of system.model.

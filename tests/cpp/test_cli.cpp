@@ -34,6 +34,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(read_text(path));
   for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] == '#') continue;  // units, provenance, an interruption
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
@@ -89,9 +90,19 @@ TEST(Cli, CsvMatchesTheInProcessRk4Run) {
 TEST(Cli, ShippedNameAndOutputFolder) {
   const std::string dir = temp_path("cli_folder");
   ASSERT_EQ(run("scenario1 --t-end 0.5 --geometric-stiffening off --out " + dir), 0);
-  const auto rows = read_csv(dir + "/scenario1_hard_flexible_uncontrolled_linear.csv");  // named as postcapture run names it
+  const std::string csv = dir + "/scenario1_hard_flexible_uncontrolled_linear.csv";  // named as postcapture run names it
+  const auto rows = read_csv(csv);
   ASSERT_GT(rows.size(), 2u);
   EXPECT_EQ(rows[0][0], "t");
+  // Units and provenance follow the column names, as comment lines.
+  std::istringstream text(read_text(csv));
+  std::string names, units, provenance;
+  std::getline(text, names), std::getline(text, units), std::getline(text, provenance);
+  EXPECT_EQ(units.rfind("# units: s,rad,rad,rad,rad,", 0), 0u) << units;
+  EXPECT_EQ(std::count(units.begin(), units.end(), ','), std::count(names.begin(), names.end(), ','));
+  for (const char* part : {"# postcapture " POSTCAPTURE_VERSION, "scenario scenario1 (scenario1.toml)", "beams linear",
+                           "integrator cvode-adams rtol 1e-08", "written 20"})
+    EXPECT_NE(provenance.find(part), std::string::npos) << part << " in " << provenance;
 }
 
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {

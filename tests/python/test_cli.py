@@ -45,6 +45,11 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
     col = {name: table[:, k] for k, name in enumerate(header)}
     assert col["t"][0] == 0.0 and col["t"][-1] == pytest.approx(3.0)
 
+    # The CSV's units and provenance, as comment lines after the column names.
+    lines = (run_dir / f"{stem}.csv").read_text().split("\n", 3)
+    assert lines[1] == "# units: " + ",".join(meta["units"][c] for c in header)
+    assert lines[2].startswith("# postcapture ") and "scenario scenario1 (scenario1.toml)" in lines[2]
+    assert str(run_dir) not in lines[2]
     text = (run_dir / f"{stem}.json").read_text()
     s = json.loads(text)
     # Provenance, and no path of this machine.

@@ -66,6 +66,9 @@ struct RunResult {
   bool complete = true;                     // false: interrupted, the histories end at the last output reached
   long rows = 0;                            // output rows of the whole run (all chunks of a streamed one)
   std::vector<std::string> warnings;        // where the run left the model's validity envelope
+  // Where the run came from: version, scenario (file name, overrides), variant,
+  // beams, integrator and tolerances, UTC date; a comment line of the CSV.
+  std::string provenance;
 };
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
@@ -99,7 +102,9 @@ RunResult run_scenario_to_csv(const Scenario& scenario, const RunOptions& option
 // table. An interrupted run's file holds the rows reached.
 RunResult run_scenario_to_npy(const Scenario& scenario, const RunOptions& options, const std::string& path);
 
-// CSV of a run: one row per output time, SI units, angles in rad. Columns:
+// CSV of a run: the column names, then two comment lines -- "# units: s,rad,..."
+// (one per column) and "# " + the run's provenance --, then one row per output
+// time (SI units, angles in rad; numbers read back to the same doubles). Columns:
 //   t                                   s, from capture
 //   pitch, roll, yaw                    base attitude relative to the orbital frame
 //   theta_<body>, rate_<body>           each revolute joint: angle, rate
