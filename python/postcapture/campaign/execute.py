@@ -166,7 +166,8 @@ def run_campaign(campaign, out, workers: int | None = None, scheduler=None, resu
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     journal = _Journal(campaign, out, resume)
-    todo = [i for i in range(campaign.cases) if i not in journal.done()]
+    done = journal.done()
+    todo = [i for i in range(campaign.cases) if i not in done]
     if limit is not None:
         todo = todo[:max(0, int(limit))]
     workers = (os.cpu_count() or 1) if workers is None else max(1, int(workers))
@@ -177,7 +178,8 @@ def run_campaign(campaign, out, workers: int | None = None, scheduler=None, resu
         source = _serial(campaign, batches)
     else:
         source = _pool(campaign, batches, workers)
-    bar = tqdm(total=campaign.cases, initial=len(journal.rows), unit="case", desc=Path(campaign.label).stem, disable=not progress, file=sys.stderr, smoothing=0.05)
+    bar = tqdm(total=campaign.cases, initial=len(journal.rows), unit="case", desc=Path(campaign.label).stem,
+               disable=not progress, file=sys.stderr, smoothing=0.05)
     interrupted = None
     try:
         for rows in source:
