@@ -1,6 +1,7 @@
-"""Command line: ``postcapture run`` (one scenario) and ``postcapture reproduce``
-(the paper's study with a report). Argument parsing only; the work is done by
-``pipeline``, ``plots`` and ``report``."""
+"""Command line: ``postcapture run`` (one scenario), ``reproduce`` (the paper's
+study with a report), ``campaign`` (sweeps and Monte Carlo), ``scenarios`` and
+``show`` (the shipped files) and ``sim`` (the C++ executable). Argument parsing
+only; the work is done by ``pipeline``, ``plots``, ``report`` and ``campaign``."""
 
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ def _positive(text: str) -> float:
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not value > 0.0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a positive time in seconds")
+        raise argparse.ArgumentTypeError(f"{text!r} must be a positive, finite number")
     return value
 
 
