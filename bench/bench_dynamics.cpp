@@ -4,17 +4,13 @@
 // of the same chain, and of forward dynamics with geometric stiffening against the
 // linear beams, measured in the same run in CPU time. Built and run by
 // bench_dynamics.py.
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
-#include <functional>
-#include <vector>
 
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
-#include <pinocchio/multibody.hpp>
 
+#include "bench_support.hpp"
 #include "postcapture/dynamics.hpp"
 #include "postcapture/integrate.hpp"
 
@@ -61,58 +57,6 @@ Model arm(bool flexible, bool stiffening = true) {
   return m;
 }
 
-pinocchio::Model pinocchio_arm(const Model& rigid) {
-  pinocchio::Model pm;
-  pm.gravity.setZero();
-  std::vector<pinocchio::JointIndex> joint(rigid.bodies.size());
-  for (size_t i = 0; i < rigid.bodies.size(); ++i) {
-    const Body& b = rigid.bodies[i];
-    const pinocchio::Inertia inertia(b.rigid.mass, b.rigid.com, b.rigid.inertia);
-    const pinocchio::SE3 placement(b.mount.rotation, b.mount.offset);
-    if (b.joint == JointType::Free) {
-      joint[i] = pm.addJoint(0, pinocchio::JointModelFreeFlyer(), pinocchio::SE3::Identity(), b.name);
-      pm.appendBodyToJoint(joint[i], inertia, pinocchio::SE3::Identity());
-    } else if (b.joint == JointType::Revolute) {
-      joint[i] = pm.addJoint(joint[b.parent], pinocchio::JointModelRY(), placement, b.name);
-      pm.appendBodyToJoint(joint[i], inertia, pinocchio::SE3::Identity());
-    } else {
-      joint[i] = joint[b.parent];
-      pm.appendBodyToJoint(joint[i], inertia, placement);
-    }
-  }
-  return pm;
-}
-
-double cpu_seconds() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-// Calls per timing window of at least 0.1 s of CPU time.
-int calls_per_window(const std::function<void()>& f) {
-  for (int n = 1;; n *= 4) {
-    const double t0 = cpu_seconds();
-    for (int i = 0; i < n; ++i) f();
-    if (cpu_seconds() - t0 >= 0.1) return n;
-  }
-}
-
-// Best of seven windows (CPU time per call, us) of each function, the windows of
-// the functions interleaved so that a disturbance of the machine hits them alike.
-std::vector<double> microseconds(const std::vector<std::function<void()>>& fs) {
-  std::vector<int> n;
-  for (const auto& f : fs) n.push_back(calls_per_window(f));
-  std::vector<double> best(fs.size(), 1e300);
-  for (int window = 0; window < 7; ++window)
-    for (size_t k = 0; k < fs.size(); ++k) {
-      const double t0 = cpu_seconds();
-      for (int i = 0; i < n[k]; ++i) fs[k]();
-      best[k] = std::min(best[k], 1e6 * (cpu_seconds() - t0) / n[k]);
-    }
-  return best;
-}
-
 }  // namespace
 
 int main() {
@@ -124,14 +68,16 @@ int main() {
   VecX qr = neutral_configuration(rigid), vr = VecX::Constant(rigid.nv, 0.01), fr = VecX::Zero(rigid.nv);
   qr.segment(7, 3) = q.segment(7, 3);
 
-  const pinocchio::Model pm = pinocchio_arm(rigid);
+  const pinocchio::Model pm = bench::to_pinocchio(rigid);
   pinocchio::Data pd(pm);
   // Pinocchio's free-flyer velocity is in body axes; at identity attitude the two agree.
-  const std::vector<double> t = microseconds({
+  const std::vector<double> t = bench::microseconds({
       [&] { pinocchio::crba(pm, pd, qr); }, [&] { pinocchio::aba(pm, pd, qr, vr, fr); },
       [&] { mass_matrix(flex, fd, q); }, [&] { forward_dynamics(flex, fd, q, v, f); },
-      [&] { forward_dynamics(rigid, rd, qr, vr, fr); }, [&] { forward_dynamics(linear, ld, q, v, f); }});
+      [&] { forward_dynamics(rigid, rd, qr, vr, fr); }, [&] { forward_dynamics(linear, ld, q, v, f); },
+      [&] { dense_forward_dynamics(flex, fd, q, v, f); }, [&] { articulated_forward_dynamics(flex, fd, q, v, f); }});
   const double t_crba = t[0], t_aba = t[1], t_m = t[2], t_fd = t[3], t_fd_rigid = t[4], t_fd_linear = t[5];
+  const double t_dense = t[6], t_articulated = t[7];
 
   // Wall time of a 100 s simulation with 0.1 s outputs at a given tolerance, best of five.
   auto simulation_seconds = [&](double rtol, double atol) {
@@ -151,6 +97,8 @@ int main() {
   std::printf("scenario-1 arm: nv = %d (flexible), %d (rigid)\n", flex.nv, rigid.nv);
   std::printf("%-44s %10.3f us\n", "postcapture mass_matrix (flexible)", t_m);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (flexible)", t_fd);
+  std::printf("%-44s %10.3f us\n", "  of which dense (M, c, Cholesky)", t_dense);
+  std::printf("%-44s %10.3f us\n", "  of which articulated-body recursion", t_articulated);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (linear beams)", t_fd_linear);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (rigid chain)", t_fd_rigid);
   std::printf("%-44s %10.3f us\n", "pinocchio crba (rigid chain)", t_crba);

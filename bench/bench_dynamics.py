@@ -1,6 +1,8 @@
-"""Build and run bench_dynamics.cpp against the core library and Pinocchio's headers,
-then time the Python binding's pc.forward_dynamics against the C++ call
-(bench_binding.cpp, loaded into this process), their windows interleaved.
+"""Build and run bench_dynamics.cpp and bench_scaling.cpp against the core library
+and Pinocchio's headers, draw the scaling curves (cost of forward dynamics against
+nv, ours and Pinocchio's aba, log-log) into docs/figures/scaling.png, then time
+the Python binding's pc.forward_dynamics against the C++ call (bench_binding.cpp,
+loaded into this process), their windows interleaved.
 
 Usage: python bench/bench_dynamics.py   (after `make build`; needs the `pin` wheel)
 """
@@ -13,29 +15,76 @@ import sys
 import sysconfig
 
 root = pathlib.Path(__file__).resolve().parent.parent
-prefix = pathlib.Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
+# The pin wheel's headers and library, in this environment or one it sees.
+prefix = next((p / "cmeel.prefix" for p in map(pathlib.Path, [sysconfig.get_paths()["purelib"], *sys.path])
+               if (p / "cmeel.prefix" / "include" / "pinocchio").exists()), pathlib.Path("cmeel.prefix"))
 library = root / "build" / ("cpp" if len(sys.argv) > 1 and sys.argv[1] == "--cpp-build" else "py") / "libpostcapture_core.a"
 if not library.exists():
     sys.exit(f"{library.relative_to(root)} not found: run `make build` first")
 if not (prefix / "include" / "pinocchio").exists():
     sys.exit("Pinocchio headers not found: pip install pin")
-source = root / "bench" / "bench_dynamics.cpp"
-obj = root / "build" / "bench_dynamics.o"
-exe = root / "build" / "bench_dynamics"
-inputs = [source, *(root / "cpp" / "include" / "postcapture").glob("*.hpp")]
-if not obj.exists() or obj.stat().st_mtime < max(p.stat().st_mtime for p in inputs):
-    # Pinocchio's headers need these (its CMake config sets them for its users).
-    print("compiling the benchmark against Pinocchio (a few minutes, once) ...", flush=True)
+
+
+def build(name):
+    """Compiles bench/NAME.cpp against the core and Pinocchio; returns the executable."""
+    source = root / "bench" / f"{name}.cpp"
+    obj = root / "build" / f"{name}.o"
+    exe = root / "build" / name
+    inputs = [source, root / "bench" / "bench_support.hpp", *(root / "cpp" / "include" / "postcapture").glob("*.hpp")]
+    if not obj.exists() or obj.stat().st_mtime < max(p.stat().st_mtime for p in inputs):
+        # Pinocchio's headers need these (its CMake config sets them for its users).
+        print(f"compiling {name} against Pinocchio (a few minutes, once) ...", flush=True)
+        subprocess.run([
+            "g++", "-O3", "-DNDEBUG", "-std=c++17", "-w", "-c", str(source), "-o", str(obj),
+            f"-I{root / 'cpp' / 'include'}", "-I/usr/include/eigen3", f"-I{prefix / 'include'}",
+            "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+        ], check=True)
     subprocess.run([
-        "g++", "-O3", "-DNDEBUG", "-std=c++17", "-w", "-c", str(source), "-o", str(obj),
-        f"-I{root / 'cpp' / 'include'}", "-I/usr/include/eigen3", f"-I{prefix / 'include'}",
-        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+        "g++", str(obj), str(library), f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}",
+        "-lpinocchio_default", "-lsundials_cvode", "-lsundials_nvecserial", "-o", str(exe),
     ], check=True)
-subprocess.run([
-    "g++", str(obj), str(library), f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}",
-    "-lpinocchio_default", "-lsundials_cvode", "-lsundials_nvecserial", "-o", str(exe),
-], check=True)
-subprocess.run([str(exe)], check=True)
+    return exe
+
+
+subprocess.run([str(build("bench_dynamics"))], check=True)
+scaling_csv = root / "build" / "bench_scaling.csv"
+subprocess.run([str(build("bench_scaling")), str(scaling_csv)], check=True)
+
+
+def plot_scaling(csv, png):
+    """Log-log cost of forward dynamics against nv: ours (dense, articulated) and aba."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    rows = np.genfromtxt(csv, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for modes, marker in ((1, "o"), (4, "s")):
+        chain = rows[(rows["system"] == "chain") & (rows["modes"] == modes)]
+        nv = chain["nv"]
+        ax.loglog(nv, chain["dense_us"], marker + "--", color="tab:red", label=f"dense, {modes} mode(s) per link")
+        ax.loglog(nv, chain["articulated_us"], marker + "-", color="tab:blue",
+                  label=f"articulated, {modes} mode(s) per link")
+        if modes == 1:
+            ax.loglog(6 + chain["links"], chain["aba_us"], "^:", color="black", mfc="none",
+                      label="Pinocchio aba, rigid chain")
+    tree = rows[rows["system"] == "tree"]
+    ax.loglog(tree["nv"], tree["articulated_us"], "*", color="tab:blue", ms=12, label="articulated, tree")
+    ax.loglog(tree["nv"], tree["dense_us"], "*", color="tab:red", ms=12, label="dense, tree")
+    ax.set_xlabel("nv (generalized velocities)")
+    ax.set_ylabel("CPU time per forward-dynamics call (us)")
+    ax.set_title("Free base + N flexible links, N = 1 ... 32")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=120)
+    print(f"wrote {png.relative_to(root)}")
+
+
+plot_scaling(scaling_csv, root / "docs" / "figures" / "scaling.png")
 
 # The C++ side as a shared library with its own copy of the core (its symbols kept
 # local, so that they cannot interpose on the extension module's).

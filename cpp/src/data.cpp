@@ -9,6 +9,22 @@ Data::Data(const Model& model) {
   body.resize(model.bodies.size());
   for (FrameState& f : body) f.resize(model.nv);
   scratch.resize(model.nv);
+  mount_modes.resize(model.bodies.size());
+  joint_axis.assign(model.bodies.size(), Vec3::Zero());
+  articulated.resize(model.bodies.size());
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    const int n = 6 + b.n_modes, nw = b.nv_joint + b.n_modes;
+    mount_modes[i].setZero(6, b.parent < 0 ? 0 : model.bodies[b.parent].n_modes);
+    ArticulatedBody& a = articulated[i];
+    a.inertia.setZero(n, n);
+    a.bias.setZero(n);
+    a.inertia_motion.setZero(n, nw);
+    a.factor.setZero(nw, nw);
+    a.projection.setZero(nw, 6);
+    a.joint_force.setZero(nw);
+    a.acceleration.setZero(n);
+  }
   mass_matrix.setZero(model.nv, model.nv);
   cholesky.setZero(model.nv, model.nv);
   bias_force.setZero(model.nv);

@@ -1,243 +1,17 @@
 #include "postcapture/dynamics.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
-#include "elements.hpp"
-#include "gravity.hpp"
+#include "body_dynamics.hpp"
+#include "cholesky.hpp"
 #include "postcapture/kinematics.hpp"
 
 namespace postcapture {
 
 namespace {
 
-using detail::Element;
 using detail::LocalMatrix;
 using detail::LocalVector;
-
-void local_mass(const Element& e, LocalMatrix& m) {
-  if (e.rigidly_attached) {
-    // L^T diag(m, I) L for L = [I, -[r]x; 0, I]: the spatial inertia about the root origin.
-    const Mat3 mr = e.mass * detail::skew(e.arm);
-    m.block<3, 3>(0, 0).diagonal().array() += e.mass;
-    m.block<3, 3>(0, 3) -= mr;
-    m.block<3, 3>(3, 0) += mr;
-    m.block<3, 3>(3, 3) += e.inertia + e.mass * (e.arm.squaredNorm() * Mat3::Identity() - e.arm * e.arm.transpose());
-    return;
-  }
-  const auto lv = e.local.topRows<3>();
-  m.noalias() += e.mass * lv.transpose() * lv;
-  if (e.rotates) {
-    const auto lw = e.local.bottomRows<3>();
-    m.noalias() += lw.transpose() * (e.inertia * lw);
-  }
-}
-
-using detail::ModeVector;
-
-// Mass moments of a deformed beam's Gauss points, with s = (x + u, w_y, w_z) a
-// point's place in the body frame (u the foreshortening, zero for a linear beam),
-// from the beam integrals at the current modal amplitudes: sum m s, sum m s s^T,
-// and the rows of sum m phi s^T per mode. A foreshortened point's velocity has
-// the extra part -e_x g^T eta_dot; its sums are per-point products (the beam
-// integrals of a linear beam have no analogue for them): per bending mode j (y
-// modes, then z modes) sum m g_j (1, x + u, w_y, w_z) and sum m phi_j u, and
-// sum m g g^T.
-using BendingMoments = Eigen::Matrix<double, Eigen::Dynamic, 4, 0, 24, 4>;
-using BendingMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 24, 24>;
-struct BeamMoments {
-  Vec3 first;
-  Mat3 second;
-  ModeVector myy_ey, mzz_ez, myz_ez, mzy_ey;  // sum m phi_y w_y, m phi_z w_z, m phi_y w_z, m phi_z w_y
-  BendingMoments g_moments;
-  ModeVector phi_u_y, phi_u_z;
-  BendingMatrix gg;
-};
-
-BeamMoments beam_moments(const Body& b, const BeamDiscretization& d, const detail::BeamPoints& p, const VecX& q) {
-  const BeamIntegrals& in = d.integrals;
-  const int ny = b.beam.modes_y, nz = b.beam.modes_z;
-  const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
-  BeamMoments s;
-  s.myy_ey = in.myy.lazyProduct(ey);
-  s.mzz_ez = in.mzz.lazyProduct(ez);
-  s.myz_ez = in.myz.lazyProduct(ez);
-  s.mzy_ey = in.myz.transpose().lazyProduct(ey);
-  s.first = Vec3(in.sx, in.ay.dot(ey), in.az.dot(ez));
-  const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
-  const double syy = ey.dot(s.myy_ey), szz = ez.dot(s.mzz_ez), syz = ey.dot(s.myz_ez);
-  s.second << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-  if (!p.foreshortened) return s;
-  const detail::PointValues mu = d.mass.cwiseProduct(p.u);
-  const Vec3 us(mu.dot(d.station), mu.dot(p.wy), mu.dot(p.wz));
-  s.first.x() += mu.sum();
-  s.second.row(0) += us.transpose();
-  s.second.col(0) += us;
-  s.second(0, 0) += mu.dot(p.u);
-  Eigen::Matrix<double, Eigen::Dynamic, 4, 0, detail::kMaxPoints, 4> w(d.station.size(), 4);
-  w << d.mass, d.mass.cwiseProduct(d.station) + mu, d.mass.cwiseProduct(p.wy), d.mass.cwiseProduct(p.wz);
-  s.g_moments = p.g.transpose().lazyProduct(w);
-  s.phi_u_y = d.shape_y.transpose().lazyProduct(mu);
-  s.phi_u_z = d.shape_z.transpose().lazyProduct(mu);
-  const detail::PointModes mg = d.mass.asDiagonal() * p.g;
-  s.gg = p.g.transpose().lazyProduct(mg);
-  return s;
-}
-
-// Sum of m L^T L over a beam's Gauss points (point masses and twisting slices),
-// from the beam moments: u = (root velocity, root angular velocity, modal rates).
-void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& s, bool foreshortened,
-                     const FrameState& root, LocalMatrix& m) {
-  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
-  const Mat3& rot = root.rotation;
-  const Vec3 ax = rot.col(0);
-  m.block<3, 3>(0, 0) += in.mass * Mat3::Identity();
-  const Mat3 vw = -detail::skew(rot * s.first);
-  m.block<3, 3>(0, 3) += vw;
-  m.block<3, 3>(3, 0) += vw.transpose();
-  m.block<3, 3>(3, 3) += rot * (s.second.trace() * Mat3::Identity() - s.second) * rot.transpose();
-  // Twisting slices (with torsion modes); without, their inertia is a rigid element.
-  if (nt > 0) m.block<3, 3>(3, 3) += in.polar * ax * ax.transpose();
-  // A bending mode's columns: sum m S_j and sum m s x S_j, S_j = d(s_dot)/d(eta_dot_j).
-  auto mode_column = [&](int j, Vec3 lin, Vec3 ang) {  // j: bending mode, y modes then z modes
-    if (foreshortened) {
-      const auto gm = s.g_moments.row(j);
-      lin.x() -= gm[0];
-      ang += Vec3(0.0, -gm[3], gm[2]);
-    }
-    m.block<3, 1>(0, 6 + j) += rot * lin;
-    m.block<3, 1>(3, 6 + j) += rot * ang;
-  };
-  for (int j = 0; j < ny; ++j)
-    mode_column(j, Vec3(0.0, in.ay[j], 0.0),
-                Vec3(-s.myz_ez[j], 0.0, in.by[j] + (foreshortened ? s.phi_u_y[j] : 0.0)));
-  for (int j = 0; j < nz; ++j)
-    mode_column(ny + j, Vec3(0.0, 0.0, in.az[j]),
-                Vec3(s.mzy_ey[j], -in.bz[j] - (foreshortened ? s.phi_u_z[j] : 0.0), 0.0));
-  for (int j = 0; j < nt; ++j) m.block<3, 1>(3, 6 + ny + nz + j) += ax * in.ct[j];
-  m.bottomLeftCorner(ny + nz + nt, 6) = m.topRightCorner(6, ny + nz + nt).transpose();
-  m.block(6, 6, ny, ny) += in.myy;
-  m.block(6 + ny, 6 + ny, nz, nz) += in.mzz;
-  m.block(6 + ny + nz, 6 + ny + nz, nt, nt) += in.ctt;
-  if (foreshortened) m.block(6, 6, ny + nz, ny + nz) += s.gg;
-}
-
-// The inertia forces of a beam's point masses, -sum m L^T (a + 2 W x v), from the
-// beam moments. In the body frame a point at s moving at s_dot has
-// a + 2 W x v = A + B s + C s_dot + s_ddot_bias, with the root's bias acceleration
-// a0 and angular (a_w), velocity v0 and angular velocity w, and the orbital rate
-// W: A = a0 + 2 W x v0, B = [a_w]x + [w]x [w]x + 2 [W]x [w]x, C = 2 [w + W]x; the
-// relative bias s_ddot_bias = (u_bias, 0, 0) is the foreshortening's.
-void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMoments& s,
-                        const detail::BeamPoints& p, const FrameState& root, const Vec3& big_omega,
-                        const VecX& v, LocalVector& c) {
-  const BeamIntegrals& in = d.integrals;
-  const int ny = b.beam.modes_y, nz = b.beam.modes_z;
-  const auto edy = v.segment(b.idx_modes_v, ny), edz = v.segment(b.idx_modes_v + ny, nz);
-  const Mat3& rot = root.rotation;
-  const Vec3 w = rot.transpose() * root.omega, big_w = rot.transpose() * big_omega;
-  const Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity));
-  const Mat3 wx = detail::skew(w);
-  const Mat3 bm = detail::skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * detail::skew(big_w)) * wx;
-  const Mat3 cm = 2.0 * detail::skew(w + big_w);
-  // Rate moments: sum m s_dot, sum m s_dot s^T and, per mode, sum m phi s_dot.
-  const ModeVector myy_edy = in.myy.lazyProduct(edy), mzz_edz = in.mzz.lazyProduct(edz);
-  const ModeVector myz_edz = in.myz.lazyProduct(edz), mzy_edy = in.myz.transpose().lazyProduct(edy);
-  Vec3 first_rate(0.0, in.ay.dot(edy), in.az.dot(edz));
-  Mat3 rate_second;
-  rate_second << 0.0, 0.0, 0.0, in.by.dot(edy), edy.dot(s.myy_ey), edy.dot(s.myz_ez), in.bz.dot(edz),
-      edz.dot(s.mzy_ey), edz.dot(s.mzz_ez);
-  // The foreshortening's share: u_dot in s_dot, u in s, the relative bias.
-  Vec3 relative_force = Vec3::Zero(), relative_moment = Vec3::Zero();
-  ModeVector phi_ud_y, phi_ud_z;
-  BendingMoments g_rates;
-  if (p.foreshortened) {
-    const detail::PointValues mud = d.mass.cwiseProduct(p.u_rate), mub = d.mass.cwiseProduct(p.u_bias);
-    const detail::PointValues mu = d.mass.cwiseProduct(p.u);
-    first_rate.x() = mud.sum();
-    rate_second.row(0) = Vec3(mud.dot(d.station + p.u), mud.dot(p.wy), mud.dot(p.wz)).transpose();
-    rate_second(1, 0) += mu.dot(p.wy_rate);
-    rate_second(2, 0) += mu.dot(p.wz_rate);
-    relative_force.x() = mub.sum();
-    relative_moment = Vec3(0.0, mub.dot(p.wz), -mub.dot(p.wy));
-    Eigen::Matrix<double, Eigen::Dynamic, 4, 0, detail::kMaxPoints, 4> wr(d.station.size(), 4);
-    wr << mud, d.mass.cwiseProduct(p.wy_rate), d.mass.cwiseProduct(p.wz_rate), mub;
-    g_rates = p.g.transpose().lazyProduct(wr);
-    phi_ud_y = d.shape_y.transpose().lazyProduct(mud);
-    phi_ud_z = d.shape_z.transpose().lazyProduct(mud);
-  }
-  // Sum over the points of m (A + B s + C s_dot + s_ddot_bias), of s x m (...) (the
-  // vector of the skew part of sum m (...) s^T), and of each mode's share.
-  const Vec3 force = in.mass * a + bm * s.first + cm * first_rate + relative_force;
-  const Mat3 n = bm * s.second + cm * rate_second;
-  const Vec3 moment =
-      s.first.cross(a) + Vec3(n(2, 1) - n(1, 2), n(0, 2) - n(2, 0), n(1, 0) - n(0, 1)) + relative_moment;
-  c.head<3>() -= rot * force;
-  c.segment<3>(3) -= rot * moment;
-  const bool f = p.foreshortened;
-  for (int j = 0; j < ny; ++j)
-    c[6 + j] -= in.ay[j] * a.y() + bm.row(1).dot(Vec3(in.by[j] + (f ? s.phi_u_y[j] : 0.0), s.myy_ey[j], s.myz_ez[j])) +
-                cm.row(1).dot(Vec3(f ? phi_ud_y[j] : 0.0, myy_edy[j], myz_edz[j]));
-  for (int j = 0; j < nz; ++j)
-    c[6 + ny + j] -= in.az[j] * a.z() +
-                     bm.row(2).dot(Vec3(in.bz[j] + (f ? s.phi_u_z[j] : 0.0), s.mzy_ey[j], s.mzz_ez[j])) +
-                     cm.row(2).dot(Vec3(f ? phi_ud_z[j] : 0.0, mzy_edy[j], mzz_edz[j]));
-  if (!f) return;
-  // Mode j's share of the axial motion: -sum m g_j (A + B s + C s_dot + bias)_x.
-  for (int j = 0; j < ny + nz; ++j)
-    c[6 + j] += s.g_moments(j, 0) * a.x() + bm.row(0).dot(s.g_moments.row(j).tail<3>()) +
-                cm.row(0).dot(g_rates.row(j).head<3>()) + g_rates(j, 3);
-}
-
-// Kane's method: generalized active minus inertia forces of one element, with the
-// inertial acceleration a_rel + 2 W x v_rel (the centrifugal and gravity parts are
-// the tidal field) and the angular acceleration alpha_rel + W x omega_rel.
-// A beam's Gauss-point forces along the deflection directions and moments about
-// its axis; the modal forces are their products with the shape functions.
-struct PointLoads {
-  detail::PointValues x, y, z, twist;
-};
-
-void local_bias(const Model& model, const FrameState& root, const Element& e, LocalVector& c, PointLoads& loads) {
-  const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
-  Vec3 force = e.mass * detail::tidal_acceleration(model.orbit, e.position);
-  // A Gauss point's translational inertia is in beam_inertial_bias.
-  if (e.beam_point < 0) force -= e.mass * (e.bias.head<3>() + 2.0 * big_omega.cross(e.velocity));
-  Vec3 moment = Vec3::Zero();
-  if (e.rotates) {
-    const Vec3 w_inertial = big_omega + e.omega;
-    const detail::GravityGradient gg = detail::gravity_gradient(model.orbit, e.position, e.inertia);
-    force += gg.force;
-    moment = gg.torque - e.inertia * (e.bias.tail<3>() + big_omega.cross(e.omega)) -
-             w_inertial.cross(e.inertia * w_inertial);
-  }
-  if (e.beam_point < 0 && !e.rigidly_attached) {
-    c += e.local.topRows<3>().transpose().lazyProduct(force) + e.local.bottomRows<3>().transpose().lazyProduct(moment);
-    return;
-  }
-  // L^T (force, moment) of a rigidly attached element or a Gauss point; a Gauss
-  // point's modal part is summed once per beam (add_beam_loads).
-  c.head<3>() += force;
-  c.segment<3>(3) += (e.position - root.position).cross(force) + moment;
-  if (e.beam_point < 0) return;
-  const int k = e.beam_point;
-  const Mat3& rot = root.rotation;
-  loads.x[k] = rot.col(0).dot(force);
-  loads.y[k] = rot.col(1).dot(force);
-  loads.z[k] = rot.col(2).dot(force);
-  loads.twist[k] = rot.col(0).dot(moment);
-}
-
-// Modal forces S_k^T F_k of the point loads; a foreshortened point's axial load
-// works through -g_k^T.
-void add_beam_loads(const Body& b, const BeamDiscretization& d, const detail::BeamPoints& p,
-                    const PointLoads& loads, LocalVector& c) {
-  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
-  c.segment(6, ny) += d.shape_y.transpose().lazyProduct(loads.y);
-  c.segment(6 + ny, nz) += d.shape_z.transpose().lazyProduct(loads.z);
-  c.segment(6 + ny + nz, nt) += d.shape_t.transpose().lazyProduct(loads.twist);
-  if (p.foreshortened) c.segment(6, ny + nz) -= p.g.transpose().lazyProduct(loads.x);
-}
 
 // Maps a body's local sums to v: u = G v with G = [root Jacobian; mode selection].
 // Only the columns in the body's support can be nonzero, and only the lower
@@ -272,90 +46,32 @@ void assemble(const Model& model, int i, const FrameState& root, const LocalMatr
   }
 }
 
-void add_elastic_forces(const Model& model, const VecX& q, const VecX& v, VecX& c) {
-  for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& b = model.bodies[i];
-    if (!b.flexible) continue;
-    const BeamDiscretization& d = model.beams[i];
-    c.segment(b.idx_modes_v, b.n_modes).noalias() -= d.stiffness * q.segment(b.idx_modes_q, b.n_modes);
-    c.segment(b.idx_modes_v, b.n_modes).noalias() -= d.damping * v.segment(b.idx_modes_v, b.n_modes);
-  }
-}
-
-// x = A^-1 b for a symmetric positive definite A by Cholesky (l: the lower
-// factor, with 1/L_jj on its diagonal: multiplications in place of all but n
-// divisions). Plain loops: at the sizes of these models (n ~ 10-40) Eigen's
-// blocked LLT and triangular solvers spend more in dispatch than in arithmetic,
-// and the rows of one column here are independent (the up-looking and
-// right-looking orders measured slower).
+// x = A^-1 b for a symmetric positive definite A (l: scratch for its factor).
 void solve_spd(const MatX& a, MatX& l, const VecX& b, VecX& x) {
-  const Eigen::Index n = a.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double d = a(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
-    if (!(d > 0.0)) throw std::runtime_error("forward_dynamics: mass matrix is not positive definite");
-    const double inv = 1.0 / std::sqrt(d);
-    l(j, j) = inv;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double s = a(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) s -= l(i, k) * l(j, k);
-      l(i, j) = s * inv;
-    }
-  }
+  if (!detail::factor_spd(a, l)) throw std::runtime_error("forward_dynamics: mass matrix is not positive definite");
   x = b;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index k = 0; k < i; ++k) x[i] -= l(i, k) * x[k];
-    x[i] *= l(i, i);
-  }
-  for (Eigen::Index i = n; i-- > 0;) {
-    for (Eigen::Index k = i + 1; k < n; ++k) x[i] -= l(k, i) * x[k];
-    x[i] *= l(i, i);
-  }
+  detail::forward_substitute(l, x);
+  detail::backward_substitute(l, x);
 }
 
-void require_finalized(const Model& model) {
-  if (!model.finalized) throw std::logic_error("model not finalized: call finalize(model) first");
-}
-
-// One pass over the elements filling M and/or c (either may be null).
+// One pass over the bodies filling M and/or c (either may be null).
 void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX* m, VecX* c) {
-  require_finalized(model);
+  detail::require_finalized(model);
   forward_kinematics(model, data, q, v);
   if (m) m->setZero();
   if (c) c->setZero();
-  LocalMatrix ml;
-  LocalVector cl;
-  PointLoads loads;
-  detail::BeamPoints points;
+  detail::LocalMatrix ml;
+  detail::LocalVector cl;
+  detail::BodyScratch scratch;
   for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& b = model.bodies[i];
-    if (model.welded[i]) continue;  // in an ancestor's composite
-    const int n = 6 + b.n_modes;
-    ml.setZero(n, n);
-    cl.setZero(n);
-    const BeamDiscretization& d = model.beams[i];
-    if (b.flexible) {
-      detail::beam_points(b, d, q, v, false, points);
-      const BeamMoments moments = beam_moments(b, d, points, q);
-      if (m) beam_local_mass(b, d.integrals, moments, points.foreshortened, data.body[i], ml);
-      if (c) beam_inertial_bias(b, d, moments, points, data.body[i], Vec3(0.0, model.orbit.rate, 0.0), v, cl);
-      loads.x.setZero(d.station.size());
-      loads.y.setZero(d.station.size());
-      loads.z.setZero(d.station.size());
-      loads.twist.setZero(d.station.size());
-    }
-    using detail::PointMotion;
-    detail::body_elements<PointMotion::Placement>(model, data, static_cast<int>(i), q, v, points, [&](const Element& e) {
-      if (m && e.beam_point < 0) local_mass(e, ml);
-      if (c) local_bias(model, data.body[i], e, cl, loads);
-    });
-    if (c && b.flexible) add_beam_loads(b, d, points, loads, cl);
-    assemble(model, static_cast<int>(i), data.body[i], ml, cl, data.scratch.jacobian, m, c);
+    if (model.welded[i]) continue;
+    const int b = static_cast<int>(i);
+    detail::body_dynamics(model, data, b, q, v, m ? &ml : nullptr, c ? &cl : nullptr, scratch);
+    assemble(model, b, data.body[i], ml, cl, data.scratch.jacobian, m, c);
   }
   if (m)
     for (Eigen::Index col = 1; col < m->cols(); ++col)
       for (Eigen::Index row = 0; row < col; ++row) (*m)(row, col) = (*m)(col, row);
-  if (c) add_elastic_forces(model, q, v, *c);
 }
 
 }  // namespace
@@ -374,13 +90,23 @@ void mass_matrix_and_bias(const Model& model, Data& data, const VecX& q, const V
   evaluate(model, data, q, v, &data.mass_matrix, &data.bias_force);
 }
 
-const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& f) {
+const VecX& dense_forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& f) {
+  detail::check_force(model, f);
   mass_matrix_and_bias(model, data, q, v);
   data.generalized_force = data.bias_force;
-  if (f.size() == model.nv) data.generalized_force += f;
-  else if (f.size() != 0) throw std::invalid_argument("f has size " + std::to_string(f.size()) + ", expected nv = " + std::to_string(model.nv));
+  if (f.size() != 0) data.generalized_force += f;
   solve_spd(data.mass_matrix, data.cholesky, data.generalized_force, data.acceleration);
   return data.acceleration;
+}
+
+// Above this nv the recursion is the faster (bench/bench_scaling.cpp: chains of 1
+// to 32 flexible links with 1 and 4 modes, and a branching tree; below it the
+// recursion's fixed cost per body outweighs the dense solve's growth).
+constexpr int kArticulatedAboveNv = 20;
+
+const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& f) {
+  if (model.nv > kArticulatedAboveNv) return articulated_forward_dynamics(model, data, q, v, f);
+  return dense_forward_dynamics(model, data, q, v, f);
 }
 
 }  // namespace postcapture

@@ -67,30 +67,29 @@ void shift_jacobian(const Mat6X& j, const Vec3& r, Mat6X& out) {
 }
 }  // namespace
 
-void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out) {
+void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out,
+                    bool jacobian) {
   const Vec3 r = parent.rotation * p_rel;
   const Vec3 zero = Vec3::Zero();
   relative_motion(parent, r, zero, zero, zero, zero, out);
   out.rotation = parent.rotation * r_rel;
-  shift_jacobian(parent.jacobian, r, out.jacobian);
+  if (jacobian) shift_jacobian(parent.jacobian, r, out.jacobian);
 }
 
 void compose_station(const Model& model, int body, const FrameState& root, const StationKinematics& s,
-                     FrameState& out) {
+                     FrameState& out, bool jacobian) {
   const Mat3& rot = root.rotation;
   const Vec3 r = rot * s.position;
   relative_motion(root, r, rot * s.velocity, rot * s.accel_bias, rot * s.omega, rot * s.alpha_bias, out);
   out.rotation = rot * s.rotation;
+  if (!jacobian) return;
   shift_jacobian(root.jacobian, r, out.jacobian);
   const Body& b = model.bodies[body];
   out.jacobian.block(0, b.idx_modes_v, 3, b.n_modes) += rot * s.sv;
   out.jacobian.block(3, b.idx_modes_v, 3, b.n_modes) += rot * s.sw;
 }
 
-}  // namespace detail
-
-void forward_kinematics(const Model& model, Data& data, const VecX& q, const VecX& v) {
-  using namespace detail;
+void body_kinematics(const Model& model, Data& data, const VecX& q, const VecX& v, bool jacobians) {
   if (!model.finalized) throw std::logic_error("forward_kinematics: model not finalized");
   StationKinematics st;
   FrameState& joint = data.scratch;
@@ -98,7 +97,7 @@ void forward_kinematics(const Model& model, Data& data, const VecX& q, const Vec
     const Body& b = model.bodies[i];
     FrameState& out = data.body[i];
     if (b.parent < 0) {
-      out.jacobian.setZero();
+      if (jacobians) out.jacobian.setZero();
       out.bias.setZero();
       out.position.setZero();
       out.rotation.setIdentity();
@@ -109,8 +108,10 @@ void forward_kinematics(const Model& model, Data& data, const VecX& q, const Vec
         out.rotation = base_quaternion(q).toRotationMatrix();
         out.velocity = v.segment<3>(0);
         out.omega = out.rotation * v.segment<3>(3);
-        out.jacobian.block<3, 3>(0, 0).setIdentity();
-        out.jacobian.block<3, 3>(3, 3) = out.rotation;
+        if (jacobians) {
+          out.jacobian.block<3, 3>(0, 0).setIdentity();
+          out.jacobian.block<3, 3>(3, 3) = out.rotation;
+        }
       }
       continue;
     }
@@ -118,20 +119,33 @@ void forward_kinematics(const Model& model, Data& data, const VecX& q, const Vec
     const FrameState& parent = data.body[b.parent];
     if (model.bodies[b.parent].flexible) {
       station_kinematics(model, b.parent, model.mount_modes[i], q, v, st);
-      compose_station(model, b.parent, parent, st, joint);
-      compose_offset(joint, b.mount.offset, b.mount.rotation, out);
+      compose_station(model, b.parent, parent, st, joint, jacobians);
+      compose_offset(joint, b.mount.offset, b.mount.rotation, out, jacobians);
+      // The parent's modal rates move this body's root: their columns of its Jacobian.
+      const Vec3 r = out.position - joint.position;
+      Mat6X& map = data.mount_modes[i];
+      map.bottomRows<3>() = parent.rotation * st.sw;
+      map.topRows<3>() = parent.rotation * st.sv;
+      for (int c = 0; c < map.cols(); ++c) map.col(c).head<3>() -= r.cross(map.col(c).tail<3>());
     } else {
-      compose_offset(parent, b.mount.offset, b.mount.rotation, out);
+      compose_offset(parent, b.mount.offset, b.mount.rotation, out, jacobians);
     }
     if (b.joint == JointType::Revolute) {
       const Vec3 axis = out.rotation * b.axis;
       const double rate = v[b.idx_v];
       out.bias.template tail<3>() += out.omega.cross(axis * rate);
       out.omega += axis * rate;
-      out.jacobian.block<3, 1>(3, b.idx_v) += axis;
+      data.joint_axis[i] = axis;
+      if (jacobians) out.jacobian.block<3, 1>(3, b.idx_v) += axis;
       out.rotation = out.rotation * Eigen::AngleAxisd(q[b.idx_q], b.axis).toRotationMatrix();
     }
   }
+}
+
+}  // namespace detail
+
+void forward_kinematics(const Model& model, Data& data, const VecX& q, const VecX& v) {
+  detail::body_kinematics(model, data, q, v, true);
 }
 
 void frame_kinematics(const Model& model, const Data& data, const FrameRef& frame, const VecX& q,

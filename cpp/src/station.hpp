@@ -46,11 +46,17 @@ void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel,
   out.bias.template tail<3>() = root.bias.template tail<3>() + root.omega.cross(omega_rel) + alpha_rel;
 }
 
-// out = parent composed with a constant offset (p_rel, R_rel in the parent frame).
-void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out);
+// out = parent composed with a constant offset (p_rel, R_rel in the parent frame);
+// without `jacobian`, out.jacobian is left as it was.
+void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out,
+                    bool jacobian = true);
 
 // out = root frame of `body` composed with a station's relative motion.
 void compose_station(const Model& model, int body, const FrameState& root, const StationKinematics& s,
-                     FrameState& out);
+                     FrameState& out, bool jacobian = true);
+
+// forward_kinematics; without `jacobians` the bodies' Jacobians are not formed
+// (the articulated-body recursion needs only data.mount_modes and data.joint_axis).
+void body_kinematics(const Model& model, Data& data, const VecX& q, const VecX& v, bool jacobians);
 
 }  // namespace postcapture::detail

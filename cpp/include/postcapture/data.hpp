@@ -26,10 +26,29 @@ struct FrameState {
   void resize(int nv) { jacobian.setZero(6, nv); }
 };
 
+// One body's share of the articulated-body recursion (articulated_forward_dynamics),
+// in its local coordinates u = (root velocity, root angular velocity, modal rates)
+// and its own coordinates w (joint rates, then modal rates): u = A u_parent + E w.
+struct ArticulatedBody {
+  MatX inertia;                         // articulated inertia I, (6 + modes)^2
+  VecX bias;                            // articulated bias force p
+  MatX inertia_motion;                  // I E
+  MatX factor;                          // Cholesky factor L of D = E^T I E
+  MatX projection;                      // L^-1 (I E)^T, rows of u's first 6 entries
+  VecX joint_force;                     // L^-1 (f_w - E^T p), then w_dot
+  VecX acceleration;                    // u_dot
+};
+
 struct Data {
   explicit Data(const Model& model);
 
   std::vector<FrameState> body;         // body frame (after the joint) of each body
+  // By forward kinematics, per body: the columns of its root's Jacobian at its
+  // flexible parent's modal rates (6 x the parent's modes), and its revolute
+  // joint's axis (orbital axes).
+  std::vector<Mat6X> mount_modes;
+  std::vector<Vec3> joint_axis;
+  std::vector<ArticulatedBody> articulated;
   FrameState scratch;                   // joint frame on a flexible parent, during kinematics
   MatX mass_matrix;                     // nv x nv
   VecX bias_force;                      // c(q, v)

@@ -18,8 +18,21 @@ const VecX& bias_force(const Model& model, Data& data, const VecX& q, const VecX
 // Both at once (one kinematics pass).
 void mass_matrix_and_bias(const Model& model, Data& data, const VecX& q, const VecX& v);
 
-// v_dot = M^-1 (c + f) into data.acceleration.
+// v_dot = M^-1 (c + f) into data.acceleration (f empty: no applied force), by
+// the faster of the two algorithms below for this model: the dense one up to
+// nv = 20, the recursion above.
 const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v,
                              const VecX& f);
+
+// M and c assembled (data.mass_matrix, data.bias_force), then a Cholesky solve:
+// O(nv^3).
+const VecX& dense_forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                   const VecX& f);
+
+// The articulated-body recursion over the tree, a flexible body's modes taken as
+// coordinates of the body: O(bodies), data.mass_matrix and data.bias_force not
+// formed. The same v_dot as the dense path to round-off.
+const VecX& articulated_forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                         const VecX& f);
 
 }  // namespace postcapture
