@@ -120,6 +120,7 @@ bench: build
 	$(BUILD)/bench_capi
 	$(BUILD)/bench_solver
 	$(PYTHON) bench/bench_sim.py
+	$(PYTHON) bench/bench_exudyn.py
 
 clean:
 	rm -rf build out
