@@ -4,11 +4,29 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <string>
+#include <tuple>
+#include <vector>
+
 #include "postcapture/history.hpp"
 #include "postcapture/integrate.hpp"
+#include "postcapture/pipeline.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;
+
+// (name, unit, meaning) of each output column (bind_scenario.cpp).
+std::vector<std::tuple<std::string, std::string, std::string>> field_tuples(const std::vector<OutputField>& fields);
+
+namespace {
+// A trajectory of md from the binding's arrays, md finalized; ValueError on mismatched shapes.
+Trajectory checked_trajectory(const char* who, Model& md, const VecX& t, const MatX& q, const MatX& v) {
+  finalize(md);
+  if (q.rows() != t.size() || v.rows() != t.size() || q.cols() != md.nq || v.cols() != md.nv)
+    throw std::invalid_argument(std::string(who) + ": expected q (len(t) x nq) and v (len(t) x nv)");
+  return Trajectory{t, q, v};
+}
+}  // namespace
 
 void bind_integrate(py::module_& m) {
   py::enum_<Method>(m, "Method", "Time integrator (method_name gives its command-line name).")
@@ -71,10 +89,7 @@ void bind_integrate(py::module_& m) {
 
   m.def("derive_history",
         [](Model& md, const VecX& t, const MatX& q, const MatX& v) {
-          finalize(md);
-          if (q.rows() != t.size() || v.rows() != t.size() || q.cols() != md.nq || v.cols() != md.nv)
-            throw std::invalid_argument("derive_history: expected q (len(t) x nq) and v (len(t) x nv)");
-          const History h = derive_history(md, Trajectory{t, q, v});
+          const History h = derive_history(md, checked_trajectory("derive_history", md, t, q, v));
           py::dict d;
           d["kinetic"] = h.kinetic;
           d["elastic"] = h.elastic;
@@ -90,4 +105,14 @@ void bind_integrate(py::module_& m) {
         },
         py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"),
         "Energies, momenta, base attitude, tip deflections and root moments along a trajectory.");
+  m.def("history_table",
+        [](Model& md, const VecX& t, const MatX& q, const MatX& v) {
+          const Trajectory tr = checked_trajectory("history_table", md, t, q, v);
+          const History h = derive_history(md, tr);
+          return py::make_tuple(field_tuples(history_fields(md, h)), history_table(tr, h));
+        },
+        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"),
+        "The histories of a trajectory as (fields, table): (name, unit, meaning) of each column and the values, one "
+        "row per output time. The columns of a run's CSV without its joint and torque columns (same names, units "
+        "and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, energies, p_*, h_*).");
 }

@@ -6,6 +6,8 @@
 
 #include <optional>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "postcapture/pipeline.hpp"
 #include "postcapture/scenario.hpp"
@@ -29,6 +31,12 @@ OverridePairs to_pairs(const std::vector<Override>& overrides) {
   return out;
 }
 }  // namespace
+
+std::vector<std::tuple<std::string, std::string, std::string>> field_tuples(const std::vector<OutputField>& fields) {
+  std::vector<std::tuple<std::string, std::string, std::string>> out;
+  for (const OutputField& f : fields) out.emplace_back(f.name, f.unit, f.meaning);
+  return out;
+}
 
 void bind_scenario(py::module_& m) {
   py::enum_<ApproachKind>(m, "ApproachKind", "How the end-effector velocity before contact is given (approach.*.kind).")
@@ -188,6 +196,9 @@ void bind_scenario(py::module_& m) {
       .def_readonly("joint_rates", &RunResult::joint_rates, "Joint rates, rad/s (N x joints).")
       .def_readonly("base_torque", &RunResult::base_torque, "Torque applied to the base, body axes, N m (N x 3).")
       .def_readonly("joint_torque", &RunResult::joint_torque, "Joint torques, N m (N x joints; zero on passive joints).")
+      .def_property_readonly("fields", [](const RunResult& r) { return field_tuples(csv_fields(r)); },
+                             "(name, unit, meaning) of each CSV column, in order: the table the columns, their units "
+                             "and the Python Datasets' names, units and long names come from.")
       .def_property_readonly("columns", &csv_columns, "CSV column names (documented in pipeline.hpp).")
       .def_property_readonly("units", &csv_units, "Unit of each CSV column (s, rad, rad/s, m, N m, J, kg m/s, ...).")
       .def_property_readonly("table", &csv_table, "The CSV values, one row per output time.")

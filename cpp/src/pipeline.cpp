@@ -12,6 +12,7 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "postcapture/control.hpp"
@@ -323,49 +324,53 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const ChunkSink& 
 }
 
 namespace {
-// The CSV's columns with their units, in order.
-std::vector<std::pair<std::string, std::string>> csv_fields(const RunResult& r) {
-  const Model& m = r.system.model;
-  std::vector<std::pair<std::string, std::string>> c = {{"t", "s"}, {"pitch", "rad"}, {"roll", "rad"}, {"yaw", "rad"}};
-  for (int j : r.joints) c.emplace_back("theta_" + m.bodies[j].name, "rad");
-  for (int j : r.joints) c.emplace_back("rate_" + m.bodies[j].name, "rad/s");
-  for (int b : r.history.flexible_bodies)
-    for (auto [p, unit] : {std::pair{"tip_y_", "m"}, {"tip_z_", "m"}, {"tip_twist_", "rad"}})
-      c.emplace_back(p + m.bodies[b].name, unit);
-  for (int b : r.history.flexible_bodies)
-    for (const char* p : {"moment_y_", "moment_z_", "torsion_"}) c.emplace_back(p + m.bodies[b].name, "N m");
-  for (const char* e : {"kinetic", "elastic", "gravitational", "jacobi"}) c.emplace_back(e, "J");
-  for (const char* e : {"p_x", "p_y", "p_z"}) c.emplace_back(e, "kg m/s");
-  for (const char* e : {"h_x", "h_y", "h_z"}) c.emplace_back(e, "kg m^2/s");
-  for (const char* e : {"tau_base_x", "tau_base_y", "tau_base_z"}) c.emplace_back(e, "N m");
-  for (int j : r.joints) c.emplace_back("tau_" + m.bodies[j].name, "N m");
+// The one table of output columns: the histories of a trajectory of model m and,
+// for a run (`run` not null), its joint angles, rates and applied torques. Names
+// with their units and meanings (output_fields) and their values (output_table),
+// in the same order.
+std::vector<OutputField> output_fields(const Model& m, const std::vector<int>& flexible, const RunResult* run) {
+  std::vector<OutputField> c = {{"t", "s", "time from the start (the capture, in a run)"},
+                                {"pitch", "rad", "base pitch about the orbit normal, relative to the orbital frame"},
+                                {"roll", "rad", "base roll relative to the orbital frame"},
+                                {"yaw", "rad", "base yaw relative to the orbital frame"}};
+  const std::vector<int> none;
+  const std::vector<int>& joints = run ? run->joints : none;
+  for (int j : joints) c.push_back({"theta_" + m.bodies[j].name, "rad", "joint angle of " + m.bodies[j].name});
+  for (int j : joints) c.push_back({"rate_" + m.bodies[j].name, "rad/s", "joint rate of " + m.bodies[j].name});
+  for (int b : flexible)
+    for (auto [p, unit, what] : {std::tuple{"tip_y_", "m", "tip deflection along y (root frame) of "},
+                                 {"tip_z_", "m", "tip deflection along z (root frame) of "},
+                                 {"tip_twist_", "rad", "tip twist of "}})
+      c.push_back({p + m.bodies[b].name, unit, what + m.bodies[b].name});
+  for (int b : flexible)
+    for (auto [p, what] : {std::pair{"moment_y_", "root bending moment toward y of "},
+                           {"moment_z_", "root bending moment toward z of "}, {"torsion_", "root torsion of "}})
+      c.push_back({p + m.bodies[b].name, "N m", what + m.bodies[b].name});
+  c.push_back({"kinetic", "J", "kinetic energy relative to the orbital frame"});
+  c.push_back({"elastic", "J", "elastic energy"});
+  c.push_back({"gravitational", "J", "gravitational and centrifugal potential energy"});
+  c.push_back({"jacobi", "J", "Jacobi integral (kinetic + elastic + gravitational)"});
+  for (const char* a : {"x", "y", "z"})
+    c.push_back({std::string("p_") + a, "kg m/s", std::string("linear momentum along orbital ") + a});
+  for (const char* a : {"x", "y", "z"})
+    c.push_back({std::string("h_") + a, "kg m^2/s", std::string("angular momentum about the orbital origin, ") + a});
+  if (!run) return c;
+  for (const char* a : {"x", "y", "z"})
+    c.push_back({std::string("tau_base_") + a, "N m", std::string("torque applied to the base about its body ") + a});
+  for (int j : joints) c.push_back({"tau_" + m.bodies[j].name, "N m", "torque applied at the joint of " + m.bodies[j].name});
   return c;
 }
-}  // namespace
 
-std::vector<std::string> csv_columns(const RunResult& r) {
-  std::vector<std::string> out;
-  for (auto& [name, unit] : csv_fields(r)) out.push_back(name);
-  return out;
-}
-
-std::vector<std::string> csv_units(const RunResult& r) {
-  std::vector<std::string> out;
-  for (auto& [name, unit] : csv_fields(r)) out.push_back(unit);
-  return out;
-}
-
-MatX csv_table(const RunResult& r) {
-  const History& h = r.history;
-  const Eigen::Index n = r.trajectory.t.size();
-  std::vector<MatX> blocks = {r.trajectory.t, h.attitude, r.joint_angles, r.joint_rates};
+MatX output_table(const Trajectory& tr, const History& h, const RunResult* run) {
+  const Eigen::Index n = tr.t.size();
+  std::vector<MatX> blocks = {tr.t, h.attitude};
+  if (run) blocks.insert(blocks.end(), {run->joint_angles, run->joint_rates});
   for (const MatX& d : h.tip_deflection) blocks.push_back(d);
   for (const MatX& d : h.root_moment) blocks.push_back(d);
   for (const VecX* e : {&h.kinetic, &h.elastic, &h.gravitational, &h.jacobi}) blocks.push_back(*e);
   blocks.push_back(h.linear_momentum);
   blocks.push_back(h.angular_momentum);
-  blocks.push_back(r.base_torque);
-  blocks.push_back(r.joint_torque);
+  if (run) blocks.insert(blocks.end(), {run->base_torque, run->joint_torque});
   Eigen::Index cols = 0;
   for (const MatX& b : blocks) cols += b.cols();
   MatX out(n, cols);
@@ -375,6 +380,33 @@ MatX csv_table(const RunResult& r) {
     c += b.cols();
   }
   return out;
+}
+}  // namespace
+
+std::vector<OutputField> csv_fields(const RunResult& r) {
+  return output_fields(r.system.model, r.history.flexible_bodies, &r);
+}
+
+std::vector<std::string> csv_columns(const RunResult& r) {
+  std::vector<std::string> out;
+  for (const OutputField& f : csv_fields(r)) out.push_back(f.name);
+  return out;
+}
+
+std::vector<std::string> csv_units(const RunResult& r) {
+  std::vector<std::string> out;
+  for (const OutputField& f : csv_fields(r)) out.push_back(f.unit);
+  return out;
+}
+
+MatX csv_table(const RunResult& r) { return output_table(r.trajectory, r.history, &r); }
+
+std::vector<OutputField> history_fields(const Model& model, const History& history) {
+  return output_fields(model, history.flexible_bodies, nullptr);
+}
+
+MatX history_table(const Trajectory& trajectory, const History& history) {
+  return output_table(trajectory, history, nullptr);
 }
 
 namespace {

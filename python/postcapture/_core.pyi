@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -1243,6 +1243,11 @@ class RunResult:
         Peaks and crossings of the continuous solution.
         """
     @property
+    def fields(self) -> list[tuple[str, str, str]]:
+        """
+        (name, unit, meaning) of each CSV column, in order: the table the columns, their units and the Python Datasets' names, units and long names come from.
+        """
+    @property
     def flexible_bodies(self) -> list[int]:
         """
         Body indices of the flexible bodies (the order of tip_deflection and root_moment).
@@ -1397,6 +1402,10 @@ def frame_state(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.flo
     """
     Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian
     (rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).
+    """
+def history_table(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> tuple[list[tuple[str, str, str]], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+    """
+    The histories of a trajectory as (fields, table): (name, unit, meaning) of each column and the values, one row per output time. The columns of a run's CSV without its joint and torque columns (same names, units and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, energies, p_*, h_*).
     """
 def integrate_configuration(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """

@@ -87,3 +87,33 @@ TEST(OutputFiles, StreamedCsvReadsBackToTheSameDoubles) {
   EXPECT_EQ(kept.rows(), 41);
   expect_exact(csv.str(), kept, pc::csv_columns(r));
 }
+
+// One table of columns: a run's fields name its CSV columns and units, and a
+// trajectory's history table is the run's table without the joint and torque
+// columns, value for value.
+TEST(OutputFiles, HistoryTableIsTheRunTableWithoutJointsAndTorques) {
+  const pc::RunResult r = pc::run_scenario(pc::load_scenario(scenario_path("scenario2")), short_run());
+  const auto fields = pc::csv_fields(r);
+  const auto columns = pc::csv_columns(r), units = pc::csv_units(r);
+  ASSERT_EQ(fields.size(), columns.size());
+  for (size_t j = 0; j < fields.size(); ++j) {
+    EXPECT_EQ(fields[j].name, columns[j]);
+    EXPECT_EQ(fields[j].unit, units[j]);
+    EXPECT_FALSE(fields[j].meaning.empty()) << columns[j];
+  }
+  const auto history = pc::history_fields(r.system.model, r.history);
+  const pc::MatX table = pc::csv_table(r), part = pc::history_table(r.trajectory, r.history);
+  ASSERT_EQ(static_cast<Eigen::Index>(history.size()), part.cols());
+  size_t j = 0;  // the history columns appear in the run's columns in the same order
+  for (size_t k = 0; k < history.size(); ++k) {
+    while (j < fields.size() && fields[j].name != history[k].name) {
+      const std::string& n = fields[j].name;
+      EXPECT_TRUE(n.rfind("theta_", 0) == 0 || n.rfind("rate_", 0) == 0 || n.rfind("tau_", 0) == 0) << n;
+      ++j;
+    }
+    ASSERT_LT(j, fields.size()) << history[k].name;
+    EXPECT_EQ(history[k].unit, fields[j].unit);
+    for (Eigen::Index i = 0; i < table.rows(); ++i) ASSERT_TRUE(same_bits(part(i, k), table(i, j))) << history[k].name;
+    ++j;
+  }
+}

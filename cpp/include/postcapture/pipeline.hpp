@@ -114,9 +114,20 @@ RunResult run_scenario_to_npy(const Scenario& scenario, const RunOptions& option
 //   p_x, p_y, p_z, h_x, h_y, h_z        linear momentum, angular momentum about the orbital origin
 //   tau_base_x, tau_base_y, tau_base_z  applied base torque, body axes
 //   tau_<body>                          applied joint torque
+// The columns are defined once, with their units and meanings: csv_fields (the
+// Python package's result Datasets take their names, units and long names from it).
+struct OutputField {
+  std::string name, unit, meaning;
+};
+std::vector<OutputField> csv_fields(const RunResult& result);
 std::vector<std::string> csv_columns(const RunResult& result);
 std::vector<std::string> csv_units(const RunResult& result);  // of each column: s, rad, rad/s, m, N m, J, ...
 MatX csv_table(const RunResult& result);
+// The histories of a trajectory of `model` (derive_history) as the same kind of
+// table: a run's columns without its joint-angle, joint-rate and torque columns
+// (t, pitch, roll, yaw, tip_*, moment_*, torsion_*, energies, p_*, h_*).
+std::vector<OutputField> history_fields(const Model& model, const History& history);
+MatX history_table(const Trajectory& trajectory, const History& history);
 void write_csv(const RunResult& result, std::ostream& out);
 void write_csv(const RunResult& result, const std::string& path);
 
