@@ -1,8 +1,9 @@
 """postcapture: dynamics of a spacecraft, its flexible manipulator and a captured payload.
 
 The C++ core (``postcapture._core``) holds the model and the algorithms; this package
-adds convenience constructors, simulation results as numpy arrays, scenarios,
-control helpers and plotting.
+adds convenience constructors, time histories as ``xarray.Dataset`` results
+(``postcapture.results``: what ``simulate`` returns, ``run(...).dataset``),
+scenarios, control helpers and plotting.
 
 Coordinates: ``q = [base position (3), base quaternion (x, y, z, w), joint angles,
 modal amplitudes]`` and ``v = [base velocity (orbital axes), base angular velocity
@@ -48,7 +49,7 @@ from ._core import (  # noqa: F401
 )
 from . import control, impact, results  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
-from .simulation import SimulationResult, simulate  # noqa: F401
+from .simulation import simulate  # noqa: F401
 from ._core import RunResult, Scenario, parse_scenario, run_scenario  # noqa: F401,E402
 from .scenario import load_scenario, shipped_scenarios  # noqa: F401,E402
 from .pipeline import Run, run, summary  # noqa: F401,E402

@@ -182,7 +182,7 @@ def _run(args) -> int:
     r = result.result
     paths = pipeline.save(result, out, stem)
     label = result.label + (f" (every {result.keep_every}th output)" if result.keep_every > 1 else "")
-    figures = plots.run_figures(result.data, out, stem, label)
+    figures = plots.run_figures(result.dataset, out, stem, label)
     if result.streamed is not None:
         print(f"postcapture run: {r.rows} rows streamed to {result.streamed}; no NPZ (it would hold them all); "
               f"figures show every {result.keep_every}th output", file=sys.stderr)

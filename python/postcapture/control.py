@@ -24,16 +24,18 @@ import numpy as np
 
 from . import _core
 from ._core import ControllerConfig, FeedbackLinearization  # noqa: F401
-from .simulation import SimulationResult
+from .simulation import history_dataset
 
 
 @dataclass
 class ControlledResult:
-    """A sampled-data closed-loop run: the time histories at the requested output
-    times, the control tick times, and the generalized force (size nv) held from
-    each tick to the next (row k applies on [ticks[k], ticks[k] + 1 / rate_hz))."""
+    """A sampled-data closed-loop run: ``result``, the time histories at the
+    requested output times as an ``xarray.Dataset`` (as ``simulate`` returns;
+    ``postcapture.results``), the control tick times, and the generalized force
+    (size nv) held from each tick to the next (row k applies on [ticks[k],
+    ticks[k] + 1 / rate_hz))."""
 
-    result: SimulationResult
+    result: object  # xarray.Dataset
     ticks: np.ndarray
     forces: np.ndarray
 
@@ -62,6 +64,8 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     q = np.array(q0, dtype=float)
     v = np.array(v0, dtype=float)
     nv = model.nv
+    sampled = {"control_rate_hz": float(rate_hz), "integrator": {
+        "method": _core.method_name(options.method), "rtol": options.rtol, "atol": options.atol, "step_s": options.step}}
 
     t0, t_end = t_out[0], t_out[-1]
     period = 1.0 / rate_hz
@@ -75,7 +79,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     if n_ticks == 0:
         # Nothing to integrate: the state at the single output time (quaternion normalized).
         _, qs, vs = _core.simulate(model, q, v, t_out, options)
-        return ControlledResult(SimulationResult.from_trajectory(model, t_out, qs, vs), ticks, forces)
+        return ControlledResult(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
 
     for k in range(n_ticks):
         a, b = bounds[k], bounds[k + 1]
@@ -96,4 +100,4 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         q, v = qs[-1].copy(), vs[-1].copy()
         if progress is not None:
             progress((b - t0) / (t_end - t0))
-    return ControlledResult(SimulationResult.from_trajectory(model, t_out, q_out, v_out), ticks, forces)
+    return ControlledResult(history_dataset(model, t_out, q_out, v_out, sampled), ticks, forces)

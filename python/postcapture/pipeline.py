@@ -1,11 +1,12 @@
-"""One capture study as numpy arrays: scenario files, the C++ run, its summary.
+"""One capture study: scenario files, the C++ run, its time histories, its summary.
 
 ``run`` calls the C++ pipeline (pre-impact states -> impact -> combined system ->
-post-capture simulation) and returns a :class:`Run` whose ``data`` maps every
-CSV column (documented in ``cpp/include/postcapture/pipeline.hpp``) to its
-time history. ``summary`` condenses a run into the engineering numbers; ``save``
-writes CSV (by the C++ writer, so it equals ``postcapture-sim``'s), NPZ and
-JSON.
+post-capture simulation) and returns a :class:`Run` whose ``dataset`` is an
+``xarray.Dataset`` (``postcapture.results``) of every CSV column (documented in
+``cpp/include/postcapture/pipeline.hpp``) over the dimension ``time``, with
+units, long names and the run's provenance. ``summary`` condenses a run into the
+engineering numbers; ``save`` writes CSV (by the C++ writer, so it equals
+``postcapture-sim``'s), NPZ and JSON.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import json
 import sys
 import threading
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,29 +35,36 @@ FIGURE_ROWS = 100_000
 
 @dataclass
 class Run:
-    """A finished capture run: ``data`` maps each CSV column to an array (SI, rad);
-    ``result`` is the C++ ``RunResult`` (model, trajectory, impact result). A
-    streamed run's CSV is ``streamed`` and ``data`` holds every ``keep_every``-th
-    row of it (and the last)."""
+    """A finished capture run: ``dataset``, its time histories as an
+    ``xarray.Dataset`` (``postcapture.results``: dimension ``time``, one variable
+    per CSV column with ``units`` and ``long_name``, the provenance and ``label``
+    in its attributes); ``result``, the C++ ``RunResult`` (model, trajectory,
+    impact result, extremes). A streamed run's CSV is ``streamed`` and
+    ``dataset`` holds every ``keep_every``-th row of it (and the last)."""
 
     scenario: object
     result: object
-    data: dict = field(repr=False)
+    dataset: object = field(repr=False)  # xarray.Dataset
     elapsed: float = 0.0
     streamed: Path | None = None
     keep_every: int = 1
     options: dict = field(default_factory=dict)  # the run options given (None: the file's)
 
     @property
-    def units(self) -> dict:
-        """Unit of each ``data`` column (s, rad, rad/s, m, N m, J, ...)."""
-        return dict(zip(self.result.columns, self.result.units))
+    def data(self) -> dict:
+        """Deprecated: ``results.columns(run.dataset)``, the histories as numpy
+        arrays by CSV column (``t`` for the times). Use ``dataset``."""
+        warnings.warn("Run.data is deprecated: use Run.dataset (an xarray.Dataset); "
+                      "postcapture.results.columns(run.dataset) gives this dict", DeprecationWarning, stacklevel=2)
+        return results.columns(self.dataset)
 
     @property
-    def dataset(self):
-        """The histories as an ``xarray.Dataset`` (``postcapture.results``) with
-        units, and the provenance and run label in its attributes."""
-        return results.dataset(self.data, self.units, {"label": self.label, **provenance_of(self)})
+    def units(self) -> dict:
+        """Deprecated: ``results.units(run.dataset)``, the unit of each CSV column
+        (s, rad, rad/s, m, N m, J, ...). Use ``dataset[name].attrs["units"]``."""
+        warnings.warn("Run.units is deprecated: use Run.dataset[name].attrs['units'] "
+                      "(postcapture.results.units(run.dataset) gives this dict)", DeprecationWarning, stacklevel=2)
+        return results.units(self.dataset)
 
     @property
     def model(self):
@@ -91,7 +100,7 @@ class Interrupted(KeyboardInterrupt):
     """Ctrl-C stopped a run: ``run`` holds what it reached (``run.result.complete`` is False)."""
 
     def __init__(self, run_: "Run"):
-        super().__init__(f"{run_.label}: interrupted at t = {run_.data['t'][-1]:g} s")
+        super().__init__(f"{run_.label}: interrupted at t = {run_.dataset[results.TIME].values[-1]:g} s")
         self.run = run_
 
 
@@ -155,9 +164,9 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
 
     def finish(outcome):
         result, table = outcome
-        data = {name: np.asarray(table)[:, k].copy() for k, name in enumerate(result.columns)}
-        out = Run(scenario, result, data, time.monotonic() - start,
+        out = Run(scenario, result, None, time.monotonic() - start,
                   Path(stream_to) if stream_to is not None else None, keep_every, options)
+        out.dataset = results.from_run_result(result, {"label": out.label, **provenance_of(out)}, table)
         if not result.complete:
             raise Interrupted(out)
         return out
@@ -193,12 +202,12 @@ def singular_crossings(run_: Run) -> dict:
 
 def flexible_bodies(run_: Run) -> list[str]:
     """Names of the flexible bodies, in model order (the CSV's tip_/moment_ columns)."""
-    return [c[len("tip_z_"):] for c in run_.data if c.startswith("tip_z_")]
+    return [c[len("tip_z_"):] for c in run_.dataset.data_vars if c.startswith("tip_z_")]
 
 
 def joint_names(run_: Run) -> list[str]:
     """Names of the revolute joints' bodies, in model order (the CSV's theta_ columns)."""
-    return [c[len("theta_"):] for c in run_.data if c.startswith("theta_")]
+    return [c[len("theta_"):] for c in run_.dataset.data_vars if c.startswith("theta_")]
 
 
 def control_work(run_: Run) -> float:
@@ -244,11 +253,12 @@ def summary(run_: Run) -> dict:
 
 
 def _summary(run_: Run) -> dict:
-    d = run_.data
+    d = run_.dataset
     r = run_.result
     ir = r.impact_result
     v0 = np.asarray(r.v)[0]
-    attitude = {a: np.degrees(d[a]) for a in ("pitch", "roll", "yaw")}
+    attitude = {a: np.degrees(d[a].values) for a in ("pitch", "roll", "yaw")}
+    jacobi = d["jacobi"].values
     work = control_work(run_)
     e = r.extremes
     names = [b.name for b in run_.model.bodies]
@@ -262,7 +272,7 @@ def _summary(run_: Run) -> dict:
         "beams": run_.beams,
         "complete": bool(r.complete),
         "warnings": list(r.warnings),
-        "t_end_s": float(d["t"][-1]),
+        "t_end_s": float(d[results.TIME].values[-1]),
         "samples": int(r.rows),
         "elapsed_s": round(run_.elapsed, 3),
         "impact_result": {
@@ -283,10 +293,10 @@ def _summary(run_: Run) -> dict:
         "peak_torque_Nm": {**{f"base_{a}": float(x) for a, x in zip("xyz", e.peak_base_torque)},
                            **{names[j]: float(x) for j, x in zip(e.joints, e.peak_joint_torque)}},
         "energy_J": {
-            "initial": float(d["jacobi"][0]),
-            "final": float(d["jacobi"][-1]),
+            "initial": float(jacobi[0]),
+            "final": float(jacobi[-1]),
             "control_work": work,
-            "dissipated": float(d["jacobi"][0] - d["jacobi"][-1] + work),
+            "dissipated": float(jacobi[0] - jacobi[-1] + work),
         },
         "singular_crossings": singular_crossings(run_),
     }
@@ -326,9 +336,9 @@ def save(run_: Run, out_dir, stem: str) -> dict:
     run_.result.write_csv(str(paths["csv"]))  # the C++ writer renames when complete
     def npz(path):
         # "meta": a JSON string (units of every column, provenance), readable without pickle.
-        meta = json.dumps({"units": run_.units, "provenance": provenance_of(run_)})
+        meta = json.dumps({"units": results.units(run_.dataset), "provenance": provenance_of(run_)})
         with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
-            np.savez_compressed(f, meta=np.array(meta), **run_.data)
+            np.savez_compressed(f, meta=np.array(meta), **results.columns(run_.dataset))
 
     write_atomically(paths["npz"], npz)
     write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))

@@ -1,8 +1,10 @@
 """Figures of capture runs (matplotlib, Agg backend: files only, no display).
 
-Every function takes time histories as dicts mapping CSV column names to arrays
-(``Run.data``), so it can be used on loaded NPZ files as well as on fresh runs.
-The paper's style: solid line hard impact, dashed line soft impact.
+Every function takes time histories as an ``xarray.Dataset``
+(``postcapture.results``: ``Run.dataset``, what ``simulate`` returns), its
+variables named as the CSV columns; a mapping of CSV columns (a run's NPZ file
+read by ``numpy.load``) is taken as the Dataset ``results.as_dataset`` makes of
+it. The paper's style: solid line hard impact, dashed line soft impact.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from . import results  # noqa: E402
 from .files import write_atomically  # noqa: E402
 
 DEG = 180.0 / math.pi
@@ -54,11 +57,15 @@ def _window_max(t, y, width: float):
 
 @dataclass
 class Case:
-    """One line in every panel: a legend label, the data and matplotlib style."""
+    """One line in every panel: a legend label, the histories (a Dataset, or a
+    mapping of CSV columns) and matplotlib style."""
 
     label: str
-    data: dict
+    dataset: object
     style: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.dataset = results.as_dataset(self.dataset)
 
 
 def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path:
@@ -71,10 +78,10 @@ def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path
     for ax, panel in zip(axes.flat, panels):
         spans, peak = [], 0.0
         for case in cases:
-            if panel.column not in case.data:
+            if panel.column not in case.dataset.data_vars:
                 continue
-            t = np.asarray(case.data["t"])
-            y = np.asarray(case.data[panel.column]) * panel.scale
+            t = case.dataset[results.TIME].values
+            y = case.dataset[panel.column].values * panel.scale
             if panel.offset:
                 y = y - y[0]
             if panel.envelope:
@@ -108,16 +115,16 @@ def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path
     return path
 
 
-def bodies_with(data, prefix: str) -> list[str]:
-    """Body names that have a ``<prefix><name>`` column, in column order."""
-    return [c[len(prefix):] for c in data if c.startswith(prefix)]
+def bodies_with(dataset, prefix: str) -> list[str]:
+    """Body names that have a ``<prefix><name>`` variable, in column order."""
+    return [c[len(prefix):] for c in results.as_dataset(dataset).data_vars if c.startswith(prefix)]
 
 
-def angle_panels(data=None, names=None, symbols=None) -> list[Panel]:
+def angle_panels(dataset=None, names=None, symbols=None) -> list[Panel]:
     """Base pitch and the angles (deg) of the joints ``names`` (default: every
-    ``theta_`` column of ``data``); ``symbols`` maps "pitch" and joint names to the
+    ``theta_`` variable of ``dataset``); ``symbols`` maps "pitch" and joint names to the
     paper's symbols (e.g. θ1, θ2) put before the labels."""
-    names = bodies_with(data, "theta_") if names is None else names
+    names = bodies_with(dataset, "theta_") if names is None else names
     symbols = symbols or {}
 
     def label(key, text):
@@ -127,22 +134,22 @@ def angle_panels(data=None, names=None, symbols=None) -> list[Panel]:
         Panel(f"theta_{n}", label(n, f"{n} (deg)"), DEG) for n in names]
 
 
-def tip_panels(data=None, names=None) -> list[Panel]:
-    """In-plane tip deflection (m) of the flexible bodies ``names`` (default: all in ``data``)."""
-    names = bodies_with(data, "tip_z_") if names is None else names
+def tip_panels(dataset=None, names=None) -> list[Panel]:
+    """In-plane tip deflection (m) of the flexible bodies ``names`` (default: all in ``dataset``)."""
+    names = bodies_with(dataset, "tip_z_") if names is None else names
     return [Panel(f"tip_z_{n}", f"tip deflection {n} (m)") for n in names]
 
 
-def moment_panels(data=None, names=None, clip=None) -> list[Panel]:
+def moment_panels(dataset=None, names=None, clip=None) -> list[Panel]:
     """In-plane root bending moment (N m) of the flexible bodies ``names`` (default:
-    all in ``data``); ``clip`` as in Panel."""
-    names = bodies_with(data, "moment_z_") if names is None else names
+    all in ``dataset``); ``clip`` as in Panel."""
+    names = bodies_with(dataset, "moment_z_") if names is None else names
     return [Panel(f"moment_z_{n}", f"root moment {n} (N m)", clip=clip) for n in names]
 
 
-def torque_panels(data=None, names=None) -> list[Panel]:
-    """Base pitch torque and the torques (N m) of the joints ``names`` (default: all in ``data``)."""
-    names = bodies_with(data, "tau_") if names is None else names
+def torque_panels(dataset=None, names=None) -> list[Panel]:
+    """Base pitch torque and the torques (N m) of the joints ``names`` (default: all in ``dataset``)."""
+    names = bodies_with(dataset, "tau_") if names is None else names
     names = [n for n in names if not n.startswith("base_")]
     return [Panel("tau_base_y", "base pitch torque (N m)")] + [Panel(f"tau_{n}", f"torque {n} (N m)") for n in names]
 
@@ -157,18 +164,20 @@ def energy_panels(envelope=None) -> list[Panel]:
             Panel("kinetic", f"kinetic energy{over} (J)", envelope=envelope)]
 
 
-def run_figures(data, out_dir, stem: str, label: str = "") -> list[Path]:
+def run_figures(dataset, out_dir, stem: str, label: str = "") -> list[Path]:
     """The figures of one run (angles, tip deflections, root moments, energies and,
-    if any torque was applied, torques) as ``<stem>_<kind>.png``."""
+    if any torque was applied, torques) as ``<stem>_<kind>.png``, from its
+    Dataset (``Run.dataset``; or a mapping of CSV columns)."""
     out = Path(out_dir)
-    case = [Case(label or stem, data, HARD)]
+    ds = results.as_dataset(dataset)
+    case = [Case(label or stem, ds, HARD)]
     figures = [
-        history_figure(case, angle_panels(data), out / f"{stem}_angles.png", f"{label}: attitude and joint angles"),
-        history_figure(case, tip_panels(data), out / f"{stem}_tips.png", f"{label}: tip deflections"),
-        history_figure(case, moment_panels(data), out / f"{stem}_moments.png", f"{label}: root bending moments"),
+        history_figure(case, angle_panels(ds), out / f"{stem}_angles.png", f"{label}: attitude and joint angles"),
+        history_figure(case, tip_panels(ds), out / f"{stem}_tips.png", f"{label}: tip deflections"),
+        history_figure(case, moment_panels(ds), out / f"{stem}_moments.png", f"{label}: root bending moments"),
         history_figure(case, energy_panels(), out / f"{stem}_energy.png", f"{label}: energies"),
     ]
-    torques = [c for c in data if c.startswith("tau_")]
-    if any(np.any(np.asarray(data[c]) != 0.0) for c in torques):
-        figures.append(history_figure(case, torque_panels(data), out / f"{stem}_torques.png", f"{label}: torques"))
+    torques = [c for c in ds.data_vars if c.startswith("tau_")]
+    if any(np.any(ds[c].values != 0.0) for c in torques):
+        figures.append(history_figure(case, torque_panels(ds), out / f"{stem}_torques.png", f"{label}: torques"))
     return figures

@@ -1,19 +1,31 @@
-"""One shape for time histories: an ``xarray.Dataset`` with the output time ``t``
-(s) as its coordinate, one variable per history named as the CSV columns are
-(``pitch``, ``theta_link1``, ``moment_z_link2``, ``jacobi``, ...), each with its
-unit in ``attrs["units"]``, and the provenance in the dataset's ``attrs``.
-``.to_netcdf(path)`` and ``.to_dataframe()`` follow from xarray.
+"""The one result type for time histories: an ``xarray.Dataset``.
 
-``Run.dataset`` (``postcapture.run``) and ``SimulationResult.dataset``
-(``postcapture.simulate``) both give it; the plots take it as they take
-``Run.data``.
+Its dimension ``time`` holds the output times (s, from the start; from the
+capture in a scenario run). Each history is a data variable named as the CSV
+column is (``pitch``, ``theta_link1``, ``tip_z_link2``, ``moment_z_link1``,
+``jacobi``, ...), with ``attrs["units"]`` and ``attrs["long_name"]`` from the C++
+core's one table of output columns (``RunResult.fields``,
+``_core.history_table``); the provenance (package version, commit, scenario,
+integrator, date, ...) is in the Dataset's ``attrs``, as strings and numbers
+(nested values as JSON text) so that ``.to_netcdf(path)`` keeps it.
+``.to_dataframe()`` gives a table indexed by time.
+
+Where they come from: ``postcapture.simulate`` returns one (with ``q`` and ``v``
+as ``(time, q_index)`` and ``(time, v_index)`` variables), ``postcapture.run``
+gives one as ``Run.dataset``, ``simulate_with_controller`` as
+``ControlledResult.result``, and :func:`from_run_result` makes one of a C++
+``RunResult`` (``_core.run_scenario``). The plots and the report read them.
+:func:`columns` gives the histories back as numpy arrays by CSV column (``t``
+for the times), as a run's NPZ file holds them.
 """
 
 from __future__ import annotations
 
 import json
-
 import numpy as np
+
+TIME = "time"   # the Dataset's dimension and coordinate: the CSV's column "t"
+CSV_TIME = "t"
 
 
 def _attr(value):
@@ -21,15 +33,62 @@ def _attr(value):
     return value if isinstance(value, (str, int, float)) and not isinstance(value, bool) else json.dumps(value)
 
 
-def dataset(columns: dict, units: dict, attrs: dict | None = None, matrices: dict | None = None) -> xr.Dataset:
-    """A Dataset of 1-D histories ``columns`` (``t`` among them) with ``units`` by
-    name, dataset ``attrs``, and ``matrices``: name -> (array N x k, unit) for
-    histories of vectors (e.g. q and v), with a dimension of their own."""
-    import xarray as xr  # here: it takes most of a second to import, and few runs need it
-    t = np.asarray(columns["t"])
-    variables = {name: xr.Variable("t", np.asarray(values), {"units": units[name]})
-                 for name, values in columns.items() if name != "t"}
-    for name, (values, unit) in (matrices or {}).items():
-        variables[name] = xr.Variable(("t", f"{name}_index"), np.asarray(values), {"units": unit})
-    return xr.Dataset(variables, coords={"t": ("t", t, {"units": units.get("t", "s")})},
-                      attrs={k: _attr(v) for k, v in (attrs or {}).items()})
+def from_table(fields, table, attrs: dict | None = None, matrices: dict | None = None):
+    """A Dataset of the columns of ``table`` (one row per output time), named by
+    ``fields``: (name, unit, long name) per column, the first the time ``t``.
+    ``attrs``: the Dataset's attributes; ``matrices``: name -> (array N x k, unit,
+    long name) for histories of vectors (q and v), each with a dimension
+    ``<name>_index`` of its own. The values are the table's, bit for bit."""
+    import xarray as xr  # here: it takes most of a second to import
+    table = np.asfortranarray(table, dtype=float)  # one copy; every column contiguous
+    fields = list(fields)
+    if table.ndim != 2 or table.shape[1] != len(fields) or fields[0][0] != CSV_TIME:
+        raise ValueError(f"expected a table of {len(fields)} columns, the first the time t; got shape {table.shape}")
+    (_, time_unit, time_name), rest = fields[0], fields[1:]
+    variables = {name: xr.Variable(TIME, table[:, k], {"units": unit, "long_name": long_name})
+                 for k, (name, unit, long_name) in enumerate(rest, 1)}
+    for name, (values, unit, long_name) in (matrices or {}).items():
+        variables[name] = xr.Variable((TIME, f"{name}_index"), np.asarray(values),
+                                      {"units": unit, "long_name": long_name})
+    time = xr.Variable(TIME, table[:, 0], {"units": time_unit, "long_name": time_name})
+    return xr.Dataset(variables, coords={TIME: time}, attrs={k: _attr(v) for k, v in (attrs or {}).items()})
+
+
+def from_run_result(result, attrs: dict | None = None, table=None):
+    """The Dataset of a C++ ``RunResult`` (``_core.run_scenario``): its CSV
+    columns (``table``: the rows of them to take, e.g. those a streamed run kept;
+    default ``result.table``), with the CSV's provenance line as
+    ``attrs["provenance"]`` beside ``attrs``. ``postcapture.run`` adds the
+    scenario's provenance and the run's label (``Run.dataset``)."""
+    return from_table(result.fields, result.table if table is None else table,
+                      {"provenance": result.provenance, **(attrs or {})})
+
+
+def _histories(ds):
+    return [name for name, v in ds.data_vars.items() if v.dims == (TIME,)]
+
+
+def columns(ds) -> dict:
+    """The 1-D histories of a Dataset as numpy arrays by CSV column name, the
+    times as ``t`` first (the NPZ file's layout; views of the Dataset's values)."""
+    return {CSV_TIME: ds[TIME].values, **{name: ds[name].values for name in _histories(ds)}}
+
+
+def units(ds) -> dict:
+    """Unit of each of :func:`columns` (``t`` in s)."""
+    return {CSV_TIME: ds[TIME].attrs.get("units", "s"),
+            **{name: ds[name].attrs.get("units", "") for name in _histories(ds)}}
+
+
+def as_dataset(data):
+    """``data`` as a Dataset: a Dataset as it is, or a mapping of CSV columns
+    (``t`` among them), e.g. a run's NPZ file read by ``numpy.load``, whose
+    ``meta`` entry gives the units (0-d entries are not histories and are left
+    out). The plots take either through this."""
+    if hasattr(data, "data_vars"):
+        return data  # an xarray.Dataset (isinstance would import xarray for nothing)
+    meta = json.loads(str(data["meta"])) if "meta" in data else {}
+    known = meta.get("units", {})
+    names = [CSV_TIME] + [n for n in data if n != CSV_TIME and np.ndim(data[n]) == 1]
+    fields = [(n, known.get(n, "s" if n == CSV_TIME else ""), n) for n in names]
+    return from_table(fields, np.column_stack([np.asarray(data[n], dtype=float) for n in names]))

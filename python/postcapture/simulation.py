@@ -1,9 +1,8 @@
-"""Simulation with time histories of the engineering outputs as numpy arrays."""
+"""Simulation of a model from an initial state: its time histories as an ``xarray.Dataset``."""
 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -13,62 +12,23 @@ from .provenance import provenance
 _METHODS = {"adams": _core.Method.ADAMS, "bdf": _core.Method.BDF, "rk4": _core.Method.RK4}
 
 
-@dataclass
-class SimulationResult:
-    """Time histories, one row per output time.
+# The q and v variables of a simulation's Dataset: (unit, long name).
+Q_ATTRS = ("m, quaternion, rad, m (see postcapture's q layout)",
+           "generalized coordinates: base position, base quaternion (x, y, z, w), joint angles, modal amplitudes")
+V_ATTRS = ("m/s, rad/s, rad/s, m/s (see postcapture's v layout)",
+           "generalized velocities: base velocity (orbital axes), base angular velocity (body axes), joint rates, "
+           "modal rates")
 
-    ``attitude`` is the base (pitch, roll, yaw) relative to the orbital frame in rad;
-    ``tip_deflection`` and ``root_moment`` map each flexible body's name to an
-    (N, 3) array: (y, z, twist) in m / rad and (bending toward y, toward z, torsion)
-    in N m. Energies are in J; ``jacobi`` is conserved without damping and forces.
-    """
 
-    t: np.ndarray
-    q: np.ndarray
-    v: np.ndarray
-    kinetic: np.ndarray
-    elastic: np.ndarray
-    gravitational: np.ndarray
-    jacobi: np.ndarray
-    linear_momentum: np.ndarray
-    angular_momentum: np.ndarray
-    attitude: np.ndarray
-    tip_deflection: dict = field(default_factory=dict)
-    root_moment: dict = field(default_factory=dict)
-
-    @property
-    def dataset(self):
-        """The histories as an ``xarray.Dataset`` (``postcapture.results``), named
-        and in units as the CSV columns of a scenario run, with q and v as
-        (t, index) variables."""
-        columns = {"t": self.t, **dict(zip(("pitch", "roll", "yaw"), self.attitude.T))}
-        units = {"t": "s", "pitch": "rad", "roll": "rad", "yaw": "rad"}
-        for name, d in self.tip_deflection.items():
-            for kind, unit, values in zip(("tip_y_", "tip_z_", "tip_twist_"), ("m", "m", "rad"), d.T):
-                columns[kind + name], units[kind + name] = values, unit
-        for name, d in self.root_moment.items():
-            for kind, values in zip(("moment_y_", "moment_z_", "torsion_"), d.T):
-                columns[kind + name], units[kind + name] = values, "N m"
-        for name in ("kinetic", "elastic", "gravitational", "jacobi"):
-            columns[name], units[name] = getattr(self, name), "J"
-        for k, axis in enumerate("xyz"):
-            columns[f"p_{axis}"], units[f"p_{axis}"] = self.linear_momentum[:, k], "kg m/s"
-            columns[f"h_{axis}"], units[f"h_{axis}"] = self.angular_momentum[:, k], "kg m^2/s"
-        matrices = {"q": (self.q, "m, quaternion, rad, m (see postcapture's q layout)"),
-                    "v": (self.v, "m/s, rad/s, rad/s, m/s (see postcapture's v layout)")}
-        return results.dataset(columns, units, provenance(), matrices)
-
-    @classmethod
-    def from_trajectory(cls, model, t, q, v) -> "SimulationResult":
-        """The histories of a trajectory (t, q, v) of model, derived by the C++ core."""
-        h = _core.derive_history(model, t, q, v)
-        names = [model.bodies[i].name for i in h["flexible_bodies"]]
-        return cls(
-            t=t, q=q, v=v, kinetic=h["kinetic"], elastic=h["elastic"], gravitational=h["gravitational"],
-            jacobi=h["jacobi"], linear_momentum=h["linear_momentum"], angular_momentum=h["angular_momentum"],
-            attitude=h["attitude"], tip_deflection=dict(zip(names, h["tip_deflection"])),
-            root_moment=dict(zip(names, h["root_moment"])),
-        )
+def history_dataset(model, t, q, v, attrs: dict | None = None):
+    """The ``xarray.Dataset`` (``postcapture.results``) of a trajectory (t, q, v)
+    of ``model``: the histories the C++ core derives from it (base attitude, tip
+    deflections, root moments, energies, momenta; names, units and long names
+    from the core's table of output columns), q and v, the provenance and
+    ``attrs`` in its attributes."""
+    fields, table = _core.history_table(model, t, q, v)
+    return results.from_table(fields, table, {**provenance(), **(attrs or {})},
+                              {"q": (q, *Q_ATTRS), "v": (v, *V_ATTRS)})
 
 
 def _progress_bar(fraction: float) -> None:
@@ -82,8 +42,15 @@ def _progress_bar(fraction: float) -> None:
 
 def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float = 0.1,
              method: str = "adams", rtol: float = 1e-8, atol: float = 1e-10, step: float = 1e-3,
-             max_step: float = 0.0, force=None, progress: bool = False) -> SimulationResult:
-    """Integrate ``M v_dot = c + f`` from (q0, v0).
+             max_step: float = 0.0, force=None, progress: bool = False):
+    """Integrate ``M v_dot = c + f`` from (q0, v0); returns the time histories as
+    an ``xarray.Dataset`` (``postcapture.results``): dimension ``time`` (s), one
+    variable per history named as a run's CSV columns (``pitch``, ``roll``,
+    ``yaw``, ``tip_y_<beam>``, ``tip_z_<beam>``, ``tip_twist_<beam>``,
+    ``moment_y_<beam>``, ``moment_z_<beam>``, ``torsion_<beam>``, ``kinetic``,
+    ``elastic``, ``gravitational``, ``jacobi``, ``p_x`` ... ``h_z``) with
+    ``units`` and ``long_name`` attributes, ``q`` and ``v`` as (time, index)
+    variables, and the provenance and integrator in its attributes.
 
     Give either ``t_end`` (outputs every ``dt_out`` from 0) or an increasing array
     ``t`` of output times. ``method`` is "adams" or "bdf" (CVODE, tolerances
@@ -105,4 +72,6 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     q0 = np.asarray(q0, dtype=float)
     v0 = np.asarray(v0, dtype=float)
     tt, q, v = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
-    return SimulationResult.from_trajectory(model, tt, q, v)
+    integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
+                  "applied_force": force is not None}
+    return history_dataset(model, tt, q, v, {"integrator": integrator})

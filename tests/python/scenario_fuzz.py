@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postcapture import _core, pipeline
+from postcapture import _core, pipeline, results
 from postcapture.scenario import scenario_path, shipped_scenarios
 
 SOURCE = "fuzz.toml"
@@ -106,7 +106,7 @@ def classify(text: str, line: int | None, key: str | None) -> str:
         return "run-error"
     except Exception as e:  # noqa: BLE001
         return f"bad: {type(e).__name__} from the run: {str(e)[:200]}"
-    d = run.data
+    d = results.columns(run.dataset)  # every history and the times, as numpy arrays
     if not run.result.control:
         jacobi = d["jacobi"]
         scale = max(abs(jacobi[0]), run.result.impact_result.kinetic_after, 1e-12)

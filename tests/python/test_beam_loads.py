@@ -25,7 +25,7 @@ def kicked_beam(joint, modes):
     if joint == pc.JointType.REVOLUTE:
         v[m.bodies[1].idx_v] = -0.05 / LENGTH   # the link turning so that its tip starts at rest
     r = pc.simulate(m, q, v, 10.0, dt_out=0.01, rtol=1e-10, atol=1e-12)
-    return np.abs(r.root_moment["link"][:, 1]).max(), np.abs(r.tip_deflection["link"][:, 1]).max()
+    return np.abs(r["moment_z_link"].values).max(), np.abs(r["tip_z_link"].values).max()
 
 
 def test_moment_at_a_free_hinge_vanishes_as_modes_are_added():

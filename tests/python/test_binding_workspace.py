@@ -65,7 +65,7 @@ def test_threads_and_a_simulation_share_a_model():
     def run():
         r = pc.simulate(m, q0, v0, 0.5, dt_out=0.1, method="rk4", step=0.01,
                         force=lambda t, q, v: -pc.bias_force(m, q, v))
-        held["v"] = r.v
+        held["v"] = r["v"].values
 
     residuals = []
 

@@ -105,8 +105,8 @@ def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
     assert s_slow["kinds"] == s_fast["kinds"] and len(s_fast["kinds"]) >= 1
     assert s_slow["times_s"] == pytest.approx(s_fast["times_s"], abs=1e-3)
     # The 10 Hz samples alone miss the peak moment.
-    d = runs[0].data
-    sampled = max(np.max(np.hypot(d[f"moment_y_{b}"], d[f"moment_z_{b}"])) for b in ("link1", "link2"))
+    d = runs[0].dataset
+    sampled = max(np.max(np.hypot(d[f"moment_y_{b}"].values, d[f"moment_z_{b}"].values)) for b in ("link1", "link2"))
     assert sampled < 0.95 * max(slow["peak_root_moment_Nm"].values())
 
 
@@ -146,8 +146,8 @@ def test_damping_override_reaches_the_dynamics():
     # Without damping or applied forces the Jacobi integral is conserved; with the
     # file's 2 % it can only decrease after the hard impact.
     free = pipeline.run(load_scenario("scenario1", every_beam("scenario1", "damping_ratio", 0.0)), impact="hard",
-                        t_end=5.0).data["jacobi"]
-    damped = pipeline.run(load_scenario("scenario1"), impact="hard", t_end=5.0).data["jacobi"]
+                        t_end=5.0).dataset["jacobi"].values
+    damped = pipeline.run(load_scenario("scenario1"), impact="hard", t_end=5.0).dataset["jacobi"].values
     assert free[0] == pytest.approx(damped[0], rel=1e-12)
     assert np.max(np.abs(free - free[0])) < 1e-6 * free[0]
     assert damped[-1] < damped[0] - 1e-3 * damped[0]

@@ -93,7 +93,7 @@ def test_zero_order_hold_matches_the_exact_sampled_response():
         assert run.forces[k, 0] == pytest.approx(tau, abs=1e-9)
         for i in np.nonzero((t_out >= tk - 1e-12) & (t_out <= tk + period + 1e-12))[0]:
             s = t_out[i] - tk
-            assert run.result.q[i, 0] == pytest.approx(th + om * s + tau * s * s / (2 * inertia), abs=1e-9)
+            assert run.result["q"].values[i, 0] == pytest.approx(th + om * s + tau * s * s / (2 * inertia), abs=1e-9)
         th, om = th + om * period + tau * period**2 / (2 * inertia), om + tau * period / inertia
 
 
@@ -108,8 +108,8 @@ def test_sampled_builtin_controller_converges_to_the_continuous_one():
     gaps = []
     for rate in (10.0, 40.0):
         run = simulate_with_controller(m, q0, v0, t, ctl, rate)
-        assert np.array_equal(run.result.t, t)
-        gaps.append(np.max(np.abs(run.result.q[:, 7:9] - qc[:, 7:9])))
+        assert np.array_equal(run.result["time"].values, t)
+        gaps.append(np.max(np.abs(run.result["q"].values[:, 7:9] - qc[:, 7:9])))
     # The hold lags by about half a period: the gap shrinks in proportion to it.
     assert 0.2 * gaps[0] < gaps[1] < 0.3 * gaps[0]
     assert gaps[1] < 3e-3

@@ -54,19 +54,21 @@ def test_bad_state_is_a_value_error():
         pc.simulate(m, q, v, 1.0, method="euler")
 
 
-def test_simulation_result_conserves_energy_and_momentum():
+def test_simulation_dataset_conserves_energy_and_momentum():
     m = arm(modes=2)
     q = m.neutral_configuration()
     v = np.zeros(m.nv)
     v[5] = 0.01
     v[6] = -0.05
     r = pc.simulate(m, q, v, 20.0, dt_out=1.0, rtol=1e-11, atol=1e-13)
-    assert r.q.shape == (21, m.nq) and r.jacobi.shape == (21,)
-    assert np.ptp(r.jacobi) < 1e-8 * r.jacobi[0]
-    assert np.abs(r.angular_momentum - r.angular_momentum[0]).max() < 1e-8 * np.linalg.norm(r.angular_momentum[0])
-    assert set(r.tip_deflection) == {"link"} and r.tip_deflection["link"].shape == (21, 3)
+    assert r["q"].shape == (21, m.nq) and r["jacobi"].shape == (21,) and r.sizes["time"] == 21
+    jacobi = r["jacobi"].values
+    assert np.ptp(jacobi) < 1e-8 * jacobi[0]
+    h = np.column_stack([r[f"h_{a}"].values for a in "xyz"])
+    assert np.abs(h - h[0]).max() < 1e-8 * np.linalg.norm(h[0])
+    assert [n for n in r.data_vars if n.startswith("tip_")] == ["tip_y_link", "tip_z_link", "tip_twist_link"]
     # The joint rate excites the in-plane (z) mode; its root moment is EI w''(0).
-    assert np.abs(r.root_moment["link"][:, 1]).max() > 0.0
+    assert np.abs(r["moment_z_link"].values).max() > 0.0
 
 
 def test_python_force_law_and_errors_from_it():
@@ -79,7 +81,7 @@ def test_python_force_law_and_errors_from_it():
         return f
 
     r = pc.simulate(m, q, v, 1.0, dt_out=0.5, force=torque)
-    assert r.v[-1, 6] > 0.0
+    assert r["v"].values[-1, 6] > 0.0
     with pytest.raises(RuntimeError, match="size"):
         pc.simulate(m, q, v, 1.0, force=lambda t, q, v: np.zeros(3))
 

@@ -61,7 +61,7 @@ def physics_checks(case, run_):
     """Raises AssertionError if the run breaks a conservation law."""
     ir = run_.result.impact_result
     assert ir.kinetic_after <= ir.kinetic_before * (1 + 1e-12), "impact gained kinetic energy"
-    jacobi = run_.data["jacobi"]
+    jacobi = run_.dataset["jacobi"].values
     scale = max(abs(jacobi[0]), ir.kinetic_after, 1e-12)
     # Tolerances: ten times the integrator's relative tolerance (1e-8 in the files).
     if not case[2]:
@@ -72,7 +72,7 @@ def physics_checks(case, run_):
         # Without damping, at tight tolerances, so that the integrator's error is small.
         overrides = {**every_beam(case[0], "damping_ratio", 0.0), "simulation.rtol": 1e-11, "simulation.atol": 1e-13}
         undamped = pipeline.run(load_scenario(case[0], overrides), impact=case[1], control=False,
-                                t_end=T_END, geometric_stiffening=case[3]).data["jacobi"]
+                                t_end=T_END, geometric_stiffening=case[3]).dataset["jacobi"].values
         assert np.ptp(undamped) <= 1e-6 * max(abs(undamped[0]), scale), "undamped Jacobi integral drifted"
 
 

@@ -1,6 +1,8 @@
-"""One result shape: a scenario run and a simulation both give an xarray Dataset
-with the CSV's names and units and the provenance, which round-trips through
-netCDF and feeds the plots."""
+"""One result type: a scenario run, a simulation and a C++ RunResult all give an
+xarray Dataset over ``time`` whose names, units and long names come from the
+core's one table of output columns, whose values are the C++ table's bit for bit,
+which round-trips through netCDF with its units and provenance, and which the
+plots take; the deprecated ``Run.data`` and ``Run.units`` are views of it."""
 
 import json
 
@@ -9,7 +11,7 @@ import pytest
 import xarray as xr
 
 import postcapture as pc
-from postcapture import pipeline, plots
+from postcapture import pipeline, plots, results
 
 
 @pytest.fixture(scope="module")
@@ -17,36 +19,85 @@ def run():
     return pipeline.run("scenario1", t_end=2.0, output_rate=10.0)
 
 
-def test_run_dataset_holds_every_column_with_its_unit(run, tmp_path):
-    ds = run.dataset
-    assert list(ds.data_vars) == [c for c in run.data if c != "t"]
-    for name, values in run.data.items():
-        assert np.array_equal(ds[name].values, values), name
-        assert ds[name].attrs["units"] == run.units[name]
-    assert ds["t"].attrs["units"] == "s" and ds["moment_z_link1"].attrs["units"] == "N m"
+def variables(ds):
+    """The Dataset's time and 1-D histories in the C++ table's order."""
+    return [ds[results.TIME]] + [ds[n] for n in ds.data_vars if ds[n].dims == (results.TIME,)]
+
+
+def test_run_dataset_is_the_cpp_table_bit_for_bit(run):
+    ds, r = run.dataset, run.result
+    table = np.asarray(r.table)
+    assert [v.name for v in variables(ds)] == [results.TIME, *r.columns[1:]]
+    assert list(ds.dims) == [results.TIME]
+    for k, (variable, (name, unit, meaning)) in enumerate(zip(variables(ds), r.fields)):
+        # Bit for bit: the same doubles (array_equal would let -0.0 equal 0.0).
+        assert variable.values.dtype == np.float64
+        assert variable.values.tobytes() == np.ascontiguousarray(table[:, k]).tobytes(), name
+        assert variable.attrs["units"] == unit == r.units[k] and variable.attrs["long_name"] == meaning != ""
+    assert ds["moment_z_link1"].attrs["units"] == "N m" and ds[results.TIME].attrs["units"] == "s"
     assert ds.attrs["scenario"] == "scenario1" and json.loads(ds.attrs["integrator"])["method"] == "cvode-adams"
-    frame = ds.to_dataframe()
-    assert frame.shape == (run.data["t"].size, len(run.data) - 1)
+    assert ds.attrs["label"] == run.label and ds.attrs["provenance"] == r.provenance
+    # A RunResult of the core, without the Python run around it, gives the same Dataset.
+    bare = results.from_run_result(r)
+    assert all(a.values.tobytes() == b.values.tobytes() for a, b in zip(variables(bare), variables(ds)))
+
+
+def test_dataset_round_trips_through_netcdf_with_units_and_provenance(run, tmp_path):
+    ds = run.dataset
     path = tmp_path / "run.nc"
     ds.to_netcdf(path, engine="scipy")
-    back = xr.open_dataset(path, engine="scipy")
-    assert np.array_equal(back["theta_link2"].values, ds["theta_link2"].values)
-    assert back.attrs["scenario_sha256"] == ds.attrs["scenario_sha256"]
+    with xr.open_dataset(path, engine="scipy") as back:
+        assert list(back.data_vars) == list(ds.data_vars)
+        for a, b in zip(variables(back), variables(ds)):
+            assert a.values.tobytes() == b.values.tobytes(), a.name
+            assert a.attrs == b.attrs, a.name
+        assert back.attrs == ds.attrs
+    frame = ds.to_dataframe()
+    assert frame.index.name == results.TIME and frame.shape == (ds.sizes[results.TIME], len(ds.data_vars))
+    assert np.array_equal(frame["pitch"].to_numpy(), ds["pitch"].values)
 
 
-def test_simulation_dataset_matches_its_result(run):
+def test_deprecated_run_views_are_the_dataset(run):
+    with pytest.warns(DeprecationWarning, match="Run.dataset"):
+        data = run.data
+    with pytest.warns(DeprecationWarning, match="Run.dataset"):
+        units = run.units
+    assert list(data) == run.result.columns and list(units) == run.result.columns
+    assert units == dict(zip(run.result.columns, run.result.units))
+    assert np.array_equal(data["t"], run.dataset[results.TIME].values)
+    assert np.shares_memory(data["pitch"], run.dataset["pitch"].values)
+
+
+def test_simulation_dataset_is_the_cpp_history_table(run):
     model = run.model
     q0, v0 = np.asarray(run.result.q)[0], np.asarray(run.result.v)[0]
-    r = pc.simulate(model, q0, v0, 1.0, dt_out=0.25)
-    ds = r.dataset
-    assert np.array_equal(ds["jacobi"].values, r.jacobi) and ds["jacobi"].attrs["units"] == "J"
-    assert np.array_equal(ds["tip_z_link1"].values, r.tip_deflection["link1"][:, 1])
-    assert ds["q"].shape == r.q.shape and ds["v"].shape == r.v.shape
+    ds = pc.simulate(model, q0, v0, 1.0, dt_out=0.25)
+    assert isinstance(ds, xr.Dataset) and set(ds.dims) == {results.TIME, "q_index", "v_index"}
+    fields, table = pc._core.history_table(model, ds[results.TIME].values, ds["q"].values, ds["v"].values)
+    assert [v.name for v in variables(ds)] == [results.TIME, *[f[0] for f in fields[1:]]]
+    for k, (variable, (name, unit, meaning)) in enumerate(zip(variables(ds), fields)):
+        assert variable.values.tobytes() == np.ascontiguousarray(table[:, k]).tobytes(), name
+        assert variable.attrs["units"] == unit and variable.attrs["long_name"] == meaning
+    # The history columns are the run's, with the same units (no joint or torque columns).
+    run_units = dict(zip(run.result.columns, run.result.units))
+    assert all(run_units[f[0]] == f[1] for f in fields)
+    assert not [n for n in ds.data_vars if n.startswith(("theta_", "rate_", "tau_"))]
+    h = pc._core.derive_history(model, ds[results.TIME].values, ds["q"].values, ds["v"].values)
+    assert np.array_equal(ds["jacobi"].values, h["jacobi"])
+    assert np.array_equal(ds["tip_z_link1"].values, h["tip_deflection"][0][:, 1])
+    assert ds["q"].shape == (5, model.nq) and ds["v"].attrs["units"].startswith("m/s")
+    assert json.loads(ds.attrs["integrator"])["method"] == "adams" and ds.attrs["postcapture_version"] == pc.__version__
     # The same physics as the scenario run over the same second, to the integrators' accuracy.
-    k = np.searchsorted(run.data["t"], 1.0)
-    assert ds["pitch"].values[-1] == pytest.approx(run.data["pitch"][k], abs=1e-9)
+    k = np.searchsorted(run.dataset[results.TIME].values, 1.0)
+    assert ds["pitch"].values[-1] == pytest.approx(run.dataset["pitch"].values[k], abs=1e-9)
 
 
-def test_plots_take_a_dataset(run, tmp_path):
+def test_plots_take_a_dataset_or_an_npz_file(run, tmp_path):
     paths = plots.run_figures(run.dataset, tmp_path, "ds", "scenario1 from a Dataset")
     assert paths and all(p.stat().st_size > 1000 for p in paths)
+    saved = pipeline.save(run, tmp_path, "saved")
+    with np.load(saved["npz"]) as npz:
+        ds = results.as_dataset(npz)
+        assert ds["moment_z_link1"].attrs["units"] == "N m"
+        assert ds["pitch"].values.tobytes() == run.dataset["pitch"].values.tobytes()
+        assert plots.run_figures(npz, tmp_path, "npz", "scenario1 from its NPZ")

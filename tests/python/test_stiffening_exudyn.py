@@ -52,7 +52,7 @@ def hub_torque(t, q, v):
 def spinup_tip(stiffening, t):
     m = spinup_model(stiffening)
     r = pc.simulate(m, m.neutral_configuration(), np.zeros(m.nv), t=t, force=hub_torque, rtol=1e-9, atol=1e-11)
-    return r.tip_deflection["beam"][:, 0]
+    return r["tip_y_beam"].values
 
 
 @pytest.fixture(scope="module")
@@ -111,8 +111,8 @@ def arm_run(stiffening, t, modes=6, wrist="pinned"):
     if wrist == "pinned":
         v[2] = 0.0  # the payload turns with link 2: no rate relative to it
     r = pc.simulate(m, q, v, t=t, rtol=1e-10, atol=1e-12)
-    return {"tip1": r.tip_deflection["link1"][:, 0], "tip2": r.tip_deflection["link2"][:, 0],
-            "theta1": r.q[:, 0], "theta2": r.q[:, 1]}
+    return {"tip1": r["tip_y_link1"].values, "tip2": r["tip_y_link2"].values,
+            "theta1": r["q"].values[:, 0], "theta2": r["q"].values[:, 1]}
 
 
 def peak_errors(ours, exact):

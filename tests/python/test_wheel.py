@@ -103,8 +103,8 @@ import postcapture
 r = postcapture.run("scenario1", impact="hard", t_end=2.0)
 maps = {line.split()[-1] for line in open("/proc/self/maps") if "/" in line}
 print(json.dumps({"module": postcapture.__file__, "version": postcapture.__version__,
-                  "rows": len(r.data["t"]), "t_end": float(r.data["t"][-1]),
-                  "finite": all(math.isfinite(x) for col in r.data.values() for x in col),
+                  "rows": r.dataset.sizes["time"], "t_end": float(r.dataset["time"][-1]),
+                  "finite": all(math.isfinite(x) for col in r.dataset.data_vars.values() for x in col.values),
                   "maps": sorted(maps)}))
 """
 
