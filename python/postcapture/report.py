@@ -145,11 +145,16 @@ def body(model, name):
     raise KeyError(name)
 
 
+def history(run_, name):
+    """One time history of a run as a numpy array: a variable of its Dataset
+    (``Run.dataset``), or its output times for ``"time"``."""
+    return run_.dataset[name].values
+
+
 def energy_budget(run_) -> float:
     """Upper bound of the elastic energy along an uncontrolled run: U = J - T - G
     <= J(0) - G(t), since damping only removes energy and T >= 0."""
-    d = run_.data
-    return float(np.max(d["jacobi"][0] - d["gravitational"]))
+    return float(np.max(history(run_, "jacobi")[0] - history(run_, "gravitational")))
 
 
 def settling_time(t, error, fraction=SETTLE_FRACTION) -> float:
@@ -161,7 +166,7 @@ def settling_time(t, error, fraction=SETTLE_FRACTION) -> float:
 
 def window(run_, t0, t1):
     """Boolean mask of output times in [t0, t1]."""
-    t = run_.data["t"]
+    t = history(run_, "time")
     return (t >= t0) & (t <= t1)
 
 
@@ -198,8 +203,8 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
     """Every figure of the report; returns paths by name (None when not made)."""
     fig_dir.mkdir(parents=True, exist_ok=True)
     runs = beam_view(all_runs, False)
-    d = {k: r.data for k, r in runs.items()}
-    d_stiff = {k: r.data for k, r in beam_view(all_runs, True).items()}
+    d = {k: r.dataset for k, r in runs.items()}
+    d_stiff = {k: r.dataset for k, r in beam_view(all_runs, True).items()}
 
     def pair(scenario, control):
         suffix = "controlled" if control else "uncontrolled"
@@ -250,7 +255,7 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
             + plots.moment_panels(names=["link1", "link2"], clip=0.95 if name == "scenario3" else None),
             fig_dir / f"modes_{name}.png", f"{name.capitalize()}, hard impact: modes per beam 1 to 4")
     base = runs["scenario1_hard_uncontrolled"]
-    motion = (base.model, base.data["t"], base.result.q)
+    motion = (base.model, history(base, "time"), base.result.q)
     out["snapshots_scenario1"] = animation.snapshot_figure(
         *motion, fig_dir / "snapshots_scenario1.png", "Scenario 1, hard impact: configurations (orbital x-z plane)")
     out["scenario1_hard_gif"] = animation.animate(*motion, fig_dir / "scenario1_hard.gif", "Scenario 1, hard impact",
@@ -311,10 +316,10 @@ def comparison_rows(runs, reconstruction=None) -> list[list[str]]:
                  "(74 deg) so that the hard-impact arm straightens near 45 s. It checks the reconstruction, and the "
                  "mode-count table below shows how the crossing time moves with the number of modes."])
     if tc is not None:
-        t_end = s1h.data["t"][-1]
+        t_end = history(s1h, "time")[-1]
         before, after = window(s1h, max(0.0, tc - 10.0), tc), window(s1h, tc, min(t_end, tc + 10.0))
-        pitch_rate = np.gradient(s1h.data["pitch"], s1h.data["t"]) * DEG
-        tip = np.abs(s1h.data["tip_z_link2"])
+        pitch_rate = np.gradient(history(s1h, "pitch"), history(s1h, "time")) * DEG
+        tip = np.abs(history(s1h, "tip_z_link2"))
         rows.append(["Scenario 1 hard: jump in deflections and attitude drift at the singular configuration",
                      "jump in deflections, significant drift of theta1",
                      f"peak link-2 tip deflection {g(tip[before].max())} m in the 10 s before, {g(tip[after].max())} m after; "
@@ -324,20 +329,20 @@ def comparison_rows(runs, reconstruction=None) -> list[list[str]]:
                      "course there. The size of the jump depends on the reconstructed geometry."])
     s2h = runs["scenario2_hard_uncontrolled"]
     tc2 = first_straight(s2h)
-    th5 = np.abs(s2h.data["theta_appendage"] - s2h.data["theta_appendage"][0]) * DEG
+    th5 = np.abs(history(s2h, "theta_appendage") - history(s2h, "theta_appendage")[0]) * DEG
     if tc2 is not None:
-        at = float(np.interp(tc2, s2h.data["t"], th5))
-        ours = f"|theta5 - theta5(0)| = {g(at)} deg at the crossing ({g(tc2)} s), {g(th5[-1])} deg at {g(s2h.data['t'][-1])} s"
+        at = float(np.interp(tc2, history(s2h, "time"), th5))
+        ours = f"|theta5 - theta5(0)| = {g(at)} deg at the crossing ({g(tc2)} s), {g(th5[-1])} deg at {g(history(s2h, 'time')[-1])} s"
     else:
         ours = f"no straight-arm crossing in this horizon; |theta5 - theta5(0)| reaches {g(th5.max())} deg"
     rows.append(["Scenario 2 hard: theta5 grows after the singular configuration", "tendency to grow after 45 s", ours,
                  "The appendage hinge is passive (no stiffness, no motor): theta5 has no restoring torque, so any "
                  "angular momentum passed to the appendage makes it drift. The hinge's placement is reconstructed."])
     s2c, s2cs = runs["scenario2_hard_controlled"], runs["scenario2_soft_controlled"]
-    d = s2c.data
     joints = ["link1", "link2", "end_effector"]
-    settle = max(settling_time(d["t"], d[f"theta_{j}"] - d[f"theta_{j}"][0]) for j in joints)
-    peak_err = max(np.abs(d[f"theta_{j}"] - d[f"theta_{j}"][0]).max() for j in joints) * DEG
+    errors = [history(s2c, f"theta_{j}") - history(s2c, f"theta_{j}")[0] for j in joints]
+    settle = max(settling_time(history(s2c, "time"), e) for e in errors)
+    peak_err = max(np.abs(e).max() for e in errors) * DEG
     rows.append(["Scenario 2 controlled: joints back to their initial values", "within 20 s",
                  f"within {SETTLE_FRACTION:.0%} of their peak error ({g(peak_err)} deg) after {g(settle)} s",
                  "Eq. 32 makes each controlled coordinate a second-order system with the chosen gains (omega = 0.5 rad/s, "
@@ -359,22 +364,22 @@ def comparison_rows(runs, reconstruction=None) -> list[list[str]]:
     i_shuttle = float(np.asarray(sc.payload.bodies[0].rigid.inertia)[1, 1])
     spin = float(np.linalg.norm(sc.payload_spin))
     h_spin = i_shuttle * spin
-    T = float(s3h.data["t"][-1])
-    pitch_T = float(s3h.data["pitch"][-1] - s3h.data["pitch"][0])
+    T = float(history(s3h, "time")[-1])
+    pitch_T = float(history(s3h, "pitch")[-1] - history(s3h, "pitch")[0])
     paper_pitch = math.radians(6.6)
     tc3 = first_straight(s3h)
     if tc3 is not None:
         before = window(s3h, 0.0, tc3)
-        pitch_deg = np.degrees(s3h.data["pitch"] - s3h.data["pitch"][0])
-        after_rate = (pitch_deg[-1] - np.interp(tc3, s3h.data["t"], pitch_deg)) / (T - tc3)
+        pitch_deg = np.degrees(history(s3h, "pitch") - history(s3h, "pitch")[0])
+        after_rate = (pitch_deg[-1] - np.interp(tc3, history(s3h, "time"), pitch_deg)) / (T - tc3)
         trigger = (f" Ours stays within {g(np.abs(pitch_deg[before]).max())} deg until the arm first passes through the "
                    f"straight, singular configuration at {g(tc3)} s (elbow angle at capture "
-                   f"{math.degrees(s3h.data['theta_link2'][0]):.0f} deg, reconstructed) and then drifts at "
+                   f"{math.degrees(history(s3h, 'theta_link2')[0]):.0f} deg, reconstructed) and then drifts at "
                    f"{g(after_rate)} deg/s: the drift is set by when the arm reaches full extension.")
     else:
         trigger = ""
     rows.append([f"Scenario 3 uncontrolled: station pitch after {g(T)} s", "about 6.6 deg at 100 s",
-                 f"{g(math.degrees(pitch_T))} deg (soft: {g(math.degrees(s3s.data['pitch'][-1] - s3s.data['pitch'][0]))} deg)"
+                 f"{g(math.degrees(pitch_T))} deg (soft: {g(math.degrees(history(s3s, 'pitch')[-1] - history(s3s, 'pitch')[0]))} deg)"
                  + recon.get("pitch", ""),
                  f"Momentum budget: the shuttle's spin carries I omega = {g(h_spin)} N m s about its CM. A mean station "
                  f"pitch rate theta/T needs I_station theta/T: the paper's 6.6 deg in 100 s is "
@@ -398,7 +403,7 @@ def comparison_rows(runs, reconstruction=None) -> list[list[str]]:
                  f"{b3.beam.ei_z / body(s1h.model, 'link1').beam.ei_z:.0f} times the SRMS's) turn small deflections into "
                  f"large moments. Energy: 15 N m in a one-mode SSRMS boom (EI = {g(b3.beam.ei_z)} N m^2) stores "
                  f"{g(elastic_energy_of_moment(15.0, b3.beam.length, b3.beam.ei_z))} J; our arm's elastic energy peaks at "
-                 f"{g(float(np.max(s3h.data['elastic'])))} J out of the {g(0.5 * i_shuttle * spin ** 2)} J that the "
+                 f"{g(float(np.max(history(s3h, 'elastic'))))} J out of the {g(0.5 * i_shuttle * spin ** 2)} J that the "
                  "shuttle's spin carries. Whether the paper's arm reached full extension within 100 s depends on the "
                  "configuration it does not give."])
     s3c, s3cs = pipeline.summary(runs["scenario3_hard_controlled"]), pipeline.summary(runs["scenario3_soft_controlled"])
@@ -532,8 +537,8 @@ def tip_period(run_, window_s=None):
     """Mean oscillation period of link 1's tip deflection in the first seconds
     (twice the mean spacing of its zero crossings), or None."""
     window_s = PERIOD_WINDOW if window_s is None else window_s
-    mask = run_.data["t"] <= window_s
-    crossings = pipeline.zero_crossings(run_.data["t"][mask], run_.data["tip_z_link1"][mask])
+    mask = history(run_, "time") <= window_s
+    crossings = pipeline.zero_crossings(history(run_, "time")[mask], history(run_, "tip_z_link1")[mask])
     return 2.0 * float(np.mean(np.diff(crossings))) if crossings.size >= 3 else None
 
 
@@ -544,7 +549,7 @@ def mode_peak(runs, scenario, link, n) -> float:
 
 def initial_joint_rate(run_) -> float:
     """Norm of the joint rates just after capture, deg/s."""
-    return float(np.degrees(np.linalg.norm([run_.data[f"rate_{j}"][0] for j in pipeline.joint_names(run_)])))
+    return float(np.degrees(np.linalg.norm([history(run_, f"rate_{j}")[0] for j in pipeline.joint_names(run_)])))
 
 
 def peak_moment_away_from_singular(run_, margin=None):
@@ -557,7 +562,8 @@ def peak_moment_away_from_singular(run_, margin=None):
 
 def oscillation_note(run_) -> str:
     """Sentence on the persisting link-1 bending oscillation of a controlled run."""
-    crossings = pipeline.zero_crossings(run_.data["t"], run_.data["tip_z_link1"] - np.mean(run_.data["tip_z_link1"]))
+    tip = history(run_, "tip_z_link1")
+    crossings = pipeline.zero_crossings(history(run_, "time"), tip - np.mean(tip))
     if crossings.size < 3:
         return ""
     period = 2.0 * float(np.mean(np.diff(crossings)))
@@ -645,8 +651,7 @@ def energy_rows(runs) -> list[list[str]]:
     """Energy check of scenario 1 hard impact with and without damping."""
     rows = []
     for label, key in (("no damping", "scenario1_hard_undamped"), ("2 % damping", "scenario1_hard_uncontrolled")):
-        d = runs[key].data
-        j = d["jacobi"]
+        j = history(runs[key], "jacobi")
         n = max(2, j.size // 10)
         rows.append([label, g(j[0], 6), g(j[-1], 6), g(np.abs(j - j[0]).max() / abs(j[0]), 3),
                      g(j[0] - j[n], 3), g(j[-n - 1] - j[-1], 3)])
@@ -727,7 +732,7 @@ def stiffening_section(doc, runs, stiffened):
                 f"{g(t['ratio'])} times as much as without (the exact beam-column). ")
         tc = first_straight(lin)
         if tc is not None:
-            before = lambda r: np.abs(r.data["tip_z_link2"][window(r, max(0.0, tc - 13.0), tc)]).max()  # noqa: E731
+            before = lambda r: np.abs(history(r, "tip_z_link2")[window(r, max(0.0, tc - 13.0), tc)]).max()  # noqa: E731
             a, b = before(lin), before(stf)
             text += (f"In the 13 s before the first straight-arm passage ({g(tc)} s with linear beams, "
                      f"{g(first_straight(stf))} s stiffened), where the links bend quasi-statically as the payload "
@@ -760,7 +765,7 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float, reconst
     recon_values = {} if reconstruction is None else {k: reconstruction_values(t) for k, (_, t) in reconstruction.items()}
 
     doc = Document("Post-capture dynamics of a spacecraft-manipulator-payload system: reproduction of Cyril & Misra (2000)")
-    t_end = runs["scenario1_hard_uncontrolled"].data["t"][-1]
+    t_end = history(runs["scenario1_hard_uncontrolled"], "time")[-1]
     doc.paragraph(f"{len(all_runs)} runs ({len(runs)} with the paper's linear beams, {len(stiffened)} with geometric "
                   f"stiffening), {g(t_end)} s after capture each, computed in {elapsed:.0f} s. "
                   "Every number below is computed from these runs when the report is written. Time histories of every "
