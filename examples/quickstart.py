@@ -16,8 +16,8 @@ q[m.bodies[2].idx_q] = 1.2                      # elbow angle, rad
 v = np.zeros(m.nv)
 v[m.bodies[1].idx_v] = 0.01                     # shoulder rate, rad/s
 
-r = pc.simulate(m, q, v, 60.0, dt_out=0.5)
-print(f"peak tip deflection of link1: {np.abs(r.tip_deflection['link1'][:, 1]).max():.4f} m")
-print(f"peak root moment of link1:    {np.abs(r.root_moment['link1'][:, 1]).max():.3f} N m")
-print(f"base pitch after 60 s:        {np.degrees(r.attitude[-1, 0]):.4f} deg")
-print(f"Jacobi integral: {r.jacobi[0]:.6f} -> {r.jacobi[-1]:.6f} J (structural damping dissipates)")
+ds = pc.simulate(m, q, v, 60.0, dt_out=0.5)    # an xarray.Dataset over time (s), units in each variable's attrs
+print(f"peak tip deflection of link1: {np.abs(ds.tip_z_link1.values).max():.4f} {ds.tip_z_link1.units}")
+print(f"peak root moment of link1:    {np.abs(ds.moment_z_link1.values).max():.3f} {ds.moment_z_link1.units}")
+print(f"base pitch after 60 s:        {np.degrees(ds.pitch.values[-1]):.4f} deg")
+print(f"Jacobi integral: {ds.jacobi.values[0]:.6f} -> {ds.jacobi.values[-1]:.6f} J (structural damping dissipates)")
