@@ -10,6 +10,8 @@
 #include <limits>
 
 #include "postcapture/dynamics.hpp"
+#include "postcapture/energy.hpp"
+#include "postcapture/integrate.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;
@@ -18,7 +20,8 @@ namespace {
 
 // n bodies after the root, each on a random earlier body: flexible (1-3 modes per
 // bending plane, torsion or not) or rigid, revolute or fixed.
-Model random_branching(std::mt19937& rng, int n, JointType root, double orbit_rate, bool stiffening) {
+Model random_branching(std::mt19937& rng, int n, JointType root, double orbit_rate, bool stiffening,
+                       double damping = 0.03) {
   Model m;
   add_root(m, "base", root, RigidProperties{400.0, test::random_vec(rng, 0.3), test::random_inertia(rng, 200.0)});
   std::uniform_int_distribution<int> modes(0, 3), coin(0, 1);
@@ -32,7 +35,7 @@ Model random_branching(std::mt19937& rng, int n, JointType root, double orbit_ra
     const Vec3 axis = test::random_vec(rng, 1.0).normalized();
     const std::string name = "b" + std::to_string(k);
     if (coin(rng)) {
-      BeamProperties b = test::random_beam(rng, 1 + modes(rng) % 3, modes(rng), coin(rng) ? modes(rng) : 0, 0.03,
+      BeamProperties b = test::random_beam(rng, 1 + modes(rng) % 3, modes(rng), coin(rng) ? modes(rng) : 0, damping,
                                            stiffening);
       if (coin(rng)) b.tip_mass = 0.0;
       add_beam(m, name, mount, joint, axis, b);
@@ -105,4 +108,32 @@ TEST(ArticulatedDynamics, ForwardDynamicsRejectsAForceOfTheWrongSize) {
   test::random_state(m, rng, q, v);
   EXPECT_THROW(articulated_forward_dynamics(m, d, q, v, VecX::Zero(m.nv + 1)), std::invalid_argument);
   EXPECT_THROW(dense_forward_dynamics(m, d, q, v, VecX::Zero(m.nv - 1)), std::invalid_argument);
+}
+
+// Integrated through forward_dynamics on a model large enough for the recursion:
+// free space, no damping, so energy and both momenta are constant.
+TEST(ArticulatedDynamics, ConservesEnergyAndMomentumInASimulation) {
+  std::mt19937 rng(14);
+  const Model undamped = random_branching(rng, 9, JointType::Free, 0.0, true, 0.0);
+  ASSERT_GT(undamped.nv, 20) << "the model must be large enough for forward_dynamics to take the recursion";
+  Data d(undamped);
+  VecX q, v;
+  test::random_state(undamped, rng, q, v, 0.2);
+  const VecX a = forward_dynamics(undamped, d, q, v, VecX());
+  EXPECT_EQ(a, articulated_forward_dynamics(undamped, d, q, v, VecX()));
+  IntegratorOptions o;
+  o.rtol = 1e-11;
+  o.atol = 1e-12;
+  const Trajectory tr = simulate(undamped, q, v, VecX::LinSpaced(5, 0.0, 20.0), o);
+  const Energies e0 = energies(undamped, d, q, v);
+  const Momentum h0 = momentum(undamped, d, q, v);
+  for (int k = 1; k < tr.t.size(); ++k) {
+    const VecX qk = tr.q.row(k).transpose(), vk = tr.v.row(k).transpose();
+    EXPECT_LT(std::abs(energies(undamped, d, qk, vk).jacobi - e0.jacobi) / e0.jacobi, 1e-7) << "t = " << tr.t[k];
+    const Momentum h = momentum(undamped, d, qk, vk);
+    EXPECT_LT((h.linear - h0.linear).norm() / h0.linear.norm(), 1e-7) << "t = " << tr.t[k];
+    EXPECT_LT((h.angular - h0.angular).norm() / h0.angular.norm(), 1e-7) << "t = " << tr.t[k];
+  }
+  // The motion is not trivial: the elastic energy exchanged is a sizeable share.
+  EXPECT_GT(energies(undamped, d, tr.q.row(2).transpose(), tr.v.row(2).transpose()).elastic, 1e-3 * e0.jacobi);
 }

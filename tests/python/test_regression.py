@@ -87,10 +87,14 @@ def test_summary_matches_stored_values(case):
     stored = load_store()["cases"][case_name(case)]
     current = summary_values(run_case(case))
     assert set(current) == set(stored)
-    # Energy differences (dissipated, control work) are judged against the energy itself.
+    # Energy differences (dissipated, control work) are judged against the energy
+    # itself, within the integrator's error: in scenario 3's hard controlled run the
+    # dissipated energy (133 J, a difference of 13.7 kJ energies) moves by 0.08-0.2 J,
+    # 1.5e-5 of the energy, when the tolerance is halved or the numerics change at
+    # round-off level.
     energy_scale = max(abs(stored["energy_J.initial"]), abs(stored["energy_J.final"]))
     for key, value in stored.items():
-        abs_tol = REL_TOL * 1e-2 * energy_scale if key.startswith("energy_J.") else 1e-8
+        abs_tol = REL_TOL * 5e-2 * energy_scale if key.startswith("energy_J.") else 1e-8
         assert math.isclose(current[key], value, rel_tol=REL_TOL, abs_tol=abs_tol), \
             f"{case_name(case)}: {key} = {current[key]!r}, stored {value!r}"
 
