@@ -29,8 +29,13 @@ std::string describe(double t, const std::string& reason) {
 }
 
 // Drift of |quat| is pulled back at this rate (1/s) inside CVODE's right-hand side;
-// outputs are renormalized exactly.
-constexpr double kQuaternionStabilization = 10.0;
+// outputs are renormalized exactly. The pull-back adds an eigenvalue of -2 x this
+// rate to the system (the dynamics read the normalized quaternion, so nothing else
+// depends on |quat|): at 10/s that -20 was the fastest eigenvalue of the scenario-1
+// arm (its bending modes sit near 4-5 rad/s) and bounded the Adams steps; at 1/s
+// the drift, at the level of the tolerances, is still pulled back within seconds,
+// and a 100 s scenario-1 run takes about a fifth fewer steps.
+constexpr double kQuaternionStabilization = 1.0;
 
 struct Rhs {
   const Model& model;
