@@ -3,6 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -147,13 +150,31 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
 // Fewest Gauss points that integrate the products of the highest modes to 1e-12
 // relative (the change when four more points are added; below that, rounding in
 // the mode shapes takes over): 8 points for one mode, 34 for twelve.
+// The search depends on the mode counts and the length only, and is remembered
+// for them: a campaign finalizes the same beams once per case, and the search was
+// a tenth of reading a scenario.
 int gauss_points(const BeamProperties& b) {
+  using Key = std::tuple<int, int, int, double>;
+  static std::map<Key, int> known;
+  static std::mutex lock;
+  const Key key{b.modes_y, b.modes_z, b.modes_torsion, b.length};
+  {
+    const std::lock_guard<std::mutex> hold(lock);
+    if (const auto it = known.find(key); it != known.end()) return it->second;
+  }
   constexpr int kMost = 90;  // within detail::kMaxPoints
+  int points = kMost;
   for (int n = 6; n < kMost; n += 2) {
     const auto a = highest_mode_integrals(b, n), c = highest_mode_integrals(b, n + 4);
-    if (((a - c).array().abs() <= 1e-12 * c.array().abs()).all()) return n;
+    if (((a - c).array().abs() <= 1e-12 * c.array().abs()).all()) {
+      points = n;
+      break;
+    }
   }
-  return kMost;
+  const std::lock_guard<std::mutex> hold(lock);
+  if (known.size() >= 4096) known.clear();  // bounded, for sweeps of the length
+  known.emplace(key, points);
+  return points;
 }
 
 // int_0^s phi_i' phi_j' dx of the first `count` bending modes, by an n-point Gauss
