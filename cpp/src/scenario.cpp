@@ -673,15 +673,27 @@ Override parse_override(const std::string& assignment) {
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<Override>& overrides) {
-  prescan(text, source);
+  // The parsed document of the latest text read on this thread, copied (a
+  // twentieth of parsing it): a campaign reads one text with other overrides per case.
+  struct Parsed {
+    std::string text, source;
+    toml::table root;
+  };
+  thread_local Parsed last;
   toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
-       << e.description();
-    throw std::invalid_argument(os.str());
+  if (last.text == text && last.source == source && !text.empty()) {
+    root = last.root;
+  } else {
+    prescan(text, source);
+    try {
+      root = toml::parse(text, source);
+    } catch (const toml::parse_error& e) {
+      std::ostringstream os;
+      os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
+         << e.description();
+      throw std::invalid_argument(os.str());
+    }
+    last = Parsed{text, source, root};
   }
   apply_overrides(root, overrides, source);
   Scenario s;
