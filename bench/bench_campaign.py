@@ -6,6 +6,8 @@ Rounds are interleaved and the best of each is kept (the machine is shared):
 
 - bare runs: the cases' scenarios parsed beforehand, then only `run_scenario`
   (CPU time of this process): the reference;
+- bare runs at the scenario's own tolerances instead of the campaign's (rtol,
+  atol in [campaign]): what those tolerances save;
 - serial campaign: `run_campaign(workers=1)` on the same cases (CPU time): its
   excess over the reference is the machinery's overhead (overrides, metrics,
   journal, table);
@@ -18,6 +20,7 @@ Rounds are interleaved and the best of each is kept (the machine is shared):
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import shutil
 import tempfile
@@ -44,6 +47,8 @@ def main() -> None:
     n = min(args.cases, c.cases)
     workers = os.cpu_count() or 1
     scenarios = [(c.scenario(i), c.run_options(i)) for i in range(n)]
+    own = dataclasses.replace(c, tolerances={})
+    own_scenarios = [(own.scenario(i), own.run_options(i)) for i in range(n)]
     tmp = Path(tempfile.mkdtemp())
     best = {}
 
@@ -59,6 +64,7 @@ def main() -> None:
         campaign_run("warm", scheduler=client)  # workers import the package once
         for _ in range(args.rounds):
             keep("bare", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
+            keep("own", timed(lambda: [_core.run_scenario(s, **o) for s, o in own_scenarios], time.process_time))
             keep("serial", timed(lambda: campaign_run("serial", workers=1), time.process_time))
             keep("pool", timed(lambda: campaign_run("pool", workers=workers), time.perf_counter))
             keep("dask", timed(lambda: campaign_run("dask", scheduler=client), time.perf_counter))
@@ -66,7 +72,10 @@ def main() -> None:
 
     t_end = c.run.get("t_end", scenarios[0][0].t_end)
     print(f"scenario-1 envelope, {n} cases of {t_end:g} s ({workers} cores)")
-    print(f"bare run_scenario, CPU per case              {1e3 * best['bare'] / n:8.2f} ms")
+    tolerances = ", ".join(f"{k.split('.')[-1]} {v:g}" for k, v in c.tolerances.items()) or "the scenario's"
+    print(f"bare run_scenario, CPU per case              {1e3 * best['bare'] / n:8.2f} ms   (tolerances: {tolerances})")
+    print(f"  at the scenario's own tolerances           {1e3 * best['own'] / n:8.2f} ms   "
+          f"ratio {best['bare'] / best['own']:.2f}")
     print(f"serial campaign, CPU per case                {1e3 * best['serial'] / n:8.2f} ms")
     print(f"campaign machinery overhead (serial / bare)  {100 * (best['serial'] / best['bare'] - 1):8.1f} %")
     print(f"local pool ({workers} processes), wall          {best['pool']:8.2f} s   "

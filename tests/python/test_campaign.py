@@ -123,6 +123,25 @@ def test_metrics_do_not_depend_on_the_output_rate(tmp_path):
         assert rows[0][key] == pytest.approx(rows[1][key], rel=1e-4), key
 
 
+def test_campaign_tolerances_reach_every_case(tmp_path):
+    c = make(tmp_path, "", cases=2)
+    (tmp_path / "t.toml").write_text(BASE.format(cases=2, seed=1).replace("t_end = 4.0", "t_end = 4.0\nrtol = 1e-6\natol = 1e-8")
+                                     + '[parameters."approach.hard.speed"]\ndistribution = "uniform"\nlow = 0.05\nhigh = 0.15\n')
+    t = campaign.load_campaign(tmp_path / "t.toml")
+    assert (c.scenario(0).integrator.rtol, c.scenario(0).integrator.atol) == (1e-8, 1e-10)  # the scenario's
+    for case in range(2):
+        s = t.scenario(case)
+        assert (s.integrator.rtol, s.integrator.atol) == (1e-6, 1e-8)
+        assert s.hard.speed == t.values(case)["approach.hard.speed"]
+    # The looser tolerance moves the metrics far less than the envelope's resolution.
+    a, b = campaign.run_case(c, 0), campaign.run_case(dataclasses.replace(c, tolerances=t.tolerances), 0)
+    for key in ("peak_root_moment_link1", "attitude_excursion_pitch", "contact_impulse"):
+        assert a[key] == pytest.approx(b[key], rel=1e-3), key
+    (tmp_path / "bad.toml").write_text(BASE.format(cases=1, seed=1).replace("t_end = 4.0", "t_end = 4.0\nrtol = 0.5"))
+    with pytest.raises(campaign.CampaignError, match=r"bad.toml:6: campaign.rtol = 0.5: expected a tolerance the scenario"):
+        campaign.load_campaign(tmp_path / "bad.toml")
+
+
 @pytest.fixture(scope="module")
 def dask_cluster():
     distributed = pytest.importorskip("dask.distributed")

@@ -7,6 +7,8 @@ A campaign file is TOML::
     scenario = "scenario1"     # a shipped name or a path (relative to the campaign file)
     impact = "hard"            # optional run choices, as for `postcapture run`:
                                # impact, impact_model, control, geometric_stiffening, t_end
+    rtol = 1e-6                # optional integrator tolerances of every case (default:
+    atol = 1e-8                # the scenario's simulation.rtol and .atol)
     cases = 1000               # optional with grid parameters (default: the grid's size)
     seed = 7
 
@@ -52,6 +54,9 @@ RUN_OPTIONS = {  # [campaign] keys passed to the run, with what they accept
     "t_end": float,
     "output_rate": float,
 }
+# [campaign] keys that set a scenario key of every case (a parameter of the same
+# key path still sets its own value).
+TOLERANCES = {"rtol": "simulation.rtol", "atol": "simulation.atol"}
 RETAIN = ("none", "failures", "worst", "all")
 MAX_CASES = 10_000_000
 
@@ -94,6 +99,7 @@ class Campaign:
     retain_count: int = 0
     retain_by: str = ""
     columns: tuple = field(default=())  # metrics.Column of this campaign's system, in order
+    tolerances: dict = field(default_factory=dict)  # scenario overrides of every case (TOLERANCES)
 
     @property
     def digest(self) -> str:
@@ -111,7 +117,7 @@ class Campaign:
         """The case's scenario: the base scenario with the case's values applied
         (``values``: the case's, if already drawn)."""
         values = self.values(case) if values is None else values
-        overrides = {k: v for k, v in values.items() if not k.startswith("run.")}
+        overrides = {**self.tolerances, **{k: v for k, v in values.items() if not k.startswith("run.")}}
         return _core.parse_scenario(self.scenario_text, self.scenario_label, override_pairs(overrides))
 
     def run_options(self, case: int, values: dict | None = None) -> dict:
@@ -237,8 +243,16 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
         if spath is None:
             c.fail("scenario", "a shipped scenario name or an existing scenario file", name)
     scenario_text = spath.read_text()
+    tolerances = {}
+    for key, path in TOLERANCES.items():
+        if key in c.table:
+            tolerances[path] = c.number(key, "a positive number (integrator tolerance)")
+            try:
+                _core.parse_scenario(scenario_text, spath.name, override_pairs({path: tolerances[path]}))
+            except ValueError as error:
+                c.fail(key, f"a tolerance the scenario reader accepts ({error})", tolerances[path])
     try:
-        base_scenario = _core.parse_scenario(scenario_text, spath.name)
+        base_scenario = _core.parse_scenario(scenario_text, spath.name, override_pairs(tolerances))
     except ValueError as error:
         raise CampaignError(f"{label}: scenario {name!r}: {error}") from None
 
@@ -325,7 +339,7 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
     campaign = Campaign(label=label, text=text, description=description, scenario_name=str(name), scenario_label=spath.name,
                         scenario_text=scenario_text, run=run, cases=cases, seed=seed, parameters=parameters,
                         metric_families=families, allowables=tuple(allowables), retain=retain,
-                        retain_count=count, retain_by=by, columns=columns)
+                        retain_count=count, retain_by=by, columns=columns, tolerances=tolerances)
     _check_keys(campaign, text, label)
     return campaign
 
