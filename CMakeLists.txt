@@ -117,6 +117,8 @@ if(POSTCAPTURE_PYTHON)
   pybind11_add_module(_core ${BINDING_SOURCES})
   target_link_libraries(_core PRIVATE postcapture_core)
   install(TARGETS _core DESTINATION postcapture)
+  # The commit `make build` stamps (gitignored, so the wheel's file list skips it).
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/COMMIT DESTINATION postcapture OPTIONAL)
 endif()
 
 if(POSTCAPTURE_TESTS)

@@ -100,10 +100,11 @@ def test_bundles_cvode_and_tomlplusplus_and_hides_the_systems(env):
 CAPTURE = """
 import json, math, os
 import postcapture
+import postcapture.provenance
 r = postcapture.run("scenario1", impact="hard", t_end=2.0)
 maps = {line.split()[-1] for line in open("/proc/self/maps") if "/" in line}
 print(json.dumps({"module": postcapture.__file__, "version": postcapture.__version__,
-                  "rows": r.dataset.sizes["time"], "t_end": float(r.dataset["time"][-1]),
+                  "commit": postcapture.provenance.commit(), "rows": r.dataset.sizes["time"], "t_end": float(r.dataset["time"][-1]),
                   "finite": all(math.isfinite(x) for col in r.dataset.data_vars.values() for x in col.values),
                   "maps": sorted(maps)}))
 """
@@ -115,6 +116,10 @@ def test_extension_runs_a_capture_on_the_bundled_libraries(env):
     out = json.loads(r.stdout.splitlines()[-1])
     assert Path(out["module"]).is_relative_to(env.site)
     assert out["rows"] > 10 and out["t_end"] == pytest.approx(2.0) and out["finite"]
+    # The commit `make wheel` stamped travels in the wheel (outside any checkout).
+    stamp = Path(__file__).resolve().parents[2] / "python" / "postcapture" / "COMMIT"
+    if stamp.is_file():
+        assert out["commit"] == stamp.read_text().strip()
     loaded = [m for m in out["maps"] if any(Path(m).name.startswith(b) for b in env.bases)]
     assert {Path(m).name for m in loaded} == set(env.bundled), loaded
     assert all(Path(m).parent == env.site / "postcapture.libs" for m in loaded), loaded
