@@ -67,12 +67,33 @@ void add_motion_times(const Motion& e, const VecX& w, VecX& u) {
   u.tail(e.modes) += w.tail(e.modes);
 }
 
-// The twist transform from the parent's root to this root at r (orbital axes):
-// (v, w) -> (v - r x w, w).
-Mat6 shift(const Vec3& r) {
-  Mat6 x = Mat6::Identity();
-  x.topRightCorner<3, 3>() = -detail::skew(r);
-  return x;
+// The twist transform from the parent's root to this root at r (orbital axes),
+// X = [1, -[r]x; 0, 1]: (v, w) -> (v - r x w, w), applied by its blocks.
+Vec6 shift_twist(const Vec3& r, const Vec6& a) {
+  Vec6 out = a;
+  out.head<3>() -= r.cross(a.tail<3>());
+  return out;
+}
+
+// X^T y for the columns y of a 6-row matrix: (f, n) -> (f, n + r x f).
+template <class M>
+void shift_wrenches(const Vec3& r, M& y) {
+  for (Eigen::Index c = 0; c < y.cols(); ++c) y.col(c).template tail<3>() += r.cross(y.col(c).template head<3>());
+}
+
+// X^T I X for I = [A, B; B^T, C] (3 x 3 blocks), with R = [r]x (R^T = -R):
+// [A, B - A R; B^T + R A, C + R B - B^T R - R A R].
+Mat6 shift_inertia(const Vec3& r, const Mat6& inertia) {
+  const Mat3 rx = detail::skew(r);
+  const auto a = inertia.topLeftCorner<3, 3>(), b = inertia.topRightCorner<3, 3>();
+  const Mat3 ar = a * rx;
+  Mat6 out;
+  out.topLeftCorner<3, 3>() = a;
+  out.topRightCorner<3, 3>() = b - ar;
+  out.bottomLeftCorner<3, 3>() = out.topRightCorner<3, 3>().transpose();
+  const Mat3 rb = rx * b;
+  out.bottomRightCorner<3, 3>() = inertia.bottomRightCorner<3, 3>() + rb + rb.transpose() - rx * ar;
+  return out;
 }
 
 }  // namespace
@@ -125,18 +146,20 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
       bias.noalias() += a.projection.transpose() * a.joint_force;
     }
     ArticulatedBody& p = data.articulated[b.parent];
-    const Mat6 x = shift(data.body[i].position - data.body[b.parent].position);
-    const Mat6 ix = inertia * x;
-    p.inertia.topLeftCorner<6, 6>().noalias() += x.transpose() * ix;
-    p.bias.head<6>().noalias() += x.transpose() * bias;
+    const Vec3 r = data.body[i].position - data.body[b.parent].position;
+    p.inertia.topLeftCorner<6, 6>() += shift_inertia(r, inertia);
     const Mat6X& modes = data.mount_modes[i];
     const int np = static_cast<int>(modes.cols());
-    if (np == 0) continue;
-    const Mat6Modes im = inertia * modes;
-    p.inertia.block(0, 6, 6, np).noalias() += x.transpose() * im;
-    p.inertia.block(6, 0, np, 6).noalias() += im.transpose() * x;
-    p.inertia.block(6, 6, np, np).noalias() += modes.transpose() * im;
-    p.bias.tail(np).noalias() += modes.transpose() * bias;
+    if (np > 0) {
+      Mat6Modes im = inertia * modes;
+      p.inertia.block(6, 6, np, np).noalias() += modes.transpose() * im;
+      shift_wrenches(r, im);
+      p.inertia.block(0, 6, 6, np) += im;
+      p.inertia.block(6, 0, np, 6) += im.transpose();
+      p.bias.tail(np).noalias() += modes.transpose() * bias;
+    }
+    shift_wrenches(r, bias);
+    p.bias.head<6>() += bias;
   }
   // Parents before children: accelerations.
   for (int i = 0; i < nb; ++i) {
@@ -145,7 +168,7 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
     Vec6 from_parent = Vec6::Zero();
     if (b.parent >= 0) {
       const VecX& ap = data.articulated[b.parent].acceleration;
-      from_parent = shift(data.body[i].position - data.body[b.parent].position) * ap.head<6>();
+      from_parent = shift_twist(data.body[i].position - data.body[b.parent].position, ap.head<6>());
       const Mat6X& modes = data.mount_modes[i];
       if (modes.cols() > 0) from_parent.noalias() += modes * ap.tail(modes.cols());
     }

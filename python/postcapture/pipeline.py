@@ -252,12 +252,19 @@ def summary(run_: Run) -> dict:
     return _zeroed(_summary(run_))
 
 
+def _angles_deg(values, atol: float) -> dict:
+    """Angles (rad) in degrees, those within ten times the integrator's absolute
+    tolerance of zero written as 0: below it an attitude angle is not resolved."""
+    return {a: 0.0 if abs(x) < 10.0 * atol else float(np.degrees(x)) for a, x in values.items()}
+
+
 def _summary(run_: Run) -> dict:
     d = run_.dataset
     r = run_.result
     ir = r.impact_result
     v0 = np.asarray(r.v)[0]
-    attitude = {a: np.degrees(d[a].values) for a in ("pitch", "roll", "yaw")}
+    attitude = {a: d[a].values for a in ("pitch", "roll", "yaw")}
+    atol = run_.scenario.integrator.atol
     jacobi = d["jacobi"].values
     work = control_work(run_)
     e = r.extremes
@@ -286,9 +293,8 @@ def _summary(run_: Run) -> dict:
         # Peaks from the continuous solution (RunResult.extremes), not the samples.
         "peak_root_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_root_moment)},
         "peak_tip_deflection_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_tip_deflection)},
-        "attitude_drift_deg": {a: float(x[-1] - x[0]) for a, x in attitude.items()},
-        "max_attitude_excursion_deg": {a: float(np.degrees(x)) for a, x in zip(("pitch", "roll", "yaw"),
-                                                                                 e.attitude_excursion)},
+        "attitude_drift_deg": _angles_deg({a: x[-1] - x[0] for a, x in attitude.items()}, atol),
+        "max_attitude_excursion_deg": _angles_deg(dict(zip(("pitch", "roll", "yaw"), e.attitude_excursion)), atol),
         "joint_excursion_deg": {names[j]: float(np.degrees(x)) for j, x in zip(e.joints, e.joint_excursion)},
         "peak_torque_Nm": {**{f"base_{a}": float(x) for a, x in zip("xyz", e.peak_base_torque)},
                            **{names[j]: float(x) for j, x in zip(e.joints, e.peak_joint_torque)}},

@@ -366,3 +366,12 @@ def test_run_takes_the_integrator_step_and_output_rate(tmp_path):
     assert not np.array_equal(cvode, rk4)
     p = cli_process("run", "scenario1", "--integrator", "euler")
     assert p.returncode != 0 and "euler" in p.stderr
+
+
+def test_summary_writes_unresolved_attitude_angles_as_zero():
+    """An attitude angle within ten times the integrator's absolute tolerance (rad)
+    of zero is below what the integration resolves: the summary writes 0."""
+    atol = 1e-10
+    angles = pipeline._angles_deg({"pitch": 0.9e-9, "roll": -1.1e-9, "yaw": 0.3}, atol)
+    assert angles == {"pitch": 0.0, "roll": pytest.approx(np.degrees(-1.1e-9), rel=1e-15),
+                      "yaw": pytest.approx(np.degrees(0.3), rel=1e-15)}
