@@ -97,8 +97,8 @@ int main() {
   std::printf("scenario-1 arm: nv = %d (flexible), %d (rigid)\n", flex.nv, rigid.nv);
   std::printf("%-44s %10.3f us\n", "postcapture mass_matrix (flexible)", t_m);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (flexible)", t_fd);
-  std::printf("%-44s %10.3f us\n", "postcapture dense_forward_dynamics (flexible)", t_dense);
-  std::printf("%-44s %10.3f us\n", "postcapture articulated_forward_dynamics (flex.)", t_articulated);
+  std::printf("%-44s %10.3f us\n", "postcapture dense solve (flexible)", t_dense);
+  std::printf("%-44s %10.3f us\n", "postcapture articulated recursion (flexible)", t_articulated);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (linear beams)", t_fd_linear);
   std::printf("%-44s %10.3f us\n", "postcapture forward_dynamics (rigid chain)", t_fd_rigid);
   std::printf("%-44s %10.3f us\n", "pinocchio crba (rigid chain)", t_crba);

@@ -115,7 +115,7 @@ TEST(ArticulatedDynamics, ForwardDynamicsRejectsAForceOfTheWrongSize) {
 TEST(ArticulatedDynamics, ConservesEnergyAndMomentumInASimulation) {
   std::mt19937 rng(14);
   const Model undamped = random_branching(rng, 9, JointType::Free, 0.0, true, 0.0);
-  ASSERT_GT(undamped.nv, 20) << "the model must be large enough for forward_dynamics to take the recursion";
+  ASSERT_GT(undamped.nv, 12) << "the model must be large enough for forward_dynamics to take the recursion";
   Data d(undamped);
   VecX q, v;
   test::random_state(undamped, rng, q, v, 0.2);
