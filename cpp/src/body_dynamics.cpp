@@ -250,10 +250,15 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
     loads.z.setZero(d.station.size());
     loads.twist.setZero(d.station.size());
   }
-  body_elements<PointMotion::Placement>(model, data, i, q, v, points, [&](const Element& e) {
+  auto visit = [&](const Element& e) {
     if (m && e.beam_point < 0) local_mass(e, *m);
     if (c) local_bias(model, data.body[i], e, *c, loads);
-  });
+  };
+  // In free space a Gauss point's only load is its slice's twisting inertia.
+  if (b.flexible && model.orbit.rate == 0.0 && !slices_twist(b.beam))
+    body_elements<PointMotion::Skipped>(model, data, i, q, v, points, visit);
+  else
+    body_elements<PointMotion::Placement>(model, data, i, q, v, points, visit);
   if (!c || !b.flexible) return;
   add_beam_loads(b, d, points, loads, *c);
   const int iq = b.idx_modes_q, iv = b.idx_modes_v, nm = b.n_modes;

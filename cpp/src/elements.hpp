@@ -69,9 +69,15 @@ inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
 
 // What a visitor needs of a beam's Gauss points: their whole motion (energies,
 // momenta), or only where they are and how their slices turn (the dynamics,
-// which sums the points' translational inertia from the beam integrals). In the
-// second case their velocity and linear bias are NaN, so any use shows.
-enum class PointMotion { Full, Placement };
+// which sums the points' translational inertia from the beam integrals), or
+// nothing (Skipped: the dynamics in free space of a beam whose slices do not
+// twist, where the points carry no load beyond those integrals). With
+// Placement their velocity and linear bias are NaN, so any use shows.
+enum class PointMotion { Full, Placement, Skipped };
+
+// The slices' polar inertia twists with the beam only if it has torsion modes;
+// without, it turns with the root frame and is one rigid element.
+inline bool slices_twist(const BeamProperties& beam) { return beam.modes_torsion > 0 && beam.polar_inertia > 0.0; }
 
 // Calls visit(const Element&) for every element of body i; forward_kinematics
 // must have run at (q, v), and for a beam beam_points (with rates for Full).
@@ -99,9 +105,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const BeamProperties& beam = b.beam;
   const int nm = b.n_modes;
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
-  // The slices' polar inertia twists with the beam only if it has torsion modes;
-  // without, it turns with the root frame and is one rigid element (below).
-  const bool twisting = beam.modes_torsion > 0 && beam.polar_inertia > 0.0;
+  const bool twisting = slices_twist(beam);
   constexpr bool full = kMotion == PointMotion::Full;
   const BeamPoints& p = points;
   const double rho = beam.mass / beam.length;
@@ -114,7 +118,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     e.omega = root.omega;
     e.bias.tail<3>() = root.bias.tail<3>();
   }
-  for (int k = 0; k < d.station.size(); ++k) {
+  for (int k = 0; k < (kMotion == PointMotion::Skipped ? 0 : d.station.size()); ++k) {
     const bool f = p.foreshortened;
     const Vec3 r = rot * Vec3(d.station[k] + (f ? p.u[k] : 0.0), p.wy[k], p.wz[k]);
     // The slice turns with the twist about the (undeformed) beam axis only.
