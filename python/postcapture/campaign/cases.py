@@ -48,5 +48,5 @@ def write_case(campaign, case: int, folder, figures: bool = True) -> list:
         return written
     written += list(pipeline.save(run, folder, stem).values())
     if figures:
-        written += plots.run_figures(run.data, folder, stem, f"{Path(campaign.label).stem} case {case}: {run.label}")
+        written += plots.run_figures(run.dataset, folder, stem, f"{Path(campaign.label).stem} case {case}: {run.label}")
     return written
