@@ -37,6 +37,10 @@ std::string describe(double t, const std::string& reason) {
 // and a 100 s scenario-1 run takes about a fifth fewer steps.
 constexpr double kQuaternionStabilization = 1.0;
 
+// Points of every CVODE step the observer sees when forces are applied (the last
+// one the step's end; without forces, the end alone).
+constexpr int kForcedObserverPoints = 4;
+
 struct Rhs {
   const Model& model;
   const ForceLaw& force;
@@ -275,12 +279,15 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   // The state at t from CVODE's dense output (t within the last step).
   N_Vector dense = N_VNew_Serial(n, cv.ctx);
   const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dense_owner(dense, N_VDestroy);
-  auto state_at = [&](double t) {
-    check_flag(CVodeGetDky(cv.mem, t, 0, dense), "CVodeGetDky");
-    const Eigen::Map<const VecX> yd(N_VGetArrayPointer(dense), n);
+  auto load = [&](N_Vector state) {
+    const Eigen::Map<const VecX> yd(N_VGetArrayPointer(state), n);
     q = yd.head(model.nq);
     normalize_configuration(model, q);
     v = yd.tail(model.nv);
+  };
+  auto state_at = [&](double t) {
+    check_flag(CVodeGetDky(cv.mem, t, 0, dense), "CVodeGetDky");
+    load(dense);
   };
   // One internal step at a time, so that the observer sees each of them (none
   // beyond the last output); the outputs come from the dense output, as
@@ -308,12 +315,17 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
           throw IntegrationError(t, flag_name(flag) +
                                         (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
         }
-        if (observer)
-          for (int j = 1; j <= kObserverPoints; ++j) {
-            const double tj = j == kObserverPoints ? t : t_before + (t - t_before) * j / kObserverPoints;
+        if (observer) {
+          // With applied forces, interior points of the step (dense output) too: the
+          // work of the forces is integrated over the observed points.
+          for (int j = 1; force && j < kForcedObserverPoints; ++j) {
+            const double tj = t_before + (t - t_before) * j / kForcedObserverPoints;
             state_at(tj);
             observer(tj, q, v);
           }
+          load(cv.y);  // the step's end: CVODE's solution itself, what its dense output gives there
+          observer(t, q, v);
+        }
       }
       state_at(t_out[k]);
       record(tr, k, q, v, filled, progress);

@@ -117,10 +117,50 @@ def test_a_dispersed_direction_reaches_the_scenario(tmp_path):
 def test_metrics_do_not_depend_on_the_output_rate(tmp_path):
     c = make(tmp_path, "", cases=1)
     rows = [campaign.run_case(dataclasses.replace(c, run={**c.run, "output_rate": rate}), 0) for rate in (0.5, 20.0)]
-    # Peaks are taken at four points of every internal step: the outputs change
-    # the steps only slightly (their times are stop points of the dense output).
+    # Peaks are interpolated between the ends of the internal steps: the outputs
+    # change the steps only slightly (the first output time sets the first step).
     for key in ("peak_root_moment_link1", "peak_tip_deflection_link2", "attitude_excursion_pitch", "contact_impulse"):
         assert rows[0][key] == pytest.approx(rows[1][key], rel=1e-4), key
+
+
+@pytest.mark.parametrize("case", [51, 112, 306, 357])
+def test_envelope_peaks_agree_with_millisecond_samples(case):
+    """The peaks, the per-output envelope, the joint excursions and the straight-arm
+    passages, interpolated between the integrator's steps (about 0.13 s apart here),
+    agree with the same run's dense output sampled every millisecond: within 1e-5
+    of the peak, the peaks never below a sample by more than 1e-7 of them, the
+    envelope's rows by more than 1e-6. (Four samples per step, as taken before,
+    were up to 2.7e-4 low on these cases.)"""
+    from postcapture import _core
+
+    c = campaign.load_campaign(campaign.campaign_path("envelope"))
+    values = c.values(case)
+    run = _core.run_scenario(c.scenario(case, values), **{**c.run_options(case, values), "output_rate": 1000.0})
+    e, t = run.extremes, np.asarray(run.t)
+    assert e.samples < 0.02 * t.size  # a point per internal step, not per output
+    moment, tip = np.asarray(run.root_moment), np.asarray(run.tip_deflection)
+    second = np.searchsorted(t, np.arange(0.0, t[-1] + 0.5))  # t[second[k]] = k s
+    for k in range(len(e.flexible_bodies)):
+        for peak, history in ((e.peak_root_moment[k], moment[k]), (e.peak_tip_deflection[k], tip[k])):
+            sampled = np.hypot(history[:, 0], history[:, 1])
+            assert peak == pytest.approx(sampled.max(), rel=1e-5)
+            assert peak >= sampled.max() * (1 - 1e-7)
+        # The envelope's rows (t_j-1, t_j] (their suprema: the ends count), gathered
+        # into seconds, against the samples of each second, its ends included.
+        sampled = np.hypot(moment[k][:, 0], moment[k][:, 1])
+        rows = np.asarray(e.root_moment_envelope)[:, k]
+        per_second = [rows[a + 1:b + 1].max() for a, b in zip(second[:-1], second[1:])]
+        samples = [sampled[a:b + 1].max() for a, b in zip(second[:-1], second[1:])]
+        assert np.abs(np.subtract(per_second, samples)).max() <= 1e-5 * sampled.max()
+        assert np.all(rows[1:] >= np.maximum(sampled[1:], sampled[:-1]) - 1e-6 * sampled.max())
+    angles = np.asarray(run.joint_angles)
+    excursion = np.abs(angles - angles[0]).max(axis=0)
+    assert np.asarray(e.joint_excursion) == pytest.approx(excursion, rel=1e-6, abs=1e-9)
+    s = np.sin(angles[:, e.joints.index(e.elbow)])
+    flips = np.flatnonzero(np.signbit(s[1:]) != np.signbit(s[:-1]))
+    crossings = t[flips] + (t[flips + 1] - t[flips]) * s[flips] / (s[flips] - s[flips + 1])
+    passages = sorted([*e.straight_times, *e.folded_times])
+    assert len(passages) == len(crossings) and np.allclose(passages, crossings, rtol=0, atol=1e-6)
 
 
 def test_campaign_tolerances_reach_every_case(tmp_path):

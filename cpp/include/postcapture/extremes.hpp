@@ -1,8 +1,12 @@
-// Peaks and crossings of a run from the continuous solution: every point the
-// integrator's observer sees (StepObserver), not the output samples, so that
-// they do not move with the output rate.
+// Peaks and crossings of a run from the continuous solution, not the output
+// samples, so that they do not move with the output rate: between the points the
+// integrator's observer sees (StepObserver: the end of every internal step), the
+// beams' root moments and tip deflections and the joint angles are interpolated
+// with their rates (Hermite, through the last three points) and their peaks and
+// crossings taken from the interpolant.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "postcapture/data.hpp"
@@ -13,7 +17,8 @@ namespace postcapture {
 struct Extremes {
   std::vector<int> flexible_bodies;  // body indices, in model order
   VecX peak_root_moment;             // per flexible body: max of hypot(bending toward y, toward z), N m
-  // Row k, column b: that maximum over (t_out[k-1], t_out[k]] (row 0: at t_out[0]),
+  // Row k, column b: that maximum over (t_out[k-1], t_out[k]] (its supremum, the
+  // value at t_out[k-1] included; row 0: at t_out[0]),
   // so that a peak over any window of outputs comes from the continuous solution.
   MatX root_moment_envelope;
   VecX peak_tip_deflection;          // per flexible body: max of hypot(tip y, tip z), m
@@ -24,11 +29,11 @@ struct Extremes {
   VecX peak_joint_torque;            // per joint, N m
   // The elbow (the first revolute flexible body on a flexible parent): its passages
   // through a singular arm, where sin(angle) changes sign (straight at 0, folded at
-  // 180 deg), at times interpolated between the observed points.
+  // 180 deg), at the times where its interpolated angle passes them.
   int elbow = -1;
   std::vector<double> straight_times, folded_times;
   double min_abs_sin_elbow = 1.0, t_min_abs_sin_elbow = 0.0;
-  double applied_work = 0.0;         // J: integral of applied . v (trapezoidal over the observed points)
+  double applied_work = 0.0;         // J: integral of applied . v (quadratic through the observed points)
   // The validity envelope: the largest joint rate (rad/s) and tip deflection per
   // length of each flexible body, and the largest rise of the Jacobi integral over
   // its initial value (J) with its time.
@@ -38,8 +43,10 @@ struct Extremes {
   long samples = 0;                  // points observed
 };
 
-// Accumulates Extremes over observed states; `applied` is the generalized force
-// acting at that state (empty: none).
+// Accumulates Extremes over observed states (increasing times; a repeated time is
+// skipped); `applied` is the generalized force acting at that state (empty: none).
+// The attitude, the joint rates and the applied torques, whose rates the state
+// does not give, peak at the vertex of the parabola through three observed points.
 class ExtremesTracker {
  public:
   // t_out: the output times whose intervals root_moment_envelope bins by (empty:
@@ -49,6 +56,19 @@ class ExtremesTracker {
   const Extremes& result() const { return e_; }
 
  private:
+  // Interpolated values: per flexible body root moment y, z and tip deflection y,
+  // z, then per joint its angle.
+  static constexpr int kPerBody = 4;
+  // The last three observed points (index 2 the latest); sampled: the quantities
+  // peaked by parabola (attitude change, joint rates, torques; signed).
+  struct Point {
+    double t = 0.0;
+    VecX value, rate, sampled;
+    double power = 0.0;
+  };
+  void track_interval();
+  void track_sampled();
+
   const Model& model_;
   const VecX t_out_;
   Eigen::Index row_ = 0;  // the envelope row of the latest observed time
@@ -56,7 +76,10 @@ class ExtremesTracker {
   Extremes e_;
   Vec3 attitude0_ = Vec3::Zero();
   VecX angle0_;
-  double t_prev_ = 0.0, sin_prev_ = 0.0, power_prev_ = 0.0;
+  VecX rates_q_;  // zero but the modal coordinates' rates (the root moments' and tips' rates are their images)
+  Point points_[3];
+  std::vector<std::pair<double, Eigen::Index>> pieces_;  // of the latest interval: (end, envelope row)
+  int held_ = 0;  // points held in points_ (at most 3)
 };
 
 }  // namespace postcapture

@@ -82,11 +82,12 @@ class Interrupted : public std::runtime_error {
 };
 
 // Sees the continuous solution between outputs: called in increasing time at
-// kObserverPoints points of every internal CVODE step (from its dense output, the
-// step's end included) or at the end of every RK4 step. Peaks, crossings and
-// counts taken from it do not depend on the output rate.
+// t_out[0] and at the end of every internal CVODE or RK4 step, with a force law
+// also at three interior points of each CVODE step (from its dense output), for
+// the work of the applied forces (ExtremesTracker interpolates between the points
+// with the rates the states give). Peaks, crossings and counts taken from it do
+// not depend on the output rate.
 using StepObserver = std::function<void(double t, const VecX& q, const VecX& v)>;
-constexpr int kObserverPoints = 4;
 
 // Integrates from (t_out[0], q0, v0) and records the state at every t_out
 // (increasing). `force` may be empty (no applied forces). `progress`, if set, is
