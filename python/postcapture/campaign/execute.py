@@ -192,8 +192,7 @@ def run_campaign(campaign, out, workers: int | None = None, scheduler=None, resu
         source.close()
     complete = len(journal.done()) == campaign.cases
     results = out / RESULTS
-    t = table.to_table(campaign, journal.rows)
-    table.write(t, results)
+    table.write(table.to_table(campaign, journal.rows, journal.schema), results)
     if complete:
         journal.close()
     rows = journal.rows

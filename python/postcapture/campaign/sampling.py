@@ -191,8 +191,9 @@ def _scaled(base, factor):
 
 def draw(parameters, seed: int, case: int) -> dict:
     """The values of case ``case``, by key path, as plain Python values."""
-    rng = np.random.default_rng([seed, case])
     grid = [p for p in parameters if p.distribution == "grid"]
+    # Only the random distributions draw (a grid point takes none, so a pure grid needs no generator).
+    rng = np.random.default_rng([seed, case]) if len(grid) < len(parameters) else None
     point = np.unravel_index(case % grid_size(parameters), [len(p.values) for p in grid]) if grid else ()
     index = {p.key: int(i) for p, i in zip(grid, point)}
     out = {}
