@@ -3,13 +3,14 @@
 #include "elements.hpp"
 #include "gravity.hpp"
 #include "postcapture/kinematics.hpp"
+#include "station.hpp"
 
 namespace postcapture {
 
 namespace {
 template <class Visit>
 void for_each_element(const Model& model, Data& data, const VecX& q, const VecX& v, Visit&& visit) {
-  forward_kinematics(model, data, q, v);
+  detail::body_kinematics(model, data, q, v, false);  // the elements need no Jacobian
   detail::BeamPoints points;
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];
