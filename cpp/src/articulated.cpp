@@ -27,7 +27,7 @@ using Mat6Modes = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, detail::Station
 // modal rates one to one. Applied by its structure, never formed.
 struct Motion {
   JointType joint;
-  int joint_dofs, modes;
+  int modes;
   const Mat3& rotation;
   const Vec3& axis;
 };
@@ -123,7 +123,7 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
       a.bias -= cl;
     }
     const int nw = b.nv_joint + b.n_modes;
-    const Motion e{b.joint, b.nv_joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]};
+    const Motion e{b.joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]};
     if (nw > 0) {
       inertia_times_motion(e, a.inertia, a.inertia_motion);
       motion_transpose_times(e, a.inertia_motion, a.factor);
@@ -178,7 +178,7 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
     if (nw == 0) continue;
     a.joint_force.noalias() -= a.projection * from_parent;
     detail::backward_substitute(a.factor, a.joint_force);
-    add_motion_times(Motion{b.joint, b.nv_joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]},
+    add_motion_times(Motion{b.joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]},
                      a.joint_force, a.acceleration);
     if (b.nv_joint > 0) data.acceleration.segment(b.idx_v, b.nv_joint) = a.joint_force.head(b.nv_joint);
     if (b.n_modes > 0) data.acceleration.segment(b.idx_modes_v, b.n_modes) = a.joint_force.tail(b.n_modes);
