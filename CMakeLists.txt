@@ -126,7 +126,9 @@ if(POSTCAPTURE_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
   add_executable(postcapture_tests ${TEST_SOURCES})
-  target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+  # cpp/src too: some tests check internal pieces against their library counterparts.
+  target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp
+                             ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
   target_link_libraries(postcapture_tests PRIVATE postcapture_core GTest::gtest_main)
   target_compile_definitions(postcapture_tests PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios"

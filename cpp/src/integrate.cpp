@@ -3,7 +3,6 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
 #include "postcapture/state_jacobian.hpp"
+#include "dense_lu_solver.hpp"
 
 namespace postcapture {
 
@@ -267,7 +267,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   // they take far fewer right-hand sides than fixed-point iteration, whose rate
   // of convergence the modal frequencies limit.
   cv.a = SUNDenseMatrix(n, n, cv.ctx);
-  cv.ls = SUNLinSol_Dense(cv.y, cv.a, cv.ctx);
+  cv.ls = detail::dense_lu_solver(n, cv.ctx);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
   if (o.jacobian == NewtonJacobian::Structured) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
 
