@@ -4,12 +4,14 @@ against the local pool.
 
 Rounds are interleaved and the best of each is kept (the machine is shared):
 
-- bare runs: the cases' scenarios parsed beforehand, then only `run_scenario`
-  (CPU time of this process): the reference;
+- bare cases (CPU time of this process): the loop a user would write with the
+  sampled values in hand, each case's scenario read with its values as overrides
+  (`parse_scenario`: the case's own model) and run (`run_scenario`): the reference;
+- bare runs alone, the scenarios read beforehand: what reading them costs;
 - bare runs at the scenario's own tolerances instead of the campaign's (rtol,
   atol in [campaign]): what those tolerances save;
 - serial campaign: `run_campaign(workers=1)` on the same cases (CPU time): its
-  excess over the reference is the machinery's overhead (overrides, metrics,
+  excess over the reference is the machinery's overhead (sampling, metrics,
   journal, table);
 - local pool and Dask `LocalCluster` with as many worker processes as cores
   (wall time; captures per minute are counted on the pool).
@@ -46,7 +48,8 @@ def main() -> None:
     c = campaign.load_campaign(campaign.campaign_path("envelope"))
     n = min(args.cases, c.cases)
     workers = os.cpu_count() or 1
-    scenarios = [(c.scenario(i), c.run_options(i)) for i in range(n)]
+    values = [c.values(i) for i in range(n)]
+    scenarios = [(c.scenario(i, v), c.run_options(i, v)) for i, v in enumerate(values)]
     own = dataclasses.replace(c, tolerances={})
     own_scenarios = [(own.scenario(i), own.run_options(i)) for i in range(n)]
     tmp = Path(tempfile.mkdtemp())
@@ -63,7 +66,9 @@ def main() -> None:
             Client(cluster) as client:
         campaign_run("warm", scheduler=client)  # workers import the package once
         for _ in range(args.rounds):
-            keep("bare", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
+            keep("bare", timed(lambda: [_core.run_scenario(c.scenario(i, v), **c.run_options(i, v))
+                                        for i, v in enumerate(values)], time.process_time))
+            keep("runs", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
             keep("own", timed(lambda: [_core.run_scenario(s, **o) for s, o in own_scenarios], time.process_time))
             keep("serial", timed(lambda: campaign_run("serial", workers=1), time.process_time))
             keep("pool", timed(lambda: campaign_run("pool", workers=workers), time.perf_counter))
@@ -73,9 +78,10 @@ def main() -> None:
     t_end = c.run.get("t_end", scenarios[0][0].t_end)
     print(f"scenario-1 envelope, {n} cases of {t_end:g} s ({workers} cores)")
     tolerances = ", ".join(f"{k.split('.')[-1]} {v:g}" for k, v in c.tolerances.items()) or "the scenario's"
-    print(f"bare run_scenario, CPU per case              {1e3 * best['bare'] / n:8.2f} ms   (tolerances: {tolerances})")
-    print(f"  at the scenario's own tolerances           {1e3 * best['own'] / n:8.2f} ms   "
-          f"ratio {best['bare'] / best['own']:.2f}")
+    print(f"bare cases (read + run), CPU per case        {1e3 * best['bare'] / n:8.2f} ms   (tolerances: {tolerances})")
+    print(f"  run_scenario alone                         {1e3 * best['runs'] / n:8.2f} ms")
+    print(f"  run_scenario at the scenario's tolerances  {1e3 * best['own'] / n:8.2f} ms   "
+          f"ratio {best['runs'] / best['own']:.2f}")
     print(f"serial campaign, CPU per case                {1e3 * best['serial'] / n:8.2f} ms")
     print(f"campaign machinery overhead (serial / bare)  {100 * (best['serial'] / best['bare'] - 1):8.1f} %")
     print(f"local pool ({workers} processes), wall          {best['pool']:8.2f} s   "
