@@ -116,23 +116,27 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
   if (foreshortened) m.block(6, 6, ny + nz, ny + nz) += s.gg;
 }
 
-// The inertia forces of a beam's point masses, -sum m L^T (a + 2 W x v), from the
-// beam moments. In the body frame a point at s moving at s_dot has
-// a + 2 W x v = A + B s + C s_dot + s_ddot_bias, with the root's bias acceleration
-// a0 and angular (a_w), velocity v0 and angular velocity w, and the orbital rate
-// W: A = a0 + 2 W x v0, B = [a_w]x + [w]x [w]x + 2 [W]x [w]x, C = 2 [w + W]x; the
-// relative bias s_ddot_bias = (u_bias, 0, 0) is the foreshortening's.
+// The inertia and gravity forces of a beam's point masses, -sum m L^T (a + 2 W x v
+// - g), from the beam moments. In the body frame a point at s moving at s_dot has
+// a + 2 W x v - g = A + B s + C s_dot + s_ddot_bias, with the root's bias
+// acceleration a0 and angular (a_w), velocity v0 and angular velocity w, the
+// orbital rate W, and the tidal field g0 + G s about the root (tidal_field):
+// A = a0 + 2 W x v0 - g0, B = [a_w]x + [w]x [w]x + 2 [W]x [w]x - G, C = 2 [w + W]x;
+// the relative bias s_ddot_bias = (u_bias, 0, 0) is the foreshortening's.
 void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMoments& s,
-                        const BeamPoints& p, const FrameState& root, const Vec3& big_omega,
+                        const BeamPoints& p, const FrameState& root, const Orbit& orbit,
                         const VecX& v, LocalVector& c) {
   const BeamIntegrals& in = d.integrals;
   const int ny = b.beam.modes_y, nz = b.beam.modes_z;
   const auto edy = v.segment(b.idx_modes_v, ny), edz = v.segment(b.idx_modes_v + ny, nz);
   const Mat3& rot = root.rotation;
+  const Vec3 big_omega(0.0, orbit.rate, 0.0);
   const Vec3 w = rot.transpose() * root.omega, big_w = rot.transpose() * big_omega;
-  const Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity));
+  const TidalField g = tidal_field(orbit, root.position);
+  const Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity) - g.acceleration);
   const Mat3 wx = skew(w);
-  const Mat3 bm = skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * skew(big_w)) * wx;
+  const Mat3 bm = skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * skew(big_w)) * wx -
+                  rot.transpose() * g.gradient * rot;
   const Mat3 cm = 2.0 * skew(w + big_w);
   // Rate moments: sum m s_dot, sum m s_dot s^T and, per mode, sum m phi s_dot.
   const ModeVector myy_edy = in.myy.lazyProduct(edy), mzz_edz = in.mzz.lazyProduct(edz);
@@ -189,9 +193,11 @@ void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMo
 
 void local_bias(const Model& model, const FrameState& root, const Element& e, LocalVector& c, PointLoads& loads) {
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
-  Vec3 force = e.mass * tidal_acceleration(model.orbit, e.position);
-  // A Gauss point's translational inertia is in beam_inertial_bias.
-  if (e.beam_point < 0) force -= e.mass * (e.bias.head<3>() + 2.0 * big_omega.cross(e.velocity));
+  // A Gauss point's translational inertia and gravity are in beam_inertial_bias.
+  Vec3 force = Vec3::Zero();
+  if (e.beam_point < 0)
+    force = e.mass * (tidal_acceleration(model.orbit, e.position) - e.bias.head<3>() -
+                      2.0 * big_omega.cross(e.velocity));
   Vec3 moment = Vec3::Zero();
   if (e.rotates) {
     const Vec3 w_inertial = big_omega + e.omega;
@@ -244,7 +250,7 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
     beam_points(b, d, q, v, false, points);
     const BeamMoments moments = beam_moments(b, d, points, q);
     if (m) beam_local_mass(b, d.integrals, moments, points.foreshortened, data.body[i], *m);
-    if (c) beam_inertial_bias(b, d, moments, points, data.body[i], Vec3(0.0, model.orbit.rate, 0.0), v, *c);
+    if (c) beam_inertial_bias(b, d, moments, points, data.body[i], model.orbit, v, *c);
     loads.x.setZero(d.station.size());
     loads.y.setZero(d.station.size());
     loads.z.setZero(d.station.size());
@@ -254,8 +260,8 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
     if (m && e.beam_point < 0) local_mass(e, *m);
     if (c) local_bias(model, data.body[i], e, *c, loads);
   };
-  // In free space a Gauss point's only load is its slice's twisting inertia.
-  if (b.flexible && model.orbit.rate == 0.0 && !slices_twist(b.beam))
+  // A Gauss point's only load beyond the beam moments' is its twisting slice's.
+  if (b.flexible && !slices_twist(b.beam))
     body_elements<PointMotion::Skipped>(model, data, i, q, v, points, visit);
   else
     body_elements<PointMotion::Placement>(model, data, i, q, v, points, visit);

@@ -69,9 +69,9 @@ inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
 
 // What a visitor needs of a beam's Gauss points: their whole motion (energies,
 // momenta), or only where they are and how their slices turn (the dynamics,
-// which sums the points' translational inertia from the beam integrals), or
-// nothing (Skipped: the dynamics in free space of a beam whose slices do not
-// twist, where the points carry no load beyond those integrals). With
+// which sums the points' translational inertia and gravity from the beam
+// moments), or nothing (Skipped: the dynamics of a beam whose slices do not
+// twist, where the points carry no load beyond those moments). With
 // Placement their velocity and linear bias are NaN, so any use shows.
 enum class PointMotion { Full, Placement, Skipped };
 

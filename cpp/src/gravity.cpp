@@ -29,6 +29,19 @@ Vec3 tidal_acceleration(const Orbit& orbit, const Vec3& r) {
   return a;
 }
 
+TidalField tidal_field(const Orbit& orbit, const Vec3& r) {
+  TidalField f{tidal_acceleration(orbit, r), Mat3::Zero()};
+  if (orbit.rate == 0.0) return f;
+  const Geometry g = geometry(orbit, r);
+  const Vec3 u = g.rho / g.n;
+  const double w2 = orbit.rate * orbit.rate, k = orbit.mu() / (g.n * g.n * g.n);
+  // d/dr of -mu rho / |rho|^3 and of the centrifugal W^2 (x, 0, z).
+  f.gradient = k * (3.0 * u * u.transpose() - Mat3::Identity());
+  f.gradient(0, 0) += w2;
+  f.gradient(2, 2) += w2;
+  return f;
+}
+
 double tidal_potential(const Orbit& orbit, const Vec3& r) {
   if (orbit.rate == 0.0) return 0.0;
   const Geometry g = geometry(orbit, r);

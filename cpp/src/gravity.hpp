@@ -14,6 +14,18 @@ Vec3 tidal_acceleration(const Orbit& orbit, const Vec3& r);
 // Its potential per unit mass, zero at the origin.
 double tidal_potential(const Orbit& orbit, const Vec3& r);
 
+// The field about r to first order, a(r + s) = acceleration + gradient s (the
+// gradient is symmetric): what a beam's distributed mass feels, summed through its
+// mass moments as the rigid bodies' gravity gradient is (MacCullagh's terms are the
+// same order). The next term is |s| / (orbit radius) of the field's scale
+// |gradient| |s|, below 1e-5 of it for any structure of this model; the energies keep each point's exact potential,
+// which differs from this field's by that term.
+struct TidalField {
+  Vec3 acceleration;
+  Mat3 gradient;
+};
+TidalField tidal_field(const Orbit& orbit, const Vec3& r);
+
 // Gravity-gradient (MacCullagh) terms of a body with inertia `inertia` (about its
 // centre of mass, orbital axes) at r: force, torque about the centre of mass, and
 // the potential whose gradient they are.

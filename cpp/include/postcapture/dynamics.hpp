@@ -12,7 +12,8 @@ const MatX& mass_matrix(const Model& model, Data& data, const VecX& q);
 
 // c(q, v) into data.bias_force: minus Coriolis/centrifugal (relative to the orbital
 // frame, including its rotation), elastic and damping forces, gravity (central
-// inverse-square field with the gravity-gradient torque on each body).
+// inverse-square field with the gravity-gradient torque on each rigid element; on a
+// beam's distributed mass, the field to first order about the beam's root).
 const VecX& bias_force(const Model& model, Data& data, const VecX& q, const VecX& v);
 
 // Both at once (one kinematics pass).
