@@ -18,8 +18,8 @@ double tidal_potential(const Orbit& orbit, const Vec3& r);
 // gradient is symmetric): what a beam's distributed mass feels, summed through its
 // mass moments as the rigid bodies' gravity gradient is (MacCullagh's terms are the
 // same order). The next term is |s| / (orbit radius) of the field's scale
-// |gradient| |s|, below 1e-5 of it for any structure of this model; the energies keep each point's exact potential,
-// which differs from this field's by that term.
+// |gradient| |s|: 1e-6 over the shipped 7.5 m booms. The energies keep each
+// point's exact potential, which differs from this field's by that term.
 struct TidalField {
   Vec3 acceleration;
   Mat3 gradient;
