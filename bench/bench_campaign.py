@@ -12,7 +12,11 @@ Rounds are interleaved and the best of each is kept (the machine is shared):
   atol in [campaign]): what those tolerances save;
 - serial campaign: `run_campaign(workers=1)` on the same cases (CPU time): its
   excess over the reference is the machinery's overhead (sampling, metrics,
-  journal, table);
+  journal, table). That is the difference of two CPU times taken minutes apart
+  on a shared machine, so the overhead is also measured within each serial run:
+  the CPU time of the whole run against that of its cases' own calls (reading the
+  case's scenario and running it, timed around each call); the median over the
+  rounds is printed;
 - local pool and Dask `LocalCluster` with as many worker processes as cores
   (wall time; captures per minute are counted on the pool).
 
@@ -22,8 +26,10 @@ Rounds are interleaved and the best of each is kept (the machine is shared):
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import os
+import statistics
 import shutil
 import tempfile
 import time
@@ -36,6 +42,28 @@ def timed(f, clock):
     start = clock()
     f()
     return clock() - start
+
+
+@contextlib.contextmanager
+def cases_cpu(inside: list):
+    """Adds to inside[0] the CPU time of this thread spent in the cases' own calls
+    (reading a case's scenario, running it) while the block runs."""
+    def timed_call(f):
+        def call(*args, **kwargs):
+            start = time.thread_time()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                inside[0] += time.thread_time() - start
+        return call
+    originals = {name: getattr(_core, name) for name in ("parse_scenario", "run_scenario")}
+    for name, f in originals.items():
+        setattr(_core, name, timed_call(f))
+    try:
+        yield
+    finally:
+        for name, f in originals.items():
+            setattr(_core, name, f)
 
 
 def main() -> None:
@@ -54,6 +82,7 @@ def main() -> None:
     own_scenarios = [(own.scenario(i), own.run_options(i)) for i in range(n)]
     tmp = Path(tempfile.mkdtemp())
     best = {}
+    in_run = []  # per serial round: whole run's CPU over its cases' own
 
     def keep(name, value):
         best[name] = min(best.get(name, float("inf")), value)
@@ -70,7 +99,11 @@ def main() -> None:
                                         for i, v in enumerate(values)], time.process_time))
             keep("runs", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
             keep("own", timed(lambda: [_core.run_scenario(s, **o) for s, o in own_scenarios], time.process_time))
-            keep("serial", timed(lambda: campaign_run("serial", workers=1), time.process_time))
+            inside = [0.0]
+            with cases_cpu(inside):
+                serial = timed(lambda: campaign_run("serial", workers=1), time.process_time)
+            keep("serial", serial)
+            in_run.append(serial / inside[0])
             keep("pool", timed(lambda: campaign_run("pool", workers=workers), time.perf_counter))
             keep("dask", timed(lambda: campaign_run("dask", scheduler=client), time.perf_counter))
     shutil.rmtree(tmp, ignore_errors=True)
@@ -84,6 +117,8 @@ def main() -> None:
           f"ratio {best['runs'] / best['own']:.2f}")
     print(f"serial campaign, CPU per case                {1e3 * best['serial'] / n:8.2f} ms")
     print(f"campaign machinery overhead (serial / bare)  {100 * (best['serial'] / best['bare'] - 1):8.1f} %")
+    print(f"  within each serial run (median of {len(in_run)})     {100 * (statistics.median(in_run) - 1):8.1f} %   "
+          f"rounds {', '.join(f'{100 * (r - 1):.1f}' for r in in_run)} %")
     print(f"local pool ({workers} processes), wall          {best['pool']:8.2f} s   "
           f"{60 * n / best['pool']:8.0f} captures/min")
     print(f"Dask LocalCluster ({workers} processes), wall   {best['dask']:8.2f} s   "

@@ -132,11 +132,14 @@ void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMo
   const Mat3& rot = root.rotation;
   const Vec3 big_omega(0.0, orbit.rate, 0.0);
   const Vec3 w = rot.transpose() * root.omega, big_w = rot.transpose() * big_omega;
-  const TidalField g = tidal_field(orbit, root.position);
-  const Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity) - g.acceleration);
+  Vec3 a = rot.transpose() * (root.bias.head<3>() + 2.0 * big_omega.cross(root.velocity));
   const Mat3 wx = skew(w);
-  const Mat3 bm = skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * skew(big_w)) * wx -
-                  rot.transpose() * g.gradient * rot;
+  Mat3 bm = skew(rot.transpose() * root.bias.tail<3>()) + (wx + 2.0 * skew(big_w)) * wx;
+  if (orbit.rate != 0.0) {  // free space has no field (a long chain notices the products)
+    const TidalField g = tidal_field(orbit, root.position);
+    a -= rot.transpose() * g.acceleration;
+    bm -= rot.transpose() * g.gradient * rot;
+  }
   const Mat3 cm = 2.0 * skew(w + big_w);
   // Rate moments: sum m s_dot, sum m s_dot s^T and, per mode, sum m phi s_dot.
   const ModeVector myy_edy = in.myy.lazyProduct(edy), mzz_edz = in.mzz.lazyProduct(edz);
