@@ -2,7 +2,9 @@
 machinery's own cost against the cases' run time, and a Dask LocalCluster
 against the local pool.
 
-Rounds are interleaved and the best of each is kept (the machine is shared):
+Rounds are interleaved and the best of each is kept (the machine is shared);
+the CPU-time rounds run before the Dask cluster is started, the wall-time rounds
+(pool and Dask) with it:
 
 - bare cases (CPU time of this process): the loop a user would write with the
   sampled values in hand, each case's scenario read with its values as overrides
@@ -91,19 +93,23 @@ def main() -> None:
         shutil.rmtree(tmp / folder, ignore_errors=True)
         campaign.run_campaign(c, tmp / folder, limit=n, progress=False, **kw)
 
+    # This process's CPU time first, before a Dask scheduler runs in it (its
+    # threads' CPU time would be counted with the serial campaign's).
+    campaign_run("warm", workers=1)
+    for _ in range(args.rounds):
+        keep("bare", timed(lambda: [_core.run_scenario(c.scenario(i, v), **c.run_options(i, v))
+                                    for i, v in enumerate(values)], time.process_time))
+        keep("runs", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
+        keep("own", timed(lambda: [_core.run_scenario(s, **o) for s, o in own_scenarios], time.process_time))
+        inside = [0.0]
+        with cases_cpu(inside):
+            serial = timed(lambda: campaign_run("serial", workers=1), time.process_time)
+        keep("serial", serial)
+        in_run.append(serial / inside[0])
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         campaign_run("warm", scheduler=client)  # workers import the package once
         for _ in range(args.rounds):
-            keep("bare", timed(lambda: [_core.run_scenario(c.scenario(i, v), **c.run_options(i, v))
-                                        for i, v in enumerate(values)], time.process_time))
-            keep("runs", timed(lambda: [_core.run_scenario(s, **o) for s, o in scenarios], time.process_time))
-            keep("own", timed(lambda: [_core.run_scenario(s, **o) for s, o in own_scenarios], time.process_time))
-            inside = [0.0]
-            with cases_cpu(inside):
-                serial = timed(lambda: campaign_run("serial", workers=1), time.process_time)
-            keep("serial", serial)
-            in_run.append(serial / inside[0])
             keep("pool", timed(lambda: campaign_run("pool", workers=workers), time.perf_counter))
             keep("dask", timed(lambda: campaign_run("dask", scheduler=client), time.perf_counter))
     shutil.rmtree(tmp, ignore_errors=True)
