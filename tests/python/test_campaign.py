@@ -19,6 +19,8 @@ from postcapture import campaign
 from postcapture.campaign import sampling
 from postcapture.scenario import scenario_path
 
+from interrupt_support import default_sigint
+
 BASE = """
 [campaign]
 scenario = "scenario1"
@@ -257,7 +259,7 @@ def test_ctrl_c_keeps_the_finished_cases(tmp_path):
     path.write_text(BASE.format(cases=400, seed=1).replace("t_end = 4.0", "t_end = 20.0") + DISPERSED)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "postcapture", "campaign", str(path), "--out", str(out), "--workers", "2"]
-    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
     try:
         deadline = time.monotonic() + 120
         while p.poll() is None and time.monotonic() < deadline and len(list(out.glob("partial/*.parquet"))) < 2:

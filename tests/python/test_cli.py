@@ -19,6 +19,8 @@ import pytest
 from postcapture import campaign, cli, pipeline, report
 from postcapture.scenario import every_beam, load_scenario, scenario_path
 
+from interrupt_support import default_sigint
+
 
 def read_csv(path):
     with open(path) as f:
@@ -261,7 +263,7 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     400 000 s at 1 Hz, lasts well beyond the signal: tens of seconds.)"""
     proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "400000",
                              "--output-rate", "1", "--out", str(tmp_path)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
     proc.stderr.read(1)  # the run's progress ticker has started: the C++ run is under way
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
