@@ -31,8 +31,8 @@ import argparse
 import contextlib
 import dataclasses
 import os
-import statistics
 import shutil
+import statistics
 import tempfile
 import time
 from pathlib import Path

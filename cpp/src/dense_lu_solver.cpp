@@ -41,7 +41,8 @@ int setup(SUNLinearSolver s, SUNMatrix a) {
 int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, realtype) {
   Content& c = content(s);
   const auto n = N_VGetLength_Serial(b);
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) = c.lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+  const Eigen::Map<const Eigen::VectorXd> rhs(N_VGetArrayPointer(b), n);
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) = c.lu.solve(rhs);
   c.last_flag = SUNLS_SUCCESS;
   return SUNLS_SUCCESS;
 }

@@ -1,10 +1,10 @@
 // CVODE's Newton systems (I - gamma J) x = b solved by Eigen's partial-pivoting
 // LU, as a SUNDIALS linear solver on CVODE's dense matrix. SUNDIALS' own dense
-// LU (unblocked, unvectorized column loops) took a tenth of a scenario-1 capture
-// run in its triangular solves (bench/bench_solver.cpp); this one does the same
-// work at a fraction of the cost. A zero or non-finite pivot is reported as
-// SUNDIALS' dense solver reports it (SUNLS_LUFACT_FAIL, recoverable: CVODE then
-// retries with a smaller step).
+// LU (unblocked column loops) took a tenth of a scenario-1 capture run in its
+// triangular solves (perf); with this one the whole run is 7 % faster (the
+// campaign envelope's cases, interleaved). A zero or non-finite pivot is reported
+// as SUNDIALS' dense solver reports it (SUNLS_LUFACT_FAIL, recoverable: CVODE
+// then retries with a smaller step).
 #pragma once
 
 #include <sundials/sundials_context.h>

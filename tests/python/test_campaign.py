@@ -19,7 +19,7 @@ from postcapture import campaign
 from postcapture.campaign import sampling
 from postcapture.scenario import scenario_path
 
-from interrupt_support import default_sigint
+from interrupt_support import children_get_default_sigint
 
 BASE = """
 [campaign]
@@ -259,7 +259,8 @@ def test_ctrl_c_keeps_the_finished_cases(tmp_path):
     path.write_text(BASE.format(cases=400, seed=1).replace("t_end = 4.0", "t_end = 20.0") + DISPERSED)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "postcapture", "campaign", str(path), "--out", str(out), "--workers", "2"]
-    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
+    with children_get_default_sigint():
+        p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
         while p.poll() is None and time.monotonic() < deadline and len(list(out.glob("partial/*.parquet"))) < 2:

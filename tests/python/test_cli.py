@@ -19,7 +19,7 @@ import pytest
 from postcapture import campaign, cli, pipeline, report
 from postcapture.scenario import every_beam, load_scenario, scenario_path
 
-from interrupt_support import default_sigint
+from interrupt_support import children_get_default_sigint
 
 
 def read_csv(path):
@@ -261,9 +261,10 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     """SIGINT during the C++ run: it stops within a second or so, the files hold the
     rows reached and say so (summary complete = false), exit status 130. (The run,
     400 000 s at 1 Hz, lasts well beyond the signal: tens of seconds.)"""
-    proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "400000",
-                             "--output-rate", "1", "--out", str(tmp_path)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
+    with children_get_default_sigint():
+        proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "400000",
+                                 "--output-rate", "1", "--out", str(tmp_path)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     proc.stderr.read(1)  # the run's progress ticker has started: the C++ run is under way
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
