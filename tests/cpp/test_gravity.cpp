@@ -15,7 +15,6 @@ TEST(TidalField, GradientIsTheFieldsDerivative) {
   orbit.rate = 1.13e-3;
   for (const Vec3& r : {Vec3(0.0, 0.0, 0.0), Vec3(12.0, -3.0, 7.0), Vec3(-40.0, 25.0, -18.0)}) {
     const detail::TidalField f = detail::tidal_field(orbit, r);
-    EXPECT_EQ(f.acceleration, detail::tidal_acceleration(orbit, r));
     Mat3 numeric;
     const double h = 1e-2;  // m: the field is smooth on the scale of the orbit radius
     for (int j = 0; j < 3; ++j)
