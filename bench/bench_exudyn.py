@@ -19,16 +19,17 @@ What it measures:
    elements per link, step 2.5e-4 s; then the same with 48 elements and with
    half the step, and the largest change of each output, to show that the
    reference is converged well below the errors compared below.
-2. postcapture with stiffened beams and 1 to 8 clamped-free modes per link
-   (CVODE Adams, the package's default integrator). Its tolerance is the
+2. postcapture with stiffened beams and 1 to 8 shape functions per link, of
+   both families: the clamped-free modes and the tip-load shapes (CVODE Adams,
+   the package's default integrator). Its tolerance is the
    loosest of rtol 1e-4 .. 1e-8 (atol = rtol/100) whose integration error
    (difference from an rtol 1e-10 run) is at most a tenth of its error against
    the reference in every output, so that the error is the model's.
 3. A grid of ANCF models, 1 to 16 elements per link x steps 0.1 to 1e-3 s
    (a step above the output spacing is interpolated linearly by two_link_arm).
-   For each of our mode counts the cheapest ANCF model whose errors are all
-   within ours is taken (and the cheapest within twice ours); the other way
-   round, for each such ANCF model the cheapest of our mode counts whose errors
+   For each of our models the cheapest ANCF model whose errors are all within
+   ours is taken (and the cheapest within twice ours); the other way round, for
+   each such ANCF model the cheapest of our models (either family) whose errors
    are all within its errors.
 4. Errors: the largest |difference| from the reference over the 201 output
    times, of the joint angles (rad, the larger of shoulder and elbow) and of
@@ -56,6 +57,7 @@ import test_stiffening_exudyn as arm  # noqa: E402
 
 KEYS = ("theta", "tip1", "tip2")
 TARGET = 10.0
+SHAPES = {"cantilever": "modes", "tip-load": "tip-load"}  # bending_shapes -> its label in the tables
 OUR_MODES = (1, 2, 3, 4, 6, 8)
 FEW_MODES = (2, 3, 4, 6)  # the rows of the table
 OUR_RTOLS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
@@ -67,9 +69,11 @@ def ancf_run(n, h):
     return ref.two_link_arm(arm.T_ARM, n_elements=n, step=h, wrist="pinned")
 
 
-def ours_run(modes, rtol):
-    """Our arm as in test_stiffening_exudyn.arm_run, at tolerance rtol (atol = rtol/100)."""
-    m = arm.arm_model(True, modes, "pinned")
+def ours_run(model, rtol):
+    """Our arm as in test_stiffening_exudyn.arm_run, model = (bending_shapes, count),
+    at tolerance rtol (atol = rtol/100)."""
+    shapes, modes = model
+    m = arm.arm_model(True, modes, "pinned", shapes)
     q = m.neutral_configuration()
     q[1] = np.pi / 2
     v = np.zeros(m.nv)
@@ -130,19 +134,19 @@ def reference(quick):
 
 
 def our_models(exact):
-    """Per mode count: {"rtol", "e" (errors against the reference), "cpu" (of the search)}."""
+    """Per (bending_shapes, count): {"rtol", "e" (errors against the reference), "cpu" (of the search)}."""
     models = {}
-    for modes in OUR_MODES:
-        tight = ours_run(modes, 1e-10)
+    for key in [(shapes, modes) for shapes in SHAPES for modes in OUR_MODES]:
+        tight = ours_run(key, 1e-10)
         e = errors(tight, exact)
         for rtol in OUR_RTOLS:
-            out, cpu = timed(lambda: ours_run(modes, rtol))
+            out, cpu = timed(lambda: ours_run(key, rtol))
             integration = errors(out, tight)
             if all(integration[k] <= 0.1 * e[k] for k in KEYS):
-                models[modes] = {"rtol": rtol, "e": errors(out, exact), "cpu": cpu}
+                models[key] = {"rtol": rtol, "e": errors(out, exact), "cpu": cpu}
                 break
         else:
-            raise RuntimeError(f"{modes} modes: no tolerance of the ladder is accurate enough")
+            raise RuntimeError(f"{key}: no tolerance of the ladder is accurate enough")
     return models
 
 
@@ -185,22 +189,24 @@ def main():
     failed = len(ANCF_ELEMENTS) * len(ANCF_STEPS) - len(ancf)
     print(f"ANCF grid: {len(ancf)} models ran, {failed} failed (Newton iteration)")
 
-    matches = {}  # mode count -> (ANCF within ours, ANCF within 2x ours)
-    for modes in FEW_MODES:
-        bound = ours[modes]["e"]
-        matches[modes] = (cheapest(ancf, bound), cheapest(ancf, bound, 2.0))
-    back = {}  # ANCF model -> cheapest mode count of ours within its errors
+    rows = [(shapes, modes) for shapes in SHAPES for modes in FEW_MODES]
+    matches = {}  # our model -> (ANCF within ours, ANCF within 2x ours)
+    for key in rows:
+        bound = ours[key]["e"]
+        matches[key] = (cheapest(ancf, bound), cheapest(ancf, bound, 2.0))
+    back = {}  # ANCF model -> cheapest of ours within its errors
     for key in sorted({k for pair in matches.values() for k in pair if k is not None}):
         back[key] = cheapest(ours, ancf[key]["e"])
 
     runs = {("ours", m): (lambda m=m: ours_run(m, ours[m]["rtol"]))
-            for m in set(FEW_MODES) | {m for m in back.values() if m is not None}}
+            for m in set(rows) | {m for m in back.values() if m is not None}}
     runs.update({("ancf", k): (lambda k=k: ancf_run(*k)) for k in back})
     cpu = best_cpu(runs, repeats)
 
     def ours_row(label, m):
         c = cpu[("ours", m)]
-        print(f"{label:<22} {m:>3} modes {'rtol ' + format(ours[m]['rtol'], 'g'):>12} {fmt_err(ours[m]['e'])} {c:>8.4f}")
+        size = f"{m[1]} {SHAPES[m[0]]}"
+        print(f"{label:<22} {size:>9} {'rtol ' + format(ours[m]['rtol'], 'g'):>12} {fmt_err(ours[m]['e'])} {c:>8.4f}")
         return c
 
     def ancf_row(label, key, c_ours):
@@ -216,16 +222,16 @@ def main():
           "Ours: stiffened beams, CVODE Adams, atol = rtol/100.")
     print(f"{'model':<22} {'size':>9} {'step/tol':>12} {'angle rad':>10} {'tip1 %':>8} {'tip2 %':>8} {'CPU s':>8}")
     ratios = {}
-    for modes in FEW_MODES:
-        c_ours = ours_row("postcapture", modes)
-        ratios[modes] = ancf_row("  ANCF within ours", matches[modes][0], c_ours)
-        ancf_row("  ANCF within 2x ours", matches[modes][1], c_ours)
-    print("\nThe other way: the cheapest of ours (1 to 8 modes) within each ANCF model's errors:")
+    for key in rows:
+        c_ours = ours_row("postcapture", key)
+        ratios[key] = ancf_row("  ANCF within ours", matches[key][0], c_ours)
+        ancf_row("  ANCF within 2x ours", matches[key][1], c_ours)
+    print("\nThe other way: the cheapest of ours (1 to 8 functions, either family) within each ANCF model's errors:")
     for key, m in back.items():
         c_ancf = cpu[("ancf", key)]
         print(f"{'ANCF':<22} {key[0]:>3} elem. {'step ' + format(key[1], 'g'):>12} {fmt_err(ancf[key]['e'])} {c_ancf:>8.4f}")
         if m is None:
-            print(f"{'  postcapture':<22} {'none up to 8 modes':>46}")
+            print(f"{'  postcapture':<22} {'none up to 8 functions':>46}")
         else:
             c_ours = ours_row("  postcapture", m)
             print(f"{'':<22} ANCF/ours {c_ancf / c_ours:.2f}")
@@ -233,14 +239,15 @@ def main():
     if change is not None:
         print(f"\nreference: refinement changes it by {change['theta']:.1e} rad, {change['tip1']:.3f} % and "
               f"{change['tip2']:.3f} %; our errors are at least this many times that change:")
-        for m in FEW_MODES:
+        for m in rows:
             margin, key = min((ours[m]["e"][k] / change[k], k) for k in KEYS)
-            print(f"  {m} modes: {margin:.1f}x ({key})")
-    met = {m: r for m, r in ratios.items() if r is not None and r >= TARGET}
-    shown = ", ".join(f"{m} modes {r:.2f}" if r is not None else f"{m} modes (no ANCF match)"
+            print(f"  {m[1]} {SHAPES[m[0]]}: {margin:.1f}x ({key})")
+    label = {m: f"{m[1]} {SHAPES[m[0]]}" for m in rows}
+    met = [label[m] for m, r in ratios.items() if r is not None and r >= TARGET]
+    shown = ", ".join(f"{label[m]} {r:.2f}" if r is not None else f"{label[m]} (no ANCF match)"
                       for m, r in ratios.items())
     print(f"CPU ANCF/ours at equal accuracy: {shown}; target >= {TARGET:g}x "
-          + (f"met for {sorted(met)} modes" if met else "not met"))
+          + (f"met for {', '.join(met)}" if met else "not met"))
 
 
 if __name__ == "__main__":

@@ -16,7 +16,8 @@ RigidProperties rigid_from(const py::tuple& t) {
 }
 py::tuple beam_state(const BeamProperties& b) {
   return py::make_tuple(b.length, b.mass, b.ei_y, b.ei_z, b.gj, b.polar_inertia, b.modes_y, b.modes_z,
-                        b.modes_torsion, b.damping_ratio, b.tip_mass, b.tip_inertia, b.geometric_stiffening);
+                        b.modes_torsion, b.damping_ratio, b.tip_mass, b.tip_inertia, b.geometric_stiffening,
+                        b.bending_shapes);
 }
 BeamProperties beam_from(const py::tuple& t) {
   BeamProperties b;
@@ -25,6 +26,7 @@ BeamProperties beam_from(const py::tuple& t) {
   b.modes_y = t[6].cast<int>(), b.modes_z = t[7].cast<int>(), b.modes_torsion = t[8].cast<int>();
   b.damping_ratio = t[9].cast<double>(), b.tip_mass = t[10].cast<double>(), b.tip_inertia = t[11].cast<Mat3>();
   b.geometric_stiffening = t[12].cast<bool>();
+  b.bending_shapes = t[13].cast<BendingShapes>();
   return b;
 }
 py::tuple frame_state(const FrameRef& f) { return py::make_tuple(f.body, f.station, f.offset, f.rotation); }
@@ -73,6 +75,11 @@ void bind_model(py::module_& m) {
       .def_readwrite("inertia", &RigidProperties::inertia, "Inertia about the centre of mass, body axes, kg m^2 (3 x 3).")
       .def(py::pickle(&rigid_state, &rigid_from));
 
+  py::enum_<BendingShapes>(m, "BendingShapes", "Shape functions of a beam's bending (both planes).")
+      .value("CANTILEVER", BendingShapes::Cantilever, "clamped-free eigenfunctions, unit tip value (the paper's)")
+      .value("TIP_LOAD", BendingShapes::TipLoad,
+             "static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions");
+
   py::class_<BeamProperties>(m, "BeamProperties",
                              "Uniform Euler-Bernoulli beam along local +x, clamped at the body frame origin.")
       .def(py::init<>(), "All fields zero (no modes), geometric stiffening on; postcapture.beam(**fields) sets them by name.")
@@ -82,14 +89,16 @@ void bind_model(py::module_& m) {
       .def_readwrite("ei_z", &BeamProperties::ei_z, "Bending stiffness of deflection along local z, N m^2.")
       .def_readwrite("gj", &BeamProperties::gj, "Torsional stiffness, N m^2.")
       .def_readwrite("polar_inertia", &BeamProperties::polar_inertia, "Polar mass moment of inertia per unit length, kg m.")
-      .def_readwrite("modes_y", &BeamProperties::modes_y, "Clamped-free bending modes of deflection along local y (0-12).")
-      .def_readwrite("modes_z", &BeamProperties::modes_z, "Clamped-free bending modes of deflection along local z (0-12).")
+      .def_readwrite("modes_y", &BeamProperties::modes_y, "Bending shape functions of deflection along local y (0-12).")
+      .def_readwrite("modes_z", &BeamProperties::modes_z, "Bending shape functions of deflection along local z (0-12).")
       .def_readwrite("modes_torsion", &BeamProperties::modes_torsion, "Clamped-free torsion modes about local x (0-12).")
       .def_readwrite("damping_ratio", &BeamProperties::damping_ratio, "Modal (structural) damping ratio, fraction of critical.")
       .def_readwrite("tip_mass", &BeamProperties::tip_mass, "Rigid point mass at the tip, kg.")
       .def_readwrite("tip_inertia", &BeamProperties::tip_inertia, "Inertia of the tip body about the tip point, tip frame, kg m^2 (3 x 3).")
       .def_readwrite("geometric_stiffening", &BeamProperties::geometric_stiffening,
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
+      .def_readwrite("bending_shapes", &BeamProperties::bending_shapes,
+                     "BendingShapes of both planes: CANTILEVER (default, the paper's) or TIP_LOAD.")
       .def(py::pickle(&beam_state, &beam_from));
 
   py::class_<FrameRef>(m, "FrameRef", "A frame on a body: at `station` along a beam (deformed), then offset/rotation.")

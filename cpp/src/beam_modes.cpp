@@ -4,18 +4,20 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 namespace postcapture {
 
 namespace {
 
-double solve_cantilever_beta(int k) {
-  // Newton on f(b) = cos b cosh b + 1 from the asymptotic root (2k-1) pi / 2.
-  double b = k == 1 ? 1.875 : (2.0 * k - 1.0) * M_PI / 2.0;
+// The k-th root of cos(b) cosh(b) = sign (-1: clamped-free, +1: clamped-clamped,
+// whose roots start past the trivial b = 0), by Newton from the asymptotic root.
+double solve_beta(int k, double sign) {
+  double b = sign < 0.0 ? (k == 1 ? 1.875 : (2.0 * k - 1.0) * M_PI / 2.0) : (2.0 * k + 1.0) * M_PI / 2.0;
   for (int it = 0; it < 50; ++it) {
     // Scaled by 1/cosh(b) to stay well conditioned for large b.
-    const double f = std::cos(b) + 1.0 / std::cosh(b);
-    const double df = -std::sin(b) - std::tanh(b) / std::cosh(b);
+    const double f = std::cos(b) - sign / std::cosh(b);
+    const double df = -std::sin(b) + sign * std::tanh(b) / std::cosh(b);
     const double step = f / df;
     b -= step;
     if (std::abs(step) < 1e-15 * b) break;
@@ -23,10 +25,10 @@ double solve_cantilever_beta(int k) {
   return b;
 }
 
-// What a clamped-free mode's shape needs besides the station: its root beta L,
-// the coefficients s and 1 - s, and the tip value that normalizes it.
+// What a mode's shape needs besides the station: its root beta L, the
+// coefficients s and 1 - s, and the value that normalizes it.
 struct ModeConstants {
-  double b, s, one_minus_s, tip;
+  double b, s, one_minus_s, scale;
 };
 
 // phi(u) = cosh u - cos u - s (sinh u - sin u) and its first two derivatives in
@@ -39,44 +41,82 @@ ModeValue unit_shape(const ModeConstants& c, double u) {
                    em + c.one_minus_s * sh + cs - c.s * sn};
 }
 
-ModeConstants mode_constants(int k) {
+// Clamped-free: s = (sinh b - sin b) / (cosh b + cos b), scaled to a unit tip.
+ModeConstants cantilever_constants(int k) {
   ModeConstants c;
-  c.b = solve_cantilever_beta(k);
+  c.b = solve_beta(k, -1.0);
   const double den = std::cosh(c.b) + std::cos(c.b);
   c.s = (std::sinh(c.b) - std::sin(c.b)) / den;
   c.one_minus_s = (std::exp(-c.b) + std::cos(c.b) + std::sin(c.b)) / den;
-  c.tip = unit_shape(c, c.b).w;
+  c.scale = unit_shape(c, c.b).w;
+  return c;
+}
+
+// Clamped-clamped: s = (cosh b - cos b) / (sinh b - sin b); phi then has a unit
+// mean square over the span as it stands.
+ModeConstants clamped_clamped_constants(int k) {
+  ModeConstants c;
+  c.b = solve_beta(k, 1.0);
+  const double den = std::sinh(c.b) - std::sin(c.b);
+  c.s = (std::cosh(c.b) - std::cos(c.b)) / den;
+  c.one_minus_s = (-std::exp(-c.b) - std::sin(c.b) + std::cos(c.b)) / den;
+  c.scale = 1.0;
   return c;
 }
 
 // The constants of the first modes, computed once: finalizing a model evaluates
 // the modes at every Gauss point of every station's rule.
 constexpr int kTabulatedModes = 16;
-const ModeConstants& constants_of_mode(int k) {
+template <ModeConstants (*kMake)(int)>
+const ModeConstants& tabulated(int k) {
   static const auto table = [] {
     std::array<ModeConstants, kTabulatedModes + 1> t{};
-    for (int i = 1; i <= kTabulatedModes; ++i) t[i] = mode_constants(i);
+    for (int i = 1; i <= kTabulatedModes; ++i) t[i] = kMake(i);
     return t;
   }();
   thread_local ModeConstants other;
   if (k <= kTabulatedModes) return table[k];
-  other = mode_constants(k);
+  other = kMake(k);
   return other;
+}
+
+ModeValue scaled_shape(const ModeConstants& c, double x, double length) {
+  const double bl = c.b / length;
+  const ModeValue m = unit_shape(c, bl * x);
+  return ModeValue{m.w / c.scale, bl * m.dw / c.scale, bl * bl * m.d2w / c.scale};
+}
+
+void require_mode_number(const char* where, int k) {
+  if (k < 1) throw std::invalid_argument(std::string(where) + ": mode number must be >= 1");
 }
 
 }  // namespace
 
 double cantilever_beta(int k) {
-  if (k < 1) throw std::invalid_argument("cantilever_beta: mode number must be >= 1");
-  return constants_of_mode(k).b;
+  require_mode_number("cantilever_beta", k);
+  return tabulated<cantilever_constants>(k).b;
+}
+
+double clamped_clamped_beta(int k) {
+  require_mode_number("clamped_clamped_beta", k);
+  return tabulated<clamped_clamped_constants>(k).b;
 }
 
 ModeValue bending_mode(int k, double x, double length) {
-  if (k < 1) throw std::invalid_argument("bending_mode: mode number must be >= 1");
-  const ModeConstants& c = constants_of_mode(k);
-  const double bl = c.b / length;
-  const ModeValue m = unit_shape(c, bl * x);
-  return ModeValue{m.w / c.tip, bl * m.dw / c.tip, bl * bl * m.d2w / c.tip};
+  require_mode_number("bending_mode", k);
+  return scaled_shape(tabulated<cantilever_constants>(k), x, length);
+}
+
+ModeValue bending_shape(BendingShapes shapes, int k, double x, double length) {
+  require_mode_number("bending_shape", k);
+  if (shapes == BendingShapes::Cantilever) return scaled_shape(tabulated<cantilever_constants>(k), x, length);
+  const double e = x / length, l2 = length * length;
+  if (k == 1) return {0.5 * e * e * (3.0 - e), 1.5 * e * (2.0 - e) / length, 3.0 * (1.0 - e) / l2};
+  if (k == 2) {
+    constexpr double kPeak = 27.0 / 4.0;  // e^2 (1 - e) peaks at 4/27, at e = 2/3
+    return {kPeak * e * e * (1.0 - e), kPeak * e * (2.0 - 3.0 * e) / length, kPeak * (2.0 - 6.0 * e) / l2};
+  }
+  return scaled_shape(tabulated<clamped_clamped_constants>(k - 2), x, length);
 }
 
 ModeValue torsion_mode(int k, double x, double length) {

@@ -127,6 +127,8 @@ void check_beam(const std::string& where, const BeamProperties& b) {
   if (b.modes_y > 12 || b.modes_z > 12 || b.modes_torsion > 12)
     bad(where, "modes per direction", std::max({b.modes_y, b.modes_z, b.modes_torsion}), "must be <= 12");
   require_nonnegative(where, "damping_ratio", b.damping_ratio);
+  if (b.bending_shapes != BendingShapes::Cantilever && b.bending_shapes != BendingShapes::TipLoad)
+    bad(where, "bending_shapes", static_cast<int>(b.bending_shapes), "must be Cantilever or TipLoad");
   require_nonnegative(where, "tip_mass", b.tip_mass);
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
 }
@@ -140,7 +142,7 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
   const double l2 = b.length * b.length;
   Eigen::Matrix<double, 5, 1> out = Eigen::Matrix<double, 5, 1>::Zero();
   for (int k = 0; k < n; ++k) {
-    const ModeValue m = bending_mode(kb, x[k], b.length), t = torsion_mode(kt, x[k], b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, kb, x[k], b.length), t = torsion_mode(kt, x[k], b.length);
     out += w[k] * Eigen::Matrix<double, 5, 1>(m.w * m.w, l2 * l2 * m.d2w * m.d2w, x[k] * m.w, t.w * t.w,
                                               l2 * t.dw * t.dw);
   }
@@ -154,10 +156,10 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
 // for them: a campaign finalizes the same beams once per case, and the search was
 // a tenth of reading a scenario.
 int gauss_points(const BeamProperties& b) {
-  using Key = std::tuple<int, int, int, double>;
+  using Key = std::tuple<int, int, int, double, BendingShapes>;
   static std::map<Key, int> known;
   static std::mutex lock;
-  const Key key{b.modes_y, b.modes_z, b.modes_torsion, b.length};
+  const Key key{b.modes_y, b.modes_z, b.modes_torsion, b.length, b.bending_shapes};
   {
     const std::lock_guard<std::mutex> hold(lock);
     if (const auto it = known.find(key); it != known.end()) return it->second;
@@ -186,10 +188,21 @@ MatX slope_products(const BeamProperties& b, int count, double s, int n) {
   gauss_legendre(n, 0.0, s, x, w);
   VecX slope(count);
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < count; ++i) slope[i] = bending_mode(i + 1, x[k], b.length).dw;
+    for (int i = 0; i < count; ++i) slope[i] = bending_shape(b.bending_shapes, i + 1, x[k], b.length).dw;
     h.noalias() += w[k] * slope * slope.transpose();
   }
   return h;
+}
+
+// Damping that gives each eigenmode of the clamped beam (of K and M in the span of
+// its shape functions) the ratio zeta: C = M X diag(2 zeta omega) X^T M, with X the
+// M-orthonormal eigenvectors. For orthogonal shapes (the clamped-free modes) it is
+// diag(2 zeta sqrt(K_ii M_ii)); other shapes couple in C as they do in K and M.
+MatX modal_damping(const MatX& k, const MatX& m, double zeta) {
+  if (k.size() == 0 || zeta == 0.0) return MatX::Zero(k.rows(), k.cols());
+  const Eigen::GeneralizedSelfAdjointEigenSolver<MatX> eig(k, m);
+  const MatX mx = m * eig.eigenvectors();
+  return mx * (2.0 * zeta * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt()).asDiagonal() * mx.transpose();
 }
 
 void discretize(const Body& body, BeamDiscretization& d) {
@@ -214,16 +227,15 @@ void discretize(const Body& body, BeamDiscretization& d) {
     MatX d2(nk, count);
     for (int k = 0; k < nk; ++k)
       for (int i = 0; i < count; ++i) {
-        const ModeValue m = bending_mode(i + 1, d.station[k], b.length);
+        const ModeValue m = bending_shape(b.bending_shapes, i + 1, d.station[k], b.length);
         shape(k, i) = m.w;
         d2(k, i) = m.d2w;
       }
-    for (int i = 0; i < count; ++i) curv[i] = bending_mode(i + 1, 0.0, b.length).d2w;
+    for (int i = 0; i < count; ++i) curv[i] = bending_shape(b.bending_shapes, i + 1, 0.0, b.length).d2w;
     d.stiffness.block(offset, offset, count, count) = ei * d2.transpose() * w.asDiagonal() * d2;
-    const MatX modal_mass = shape.transpose() * d.mass.asDiagonal() * shape;
-    for (int i = 0; i < count; ++i)
-      d.damping(offset + i, offset + i) =
-          2.0 * b.damping_ratio * std::sqrt(d.stiffness(offset + i, offset + i) * modal_mass(i, i));
+    d.damping.block(offset, offset, count, count) = modal_damping(
+        d.stiffness.block(offset, offset, count, count), shape.transpose() * d.mass.asDiagonal() * shape,
+        b.damping_ratio);
   };
   bending(b.modes_y, b.ei_y, 0, d.shape_y, d.root_curvature_y);
   bending(b.modes_z, b.ei_z, b.modes_y, d.shape_z, d.root_curvature_z);
@@ -238,9 +250,9 @@ void discretize(const Body& body, BeamDiscretization& d) {
   for (int i = 0; i < b.modes_torsion; ++i) d.root_twist_rate[i] = torsion_mode(i + 1, 0.0, b.length).dw;
   if (b.modes_torsion > 0) {
     d.stiffness.block(ot, ot, b.modes_torsion, b.modes_torsion) = b.gj * d1.transpose() * w.asDiagonal() * d1;
-    const MatX polar = b.polar_inertia * d.shape_t.transpose() * w.asDiagonal() * d.shape_t;
-    for (int i = 0; i < b.modes_torsion; ++i)
-      d.damping(ot + i, ot + i) = 2.0 * b.damping_ratio * std::sqrt(d.stiffness(ot + i, ot + i) * polar(i, i));
+    d.damping.block(ot, ot, b.modes_torsion, b.modes_torsion) =
+        modal_damping(d.stiffness.block(ot, ot, b.modes_torsion, b.modes_torsion),
+                      b.polar_inertia * d.shape_t.transpose() * w.asDiagonal() * d.shape_t, b.damping_ratio);
   }
   if (b.geometric_stiffening) {
     auto flatten = [&](int count, MatX& out) {
@@ -403,11 +415,11 @@ StationModes station_modes(const Body& body, double station) {
   s.wz.resize(b.modes_z); s.dwz.resize(b.modes_z);
   s.twist.resize(b.modes_torsion);
   for (int i = 0; i < b.modes_y; ++i) {
-    const ModeValue m = bending_mode(i + 1, station, b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length);
     s.wy[i] = m.w; s.dwy[i] = m.dw;
   }
   for (int i = 0; i < b.modes_z; ++i) {
-    const ModeValue m = bending_mode(i + 1, station, b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length);
     s.wz[i] = m.w; s.dwz[i] = m.dw;
   }
   for (int i = 0; i < b.modes_torsion; ++i) s.twist[i] = torsion_mode(i + 1, station, b.length).w;

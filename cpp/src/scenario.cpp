@@ -436,6 +436,8 @@ BeamProperties read_beam(Reader r) {
   b.tip_mass = r.nonnegative("tip_mass", 0.0, "kg");
   if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
   b.geometric_stiffening = r.boolean("geometric_stiffening", true);
+  if (r.choice("bending_shapes", {"cantilever", "tip-load"}, "cantilever") == "tip-load")
+    b.bending_shapes = BendingShapes::TipLoad;
   r.finish();
   return b;
 }

@@ -73,8 +73,8 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   for (const char* dir : {"y", "z"}) {
     const std::string d = dir;
     out.push_back({beam + ".modes_" + d, "integer", "", "0",
-                   "Clamped-free bending modes of deflection along local " + d + " (0 to 12; at least one mode "
-                   "in modes_y, modes_z or modes_torsion)."});
+                   "Bending shape functions (bending_shapes) of deflection along local " + d +
+                       " (0 to 12; at least one mode in modes_y, modes_z or modes_torsion)."});
     out.push_back({beam + ".ei_" + d, "number", "N m^2", "required if modes_" + d + " > 0, else 0",
                    "Bending stiffness of deflection along local " + d + "."});
   }
@@ -89,6 +89,11 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   out.push_back({beam + ".geometric_stiffening", "boolean", "", "true",
                  "Foreshortening in the kinematics (tension and spin stiffen the beam, compression softens it); "
                  "false: the paper's linear modal beam."});
+  out.push_back({beam + ".bending_shapes", "\"cantilever\" or \"tip-load\"", "", "\"cantilever\"",
+                 "Shape functions of both bending planes. cantilever: the clamped-free eigenfunctions (the paper's; "
+                 "unit tip value). tip-load: the static deflections under a tip force (unit tip value) and under a tip "
+                 "moment with the tip held (unit peak), then clamped-clamped eigenfunctions; a link loaded at its tip "
+                 "by a joint or a payload needs far fewer of them."});
   out.push_back({side + ".contact", "table", "", kRequired, "The frame where the " + side + " is touched at capture."});
   out.push_back({side + ".contact.body", "string", "", kRequired, "Name of the body that carries the contact frame."});
   frame_keys(out, side + ".contact", "body");

@@ -14,6 +14,7 @@ y along the orbit normal and z radial (outward).
 from ._core import (  # noqa: F401
     Body,
     BeamProperties,
+    BendingShapes,
     FrameRef,
     IntegrationError,
     IntegratorOptions,

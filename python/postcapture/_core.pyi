@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -94,6 +94,53 @@ class RigidProperties:
     @mass.setter
     def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class BendingShapes:
+    """
+    Shape functions of a beam's bending (both planes).
+    
+    Members:
+    
+      CANTILEVER : clamped-free eigenfunctions, unit tip value (the paper's)
+    
+      TIP_LOAD : static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions
+    """
+    CANTILEVER: typing.ClassVar[BendingShapes]
+    TIP_LOAD: typing.ClassVar[BendingShapes]
+    __members__: typing.ClassVar[dict[str, BendingShapes]]
+    @typing.overload
+    def __eq__(self, other: BendingShapes) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: BendingShapes) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class BeamProperties:
     """
     Uniform Euler-Bernoulli beam along local +x, clamped at the body frame origin.
@@ -105,6 +152,14 @@ class BeamProperties:
         All fields zero (no modes), geometric stiffening on; postcapture.beam(**fields) sets them by name.
         """
     def __setstate__(self, arg0: tuple) -> None:
+        ...
+    @property
+    def bending_shapes(self) -> BendingShapes:
+        """
+        BendingShapes of both planes: CANTILEVER (default, the paper's) or TIP_LOAD.
+        """
+    @bending_shapes.setter
+    def bending_shapes(self, arg0: BendingShapes) -> None:
         ...
     @property
     def damping_ratio(self) -> float:
@@ -173,7 +228,7 @@ class BeamProperties:
     @property
     def modes_y(self) -> int:
         """
-        Clamped-free bending modes of deflection along local y (0-12).
+        Bending shape functions of deflection along local y (0-12).
         """
     @modes_y.setter
     def modes_y(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -181,7 +236,7 @@ class BeamProperties:
     @property
     def modes_z(self) -> int:
         """
-        Clamped-free bending modes of deflection along local z (0-12).
+        Bending shape functions of deflection along local z (0-12).
         """
     @modes_z.setter
     def modes_z(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._core import BeamProperties, FrameRef, RigidProperties
+from ._core import BeamProperties, BendingShapes, FrameRef, RigidProperties
 
 _BEAM_FIELDS = (
     "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
     "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia", "geometric_stiffening",
+    "bending_shapes",
 )
+_BENDING_SHAPES = {"cantilever": BendingShapes.CANTILEVER, "tip-load": BendingShapes.TIP_LOAD}
 
 
 def rigid(mass: float, inertia, com=(0.0, 0.0, 0.0)) -> RigidProperties:
@@ -28,9 +30,12 @@ def beam(**fields) -> BeamProperties:
 
     Fields: length (m), mass (kg), ei_y / ei_z (N m^2, stiffness of deflection along
     local y / z), gj (N m^2), polar_inertia (kg m), modes_y / modes_z / modes_torsion
-    (number of clamped-free modes), damping_ratio, tip_mass (kg), tip_inertia (3x3),
+    (number of shape functions), damping_ratio, tip_mass (kg), tip_inertia (3x3),
     geometric_stiffening (default True: the beam foreshortens as it bends, so axial
-    tension and spin stiffen it; False: the paper's linear modal beam).
+    tension and spin stiffen it; False: the paper's linear modal beam),
+    bending_shapes ("cantilever", the default and the paper's: clamped-free modes;
+    "tip-load": the static deflections under a tip force and a tip moment, then
+    clamped-clamped modes, for links loaded at their tips; or a BendingShapes).
     Values are validated when the beam is added to a model.
     """
     unknown = sorted(set(fields) - set(_BEAM_FIELDS))
@@ -41,6 +46,10 @@ def beam(**fields) -> BeamProperties:
         if key == "tip_inertia":
             value = np.asarray(value, dtype=float)
             value = np.diag(value) if value.shape == (3,) else value
+        elif key == "bending_shapes" and isinstance(value, str):
+            if value not in _BENDING_SHAPES:
+                raise ValueError(f"bending_shapes = {value!r}; expected one of {list(_BENDING_SHAPES)}")
+            value = _BENDING_SHAPES[value]
         setattr(b, key, value)
     return b
 

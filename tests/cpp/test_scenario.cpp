@@ -293,6 +293,19 @@ TEST(GeometricStiffening, FileKeyAndRunOptionReachTheDynamics) {
     if (b.flexible) EXPECT_TRUE(b.beam.geometric_stiffening) << b.name;
 }
 
+TEST(BendingShapes, ReadAndBadValueNamesTheKey) {
+  const std::string key = "modes_z = 1\ndamping_ratio = 0.02\nei_y";  // one beam of scenario 1
+  std::string text = read_text(scenario_path("scenario1"));
+  text.replace(text.find(key), key.size(), "bending_shapes = \"tip-load\"\n" + key);
+  int tip_load = 0;
+  for (const pc::Body& b : pc::parse_scenario(text, "edited.toml").chaser.bodies)
+    tip_load += b.flexible && b.beam.bending_shapes == pc::BendingShapes::TipLoad;
+  EXPECT_EQ(tip_load, 1);  // only the edited beam: the default is the paper's
+  const std::string e = error_of_edit(key, "bending_shapes = \"free-free\"\n" + key);
+  EXPECT_NE(e.find("beam.bending_shapes"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"cantilever\" \"tip-load\""), std::string::npos) << e;
+}
+
 TEST(GeometricStiffening, BadValueNamesTheKey) {
   const std::string e = error_of_edit("modes_z = 1\ndamping_ratio = 0.02\nei_y",
                                       "modes_z = 1\ndamping_ratio = 0.02\ngeometric_stiffening = \"yes\"\nei_y");

@@ -63,8 +63,11 @@ inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, do
   // Welded to a rigid body: lumped into its composite.
   add_rigid_body(m, "side_weight", FrameRef{side, 0.0, random_vec(rng, 0.5), random_rotation(rng)}, JointType::Fixed,
                  Vec3::UnitZ(), RigidProperties{3.0, random_vec(rng, 0.2), random_inertia(rng, 0.5)});
+  // The second link bends in the tip-load shapes, the first in cantilever modes.
+  BeamProperties beam2 = random_beam(rng, 1, 2, torsion ? 2 : 0, damping, stiffening);
+  beam2.bending_shapes = BendingShapes::TipLoad;
   const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, random_vec(rng, 0.1), random_rotation(rng)},
-                          JointType::Revolute, axis(), random_beam(rng, 1, 2, torsion ? 2 : 0, damping, stiffening));
+                          JointType::Revolute, axis(), beam2);
   add_rigid_body(m, "payload", FrameRef{l2, m.bodies[l2].beam.length, random_vec(rng, 0.3), random_rotation(rng)},
                  JointType::Fixed, Vec3::UnitZ(), RigidProperties{50.0, random_vec(rng, 0.5), random_inertia(rng, 20.0)});
   set_orbit(m, Orbit{orbit_rate, 6.778e6});

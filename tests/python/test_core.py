@@ -27,6 +27,7 @@ def arm(modes=1, damping=0.0):
         (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=0.0, mass=1.0, ei_z=1.0, modes_z=1)), "length"),
         (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=1.0, mass=1.0, ei_z=0.0, modes_z=1)), "ei_z"),
         (lambda m: m.add_beam("x", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(length=1.0, mass=1.0, ei_z=1.0)), "modes"),
+        (lambda m: pc.beam(length=1.0, mass=1.0, ei_z=1.0, modes_z=1, bending_shapes="free-free"), "bending_shapes"),
         (lambda m: m.add_rigid_body("x", pc.frame(7), pc.JointType.REVOLUTE, [0, 0, 1], pc.rigid(1.0, [1, 1, 1])), "mount body"),
         (lambda m: m.add_rigid_body("x", pc.frame(0), pc.JointType.REVOLUTE, [np.nan, 0, 1], pc.rigid(1.0, [1, 1, 1])), "axis"),
         (lambda m: m.add_rigid_body("x", pc.frame(1, station=9.0), pc.JointType.FIXED, [0, 0, 1], pc.rigid(1.0, [1, 1, 1])), "station"),

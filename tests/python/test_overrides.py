@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from postcapture import _core
-from postcapture.scenario import load_scenario, scenario_path, toml_value
+from postcapture.scenario import every_beam, load_scenario, scenario_path, toml_value
 
 
 def edited(name, old, new):
@@ -94,9 +94,10 @@ def test_scenario_pickles_to_the_same_run():
     assert np.array_equal(np.asarray(a.table), np.asarray(b.table))
 
 
-@pytest.mark.parametrize("name", ["scenario1", "scenario2", "scenario3"])
-def test_models_pickle_exactly(name):
-    s = load_scenario(name)
+@pytest.mark.parametrize("name, shapes", [("scenario1", None), ("scenario2", None), ("scenario3", None),
+                                          ("scenario2", "tip-load")])
+def test_models_pickle_exactly(name, shapes):
+    s = load_scenario(name, every_beam(name, "bending_shapes", shapes) if shapes else None)
     captured = _core.run_scenario(s, t_end=0.1).system.model  # built by the capture, welded payload
     for model in (s.chaser, s.payload, captured):
         back = pickle.loads(pickle.dumps(model))

@@ -5,7 +5,8 @@ validation/exudyn_convergence.py), for the spin-up beam of Kane, Ryan & Banerjee
 
 Tip deflection means the same in both: the tip's displacement perpendicular to
 the beam's root tangent. The linear modal beam (geometric_stiffening off) is run
-too, to show that the comparison tells the two models apart.
+too, to show that the comparison tells the two models apart, and the tip-load
+bending shapes beside the clamped-free modes.
 """
 
 import numpy as np
@@ -88,10 +89,10 @@ BOOM = dict(length=8.13, mass=20.0, ei_y=881.0)
 OMEGA = 0.0524
 
 
-def arm_model(stiffening, modes, wrist):
+def arm_model(stiffening, modes, wrist, shapes="cantilever"):
     m = pc.Model()
     m.add_root("ground", pc.JointType.FIXED, pc.rigid(1.0, [1.0, 1.0, 1.0]))
-    boom = pc.beam(modes_y=modes, geometric_stiffening=stiffening, **BOOM)
+    boom = pc.beam(modes_y=modes, geometric_stiffening=stiffening, bending_shapes=shapes, **BOOM)
     m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], boom)
     m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1], boom)
     joint = pc.JointType.REVOLUTE if wrist == "pinned" else pc.JointType.FIXED
@@ -101,9 +102,9 @@ def arm_model(stiffening, modes, wrist):
     return m
 
 
-def arm_run(stiffening, t, modes=6, wrist="pinned"):
+def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever"):
     """Tip deflections of both links and the shoulder and elbow angles."""
-    m = arm_model(stiffening, modes, wrist)
+    m = arm_model(stiffening, modes, wrist, shapes)
     q = m.neutral_configuration()
     q[1] = np.pi / 2  # link 2 at right angles to link 1
     v = np.zeros(m.nv)
@@ -142,10 +143,30 @@ def test_two_link_arm_linear_beams_miss_the_stiffening(pinned_reference):
     assert max(errors["tip1"], errors["tip2"]) > 0.1, errors
 
 
-def test_welded_heavy_payload_converges_with_modes():
+def test_welded_heavy_payload_converges_with_modes(clamped_reference):
     """A welded payload's inertia loads link 2's tip with a moment that clamped-free
     modes (w''(L) = 0) represent only slowly: the tip deflection still converges
     to the reference as modes are added."""
-    exact = ref.two_link_arm(T_ARM, n_elements=16, wrist="clamped")
-    errors = [peak_errors(arm_run(True, T_ARM, modes, wrist="clamped"), exact)["tip2"] for modes in (2, 4, 8)]
+    errors = [peak_errors(arm_run(True, T_ARM, modes, wrist="clamped"), clamped_reference)["tip2"] for modes in (2, 4, 8)]
     assert errors[2] < 0.7 * errors[1] < 0.7 * 0.7 * errors[0], errors
+
+
+@pytest.fixture(scope="module")
+def clamped_reference():
+    return ref.two_link_arm(T_ARM, n_elements=16, wrist="clamped")
+
+
+def test_tip_load_shapes_are_more_accurate_per_function(pinned_reference, clamped_reference):
+    """The links are loaded at their tips (by the elbow, the payload): shapes that
+    span the static tip-force and tip-moment deflections are closer to the
+    reference than as many clamped-free modes. Pinned wrist, 4 functions: every
+    output at least twice as close (measured about 3x); welded payload, whose
+    inertia bends link 2 by a tip moment: 3 of them beat 8 clamped-free modes
+    tenfold on link 2's tip (measured over 100x)."""
+    for output in ("tip1", "tip2", "theta1", "theta2"):
+        tip_load = peak_errors(arm_run(True, T_ARM, 4, "pinned", "tip-load"), pinned_reference)
+        cantilever = peak_errors(arm_run(True, T_ARM, 4, "pinned"), pinned_reference)
+        assert tip_load[output] < 0.5 * cantilever[output], (output, tip_load, cantilever)
+    tip_load = peak_errors(arm_run(True, T_ARM, 3, "clamped", "tip-load"), clamped_reference)
+    cantilever = peak_errors(arm_run(True, T_ARM, 8, "clamped"), clamped_reference)
+    assert tip_load["tip2"] < 0.1 * cantilever["tip2"], (tip_load, cantilever)

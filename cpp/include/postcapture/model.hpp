@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "postcapture/beam_modes.hpp"
+
 namespace postcapture {
 
 using Vec3 = Eigen::Vector3d;
@@ -25,9 +27,10 @@ struct RigidProperties {
 };
 
 // A uniform beam clamped at its body frame origin and extending along +x.
-// Deflection along local y and z and twist about x are each described by
-// clamped-free eigenfunctions normalized to a unit tip value, so a modal
-// amplitude reads as a tip deflection (m) or tip twist (rad).
+// Deflection along local y and z is described by bending_shapes (beam_modes.hpp):
+// by default the clamped-free eigenfunctions normalized to a unit tip value, so a
+// modal amplitude reads as a tip deflection (m); twist about x by clamped-free
+// torsion modes, unit tip twist (rad).
 //
 // With geometric_stiffening the beam is inextensible: a point at station s of
 // the deflected beam sits at axial position s + u(s), with the foreshortening
@@ -52,6 +55,7 @@ struct BeamProperties {
   double tip_mass = 0.0;                // optional rigid tip body, kg
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
   bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
+  BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), or TipLoad
 };
 
 // A frame fixed to a material point of a body: for a flexible body it follows the
