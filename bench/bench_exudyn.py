@@ -2,10 +2,10 @@
 
 Usage:  python bench/bench_exudyn.py [--quick] [--repeats N]
 Needs the optional package exudyn (pip install exudyn) and the installed
-postcapture package (make build). About 3 minutes of CPU on the 2-core
+postcapture package (make build). Under 2 minutes of CPU on the 2-core
 development machine (most of it the converged reference and its refinement
 check); --quick uses a coarser reference, skips the refinement check and times
-fewer repeats (about 30 s; its numbers are indicative only).
+fewer repeats (about 20 s; its numbers are indicative only).
 
 The arm is the one of tests/python/test_stiffening_exudyn.py (built by its
 ``arm_model``, on the Exudyn side by ``exudyn_reference.two_link_arm``): two
@@ -70,17 +70,9 @@ def ancf_run(n, h):
 
 
 def ours_run(model, rtol):
-    """Our arm as in test_stiffening_exudyn.arm_run, model = (bending_shapes, count),
-    at tolerance rtol (atol = rtol/100)."""
+    """Our arm, model = (bending_shapes, count), at tolerance rtol (atol = rtol/100)."""
     shapes, modes = model
-    m = arm.arm_model(True, modes, "pinned", shapes)
-    q = m.neutral_configuration()
-    q[1] = np.pi / 2
-    v = np.zeros(m.nv)
-    v[1] = arm.OMEGA
-    r = pc.simulate(m, q, v, t=arm.T_ARM, rtol=rtol, atol=rtol / 100)
-    return {"tip1": r.tip_deflection["link1"][:, 0], "tip2": r.tip_deflection["link2"][:, 0],
-            "theta1": r.q[:, 0], "theta2": r.q[:, 1]}
+    return arm.arm_run(True, arm.T_ARM, modes, "pinned", shapes, rtol)
 
 
 def errors(out, exact):

@@ -102,8 +102,8 @@ def arm_model(stiffening, modes, wrist, shapes="cantilever"):
     return m
 
 
-def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever"):
-    """Tip deflections of both links and the shoulder and elbow angles."""
+def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever", rtol=1e-10):
+    """Tip deflections of both links and the shoulder and elbow angles (atol = rtol/100)."""
     m = arm_model(stiffening, modes, wrist, shapes)
     q = m.neutral_configuration()
     q[1] = np.pi / 2  # link 2 at right angles to link 1
@@ -111,7 +111,7 @@ def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever"):
     v[1] = OMEGA
     if wrist == "pinned":
         v[2] = 0.0  # the payload turns with link 2: no rate relative to it
-    r = pc.simulate(m, q, v, t=t, rtol=1e-10, atol=1e-12)
+    r = pc.simulate(m, q, v, t=t, rtol=rtol, atol=rtol / 100)
     return {"tip1": r["tip_y_link1"].values, "tip2": r["tip_y_link2"].values,
             "theta1": r["q"].values[:, 0], "theta2": r["q"].values[:, 1]}
 
