@@ -1,9 +1,9 @@
 // Cost of 60 s of the scenario-1 arm after the hard capture with 1 to 4 bending
 // modes per link, per integrator and tolerance: CPU time (best of interleaved
 // repetitions, getrusage), steps, right-hand sides, Jacobians, and the largest
-// joint-angle error against a tight-tolerance reference of the same model. Two
-// arms: the shipped scenario (orbit, 2 % modal damping) and the same arm undamped
-// in free space. The target: at a tolerance that keeps the joint angles within
+// joint-angle error against a tight-tolerance reference of the same model. Three
+// arms: the shipped scenario (orbit, 2 % modal damping), the same with tip-load
+// bending shapes, and the shipped arm undamped in free space. The target: at a tolerance that keeps the joint angles within
 // 1e-6 rad, 4 modes cost at most 2x the 1-mode run and take at most 1.5x its
 // right-hand sides.
 //
@@ -122,8 +122,13 @@ int main(int argc, char** argv) {
   std::string free_space = replaced(shipped, "altitude_km = 400.0", "free_space = true");
   free_space = replaced(free_space, "damping_ratio = 0.02", "damping_ratio = 0.0");
 
+  // Its links bend in the tip-load shapes: their highest frequency with 4 is that
+  // of the second clamped-clamped mode, below the fourth clamped-free mode's.
+  const std::string tip_load = replaced(shipped, "modes_z = 1", "bending_shapes = \"tip-load\"\nmodes_z = 1");
+
   std::vector<Arm> arms;
   for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("scenario 1", shipped, modes));
+  for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("scenario 1, tip-load", tip_load, modes));
   for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("undamped, free space", free_space, modes));
   for (Arm& a : arms) {
     IntegratorOptions tight;
