@@ -38,8 +38,8 @@ PERIOD_WINDOW = 20.0  # s, where the impact-excited vibration is measured
 
 @dataclass
 class Spec:
-    """One case: scenario, variant, and every beam's mode count or damping ratio
-    when they differ from its file's."""
+    """One case: scenario, variant, and every beam's mode count, damping ratio or
+    bending shapes when they differ from its file's."""
 
     key: str
     scenario: str
@@ -50,6 +50,7 @@ class Spec:
     damping: float | None = None
     output_rate: float | None = None   # Hz; None: the file's
     geometric_stiffening: bool = False  # False: the paper's linear beams
+    bending_shapes: str | None = None   # None: the file's (the paper's clamped-free modes)
 
     def overrides(self) -> dict:
         """The scenario overrides of this case."""
@@ -58,6 +59,8 @@ class Spec:
             out.update(every_beam(self.scenario, "modes_z", self.modes))
         if self.damping is not None:
             out.update(every_beam(self.scenario, "damping_ratio", self.damping))
+        if self.bending_shapes is not None:
+            out.update(every_beam(self.scenario, "bending_shapes", self.bending_shapes))
         return out
 
 
@@ -79,7 +82,11 @@ def cases() -> list[Spec]:
     for name in ("scenario1", "scenario3"):
         for n in MODES[1:]:
             out.append(Spec(f"{name}_hard_modes{n}", name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE))
-    return out + [replace(spec, key=spec.key + STIFFENED, geometric_stiffening=True) for spec in out]
+    # The mode study again in the tip-load shapes, with stiffened beams only (the package's default).
+    tip_load = [Spec(tip_load_key(name, n) + STIFFENED, name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE,
+                     geometric_stiffening=True, bending_shapes="tip-load")
+                for name in ("scenario1", "scenario3") for n in MODES]
+    return out + [replace(spec, key=spec.key + STIFFENED, geometric_stiffening=True) for spec in out] + tip_load
 
 
 def beam_view(runs, stiffened: bool) -> dict:
@@ -266,6 +273,11 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
 def mode_key(scenario, n):
     """Run key of the hard-impact run of ``scenario`` with ``n`` modes per beam."""
     return f"{scenario}_hard_uncontrolled" if n == 1 else f"{scenario}_hard_modes{n}"
+
+
+def tip_load_key(scenario, n):
+    """Run key of the hard-impact run of ``scenario`` with ``n`` tip-load shapes per beam."""
+    return f"{scenario}_hard_tip_load{n}"
 
 
 # ------------------------------------------------------------ report sections
@@ -634,6 +646,21 @@ def mode_rows(runs, scenario) -> list[list[str]]:
     return rows
 
 
+def shape_rows(runs, scenario) -> list[list[str]]:
+    """Per function count: peak tip deflections, peak root moments and run time of
+    the clamped-free modes beside the tip-load shapes (``runs``: one beam model)."""
+    rows = []
+    for n in MODES:
+        pair = [runs[mode_key(scenario, n)], runs[tip_load_key(scenario, n)]]
+        s = [pipeline.summary(r) for r in pair]
+        row = [str(n)]
+        for family in ("peak_tip_deflection_m", "peak_root_moment_Nm"):
+            for link in ("link1", "link2"):
+                row += [g(s[0][family][link]), g(s[1][family][link])]
+        rows.append(row + [f"{pair[0].elapsed:.2f}", f"{pair[1].elapsed:.2f}"])
+    return rows
+
+
 def rate_rows(runs) -> list[list[str]]:
     """Base pitch rate (relative to the orbital frame) before and after each impact."""
     rows = []
@@ -843,6 +870,19 @@ def write_report(all_runs, figs, out: Path, quick: bool, elapsed: float, reconst
         doc.paragraph(f"**{name}**, hard impact, uncontrolled:")
         doc.table(header, mode_rows(runs, name))
         doc.image(rel(figs[f"modes_{name}"]), f"{name}: response with 1 to 4 modes per beam.")
+    doc.paragraph("The same study with geometric stiffening, in both families of bending shapes: the paper's "
+                  "clamped-free modes (cf) and the tip-load shapes (tl: the static deflections under a tip force and a "
+                  "tip moment, then clamped-clamped modes; `chaser.bodies[*].beam.bending_shapes = \"tip-load\"`). "
+                  "The tip-load shapes give the static deflection under any tip load exactly, and at a given count "
+                  "their highest frequency is lower, so they cost less to integrate. After these impulsive captures "
+                  "the peaks are set by the beams' own vibration, which neither family resolves with few functions, "
+                  "the root moments least.")
+    shape_header = ["Functions"] + [f"{what} {link} {fam}" for what in ("Peak tip (m)", "Peak moment (N m)")
+                                    for link in ("link1", "link2") for fam in ("cf", "tl")] + ["Run time cf (s)",
+                                                                                               "Run time tl (s)"]
+    for name in ("scenario1", "scenario3"):
+        doc.paragraph(f"**{name}**, hard impact, uncontrolled, stiffened beams:")
+        doc.table(shape_header, shape_rows(stiffened, name))
 
     stiffening_section(doc, runs, stiffened)
     if reconstruction is not None:
