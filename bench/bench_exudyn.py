@@ -51,7 +51,6 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "python"))
 import exudyn  # noqa: E402
-import postcapture as pc  # noqa: E402
 import exudyn_reference as ref  # noqa: E402
 import test_stiffening_exudyn as arm  # noqa: E402
 

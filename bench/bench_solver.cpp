@@ -3,9 +3,9 @@
 // repetitions, getrusage), steps, right-hand sides, Jacobians, and the largest
 // joint-angle error against a tight-tolerance reference of the same model. Three
 // arms: the shipped scenario (orbit, 2 % modal damping), the same with tip-load
-// bending shapes, and the shipped arm undamped in free space. The target: at a tolerance that keeps the joint angles within
-// 1e-6 rad, 4 modes cost at most 2x the 1-mode run and take at most 1.5x its
-// right-hand sides.
+// bending shapes, and the shipped arm undamped in free space. The target: at a
+// tolerance that keeps the joint angles within 1e-6 rad, 4 modes cost at most 2x
+// the 1-mode run and take at most 1.5x its right-hand sides.
 //
 //   bench_solver [SCENARIO_DIR] [repetitions]
 #include <sys/resource.h>

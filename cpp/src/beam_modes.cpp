@@ -102,11 +102,6 @@ double clamped_clamped_beta(int k) {
   return tabulated<clamped_clamped_constants>(k).b;
 }
 
-ModeValue bending_mode(int k, double x, double length) {
-  require_mode_number("bending_mode", k);
-  return scaled_shape(tabulated<cantilever_constants>(k), x, length);
-}
-
 ModeValue bending_shape(BendingShapes shapes, int k, double x, double length) {
   require_mode_number("bending_shape", k);
   if (shapes == BendingShapes::Cantilever) return scaled_shape(tabulated<cantilever_constants>(k), x, length);

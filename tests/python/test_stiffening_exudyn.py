@@ -163,9 +163,9 @@ def test_tip_load_shapes_are_more_accurate_per_function(pinned_reference, clampe
     output at least twice as close (measured about 3x); welded payload, whose
     inertia bends link 2 by a tip moment: 3 of them beat 8 clamped-free modes
     tenfold on link 2's tip (measured over 100x)."""
+    tip_load = peak_errors(arm_run(True, T_ARM, 4, "pinned", "tip-load"), pinned_reference)
+    cantilever = peak_errors(arm_run(True, T_ARM, 4, "pinned"), pinned_reference)
     for output in ("tip1", "tip2", "theta1", "theta2"):
-        tip_load = peak_errors(arm_run(True, T_ARM, 4, "pinned", "tip-load"), pinned_reference)
-        cantilever = peak_errors(arm_run(True, T_ARM, 4, "pinned"), pinned_reference)
         assert tip_load[output] < 0.5 * cantilever[output], (output, tip_load, cantilever)
     tip_load = peak_errors(arm_run(True, T_ARM, 3, "clamped", "tip-load"), clamped_reference)
     cantilever = peak_errors(arm_run(True, T_ARM, 8, "clamped"), clamped_reference)

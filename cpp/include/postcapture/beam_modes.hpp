@@ -24,14 +24,11 @@ double cantilever_beta(int k);
 // k-th nonzero root (k >= 1) of cos(b) cosh(b) = 1: 4.73004, 7.85320, 10.99561, ...
 double clamped_clamped_beta(int k);
 
-// Bending eigenfunction k at station x of a beam of length L, and its first and
-// second derivatives with respect to x; unit tip value.
+// Bending shape function k (k >= 1) of the given family at station x of a beam of
+// length L, and its first and second derivatives with respect to x.
 struct ModeValue {
   double w, dw, d2w;
 };
-ModeValue bending_mode(int k, double x, double length);
-
-// Bending shape function k (k >= 1) of the given family, as bending_mode.
 ModeValue bending_shape(BendingShapes shapes, int k, double x, double length);
 
 // Torsion eigenfunction k: sin((2k-1) pi x / 2L) with unit tip value.
