@@ -1,7 +1,8 @@
 // Geometric stiffening against analytic and independent results: the beam-column
 // under tip tension, and the bending frequencies of a cantilever on a spinning
 // hub (Southwell coefficients, and a polynomial Galerkin solution of the
-// rotating-beam equation written here from scratch).
+// rotating-beam equation written here from scratch), in both families of bending
+// shapes.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -18,8 +19,9 @@ namespace {
 
 const double kLength = 8.13, kMass = 20.0, kEI = 881.0;
 
-BeamProperties boom(int modes_y, int modes_z, bool stiffening) {
+BeamProperties boom(int modes_y, int modes_z, bool stiffening, BendingShapes shapes = BendingShapes::Cantilever) {
   BeamProperties b;
+  b.bending_shapes = shapes;
   b.length = kLength;
   b.mass = kMass;
   b.ei_y = b.ei_z = kEI;
@@ -32,10 +34,12 @@ BeamProperties boom(int modes_y, int modes_z, bool stiffening) {
 // Static tip deflection (along y) of a cantilever clamped to a fixed root under a
 // tip force (axial, transverse, 0): the equilibrium c(q, 0) + J_tip^T F = 0, by
 // Newton's method on finite differences (the residual does not assume linearity).
-double static_tip_deflection(int modes, bool stiffening, double axial, double transverse) {
+double static_tip_deflection(int modes, bool stiffening, double axial, double transverse,
+                             BendingShapes shapes = BendingShapes::Cantilever) {
   Model m;
   add_root(m, "ground", JointType::Fixed, RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()});
-  const int beam = add_beam(m, "beam", FrameRef{0}, JointType::Fixed, Vec3::UnitZ(), boom(modes, 0, stiffening));
+  const int beam =
+      add_beam(m, "beam", FrameRef{0}, JointType::Fixed, Vec3::UnitZ(), boom(modes, 0, stiffening, shapes));
   finalize(m);
   Data d(m);
   const FrameRef tip{beam, kLength};
@@ -82,16 +86,34 @@ TEST(BeamColumn, TipTensionStiffensLikeTheExactSolution) {
   EXPECT_NEAR(static_tip_deflection(8, true, -p, transverse) / exact, 1.0, 5e-3);
 }
 
+// The same beam-column in the tip-load shapes: their foreshortening comes from
+// their own slopes, and converges to the exact deflection (measured: 6.5e-6 to
+// 2.2e-4 with 4 functions, 1.1e-7 to 4.7e-6 with 8).
+TEST(BeamColumn, TipLoadShapesConvergeToTheExactSolution) {
+  const double transverse = 0.5;
+  for (double kl : {1.0, 2.0, 3.0}) {
+    const double k = kl / kLength, tension = k * k * kEI;
+    const double exact = transverse * (kl - std::tanh(kl)) / (tension * k);
+    auto error = [&](int n) {
+      return std::abs(static_tip_deflection(n, true, tension, transverse, BendingShapes::TipLoad) / exact - 1.0);
+    };
+    const double four = error(4), eight = error(8);
+    EXPECT_LT(four, 5e-4) << "kL = " << kl;
+    EXPECT_LT(eight, 1e-5) << "kL = " << kl;
+    EXPECT_LT(eight, 0.2 * four) << "kL = " << kl;
+  }
+}
+
 namespace {
 
 // A cantilever clamped at zero radius to a hub of huge inertia turning about z:
 // modes_y bend in the plane of rotation, modes_z out of it.
-Model spinning_cantilever(int modes, bool stiffening) {
+Model spinning_cantilever(int modes, bool stiffening, BendingShapes shapes = BendingShapes::Cantilever) {
   Model m;
   add_root(m, "ground", JointType::Fixed, RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()});
   const int hub = add_rigid_body(m, "hub", FrameRef{0}, JointType::Revolute, Vec3::UnitZ(),
                                  RigidProperties{1.0, Vec3::Zero(), Mat3::Identity() * 1e12});
-  add_beam(m, "beam", FrameRef{hub}, JointType::Fixed, Vec3::UnitZ(), boom(modes, modes, stiffening));
+  add_beam(m, "beam", FrameRef{hub}, JointType::Fixed, Vec3::UnitZ(), boom(modes, modes, stiffening, shapes));
   finalize(m);
   return m;
 }
@@ -176,12 +198,17 @@ TEST(SpinningCantilever, SouthwellCoefficients) {
 // in the plane of rotation (omega^2 = omega_0^2 - Omega^2) and is unstable beyond omega_0.
 TEST(SpinningCantilever, HighSpinAgainstGalerkinAndLinearBeamDiverges) {
   const Model stiffened = spinning_cantilever(6, true), linear = spinning_cantilever(4, false);
+  // The other family, stiffened: 8 tip-load shapes (6 are 1.5e-3 off at three
+  // times omega_0, where the load is the tension along the span, not at the tip).
+  const Model tip_load = spinning_cantilever(8, true, BendingShapes::TipLoad);
   const double w0 = frequencies_about_spin(stiffened, 0.0)[0];
   for (double ratio : {0.5, 1.0, 2.0, 3.0}) {
     const double spin = ratio * w0;
-    const VecX w = frequencies_about_spin(stiffened, spin);
-    EXPECT_NEAR(w[0] / galerkin_first_frequency(spin, true), 1.0, 1e-3) << "Omega / omega_0 = " << ratio;
-    EXPECT_NEAR(w[1] / galerkin_first_frequency(spin, false), 1.0, 1e-3) << "Omega / omega_0 = " << ratio;
+    for (const Model* m : {&stiffened, &tip_load}) {
+      const VecX w = frequencies_about_spin(*m, spin);
+      EXPECT_NEAR(w[0] / galerkin_first_frequency(spin, true), 1.0, 1e-3) << "Omega / omega_0 = " << ratio;
+      EXPECT_NEAR(w[1] / galerkin_first_frequency(spin, false), 1.0, 1e-3) << "Omega / omega_0 = " << ratio;
+    }
   }
   const VecX slow = frequencies_about_spin(linear, 0.5 * w0);
   EXPECT_NEAR(slow[0] / (w0 * std::sqrt(1.0 - 0.25)), 1.0, 1e-3);
