@@ -12,15 +12,12 @@ import pytest
 BENCH = Path(__file__).resolve().parents[2] / "bench"
 
 
-@pytest.mark.parametrize("script, args, summary", [
-    ("bench_exudyn.py", ["--quick", "--repeats", "1"], "CPU ANCF/ours at equal accuracy:"),
-    ("bench_campaign.py", ["--cases", "10", "--rounds", "1"], "ratio Dask / pool"),
+@pytest.mark.parametrize("script, args, needs, summary", [
+    ("bench_exudyn.py", ["--quick", "--repeats", "1"], "exudyn", "CPU ANCF/ours at equal accuracy:"),
+    ("bench_campaign.py", ["--cases", "10", "--rounds", "1"], "dask.distributed", "ratio Dask / pool"),
 ])
-def test_bench_script_runs(script, args, summary):
-    if script == "bench_exudyn.py":
-        pytest.importorskip("exudyn")
-    if script == "bench_campaign.py":
-        pytest.importorskip("dask.distributed")
+def test_bench_script_runs(script, args, needs, summary):
+    pytest.importorskip(needs)
     done = subprocess.run([sys.executable, str(BENCH / script), *args], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert summary in done.stdout, done.stdout[-2000:]
