@@ -3,13 +3,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "foreshortening.hpp"
 #include "gravity.hpp"
 
 namespace postcapture::detail {
 
 namespace {
-
-
 
 void local_mass(const Element& e, LocalMatrix& m) {
   if (e.rigidly_attached) {
@@ -33,22 +32,22 @@ void local_mass(const Element& e, LocalMatrix& m) {
 // point's place in the body frame (u the foreshortening, zero for a linear beam),
 // from the beam integrals at the current modal amplitudes: sum m s, sum m s s^T,
 // and the rows of sum m phi s^T per mode. A foreshortened point's velocity has
-// the extra part -e_x g^T eta_dot; its sums are per-point products (the beam
-// integrals of a linear beam have no analogue for them): per bending mode j (y
-// modes, then z modes) sum m g_j (1, x + u, w_y, w_z) and sum m phi_j u, and
-// sum m g g^T.
-using BendingMoments = Eigen::Matrix<double, Eigen::Dynamic, 4, 0, 24, 4>;
-using BendingMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 24, 24>;
+// the extra part -e_x g^T eta_dot; its sums (the beam integrals of a linear beam
+// have no analogue for them) are the foreshortening moments.
 struct BeamMoments {
   Vec3 first;
   Mat3 second;
   ModeVector myy_ey, mzz_ez, myz_ez, mzy_ey;  // sum m phi_y w_y, m phi_z w_z, m phi_y w_z, m phi_z w_y
-  BendingMoments g_moments;
-  ModeVector phi_u_y, phi_u_z;
-  BendingMatrix gg;
+  // With geometric stiffening only; the rates only if beam_moments was given v.
+  ForeshorteningMoments fs;
+  ForeshorteningRateMoments fr;
 };
 
-BeamMoments beam_moments(const Body& b, const BeamDiscretization& d, const BeamPoints& p, const VecX& q) {
+BendingVector bending_amplitudes(const Body& b, const VecX& x, int offset) {
+  return x.segment(offset, b.beam.modes_y + b.beam.modes_z);
+}
+
+BeamMoments beam_moments(const Body& b, const BeamDiscretization& d, const VecX& q, const VecX* v) {
   const BeamIntegrals& in = d.integrals;
   const int ny = b.beam.modes_y, nz = b.beam.modes_z;
   const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
@@ -61,20 +60,19 @@ BeamMoments beam_moments(const Body& b, const BeamDiscretization& d, const BeamP
   const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
   const double syy = ey.dot(s.myy_ey), szz = ez.dot(s.mzz_ez), syz = ey.dot(s.myz_ez);
   s.second << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-  if (!p.foreshortened) return s;
-  const PointValues mu = d.mass.cwiseProduct(p.u);
-  const Vec3 us(mu.dot(d.station), mu.dot(p.wy), mu.dot(p.wz));
-  s.first.x() += mu.sum();
+  if (!b.beam.geometric_stiffening) return s;
+  const BendingVector e = bending_amplitudes(b, q, b.idx_modes_q);
+  if (v) {
+    const BendingVector e_dot = bending_amplitudes(b, *v, b.idx_modes_v);
+    foreshortening_moments(d.foreshortening, ny, e, &e_dot, s.fs, &s.fr);
+  } else {
+    foreshortening_moments(d.foreshortening, ny, e, nullptr, s.fs, nullptr);
+  }
+  const Vec3 us(s.fs.ux, s.fs.uw[0], s.fs.uw[1]);
+  s.first.x() += s.fs.u;
   s.second.row(0) += us.transpose();
   s.second.col(0) += us;
-  s.second(0, 0) += mu.dot(p.u);
-  Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxPoints, 4> w(d.station.size(), 4);
-  w << d.mass, d.mass.cwiseProduct(d.station) + mu, d.mass.cwiseProduct(p.wy), d.mass.cwiseProduct(p.wz);
-  s.g_moments = p.g.transpose().lazyProduct(w);
-  s.phi_u_y = d.shape_y.transpose().lazyProduct(mu);
-  s.phi_u_z = d.shape_z.transpose().lazyProduct(mu);
-  const PointModes mg = d.mass.asDiagonal() * p.g;
-  s.gg = p.g.transpose().lazyProduct(mg);
+  s.second(0, 0) += s.fs.uu;
   return s;
 }
 
@@ -95,7 +93,7 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
   // A bending mode's columns: sum m S_j and sum m s x S_j, S_j = d(s_dot)/d(eta_dot_j).
   auto mode_column = [&](int j, Vec3 lin, Vec3 ang) {  // j: bending mode, y modes then z modes
     if (foreshortened) {
-      const auto gm = s.g_moments.row(j);
+      const auto gm = s.fs.g.row(j);
       lin.x() -= gm[0];
       ang += Vec3(0.0, -gm[3], gm[2]);
     }
@@ -104,16 +102,16 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
   };
   for (int j = 0; j < ny; ++j)
     mode_column(j, Vec3(0.0, in.ay[j], 0.0),
-                Vec3(-s.myz_ez[j], 0.0, in.by[j] + (foreshortened ? s.phi_u_y[j] : 0.0)));
+                Vec3(-s.myz_ez[j], 0.0, in.by[j] + (foreshortened ? s.fs.phi_u[j] : 0.0)));
   for (int j = 0; j < nz; ++j)
     mode_column(ny + j, Vec3(0.0, 0.0, in.az[j]),
-                Vec3(s.mzy_ey[j], -in.bz[j] - (foreshortened ? s.phi_u_z[j] : 0.0), 0.0));
+                Vec3(s.mzy_ey[j], -in.bz[j] - (foreshortened ? s.fs.phi_u[ny + j] : 0.0), 0.0));
   for (int j = 0; j < nt; ++j) m.block<3, 1>(3, 6 + ny + nz + j) += ax * in.ct[j];
   m.bottomLeftCorner(ny + nz + nt, 6) = m.topRightCorner(6, ny + nz + nt).transpose();
   m.block(6, 6, ny, ny) += in.myy;
   m.block(6 + ny, 6 + ny, nz, nz) += in.mzz;
   m.block(6 + ny + nz, 6 + ny + nz, nt, nt) += in.ctt;
-  if (foreshortened) m.block(6, 6, ny + nz, ny + nz) += s.gg;
+  if (foreshortened) m.block(6, 6, ny + nz, ny + nz) += s.fs.gg;
 }
 
 // The inertia and gravity forces of a beam's point masses, -sum m L^T (a + 2 W x v
@@ -124,8 +122,7 @@ void beam_local_mass(const Body& b, const BeamIntegrals& in, const BeamMoments& 
 // A = a0 + 2 W x v0 - g0, B = [a_w]x + [w]x [w]x + 2 [W]x [w]x - G, C = 2 [w + W]x;
 // the relative bias s_ddot_bias = (u_bias, 0, 0) is the foreshortening's.
 void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMoments& s,
-                        const BeamPoints& p, const FrameState& root, const Orbit& orbit,
-                        const VecX& v, LocalVector& c) {
+                        const FrameState& root, const Orbit& orbit, const VecX& v, LocalVector& c) {
   const BeamIntegrals& in = d.integrals;
   const int ny = b.beam.modes_y, nz = b.beam.modes_z;
   const auto edy = v.segment(b.idx_modes_v, ny), edz = v.segment(b.idx_modes_v + ny, nz);
@@ -149,23 +146,16 @@ void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMo
   rate_second << 0.0, 0.0, 0.0, in.by.dot(edy), edy.dot(s.myy_ey), edy.dot(s.myz_ez), in.bz.dot(edz),
       edz.dot(s.mzy_ey), edz.dot(s.mzz_ez);
   // The foreshortening's share: u_dot in s_dot, u in s, the relative bias.
+  const bool f = b.beam.geometric_stiffening;
   Vec3 relative_force = Vec3::Zero(), relative_moment = Vec3::Zero();
-  ModeVector phi_ud_y, phi_ud_z;
-  BendingMoments g_rates;
-  if (p.foreshortened) {
-    const PointValues mud = d.mass.cwiseProduct(p.u_rate), mub = d.mass.cwiseProduct(p.u_bias);
-    const PointValues mu = d.mass.cwiseProduct(p.u);
-    first_rate.x() = mud.sum();
-    rate_second.row(0) = Vec3(mud.dot(d.station + p.u), mud.dot(p.wy), mud.dot(p.wz)).transpose();
-    rate_second(1, 0) += mu.dot(p.wy_rate);
-    rate_second(2, 0) += mu.dot(p.wz_rate);
-    relative_force.x() = mub.sum();
-    relative_moment = Vec3(0.0, mub.dot(p.wz), -mub.dot(p.wy));
-    Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxPoints, 4> wr(d.station.size(), 4);
-    wr << mud, d.mass.cwiseProduct(p.wy_rate), d.mass.cwiseProduct(p.wz_rate), mub;
-    g_rates = p.g.transpose().lazyProduct(wr);
-    phi_ud_y = d.shape_y.transpose().lazyProduct(mud);
-    phi_ud_z = d.shape_z.transpose().lazyProduct(mud);
+  const ForeshorteningRateMoments& fr = s.fr;
+  if (f) {
+    first_rate.x() = fr.ud;
+    rate_second.row(0) = Vec3(fr.ud_xu, fr.ud_w[0], fr.ud_w[1]).transpose();
+    rate_second(1, 0) += fr.u_wd[0];
+    rate_second(2, 0) += fr.u_wd[1];
+    relative_force.x() = fr.ub;
+    relative_moment = Vec3(0.0, fr.ub_w[1], -fr.ub_w[0]);
   }
   // Sum over the points of m (A + B s + C s_dot + s_ddot_bias), of s x m (...) (the
   // vector of the skew part of sum m (...) s^T), and of each mode's share.
@@ -175,19 +165,18 @@ void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMo
       s.first.cross(a) + Vec3(n(2, 1) - n(1, 2), n(0, 2) - n(2, 0), n(1, 0) - n(0, 1)) + relative_moment;
   c.head<3>() -= rot * force;
   c.segment<3>(3) -= rot * moment;
-  const bool f = p.foreshortened;
   for (int j = 0; j < ny; ++j)
-    c[6 + j] -= in.ay[j] * a.y() + bm.row(1).dot(Vec3(in.by[j] + (f ? s.phi_u_y[j] : 0.0), s.myy_ey[j], s.myz_ez[j])) +
-                cm.row(1).dot(Vec3(f ? phi_ud_y[j] : 0.0, myy_edy[j], myz_edz[j]));
+    c[6 + j] -= in.ay[j] * a.y() + bm.row(1).dot(Vec3(in.by[j] + (f ? s.fs.phi_u[j] : 0.0), s.myy_ey[j], s.myz_ez[j])) +
+                cm.row(1).dot(Vec3(f ? fr.phi_ud[j] : 0.0, myy_edy[j], myz_edz[j]));
   for (int j = 0; j < nz; ++j)
     c[6 + ny + j] -= in.az[j] * a.z() +
-                     bm.row(2).dot(Vec3(in.bz[j] + (f ? s.phi_u_z[j] : 0.0), s.mzy_ey[j], s.mzz_ez[j])) +
-                     cm.row(2).dot(Vec3(f ? phi_ud_z[j] : 0.0, mzy_edy[j], mzz_edz[j]));
+                     bm.row(2).dot(Vec3(in.bz[j] + (f ? s.fs.phi_u[ny + j] : 0.0), s.mzy_ey[j], s.mzz_ez[j])) +
+                     cm.row(2).dot(Vec3(f ? fr.phi_ud[ny + j] : 0.0, mzy_edy[j], mzz_edz[j]));
   if (!f) return;
   // Mode j's share of the axial motion: -sum m g_j (A + B s + C s_dot + bias)_x.
   for (int j = 0; j < ny + nz; ++j)
-    c[6 + j] += s.g_moments(j, 0) * a.x() + bm.row(0).dot(s.g_moments.row(j).tail<3>()) +
-                cm.row(0).dot(g_rates.row(j).head<3>()) + g_rates(j, 3);
+    c[6 + j] += s.fs.g(j, 0) * a.x() + bm.row(0).dot(s.fs.g.row(j).tail<3>()) +
+                cm.row(0).dot(fr.g.row(j).head<3>()) + fr.g(j, 3);
 }
 
 // Kane's method: generalized active minus inertia forces of one element, with the
@@ -249,11 +238,16 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
   const BeamDiscretization& d = model.beams[i];
   BeamPoints& points = scratch.points;
   PointLoads& loads = scratch.loads;
+  // Beyond the beam moments' loads, a Gauss point carries only its twisting slice's.
+  const bool twisting = b.flexible && slices_twist(b.beam);
   if (b.flexible) {
+    const BeamMoments moments = beam_moments(b, d, q, c ? &v : nullptr);
+    const bool f = b.beam.geometric_stiffening;
+    if (m) beam_local_mass(b, d.integrals, moments, f, data.body[i], *m);
+    if (c) beam_inertial_bias(b, d, moments, data.body[i], model.orbit, v, *c);
+  }
+  if (twisting) {
     beam_points(b, d, q, v, false, points);
-    const BeamMoments moments = beam_moments(b, d, points, q);
-    if (m) beam_local_mass(b, d.integrals, moments, points.foreshortened, data.body[i], *m);
-    if (c) beam_inertial_bias(b, d, moments, points, data.body[i], model.orbit, v, *c);
     loads.x.setZero(d.station.size());
     loads.y.setZero(d.station.size());
     loads.z.setZero(d.station.size());
@@ -263,13 +257,10 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
     if (m && e.beam_point < 0) local_mass(e, *m);
     if (c) local_bias(model, data.body[i], e, *c, loads);
   };
-  // A Gauss point's only load beyond the beam moments' is its twisting slice's.
-  if (b.flexible && !slices_twist(b.beam))
-    body_elements<PointMotion::Skipped>(model, data, i, q, v, points, visit);
-  else
-    body_elements<PointMotion::Placement>(model, data, i, q, v, points, visit);
+  if (twisting) body_elements<PointMotion::Placement>(model, data, i, q, v, points, visit);
+  else body_elements<PointMotion::Skipped>(model, data, i, q, v, points, visit);
   if (!c || !b.flexible) return;
-  add_beam_loads(b, d, points, loads, *c);
+  if (twisting) add_beam_loads(b, d, points, loads, *c);
   const int iq = b.idx_modes_q, iv = b.idx_modes_v, nm = b.n_modes;
   c->tail(nm).noalias() -= d.stiffness * q.segment(iq, nm);
   c->tail(nm).noalias() -= d.damping * v.segment(iv, nm);

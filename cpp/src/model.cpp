@@ -205,6 +205,31 @@ MatX modal_damping(const MatX& k, const MatX& m, double zeta) {
   return mx * (2.0 * zeta * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt()).asDiagonal() * mx.transpose();
 }
 
+// The sums of ForeshorteningIntegrals over the beam's Gauss points.
+void foreshortening_integrals(const BeamProperties& b, BeamDiscretization& d) {
+  ForeshorteningIntegrals& f = d.foreshortening;
+  const int ny = b.modes_y, nz = b.modes_z, nk = static_cast<int>(d.station.size());
+  MatX h(nk, ny * ny + nz * nz);
+  f.pairs.clear();
+  auto plane = [&](int n, int offset, const MatX& products) {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        h.col(static_cast<Eigen::Index>(f.pairs.size())) = products.col(i * n + j);
+        f.pairs.push_back({offset + i, offset + j});
+      }
+  };
+  plane(ny, 0, d.slope_products_y);
+  plane(nz, ny, d.slope_products_z);
+  MatX phi(nk, ny + nz);
+  phi.leftCols(ny) = d.shape_y;
+  phi.rightCols(nz) = d.shape_z;
+  const MatX mh = d.mass.asDiagonal() * h;
+  f.h = mh.colwise().sum().transpose();
+  f.xh = mh.transpose() * d.station;
+  f.hphi = mh.transpose() * phi;
+  f.hh = mh.transpose() * h;
+}
+
 void discretize(const Body& body, BeamDiscretization& d) {
   const BeamProperties& b = body.beam;
   const int nk = gauss_points(b);
@@ -263,6 +288,7 @@ void discretize(const Body& body, BeamDiscretization& d) {
     };
     flatten(b.modes_y, d.slope_products_y);
     flatten(b.modes_z, d.slope_products_z);
+    foreshortening_integrals(b, d);
   }
   BeamIntegrals& in = d.integrals;
   const VecX& m = d.mass;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,17 @@ struct BeamIntegrals {
   MatX ctt;                                 // sum i_p dx t t^T
 };
 
+// The foreshortening's mass sums, polynomials in the bending amplitudes e (y
+// modes, then z modes): at point k, u_k = -1/2 sum_p H_k,p e_i e_j over the pairs
+// p = (i, j) of modes of one plane, H_k,p = int_0^{x_k} phi_i' phi_j'. Summed over
+// the points once, so the dynamics does no per-point work for them.
+struct ForeshorteningIntegrals {
+  std::vector<std::array<int, 2>> pairs;  // p = (i, j), bending-mode indices
+  VecX h, xh;                             // sum m H_p, sum m x H_p
+  MatX hphi;                              // pairs x bending modes: sum m H_p phi_l
+  MatX hh;                                // pairs x pairs: sum m H_p H_p'
+};
+
 // Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
 struct BeamDiscretization {
   // Per quadrature point k: station, weight (kg), and mode values in the body frame.
@@ -114,6 +126,7 @@ struct BeamDiscretization {
   // nk x modes^2 per bending plane: int_0^{x_k} phi_i' phi_j' at point k in column
   // i * modes + j (the foreshortening; empty without geometric stiffening).
   MatX slope_products_y, slope_products_z;
+  ForeshorteningIntegrals foreshortening;  // empty without geometric stiffening
   StationModes tip;                     // mode values at the tip
   MatX stiffness;                       // n_modes x n_modes (block diagonal y, z, torsion)
   MatX damping;                         // n_modes x n_modes
