@@ -43,6 +43,7 @@ struct BeamMoments {
   ForeshorteningRateMoments fr;
 };
 
+// The bending entries (y modes, then z modes) of the body's modal block of x at offset.
 BendingVector bending_amplitudes(const Body& b, const VecX& x, int offset) {
   return x.segment(offset, b.beam.modes_y + b.beam.modes_z);
 }
@@ -262,8 +263,8 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
   if (!c || !b.flexible) return;
   if (twisting) add_beam_loads(b, d, points, loads, *c);
   const int iq = b.idx_modes_q, iv = b.idx_modes_v, nm = b.n_modes;
-  c->tail(nm).noalias() -= d.stiffness * q.segment(iq, nm);
-  c->tail(nm).noalias() -= d.damping * v.segment(iv, nm);
+  c->tail(nm).noalias() -= d.stiffness.lazyProduct(q.segment(iq, nm));
+  c->tail(nm).noalias() -= d.damping.lazyProduct(v.segment(iv, nm));
 }
 
 void require_finalized(const Model& model) {
