@@ -176,9 +176,14 @@ if(POSTCAPTURE_TESTS)
   target_compile_definitions(bench_capi PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
 
-  # Integrator cost against the modes per link (scenario-1 arm, 60 s).
-  add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
-  target_link_libraries(bench_solver PRIVATE postcapture_core)
-  target_compile_definitions(bench_solver PRIVATE
-    POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+  # Integrator cost against the modes per link (scenario-1 arm, 60 s), and
+  # ARKODE's explicit and IMEX methods against CVODE on the same arm.
+  find_package(SUNDIALS REQUIRED COMPONENTS arkode)
+  foreach(bench bench_solver bench_arkode)
+    add_executable(${bench} ${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cpp)
+    target_link_libraries(${bench} PRIVATE postcapture_core)
+    target_compile_definitions(${bench} PRIVATE
+      POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
+  endforeach()
+  target_link_libraries(bench_arkode PRIVATE SUNDIALS::arkode)
 endif()

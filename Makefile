@@ -119,6 +119,7 @@ bench: build
 	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi
 	$(BUILD)/bench_solver
+	$(BUILD)/bench_arkode
 	$(PYTHON) bench/bench_sim.py
 	$(PYTHON) bench/bench_exudyn.py
 

@@ -8,74 +8,20 @@
 // the 1-mode run and take at most 1.5x its right-hand sides.
 //
 //   bench_solver [SCENARIO_DIR] [repetitions]
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "postcapture/impact.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/pipeline.hpp"
-#include "postcapture/scenario.hpp"
+#include "captured_arm.hpp"
 
 using namespace postcapture;
+using namespace bench;
 
 namespace {
 
-constexpr double kTEnd = 60.0, kRate = 10.0, kJointTolerance = 1e-6;
-
-double cpu_seconds() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-// Every occurrence of `from` in `text` replaced by `to`; fails if there is none.
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  size_t at = text.find(from);
-  if (at == std::string::npos) {
-    std::fprintf(stderr, "bench_solver: \"%s\" not in the scenario text\n", from.c_str());
-    std::exit(1);
-  }
-  for (; at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
-  return text;
-}
-
-struct Arm {
-  std::string name;
-  int modes;
-  CapturedSystem system;
-  std::vector<int> joints;  // v indices of the revolute joints
-  MatX reference;           // joint angles at the outputs, tight tolerance
-};
-
-Arm captured_arm(const std::string& name, std::string text, int modes) {
-  text = replaced(text, "modes_z = 1", "modes_z = " + std::to_string(modes));
-  const Scenario s = parse_scenario(text, name);
-  const PreImpact pre = pre_impact_state(s, "hard");
-  ImpactOptions io = s.impact_options;
-  io.flexible_chaser = true;
-  Arm arm{name, modes, capture(pre.chaser, pre.payload, solve_impact(pre.chaser, pre.payload, io)), {}, {}};
-  for (const Body& b : arm.system.model.bodies)
-    if (b.joint == JointType::Revolute) arm.joints.push_back(b.idx_q);
-  return arm;
-}
-
-MatX joint_angles(const Arm& arm, const Trajectory& tr) {
-  MatX out(tr.t.size(), arm.joints.size());
-  for (size_t j = 0; j < arm.joints.size(); ++j) out.col(j) = tr.q.col(arm.joints[j]);
-  return out;
-}
-
-const VecX& output_times() {
-  static const VecX t = VecX::LinSpaced(static_cast<Eigen::Index>(kTEnd * kRate) + 1, 0.0, kTEnd);
-  return t;
-}
+constexpr double kJointTolerance = 1e-6;
 
 struct Config {
   std::string method;
@@ -109,16 +55,9 @@ Result run(const Arm& arm, const Config& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : POSTCAPTURE_SCENARIO_DIR;
-  const int repetitions = argc > 2 ? std::atoi(argv[2]) : 3;
-  std::ifstream in(dir + "/scenario1.toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in) {
-    std::fprintf(stderr, "bench_solver: cannot read %s/scenario1.toml\n", dir.c_str());
-    return 1;
-  }
-  const std::string shipped = text.str();
+  const Arguments args = arguments(argc, argv);
+  const int repetitions = args.repetitions;
+  const std::string& shipped = args.scenario1;
   std::string free_space = replaced(shipped, "altitude_km = 400.0", "free_space = true");
   free_space = replaced(free_space, "damping_ratio = 0.02", "damping_ratio = 0.0");
 
@@ -130,13 +69,7 @@ int main(int argc, char** argv) {
   for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("scenario 1", shipped, modes));
   for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("scenario 1, tip-load", tip_load, modes));
   for (int modes = 1; modes <= 4; ++modes) arms.push_back(captured_arm("undamped, free space", free_space, modes));
-  for (Arm& a : arms) {
-    IntegratorOptions tight;
-    tight.method = Method::BDF;
-    tight.rtol = 1e-12;
-    tight.atol = 1e-14;
-    a.reference = joint_angles(a, simulate(a.system.model, a.system.q, a.system.v, output_times(), tight));
-  }
+  for (Arm& a : arms) set_reference(a);
 
   std::vector<Config> configs;
   const std::vector<double> tolerances{1e-7, 1e-8};
