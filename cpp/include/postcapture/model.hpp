@@ -112,7 +112,9 @@ struct BeamIntegrals {
 // p = (i, j) of modes of one plane, H_k,p = int_0^{x_k} phi_i' phi_j'. Summed over
 // the points once, so the dynamics does no per-point work for them.
 struct ForeshorteningIntegrals {
-  std::vector<std::array<int, 2>> pairs;  // p = (i, j), bending-mode indices
+  // p = (i, j), bending-mode indices: the y plane's pairs first (p = i * modes_y +
+  // j), then the z plane's (the dynamics reads this order by plane too).
+  std::vector<std::array<int, 2>> pairs;
   VecX h, xh;                             // sum m H_p, sum m x H_p
   MatX hphi;                              // pairs x bending modes: sum m H_p phi_l
   MatX hh;                                // pairs x pairs: sum m H_p H_p'
