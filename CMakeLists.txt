@@ -185,5 +185,7 @@ if(POSTCAPTURE_TESTS)
     target_compile_definitions(${bench} PRIVATE
       POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
   endforeach()
+  # With CVODE's vector kernels and linear solver (cpp/src), as simulate() has them.
   target_link_libraries(bench_arkode PRIVATE SUNDIALS::arkode)
+  target_include_directories(bench_arkode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
 endif()

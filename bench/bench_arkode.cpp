@@ -11,7 +11,6 @@
 //   bench_arkode [SCENARIO_DIR] [repetitions]
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Cholesky>
@@ -21,8 +20,10 @@
 #include <vector>
 
 #include "captured_arm.hpp"
+#include "dense_lu_solver.hpp"
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
+#include "sundials_kernels.hpp"
 
 using namespace postcapture;
 using namespace bench;
@@ -128,6 +129,7 @@ Result run_arkode(const Arm& arm, const Integrator& m, double rtol) {
   SUNContext ctx = nullptr;
   SUNContext_Create(nullptr, &ctx);
   N_Vector y = N_VNew_Serial(n, ctx);
+  postcapture::detail::use_compiled_kernels(y);  // as simulate() gives CVODE
   Eigen::Map<VecX>(N_VGetArrayPointer(y), model.nq) = arm.system.q;
   Eigen::Map<VecX>(N_VGetArrayPointer(y) + model.nq, model.nv) = arm.system.v;
   Split split(model);
@@ -140,7 +142,8 @@ Result run_arkode(const Arm& arm, const Integrator& m, double rtol) {
   ARKStepSetMaxNumSteps(mem, 1000000);
   if (imex) {
     a = SUNDenseMatrix(n, n, ctx);
-    ls = SUNLinSol_Dense(y, a, ctx);
+    postcapture::detail::use_compiled_kernels(a);
+    ls = postcapture::detail::dense_lu_solver(n, ctx);
     ARKStepSetLinearSolver(mem, ls, a);
   } else {
     ARKStepSetOrder(mem, m.order);

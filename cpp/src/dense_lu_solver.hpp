@@ -1,6 +1,7 @@
 // CVODE's Newton systems (I - gamma J) x = b solved by Eigen's partial-pivoting
 // LU, as a SUNDIALS linear solver on CVODE's dense matrix. SUNDIALS' own dense
-// LU (unblocked column loops) took a tenth of a scenario-1 capture run in its
+// LU (unblocked column loops, in Debian's build without optimization:
+// sundials_kernels.hpp) took a tenth of a scenario-1 capture run in its
 // triangular solves (perf); with this one the whole run is 7 % faster (the
 // campaign envelope's cases, interleaved). A zero or non-finite pivot is reported
 // as SUNDIALS' dense solver reports it (SUNLS_LUFACT_FAIL, recoverable: CVODE

@@ -16,6 +16,7 @@
 #include "postcapture/kinematics.hpp"
 #include "postcapture/state_jacobian.hpp"
 #include "dense_lu_solver.hpp"
+#include "sundials_kernels.hpp"
 
 namespace postcapture {
 
@@ -253,6 +254,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   const int n = model.nq + model.nv;
   check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
   cv.y = N_VNew_Serial(n, cv.ctx);
+  detail::use_compiled_kernels(cv.y);  // before CVodeInit, which clones it
   Eigen::Map<VecX> y(N_VGetArrayPointer(cv.y), n);
   y.head(model.nq) = q0;
   y.tail(model.nv) = v0;
@@ -267,6 +269,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   // they take far fewer right-hand sides than fixed-point iteration, whose rate
   // of convergence the modal frequencies limit.
   cv.a = SUNDenseMatrix(n, n, cv.ctx);
+  detail::use_compiled_kernels(cv.a);
   cv.ls = detail::dense_lu_solver(n, cv.ctx);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
   if (o.jacobian == NewtonJacobian::Structured) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
@@ -278,6 +281,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   tr.v.row(0) = v0.transpose();
   // The state at t from CVODE's dense output (t within the last step).
   N_Vector dense = N_VNew_Serial(n, cv.ctx);
+  detail::use_compiled_kernels(dense);
   const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dense_owner(dense, N_VDestroy);
   auto load = [&](N_Vector state) {
     const Eigen::Map<const VecX> yd(N_VGetArrayPointer(state), n);
