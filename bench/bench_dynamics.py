@@ -47,6 +47,18 @@ def build(name):
     return exe
 
 
+
+
+def processor():
+    """The CPU's model name (Linux), which the ratios against Pinocchio depend on."""
+    try:
+        lines = pathlib.Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return "unknown"
+    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")), "unknown")
+
+
+print(f"machine: {processor()}, {os.cpu_count()} cores", flush=True)
 subprocess.run([str(build("bench_dynamics"))], check=True)
 scaling_csv = root / "build" / "bench_scaling.csv"
 subprocess.run([str(build("bench_scaling")), str(scaling_csv)], check=True)
