@@ -47,8 +47,6 @@ def build(name):
     return exe
 
 
-
-
 def processor():
     """The CPU's model name (Linux), which the ratios against Pinocchio depend on."""
     try:
