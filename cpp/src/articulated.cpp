@@ -19,7 +19,6 @@ namespace postcapture {
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Mat6Modes = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, detail::StationKinematics::kMaxModes>;
 
 // E of body i maps its own rates w (joint, then modal) to its local coordinates
 // u: a free root's linear velocity (orbital axes) and angular velocity (body
@@ -32,28 +31,29 @@ struct Motion {
   const Vec3& axis;
 };
 
-// (I E) from I (n x n): columns of I, turned for the root's angular velocity.
-void inertia_times_motion(const Motion& e, const MatX& inertia, MatX& out) {
-  const Eigen::Index n = inertia.rows();
+// The top six rows of I E (I: n x n): I's first six rows, their angular columns
+// turned for the joint; the rest of I E is not needed (see the recursion).
+void top_inertia_times_motion(const Motion& e, const MatX& inertia, Mat6X& out) {
+  const auto top = inertia.topRows<6>();
   if (e.joint == JointType::Free) {
-    out.leftCols<3>() = inertia.leftCols<3>();
-    out.middleCols<3>(3).noalias() = inertia.middleCols<3>(3).lazyProduct(e.rotation);
+    out.leftCols<3>() = top.leftCols<3>();
+    out.middleCols<3>(3).noalias() = top.middleCols<3>(3) * e.rotation;
   } else if (e.joint == JointType::Revolute) {
-    out.col(0).noalias() = inertia.middleCols<3>(3).lazyProduct(e.axis);
+    out.col(0).noalias() = top.middleCols<3>(3) * e.axis;
   }
-  out.rightCols(e.modes) = inertia.bottomRightCorner(n, e.modes);
+  out.rightCols(e.modes) = top.rightCols(e.modes);
 }
 
-// E^T x for x with n rows.
+// S^T x for the six rows of x, S the joint's columns of E (rows of u's first six
+// entries): a free root's (x_v, R^T x_w), a revolute joint's axis . x_w.
 template <class X, class Out>
-void motion_transpose_times(const Motion& e, const X& x, Out&& out) {
+void joint_transpose_times(const Motion& e, const X& x, Out&& out) {
   if (e.joint == JointType::Free) {
     out.template topRows<3>() = x.template topRows<3>();
-    out.template middleRows<3>(3).noalias() = e.rotation.transpose().lazyProduct(x.template middleRows<3>(3));
+    out.template bottomRows<3>().noalias() = e.rotation.transpose() * x.template bottomRows<3>();
   } else if (e.joint == JointType::Revolute) {
-    out.row(0).noalias() = e.axis.transpose().lazyProduct(x.template middleRows<3>(3));
+    out.row(0).noalias() = e.axis.transpose() * x.template bottomRows<3>();
   }
-  out.bottomRows(e.modes) = x.bottomRows(e.modes);
 }
 
 // u += E w.
@@ -125,38 +125,49 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
     const int nw = b.nv_joint + b.n_modes;
     const Motion e{b.joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]};
     if (nw > 0) {
-      inertia_times_motion(e, a.inertia, a.inertia_motion);
-      motion_transpose_times(e, a.inertia_motion, a.factor);
+      // D = E^T I E from the top rows K of I E and I's modal block C (lower
+      // triangle, which is all the factorization reads): S^T K in the joint's
+      // rows, K's modal columns (I's upper right block, turned) below them, C.
+      const int nj = b.nv_joint, nm = b.n_modes;
+      top_inertia_times_motion(e, a.inertia, a.projection);
+      joint_transpose_times(e, a.projection, a.factor.topRows(nj));
+      a.factor.bottomLeftCorner(nm, nj) = a.factor.topRightCorner(nj, nm).transpose();
+      a.factor.bottomRightCorner(nm, nm) = a.inertia.bottomRightCorner(nm, nm);
       if (!detail::factor_spd(a.factor, a.factor))
         throw std::runtime_error("forward_dynamics: the articulated inertia of body '" + b.name +
                                  "' is not positive definite");
-      for (int k = 0; k < b.nv_joint; ++k) a.joint_force[k] = f.size() ? f[b.idx_v + k] : 0.0;
-      for (int k = 0; k < b.n_modes; ++k) a.joint_force[b.nv_joint + k] = f.size() ? f[b.idx_modes_v + k] : 0.0;
-      motion_transpose_times(e, a.bias, bias_w.head(nw));
+      // L^-1 (f_w - E^T p) and the projection P^T = K L^-T (rows: u's first six).
+      for (int k = 0; k < nj; ++k) a.joint_force[k] = f.size() ? f[b.idx_v + k] : 0.0;
+      for (int k = 0; k < nm; ++k) a.joint_force[nj + k] = f.size() ? f[b.idx_modes_v + k] : 0.0;
+      joint_transpose_times(e, a.bias.head<6>(), bias_w.head(nj));
+      bias_w.segment(nj, nm) = a.bias.tail(nm);
       a.joint_force -= bias_w.head(nw);
       detail::forward_substitute(a.factor, a.joint_force);
-      a.projection = a.inertia_motion.topRows<6>().transpose();
-      for (int c = 0; c < 6; ++c) detail::forward_substitute(a.factor, a.projection.col(c));
+      for (int k = 0; k < 6; ++k) detail::forward_substitute(a.factor, a.projection.row(k));
     }
     if (b.parent < 0) continue;
+    // What the parent sees: I_a = I_66 - P^T P and p_a = p_6 + P^T (L^-1 ...), by
+    // the projection's columns (fixed-size products; nw is a handful).
     Mat6 inertia = a.inertia.topLeftCorner<6, 6>();
     Vec6 bias = a.bias.head<6>();
-    if (nw > 0) {
-      inertia.noalias() -= a.projection.transpose() * a.projection;
-      bias.noalias() += a.projection.transpose() * a.joint_force;
+    for (int k = 0; k < nw; ++k) {
+      const auto pk = a.projection.col(k);
+      inertia.noalias() -= pk * pk.transpose();
+      bias += a.joint_force[k] * pk;
     }
     ArticulatedBody& p = data.articulated[b.parent];
     const Vec3 r = data.body[i].position - data.body[b.parent].position;
     p.inertia.topLeftCorner<6, 6>() += shift_inertia(r, inertia);
     const Mat6X& modes = data.mount_modes[i];
     const int np = static_cast<int>(modes.cols());
-    if (np > 0) {
-      Mat6Modes im = inertia * modes;
-      p.inertia.block(6, 6, np, np).noalias() += modes.transpose() * im;
-      shift_wrenches(r, im);
-      p.inertia.block(0, 6, 6, np) += im;
-      p.inertia.block(6, 0, np, 6) += im.transpose();
-      p.bias.tail(np).noalias() += modes.transpose() * bias;
+    // The parent's modes move this root by the columns of `modes`.
+    for (int c = 0; c < np; ++c) {
+      Vec6 im = inertia * modes.col(c);
+      for (int d = 0; d < np; ++d) p.inertia(6 + d, 6 + c) += modes.col(d).dot(im);
+      im.tail<3>() += r.cross(im.head<3>());
+      p.inertia.col(6 + c).head<6>() += im;
+      p.inertia.row(6 + c).head<6>() += im.transpose();
+      p.bias[6 + c] += modes.col(c).dot(bias);
     }
     shift_wrenches(r, bias);
     p.bias.head<6>() += bias;
@@ -170,13 +181,13 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
       const VecX& ap = data.articulated[b.parent].acceleration;
       from_parent = shift_twist(data.body[i].position - data.body[b.parent].position, ap.head<6>());
       const Mat6X& modes = data.mount_modes[i];
-      if (modes.cols() > 0) from_parent.noalias() += modes * ap.tail(modes.cols());
+      for (Eigen::Index c = 0; c < modes.cols(); ++c) from_parent += ap[6 + c] * modes.col(c);
     }
     a.acceleration.setZero();
     a.acceleration.head<6>() = from_parent;
     const int nw = b.nv_joint + b.n_modes;
     if (nw == 0) continue;
-    a.joint_force.noalias() -= a.projection * from_parent;
+    for (int k = 0; k < nw; ++k) a.joint_force[k] -= a.projection.col(k).dot(from_parent);
     detail::backward_substitute(a.factor, a.joint_force);
     add_motion_times(Motion{b.joint, b.n_modes, data.body[i].rotation, data.joint_axis[i]},
                      a.joint_force, a.acceleration);

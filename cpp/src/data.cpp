@@ -19,9 +19,8 @@ Data::Data(const Model& model) {
     ArticulatedBody& a = articulated[i];
     a.inertia.setZero(n, n);
     a.bias.setZero(n);
-    a.inertia_motion.setZero(n, nw);
     a.factor.setZero(nw, nw);
-    a.projection.setZero(nw, 6);
+    a.projection.setZero(6, nw);
     a.joint_force.setZero(nw);
     a.acceleration.setZero(n);
   }

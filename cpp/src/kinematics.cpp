@@ -23,8 +23,10 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   const double wyd = modes.wy.dot(rate.head(ny)), syd = modes.dwy.dot(rate.head(ny));
   const double wzd = modes.wz.dot(rate.segment(ny, nz)), szd = modes.dwz.dot(rate.segment(ny, nz));
   const double twd = modes.twist.dot(rate.tail(nt));
-  const Mat3 rz = rot_z(sy), rzy = rz * rot_y(-sz);
-  const Vec3 ey = rz.col(1), ex = rzy.col(0);
+  out.rotation = rot_zyx(sy, -sz, tw);
+  // The deflected axis R_z R_y e_x and the once-turned y axis R_z e_y.
+  const Vec3 ex = out.rotation.col(0);
+  const Vec3 ey = sy == 0.0 ? Vec3::UnitY() : Vec3(-std::sin(sy), std::cos(sy), 0.0);
   out.sv.setZero(3, b.n_modes);
   out.sw.setZero(3, b.n_modes);
   // Column by column: Eigen's outer products would allocate a temporary here.
@@ -49,7 +51,6 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
     out.sv.block(0, ny, 1, nz) = -gz.transpose();
   }
   out.position = Vec3(modes.station + u, wy, wz);
-  out.rotation = rzy * rot_x(tw);
   out.velocity = Vec3(ud, wyd, wzd);
   out.accel_bias = Vec3(udd, 0.0, 0.0);
   const Vec3 omega_zy = syd * Vec3::UnitZ() - szd * ey;
@@ -137,7 +138,7 @@ void body_kinematics(const Model& model, Data& data, const VecX& q, const VecX& 
       out.omega += axis * rate;
       data.joint_axis[i] = axis;
       if (jacobians) out.jacobian.block<3, 1>(3, b.idx_v) += axis;
-      out.rotation = out.rotation * Eigen::AngleAxisd(q[b.idx_q], b.axis).toRotationMatrix();
+      out.rotation = out.rotation * axis_rotation(b.axis, q[b.idx_q]);
     }
   }
 }

@@ -384,7 +384,7 @@ Mat3 read_rotation(Reader r) {
   const Vec3 axis = r.direction("axis");
   const double angle = r.angle("angle_deg");
   r.finish();
-  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  return detail::axis_rotation(axis, angle);
 }
 
 // A frame on a named body of `model`: body, station (beams), offset, rotation.
@@ -519,7 +519,9 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
     if (s.model.bodies[i].joint == JointType::Revolute) s.q0[s.model.bodies[i].idx_q] = angles[i - 1];
   if (s.model.bodies[0].joint == JointType::Free) {
     s.q0.head<3>() = position;
-    const Mat3 r = detail::rot_y(attitude[0]) * detail::rot_x(attitude[1]) * detail::rot_z(attitude[2]);
+    const Mat3 r = detail::axis_rotation(Vec3::UnitY(), attitude[0]) *
+                     detail::axis_rotation(Vec3::UnitX(), attitude[1]) *
+                     detail::axis_rotation(Vec3::UnitZ(), attitude[2]);
     const Eigen::Quaterniond quat(r);
     s.q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
   }

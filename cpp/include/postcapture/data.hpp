@@ -32,9 +32,8 @@ struct FrameState {
 struct ArticulatedBody {
   MatX inertia;                         // articulated inertia I, (6 + modes)^2
   VecX bias;                            // articulated bias force p
-  MatX inertia_motion;                  // I E
   MatX factor;                          // Cholesky factor L of D = E^T I E
-  MatX projection;                      // L^-1 (I E)^T, rows of u's first 6 entries
+  Mat6X projection;                     // (I E) L^-T, rows of u's first 6 entries
   VecX joint_force;                     // L^-1 (f_w - E^T p), then w_dot
   VecX acceleration;                    // u_dot
 };
