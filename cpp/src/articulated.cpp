@@ -143,7 +143,11 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
       bias_w.segment(nj, nm) = a.bias.tail(nm);
       a.joint_force -= bias_w.head(nw);
       detail::forward_substitute(a.factor, a.joint_force);
-      for (int k = 0; k < 6; ++k) detail::forward_substitute(a.factor, a.projection.row(k));
+      // The rows' forward substitutions, done a column at a time (fixed-size columns).
+      for (int k = 0; k < nw; ++k) {
+        for (int j = 0; j < k; ++j) a.projection.col(k) -= a.factor(k, j) * a.projection.col(j);
+        a.projection.col(k) *= a.factor(k, k);
+      }
     }
     if (b.parent < 0) continue;
     // What the parent sees: I_a = I_66 - P^T P and p_a = p_6 + P^T (L^-1 ...), by

@@ -13,11 +13,13 @@ namespace {
 void local_mass(const Element& e, LocalMatrix& m) {
   if (e.rigidly_attached) {
     // L^T diag(m, I) L for L = [I, -[r]x; 0, I]: the spatial inertia about the root origin.
+    m.block<3, 3>(3, 3) += e.inertia;
+    if (e.mass == 0.0) return;  // a beam's rotary inertia, carried by a massless element
     const Mat3 mr = e.mass * skew(e.arm);
     m.block<3, 3>(0, 0).diagonal().array() += e.mass;
     m.block<3, 3>(0, 3) -= mr;
     m.block<3, 3>(3, 0) += mr;
-    m.block<3, 3>(3, 3) += e.inertia + e.mass * (e.arm.squaredNorm() * Mat3::Identity() - e.arm * e.arm.transpose());
+    m.block<3, 3>(3, 3) += e.mass * (e.arm.squaredNorm() * Mat3::Identity() - e.arm * e.arm.transpose());
     return;
   }
   const auto lv = e.local.topRows<3>();
@@ -188,7 +190,7 @@ void local_bias(const Model& model, const FrameState& root, const Element& e, Lo
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
   // A Gauss point's translational inertia and gravity are in beam_inertial_bias.
   Vec3 force = Vec3::Zero();
-  if (e.beam_point < 0)
+  if (e.beam_point < 0 && e.mass != 0.0)
     force = e.mass * (tidal_acceleration(model.orbit, e.position) - e.bias.head<3>() -
                       2.0 * big_omega.cross(e.velocity));
   Vec3 moment = Vec3::Zero();
@@ -262,9 +264,12 @@ void body_dynamics(const Model& model, const Data& data, int i, const VecX& q, c
   else body_elements<PointMotion::Skipped>(model, data, i, q, v, points, visit);
   if (!c || !b.flexible) return;
   if (twisting) add_beam_loads(b, d, points, loads, *c);
+  // The elastic and damping forces, column by column (a handful of modes).
   const int iq = b.idx_modes_q, iv = b.idx_modes_v, nm = b.n_modes;
-  c->tail(nm).noalias() -= d.stiffness.lazyProduct(q.segment(iq, nm));
-  c->tail(nm).noalias() -= d.damping.lazyProduct(v.segment(iv, nm));
+  for (int j = 0; j < nm; ++j) {
+    const double eta = q[iq + j], eta_dot = v[iv + j];
+    for (int k = 0; k < nm; ++k) (*c)[6 + k] -= d.stiffness(k, j) * eta + d.damping(k, j) * eta_dot;
+  }
 }
 
 void require_finalized(const Model& model) {
