@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <unordered_map>
@@ -102,11 +103,17 @@ class Workspace {
   Work* work_ = nullptr;
 };
 
-// A copy as a new numpy array (one allocation; a returned Eigen object costs three).
-py::array_t<double> to_numpy(const VecX& x) { return py::array_t<double>(x.size(), x.data()); }
-py::array_t<double> to_numpy(const MatX& x) {
-  const auto d = static_cast<py::ssize_t>(sizeof(double));
-  return py::array_t<double>({x.rows(), x.cols()}, {d, d * x.rows()}, x.data());
+// A copy as a new numpy array, filled in place: one array (a returned Eigen object
+// costs three, and pybind11's array from a pointer makes a view, then its copy).
+py::array_t<double> to_numpy(const VecX& x) {
+  py::array_t<double> out(x.size());
+  std::copy(x.data(), x.data() + x.size(), out.mutable_data());
+  return out;
+}
+py::array_t<double, py::array::f_style> to_numpy(const MatX& x) {
+  py::array_t<double, py::array::f_style> out({x.rows(), x.cols()});
+  std::copy(x.data(), x.data() + x.size(), out.mutable_data());
+  return out;
 }
 
 // Python callers may pass a model still being built: finalize it and check the state.

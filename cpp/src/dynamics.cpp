@@ -100,9 +100,10 @@ const VecX& dense_forward_dynamics(const Model& model, Data& data, const VecX& q
 }
 
 // Above this nv the recursion is the faster (bench/bench_scaling.cpp: chains of 1
-// to 32 flexible links with 1 and 4 modes, and a branching tree; below it the
-// recursion's fixed cost per body outweighs the dense solve's growth).
-constexpr int kArticulatedAboveNv = 12;
+// to 32 flexible links with 1 and 4 modes, and a branching tree; bench_dynamics:
+// the scenario-1 arm, nv = 11; below it the recursion's fixed cost per body
+// outweighs the dense solve's growth).
+constexpr int kArticulatedAboveNv = 9;
 
 const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& f) {
   if (model.nv > kArticulatedAboveNv) return articulated_forward_dynamics(model, data, q, v, f);

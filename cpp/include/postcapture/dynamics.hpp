@@ -21,7 +21,7 @@ void mass_matrix_and_bias(const Model& model, Data& data, const VecX& q, const V
 
 // v_dot = M^-1 (c + f) into data.acceleration (f empty: no applied force), by
 // the faster of the two algorithms below for this model: the dense one up to
-// nv = 12, the recursion above.
+// nv = 9, the recursion above.
 const VecX& forward_dynamics(const Model& model, Data& data, const VecX& q, const VecX& v,
                              const VecX& f);
 
