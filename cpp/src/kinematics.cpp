@@ -70,6 +70,15 @@ void shift_jacobian(const Mat6X& j, const Vec3& r, Mat6X& out) {
 
 void compose_offset(const FrameState& parent, const Vec3& p_rel, const Mat3& r_rel, FrameState& out,
                     bool jacobian) {
+  if (p_rel.isZero(0.0) && r_rel.isIdentity(0.0)) {  // a joint on the station itself: the same frame
+    out.position = parent.position;
+    out.rotation = parent.rotation;
+    out.velocity = parent.velocity;
+    out.omega = parent.omega;
+    out.bias = parent.bias;
+    if (jacobian) out.jacobian = parent.jacobian;
+    return;
+  }
   const Vec3 r = parent.rotation * p_rel;
   const Vec3 zero = Vec3::Zero();
   relative_motion(parent, r, zero, zero, zero, zero, out);
