@@ -23,10 +23,10 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   const double wyd = modes.wy.dot(rate.head(ny)), syd = modes.dwy.dot(rate.head(ny));
   const double wzd = modes.wz.dot(rate.segment(ny, nz)), szd = modes.dwz.dot(rate.segment(ny, nz));
   const double twd = modes.twist.dot(rate.tail(nt));
-  out.rotation = rot_zyx(sy, -sz, tw);
+  const SinCos turn_z = sin_cos(sy);
+  out.rotation = rot_zyx(turn_z, sin_cos(-sz), sin_cos(tw));
   // The deflected axis R_z R_y e_x and the once-turned y axis R_z e_y.
-  const Vec3 ex = out.rotation.col(0);
-  const Vec3 ey = sy == 0.0 ? Vec3::UnitY() : Vec3(-std::sin(sy), std::cos(sy), 0.0);
+  const Vec3 ex = out.rotation.col(0), ey(-turn_z.s, turn_z.c, 0.0);
   out.sv.setZero(3, b.n_modes);
   out.sw.setZero(3, b.n_modes);
   // Column by column: Eigen's outer products would allocate a temporary here.

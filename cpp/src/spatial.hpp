@@ -19,22 +19,21 @@ inline Eigen::Quaterniond base_quaternion(const VecX& q) {
   return Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized();
 }
 
-// R_z(z) R_y(y) R_x(x), written out: Eigen's AngleAxis and two products cost
-// several times more, and a beam's station turns by it at every evaluation.
-inline Mat3 rot_zyx(double z, double y, double x) {
-  // A zero angle (a direction without modes) needs no sine.
-  auto sin_cos = [](double a, double& s, double& c) {
-    s = a == 0.0 ? 0.0 : std::sin(a);
-    c = a == 0.0 ? 1.0 : std::cos(a);
-  };
-  double sz, cz, sy, cy, sx, cx;
-  sin_cos(z, sz, cz);
-  sin_cos(y, sy, cy);
-  sin_cos(x, sx, cx);
+// The sine and cosine of an angle; a zero angle (a direction without modes)
+// needs no call.
+struct SinCos {
+  double s = 0.0, c = 1.0;
+};
+inline SinCos sin_cos(double a) { return a == 0.0 ? SinCos{} : SinCos{std::sin(a), std::cos(a)}; }
+
+// R_z R_y R_x from their angles' sines and cosines, written out: Eigen's
+// AngleAxis and two products cost several times more, and a beam's station
+// turns by it at every evaluation.
+inline Mat3 rot_zyx(const SinCos& z, const SinCos& y, const SinCos& x) {
   Mat3 r;
-  r << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,
-       sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,
-       -sy, cy * sx, cy * cx;
+  r << z.c * y.c, z.c * y.s * x.s - z.s * x.c, z.c * y.s * x.c + z.s * x.s,
+       z.s * y.c, z.s * y.s * x.s + z.c * x.c, z.s * y.s * x.c - z.c * x.s,
+       -y.s, y.c * x.s, y.c * x.c;
   return r;
 }
 
