@@ -22,13 +22,21 @@ using namespace bench;
 namespace {
 
 constexpr double kJointTolerance = 1e-6;
+// CVODE's own first: the others' errors are compared with its.
+constexpr NewtonJacobian kJacobians[] = {NewtonJacobian::DifferenceQuotient, NewtonJacobian::Structured,
+                                         NewtonJacobian::Elastic};
+constexpr int kPaths = 3;
 
 struct Config {
   std::string method;
   NewtonJacobian jacobian;
   double rtol;
   std::string label() const {
-    return method + (jacobian == NewtonJacobian::DifferenceQuotient ? " dq" : "");
+    switch (jacobian) {
+      case NewtonJacobian::DifferenceQuotient: return method + " dq";
+      case NewtonJacobian::Structured: return method + " structured";
+      default: return method;  // the elastic Jacobian, the default
+    }
   }
 };
 
@@ -75,7 +83,7 @@ int main(int argc, char** argv) {
   const std::vector<double> tolerances{1e-7, 1e-8};
   for (double rtol : tolerances)
     for (const char* method : {"cvode-adams", "cvode-bdf"})
-      for (NewtonJacobian j : {NewtonJacobian::DifferenceQuotient, NewtonJacobian::Structured})
+      for (NewtonJacobian j : kJacobians)
         configs.push_back({method, j, rtol});
 
   // results[c][a]: best CPU time of the repetitions, interleaved over everything.
@@ -89,17 +97,18 @@ int main(int argc, char** argv) {
 
   std::printf("60 s after the hard capture, joint-angle error against rtol 1e-12 (BDF), atol = rtol/100,\n"
               "CPU time best of %d interleaved runs; x1: against 1 mode, same integrator and tolerance;\n"
-              "dq: CVODE's difference-quotient Jacobian (shipped), else the structured one;\n"
+              "Newton Jacobian: dq CVODE's difference quotients, structured the StateJacobian's,\n"
+              "else the elastic one (the default);\n"
               "evals: all dynamics evaluations (right-hand sides, difference quotients, Jacobian passes)\n\n",
               repetitions);
-  std::printf("%-21s %-15s %6s %5s %9s %6s %7s %7s %5s %7s %5s %9s\n", "arm", "integrator", "rtol", "modes",
+  std::printf("%-21s %-22s %6s %5s %9s %6s %7s %7s %5s %7s %5s %9s\n", "arm", "integrator", "rtol", "modes",
               "cpu ms", "x1", "steps", "rhs", "jac", "evals", "x1", "error rad");
   auto evals = [](const Result& r) { return r.stats.rhs + r.stats.rhs_jacobian + r.stats.jacobian_passes; };
   for (size_t c = 0; c < configs.size(); ++c)
     for (size_t a = 0; a < arms.size(); ++a) {
       const Result& r = results[c][a];
       const Result& one = results[c][a - (arms[a].modes - 1)];
-      std::printf("%-21s %-15s %6.0e %5d %9.2f %6.2f %7ld %7ld %5ld %7ld %5.2f %9.1e%s\n", arms[a].name.c_str(),
+      std::printf("%-21s %-22s %6.0e %5d %9.2f %6.2f %7ld %7ld %5ld %7ld %5.2f %9.1e%s\n", arms[a].name.c_str(),
                   configs[c].label().c_str(), configs[c].rtol, arms[a].modes, 1e3 * r.cpu, r.cpu / one.cpu,
                   r.stats.steps, r.stats.rhs, r.stats.jacobians, evals(r),
                   static_cast<double>(evals(r)) / evals(one), r.error, r.error > kJointTolerance ? "  *" : "");
@@ -108,7 +117,7 @@ int main(int argc, char** argv) {
 
   // Targets: at the loosest tolerance keeping every mode count within 1e-6 rad,
   // 4 modes cost <= 2x and evaluate <= 1.5x the dynamics of 1 mode. Honest error
-  // control: the structured Jacobian's error is not above the shipped one's.
+  // control: the other Jacobians' errors beside CVODE's own.
   std::printf("\ntargets at the loosest tolerance within %.0e rad (4 modes against 1: cpu <= 2, evals <= 1.5)\n",
               kJointTolerance);
   const size_t per_tolerance = configs.size() / tolerances.size();
@@ -121,21 +130,22 @@ int main(int argc, char** argv) {
         if (within) chosen = static_cast<int>(k * per_tolerance + path);
       }
       if (chosen < 0) {
-        std::printf("%-21s %-15s no tolerance of the ladder within %.0e rad\n", arms[a0].name.c_str(),
+        std::printf("%-21s %-22s no tolerance of the ladder within %.0e rad\n", arms[a0].name.c_str(),
                     configs[path].label().c_str(), kJointTolerance);
         continue;
       }
       const Result &one = results[chosen][a0], &four = results[chosen][a0 + 3];
       const double cpu = four.cpu / one.cpu, ev = static_cast<double>(evals(four)) / evals(one);
-      std::printf("%-21s %-15s rtol %.0e: cpu x%.2f (%s), evals x%.2f (%s), 4 modes %.2f ms\n", arms[a0].name.c_str(),
+      std::printf("%-21s %-22s rtol %.0e: cpu x%.2f (%s), evals x%.2f (%s), 4 modes %.2f ms\n", arms[a0].name.c_str(),
                   configs[chosen].label().c_str(), configs[chosen].rtol, cpu, cpu <= 2.0 ? "met" : "not met", ev,
                   ev <= 1.5 ? "met" : "not met", 1e3 * four.cpu);
     }
-  double worst = 0.0;
-  for (size_t c = 0; c < configs.size(); ++c)
-    if (configs[c].jacobian == NewtonJacobian::Structured)
-      for (size_t a = 0; a < arms.size(); ++a) worst = std::max(worst, results[c][a].error / results[c - 1][a].error);
-  std::printf("largest joint-angle error of the structured Jacobian against CVODE's at the same tolerance: x%.2f\n",
-              worst);
+  for (int path = 1; path < kPaths; ++path) {
+    double worst = 0.0;
+    for (size_t c = path; c < configs.size(); c += kPaths)
+      for (size_t a = 0; a < arms.size(); ++a) worst = std::max(worst, results[c][a].error / results[c - path][a].error);
+    std::printf("largest joint-angle error of %s against CVODE's Jacobian at the same tolerance: x%.2f\n",
+                path == 1 ? "the structured Jacobian" : "the elastic Jacobian", worst);
+  }
   return 0;
 }

@@ -19,6 +19,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 OPTIONS = ["--exit-code",
            "--enum-class-locations", "Method:postcapture._core",
            "--enum-class-locations", "ContactModel:postcapture._core",
+           "--enum-class-locations", "NewtonJacobian:postcapture._core",
            "--ignore-invalid-expressions", r"<postcapture\._core\.\w+ object at 0x[0-9a-f]+>"]
 
 

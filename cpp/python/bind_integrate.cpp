@@ -34,18 +34,31 @@ void bind_integrate(py::module_& m) {
       .value("BDF", Method::BDF, "SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)")
       .value("RK4", Method::RK4, "classical fourth-order Runge-Kutta, fixed step (rk4)");
 
+  py::enum_<NewtonJacobian>(m, "NewtonJacobian",
+                            "Jacobian of CVODE's Newton iterations (simulation.newton_jacobian in a scenario file).")
+      .value("ELASTIC", NewtonJacobian::Elastic,
+             "the beams' stiffness and damping through the mass matrix, M^-1 (-K, -C) (the default; leaves out "
+             "the applied forces' derivatives)")
+      .value("DIFFERENCE_QUOTIENT", NewtonJacobian::DifferenceQuotient,
+             "CVODE's difference quotients of the whole right-hand side (for stiff applied forces)")
+      .value("STRUCTURED", NewtonJacobian::Structured,
+             "central differences using the structure of M v_dot = c + f");
+
   py::class_<IntegratorOptions>(m, "IntegratorOptions", "Integrator and its tolerances or step.")
-      .def(py::init([](Method method, double rtol, double atol, double max_step, double step, long max_steps) {
-             return IntegratorOptions{method, rtol, atol, max_step, step, max_steps};
+      .def(py::init([](Method method, double rtol, double atol, double max_step, double step, long max_steps,
+                       NewtonJacobian jacobian) {
+             return IntegratorOptions{method, rtol, atol, max_step, step, max_steps, jacobian};
            }),
            py::arg("method") = Method::Adams, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
-           py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000, "See the attributes.")
+           py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000,
+           py::arg("jacobian") = NewtonJacobian::Elastic, "See the attributes.")
       .def_readwrite("method", &IntegratorOptions::method, "The integrator (Method).")
       .def_readwrite("rtol", &IntegratorOptions::rtol, "CVODE relative tolerance.")
       .def_readwrite("atol", &IntegratorOptions::atol, "CVODE absolute tolerance (in the units of each coordinate of q and v).")
       .def_readwrite("max_step", &IntegratorOptions::max_step, "Largest CVODE step, s; 0: no limit.")
       .def_readwrite("step", &IntegratorOptions::step, "RK4 step, s.")
-      .def_readwrite("max_steps", &IntegratorOptions::max_steps, "Most CVODE steps between two output times.");
+      .def_readwrite("max_steps", &IntegratorOptions::max_steps, "Most CVODE steps between two output times.")
+      .def_readwrite("jacobian", &IntegratorOptions::jacobian, "CVODE's Newton Jacobian (NewtonJacobian).");
 
   static py::exception<IntegrationError> integration_error(m, "IntegrationError", PyExc_RuntimeError);
   integration_error.doc() = "The integrator failed (CVODE error, step limit, non-finite state); a RuntimeError.";

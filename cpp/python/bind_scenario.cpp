@@ -102,6 +102,8 @@ void bind_scenario(py::module_& m) {
   m.def("shipped_scenarios", &shipped_scenarios, "Names of the scenarios built into the core (load_scenario takes them).");
   m.def("method_names", &method_names, "Names of the integrators (simulation.integrator, --integrator).");
   m.def("method_name", &method_name, py::arg("method"), "The name of an integrator Method (e.g. cvode-adams).");
+  m.def("newton_jacobian_name", &newton_jacobian_name, py::arg("jacobian"),
+        "The scenario-file name of a NewtonJacobian (simulation.newton_jacobian, e.g. elastic).");
   m.def(
       "run_stem",
       [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,

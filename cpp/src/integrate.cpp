@@ -48,6 +48,7 @@ struct Rhs {
   Data data;
   VecX q, v, f, qdot;
   StateJacobian jacobian;
+  bool elastic = false;  // NewtonJacobian::Elastic, else Structured (when CVODE asks)
   std::exception_ptr error;
   std::string cvode_message;
   Rhs(const Model& m, const ForceLaw& fl)
@@ -58,7 +59,8 @@ struct Rhs {
       q = Eigen::Map<const VecX>(y, model.nq);
       v = Eigen::Map<const VecX>(y + model.nq, model.nv);
       const int n = model.nq + model.nv;
-      jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
+      if (elastic) jacobian.evaluate_elastic(model, q, v, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
+      else jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
       return 0;
     } catch (...) {
       error = std::current_exception();
@@ -272,7 +274,8 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   detail::use_compiled_kernels(cv.a);
   cv.ls = detail::dense_lu_solver(n, cv.ctx);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
-  if (o.jacobian == NewtonJacobian::Structured) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
+  rhs.elastic = o.jacobian == NewtonJacobian::Elastic;
+  if (o.jacobian != NewtonJacobian::DifferenceQuotient) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   VecX q = q0, v = v0;

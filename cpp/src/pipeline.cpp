@@ -197,7 +197,7 @@ std::string provenance(const Scenario& s, const RunResult& r, const IntegratorOp
      << "; beams " << (beams == 0 ? "none" : stiffened == beams ? "stiffened" : stiffened == 0 ? "linear" : "mixed")
      << "; integrator " << method_name(io.method);
   if (io.method == Method::RK4) os << " step " << io.step << " s";
-  else os << " rtol " << io.rtol << " atol " << io.atol;
+  else os << " rtol " << io.rtol << " atol " << io.atol << " Newton Jacobian " << newton_jacobian_name(io.jacobian);
   const std::time_t now = std::time(nullptr);
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

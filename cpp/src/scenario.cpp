@@ -624,6 +624,8 @@ void read_simulation(Reader r, Scenario& s) {
     r.fail("output_rate", r.find("output_rate"), why);
   const std::string method = r.choice("integrator", {"cvode-adams", "cvode-bdf", "rk4"}, "cvode-adams");
   s.integrator.method = parse_method(method);
+  s.integrator.jacobian =
+      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_names(), newton_jacobian_name(s.integrator.jacobian)));
   using lim = IntegratorLimits;
   s.integrator.rtol = r.within("rtol", s.integrator.rtol, lim::rtol_min, lim::tol_max, "relative tolerance");
   s.integrator.atol = r.within("atol", s.integrator.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
@@ -642,28 +644,43 @@ void read_simulation(Reader r, Scenario& s) {
 namespace {
 const std::pair<Method, const char*> kMethods[] = {
     {Method::Adams, "cvode-adams"}, {Method::BDF, "cvode-bdf"}, {Method::RK4, "rk4"}};
-}  // namespace
+const std::pair<NewtonJacobian, const char*> kJacobians[] = {{NewtonJacobian::Elastic, "elastic"},
+                                                             {NewtonJacobian::DifferenceQuotient, "difference-quotient"},
+                                                             {NewtonJacobian::Structured, "structured"}};
 
-std::vector<std::string> method_names() {
+template <class E, std::size_t N>
+std::vector<std::string> names(const std::pair<E, const char*> (&table)[N]) {
   std::vector<std::string> out;
-  for (const auto& [method, name] : kMethods) out.emplace_back(name);
+  for (const auto& [value, name] : table) out.emplace_back(name);
   return out;
 }
 
-Method parse_method(const std::string& name) {
+// The value named `name` in table; else an error naming `key` and the names.
+template <class E, std::size_t N>
+E by_name(const std::pair<E, const char*> (&table)[N], const std::string& key, const std::string& name) {
   std::string expected;
-  for (const auto& [method, known] : kMethods) {
-    if (name == known) return method;
+  for (const auto& [value, known] : table) {
+    if (name == known) return value;
     expected += std::string(expected.empty() ? "" : " ") + "\"" + known + "\"";
   }
-  throw std::invalid_argument("integrator = \"" + name + "\": expected one of " + expected);
+  throw std::invalid_argument(key + " = \"" + name + "\": expected one of " + expected);
 }
 
-std::string method_name(Method method) {
-  for (const auto& [known, name] : kMethods)
-    if (known == method) return name;
+template <class E, std::size_t N>
+std::string name_of(const std::pair<E, const char*> (&table)[N], E value) {
+  for (const auto& [known, name] : table)
+    if (known == value) return name;
   return "?";
 }
+}  // namespace
+
+std::vector<std::string> method_names() { return names(kMethods); }
+Method parse_method(const std::string& name) { return by_name(kMethods, "integrator", name); }
+std::string method_name(Method method) { return name_of(kMethods, method); }
+
+std::vector<std::string> newton_jacobian_names() { return names(kJacobians); }
+NewtonJacobian parse_newton_jacobian(const std::string& name) { return by_name(kJacobians, "newton_jacobian", name); }
+std::string newton_jacobian_name(NewtonJacobian jacobian) { return name_of(kJacobians, jacobian); }
 
 Override parse_override(const std::string& assignment) {
   const size_t eq = assignment.find('=');

@@ -171,6 +171,10 @@ std::vector<ScenarioKey> make_keys() {
        "Output rows per second (t_end x output_rate at most " + number(lim::rows_max) + " rows held in memory)."},
       {"simulation.integrator", "string", "", "\"" + method_name(integrator.method) + "\"",
        "\"cvode-adams\", \"cvode-bdf\" (SUNDIALS CVODE, variable step) or \"rk4\" (fixed step)."},
+      {"simulation.newton_jacobian", "string", "", "\"" + newton_jacobian_name(integrator.jacobian) + "\"",
+       "Jacobian of CVODE's Newton iterations: \"elastic\" (the beams' stiffness and damping through the mass "
+       "matrix: one mass matrix per Jacobian), \"difference-quotient\" (CVODE's, of the whole right-hand side; "
+       "for stiff applied forces, which the elastic one leaves out) or \"structured\"."},
       {"simulation.rtol", "number", "", number(integrator.rtol),
        "CVODE relative tolerance (" + number(lim::rtol_min) + " to " + number(lim::tol_max) + ")."},
       {"simulation.atol", "number", "", number(integrator.atol),

@@ -41,7 +41,23 @@ void rate_rows(const Model& model, const VecX& q, const VecX& v, double k, Eigen
 }  // namespace
 
 StateJacobian::StateJacobian(const Model& model)
-    : data_(model), f_(model.nv), a_(model.nv), plus_(model.nv), columns_(model.nv, model.nq + model.nv) {}
+    : data_(model), f_(model.nv), a_(model.nv), plus_(model.nv), columns_(model.nv, model.nq + model.nv) {
+  int modes = 0;
+  for (const Body& b : model.bodies) modes += b.n_modes;
+  elastic_k_.setZero(model.nv, modes);
+  elastic_c_.setZero(model.nv, modes);
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.n_modes == 0) continue;
+    const int first = static_cast<int>(mode_q_.size());
+    elastic_k_.block(b.idx_modes_v, first, b.n_modes, b.n_modes) = -model.beams[i].stiffness;
+    elastic_c_.block(b.idx_modes_v, first, b.n_modes, b.n_modes) = -model.beams[i].damping;
+    for (int j = 0; j < b.n_modes; ++j) {
+      mode_q_.push_back(b.idx_modes_q + j);
+      mode_v_.push_back(b.idx_modes_v + j);
+    }
+  }
+}
 
 void StateJacobian::forces(const Model& model, double t, const VecX& q, const VecX& v, const ForceLaw& force,
                            bool with_mass) {
@@ -88,6 +104,24 @@ void StateJacobian::evaluate(const Model& model, double t, const VecX& q, const 
     columns_.col(j) = (plus_ - data_.generalized_force) / (2.0 * h);
   }
   jac.bottomRows(nv) = llt_.solve(columns_);
+}
+
+void StateJacobian::evaluate_elastic(const Model& model, const VecX& q, const VecX& v, double stabilization,
+                                     Eigen::Ref<MatX> jac) {
+  const int nq = model.nq, nv = model.nv;
+  jac.setZero();
+  rate_rows(model, q, v, stabilization, jac.topRows(nq));
+  if (mode_q_.empty()) return;
+  qn_ = q;
+  normalize_configuration(model, qn_);
+  llt_.compute(mass_matrix(model, data_, qn_));
+  ++dynamics_passes;
+  if (llt_.info() != Eigen::Success) throw std::runtime_error("state Jacobian: mass matrix is not positive definite");
+  const MatX k = llt_.solve(elastic_k_), c = llt_.solve(elastic_c_);
+  for (size_t j = 0; j < mode_q_.size(); ++j) {
+    jac.bottomRows(nv).col(mode_q_[j]) = k.col(j);
+    jac.bottomRows(nv).col(nq + mode_v_[j]) = c.col(j);
+  }
 }
 
 }  // namespace postcapture

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -526,11 +526,61 @@ class Method:
     @property
     def value(self) -> int:
         ...
+class NewtonJacobian:
+    """
+    Jacobian of CVODE's Newton iterations (simulation.newton_jacobian in a scenario file).
+    
+    Members:
+    
+      ELASTIC : the beams' stiffness and damping through the mass matrix, M^-1 (-K, -C) (the default; leaves out the applied forces' derivatives)
+    
+      DIFFERENCE_QUOTIENT : CVODE's difference quotients of the whole right-hand side (for stiff applied forces)
+    
+      STRUCTURED : central differences using the structure of M v_dot = c + f
+    """
+    DIFFERENCE_QUOTIENT: typing.ClassVar[NewtonJacobian]
+    ELASTIC: typing.ClassVar[NewtonJacobian]
+    STRUCTURED: typing.ClassVar[NewtonJacobian]
+    __members__: typing.ClassVar[dict[str, NewtonJacobian]]
+    @typing.overload
+    def __eq__(self, other: NewtonJacobian) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: NewtonJacobian) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class IntegratorOptions:
     """
     Integrator and its tolerances or step.
     """
-    def __init__(self, method: Method = Method.ADAMS, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_steps: typing.SupportsInt | typing.SupportsIndex = 500000) -> None:
+    def __init__(self, method: Method = Method.ADAMS, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_steps: typing.SupportsInt | typing.SupportsIndex = 500000, jacobian: NewtonJacobian = NewtonJacobian.ELASTIC) -> None:
         """
         See the attributes.
         """
@@ -541,6 +591,14 @@ class IntegratorOptions:
         """
     @atol.setter
     def atol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def jacobian(self) -> NewtonJacobian:
+        """
+        CVODE's Newton Jacobian (NewtonJacobian).
+        """
+    @jacobian.setter
+    def jacobian(self, arg0: NewtonJacobian) -> None:
         ...
     @property
     def max_step(self) -> float:
@@ -1485,6 +1543,10 @@ def method_names() -> list[str]:
 def momentum(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     (linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.
+    """
+def newton_jacobian_name(jacobian: NewtonJacobian) -> str:
+    """
+    The scenario-file name of a NewtonJacobian (simulation.newton_jacobian, e.g. elastic).
     """
 def parse_override(assignment: str) -> tuple[str, str]:
     """

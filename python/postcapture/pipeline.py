@@ -231,6 +231,7 @@ def provenance_of(run_: Run) -> dict:
     return {**provenance(), "scenario": s.name, "scenario_file": Path(s.source).name,
             "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(), "overrides": [list(o) for o in s.overrides],
             "integrator": {"method": method, "rtol": s.integrator.rtol, "atol": s.integrator.atol,
+                           "newton_jacobian": _core.newton_jacobian_name(s.integrator.jacobian),
                            "step_s": run_.options.get("step") or s.integrator.step},
             "options": {k: v for k, v in run_.options.items() if v is not None}}
 

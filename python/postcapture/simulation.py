@@ -10,6 +10,8 @@ from . import _core, results
 from .provenance import provenance
 
 _METHODS = {"adams": _core.Method.ADAMS, "bdf": _core.Method.BDF, "rk4": _core.Method.RK4}
+_JACOBIANS = {"elastic": _core.NewtonJacobian.ELASTIC, "difference-quotient": _core.NewtonJacobian.DIFFERENCE_QUOTIENT,
+              "structured": _core.NewtonJacobian.STRUCTURED}
 
 
 # The q and v variables of a simulation's Dataset: (unit, long name).
@@ -42,7 +44,7 @@ def _progress_bar(fraction: float) -> None:
 
 def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float = 0.1,
              method: str = "adams", rtol: float = 1e-8, atol: float = 1e-10, step: float = 1e-3,
-             max_step: float = 0.0, force=None, progress: bool = False):
+             max_step: float = 0.0, force=None, progress: bool = False, jacobian: str = "elastic"):
     """Integrate ``M v_dot = c + f`` from (q0, v0); returns the time histories as
     an ``xarray.Dataset`` (``postcapture.results``): dimension ``time`` (s), one
     variable per history named as a run's CSV columns (``pitch``, ``roll``,
@@ -56,10 +58,16 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     ``t`` of output times. ``method`` is "adams" or "bdf" (CVODE, tolerances
     ``rtol``/``atol``) or "rk4" (fixed ``step``). ``force(t, q, v) -> f`` adds
     generalized forces (slower: Python is called at every right-hand side).
+    ``jacobian`` is the Jacobian of CVODE's Newton iterations: "elastic" (the
+    beams' stiffness and damping through the mass matrix, the default),
+    "difference-quotient" (CVODE's own, of the whole right-hand side: for a stiff
+    ``force``, whose derivatives the elastic one leaves out) or "structured".
     ``progress=True`` shows a progress bar on stderr.
     """
     if method not in _METHODS:
         raise ValueError(f"method = {method!r} is not one of {sorted(_METHODS)}")
+    if jacobian not in _JACOBIANS:
+        raise ValueError(f"jacobian = {jacobian!r} is not one of {sorted(_JACOBIANS)}")
     if t is None:
         if t_end is None or not np.isfinite(t_end) or t_end <= 0:
             raise ValueError(f"t_end = {t_end!r} must be a positive number (or pass t=...)")
@@ -68,10 +76,11 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
         n = int(round(t_end / dt_out))
         t = np.linspace(0.0, n * dt_out, n + 1)
     t = np.asarray(t, dtype=float)
-    options = _core.IntegratorOptions(method=_METHODS[method], rtol=rtol, atol=atol, max_step=max_step, step=step)
+    options = _core.IntegratorOptions(method=_METHODS[method], rtol=rtol, atol=atol, max_step=max_step, step=step,
+                                      jacobian=_JACOBIANS[jacobian])
     q0 = np.asarray(q0, dtype=float)
     v0 = np.asarray(v0, dtype=float)
     tt, q, v = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
     integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
-                  "applied_force": force is not None}
+                  "jacobian": jacobian, "applied_force": force is not None}
     return history_dataset(model, tt, q, v, {"integrator": integrator})

@@ -15,9 +15,11 @@ struct Path {
   Method method;
   NewtonJacobian jacobian;
 };
-const Path kPaths[] = {{Method::Adams, NewtonJacobian::DifferenceQuotient},
+const Path kPaths[] = {{Method::Adams, NewtonJacobian::Elastic},
+                       {Method::Adams, NewtonJacobian::DifferenceQuotient},
                        {Method::Adams, NewtonJacobian::Structured},
-                       {Method::BDF, NewtonJacobian::Structured}};
+                       {Method::BDF, NewtonJacobian::Structured},
+                       {Method::BDF, NewtonJacobian::Elastic}};
 
 Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n_out, double rtol = 1e-12,
                const Path& path = kPaths[0]) {
@@ -83,7 +85,9 @@ INSTANTIATE_TEST_SUITE_P(BeamModelAndPath, Conservation,
                            const Path& p = std::get<1>(info.param);
                            return std::string(std::get<0>(info.param) ? "stiffened" : "linear") +
                                   (p.method == Method::Adams ? "_adams" : "_bdf") +
-                                  (p.jacobian == NewtonJacobian::Structured ? "_structured" : "_dq");
+                                  (p.jacobian == NewtonJacobian::Structured   ? "_structured"
+                                   : p.jacobian == NewtonJacobian::Elastic    ? "_elastic"
+                                                                              : "_dq");
                          });
 
 TEST(Dissipation, DampingNeverIncreasesEnergy) {

@@ -27,8 +27,8 @@ VecX rhs(const Model& m, Data& d, const ForceLaw& force, const VecX& y) {
 }
 
 // Largest error of the four blocks (d q_dot, d v_dot by d q, d v), each relative
-// to its block's norm.
-double block_error(const Model& m, const VecX& q, const VecX& v, const ForceLaw& force = {}) {
+// to its block's norm, of the structured Jacobian or (elastic) the elastic one.
+double block_error(const Model& m, const VecX& q, const VecX& v, const ForceLaw& force = {}, bool elastic = false) {
   const int n = m.nq + m.nv;
   Data d(m);
   VecX y(n);
@@ -46,7 +46,8 @@ double block_error(const Model& m, const VecX& q, const VecX& v, const ForceLaw&
   }
   StateJacobian jacobian(m);
   MatX analytic(n, n);
-  jacobian.evaluate(m, 0.3, q, v, force, kStabilization, analytic);
+  if (elastic) jacobian.evaluate_elastic(m, q, v, kStabilization, analytic);
+  else jacobian.evaluate(m, 0.3, q, v, force, kStabilization, analytic);
   double worst = 0.0;
   for (int r : {0, m.nq})
     for (int c : {0, m.nq}) {
@@ -100,4 +101,23 @@ TEST(StateJacobian, FixedRootWithForceLaw) {
     for (int i = 0; i < f.size(); ++i) f[i] = -0.4 * v[i] * std::abs(v[i]) + 0.7 * std::sin(q[i] + t);
   };
   EXPECT_LT(block_error(m, q, v, law), 1e-6);
+}
+
+// The elastic Jacobian keeps only M^-1 (-K, -C) of the v_dot rows. At rest and
+// undeformed in free space that is all of them: c + f = -K eta - C eta_dot + terms
+// quadratic in v and eta_dot, and v_dot = 0, so the inertia's derivatives drop out.
+TEST(StateJacobian, ElasticIsExactAtRestUndeformed) {
+  std::mt19937 rng(23);
+  for (bool stiffening : {true, false})
+    for (JointType root : {JointType::Free, JointType::Fixed}) {
+      const Model m = test::random_tree(rng, root, 0.05, 0.0, true, stiffening);
+      VecX q, v;
+      test::random_state(m, rng, q, v);
+      v.setZero();
+      for (const Body& b : m.bodies) q.segment(b.idx_modes_q, b.n_modes).setZero();
+      EXPECT_LT(block_error(m, q, v, {}, true), 1e-6) << "stiffening " << stiffening;
+      // Deformed and moving, it leaves out the rest: it is only Newton's matrix.
+      test::random_state(m, rng, q, v);
+      EXPECT_GT(block_error(m, q, v, {}, true), 1e-4) << "stiffening " << stiffening;
+    }
 }

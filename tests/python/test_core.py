@@ -1,5 +1,6 @@
 """The Python surface of the core: validation, simulation results, releasing the GIL."""
 
+import json
 import threading
 import time
 
@@ -53,14 +54,32 @@ def test_bad_state_is_a_value_error():
         pc.simulate(m, q, v, -1.0)
     with pytest.raises(ValueError, match="method"):
         pc.simulate(m, q, v, 1.0, method="euler")
+    with pytest.raises(ValueError, match="jacobian = 'exact'"):
+        pc.simulate(m, q, v, 1.0, jacobian="exact")
 
 
-def test_simulation_dataset_conserves_energy_and_momentum():
+def moving_arm():
+    """The two-mode arm with its joint and base turning."""
     m = arm(modes=2)
     q = m.neutral_configuration()
     v = np.zeros(m.nv)
     v[5] = 0.01
     v[6] = -0.05
+    return m, q, v
+
+
+def test_newton_jacobians_give_the_same_motion_and_are_recorded():
+    # The Newton Jacobian changes how CVODE solves each step, not what it solves.
+    m, q, v = moving_arm()
+    runs = {j: pc.simulate(m, q, v, 5.0, dt_out=0.5, rtol=1e-10, atol=1e-12, jacobian=j)
+            for j in ("elastic", "difference-quotient", "structured")}
+    for j, r in runs.items():
+        assert np.abs(r["q"].values - runs["elastic"]["q"].values).max() < 1e-8, j
+        assert json.loads(r.attrs["integrator"])["jacobian"] == j
+
+
+def test_simulation_dataset_conserves_energy_and_momentum():
+    m, q, v = moving_arm()
     r = pc.simulate(m, q, v, 20.0, dt_out=1.0, rtol=1e-11, atol=1e-13)
     assert r["q"].shape == (21, m.nq) and r["jacobi"].shape == (21,) and r.sizes["time"] == 21
     jacobi = r["jacobi"].values

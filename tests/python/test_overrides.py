@@ -67,6 +67,8 @@ def test_values_read_back_from_the_scenario():
     ({"chaser.bodies[*].beam.modes_z": 99}, r"chaser.bodies\[1\].beam.modes_z = 99: expected an integer from 0 to 12"),
     ({"payload.bodies[*].beam.modes_z": 1}, r"no element of the arrays marked \[\*\] has this key path"),
     ({"impact.default": "sofft"}, r"\(override\): impact.default = 'sofft': expected one of \"soft\" \"hard\""),
+    ({"simulation.newton_jacobian": "exact"},
+     r"simulation.newton_jacobian = 'exact': expected one of \"elastic\" \"difference-quotient\" \"structured\""),
     ({"approach..speed": 1.0}, r"expected a key path like"),
     ({"approach.hard.speed": object()}, r"expected a number, a boolean, a string"),
 ])

@@ -18,10 +18,14 @@ using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX
 enum class Method { Adams, BDF, RK4 };
 
 // The Jacobian of CVODE's Newton iterations: CVODE's difference quotients of the
-// whole right-hand side, or StateJacobian (state_jacobian.hpp). On the scenario-1
-// arm they cost the same within the machine's noise (bench/bench_solver.cpp), so
-// the default stays CVODE's.
-enum class NewtonJacobian { DifferenceQuotient, Structured };
+// whole right-hand side, StateJacobian's structured differences
+// (state_jacobian.hpp), or its elastic part alone, M^-1 (-K, -C) in the modal
+// columns (the default). Newton's matrix I - gamma J needs only the stiff part,
+// the bending modes: with it the scenario-1 arm takes the same steps and Newton
+// iterations as with the whole Jacobian at the cost of one mass matrix instead of
+// a right-hand side per state (bench/bench_solver.cpp). It leaves out the applied
+// forces' derivatives: for a stiff force law take DifferenceQuotient.
+enum class NewtonJacobian { DifferenceQuotient, Structured, Elastic };
 
 // Bounds of the integrator options and of a run's sampling: tolerances CVODE can
 // meet in double precision, RK4 steps and output rows that fit in time and memory.
@@ -46,7 +50,7 @@ struct IntegratorOptions {
   double max_step = 0.0;       // 0: no limit (CVODE)
   double step = 1e-3;          // RK4 step, s
   long max_steps = 500000;     // CVODE steps between two outputs
-  NewtonJacobian jacobian = NewtonJacobian::DifferenceQuotient;
+  NewtonJacobian jacobian = NewtonJacobian::Elastic;
 };
 
 // What an integration cost: CVODE's counters (zero for RK4 but rhs, its stages).

@@ -126,4 +126,10 @@ Method parse_method(const std::string& name);
 std::string method_name(Method method);
 std::vector<std::string> method_names();  // every name parse_method accepts
 
+// Chooses CVODE's Newton Jacobian (NewtonJacobian) by its scenario-file name:
+// elastic, difference-quotient, structured.
+NewtonJacobian parse_newton_jacobian(const std::string& name);
+std::string newton_jacobian_name(NewtonJacobian jacobian);
+std::vector<std::string> newton_jacobian_names();  // every name parse_newton_jacobian accepts
+
 }  // namespace postcapture

@@ -2,6 +2,8 @@
 // y_dot = (q_dot(q, v), v_dot(q, v)), for the Newton iterations of CVODE.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Cholesky>
 
 #include "postcapture/data.hpp"
@@ -25,6 +27,10 @@ class StateJacobian {
   // jac: (nq + nv) x (nq + nv).
   void evaluate(const Model& model, double t, const VecX& q, const VecX& v, const ForceLaw& force,
                 double stabilization, Eigen::Ref<MatX> jac);
+  // The Jacobian's stiff part alone (NewtonJacobian::Elastic): the exact q_dot
+  // rows, and in the v_dot rows M^-1 (-K, -C) in the modal columns, K and C the
+  // beams' stiffness and damping; one mass matrix, no right-hand side.
+  void evaluate_elastic(const Model& model, const VecX& q, const VecX& v, double stabilization, Eigen::Ref<MatX> jac);
   long dynamics_passes = 0;  // mass-matrix and bias evaluations so far
 
  private:
@@ -34,6 +40,10 @@ class StateJacobian {
   VecX qn_, qp_, vp_, f_, a_, plus_;
   MatX columns_;
   Eigen::LLT<MatX> llt_;
+  // Rows v, columns the modes of all beams in order: -K and -C in each beam's
+  // rows, and the modes' columns in q and in v.
+  MatX elastic_k_, elastic_c_;
+  std::vector<int> mode_q_, mode_v_;
 };
 
 }  // namespace postcapture
