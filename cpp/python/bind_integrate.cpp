@@ -37,10 +37,10 @@ void bind_integrate(py::module_& m) {
   py::enum_<NewtonJacobian>(m, "NewtonJacobian",
                             "Jacobian of CVODE's Newton iterations (simulation.newton_jacobian in a scenario file).")
       .value("ELASTIC", NewtonJacobian::Elastic,
-             "the beams' stiffness and damping through the mass matrix, M^-1 (-K, -C) (the default; leaves out "
-             "the applied forces' derivatives)")
+             "the beams' stiffness and damping and an applied force law's derivatives through the mass matrix, "
+             "M^-1 (-K + df/dq, -C + df/dv) in the v_dot rows (the default)")
       .value("DIFFERENCE_QUOTIENT", NewtonJacobian::DifferenceQuotient,
-             "CVODE's difference quotients of the whole right-hand side (for stiff applied forces)")
+             "CVODE's difference quotients of the whole right-hand side")
       .value("STRUCTURED", NewtonJacobian::Structured,
              "central differences using the structure of M v_dot = c + f");
 

@@ -59,7 +59,7 @@ struct Rhs {
       q = Eigen::Map<const VecX>(y, model.nq);
       v = Eigen::Map<const VecX>(y + model.nq, model.nv);
       const int n = model.nq + model.nv;
-      if (elastic) jacobian.evaluate_elastic(model, q, v, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
+      if (elastic) jacobian.evaluate_elastic(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
       else jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
       return 0;
     } catch (...) {

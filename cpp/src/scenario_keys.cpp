@@ -172,9 +172,9 @@ std::vector<ScenarioKey> make_keys() {
       {"simulation.integrator", "string", "", "\"" + method_name(integrator.method) + "\"",
        "\"cvode-adams\", \"cvode-bdf\" (SUNDIALS CVODE, variable step) or \"rk4\" (fixed step)."},
       {"simulation.newton_jacobian", "string", "", "\"" + newton_jacobian_name(integrator.jacobian) + "\"",
-       "Jacobian of CVODE's Newton iterations: \"elastic\" (the beams' stiffness and damping through the mass "
-       "matrix: one mass matrix per Jacobian), \"difference-quotient\" (CVODE's, of the whole right-hand side; "
-       "for stiff applied forces, which the elastic one leaves out) or \"structured\"."},
+       "Jacobian of CVODE's Newton iterations: \"elastic\" (the beams' stiffness and damping and the applied "
+       "torques' derivatives, through the mass matrix: one mass matrix per Jacobian), \"difference-quotient\" "
+       "(CVODE's, of the whole right-hand side) or \"structured\"."},
       {"simulation.rtol", "number", "", number(integrator.rtol),
        "CVODE relative tolerance (" + number(lim::rtol_min) + " to " + number(lim::tol_max) + ")."},
       {"simulation.atol", "number", "", number(integrator.atol),

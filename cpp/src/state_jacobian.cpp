@@ -106,22 +106,45 @@ void StateJacobian::evaluate(const Model& model, double t, const VecX& q, const 
   jac.bottomRows(nv) = llt_.solve(columns_);
 }
 
-void StateJacobian::evaluate_elastic(const Model& model, const VecX& q, const VecX& v, double stabilization,
-                                     Eigen::Ref<MatX> jac) {
+void StateJacobian::evaluate_elastic(const Model& model, double t, const VecX& q, const VecX& v, const ForceLaw& force,
+                                     double stabilization, Eigen::Ref<MatX> jac) {
   const int nq = model.nq, nv = model.nv;
   jac.setZero();
   rate_rows(model, q, v, stabilization, jac.topRows(nq));
-  if (mode_q_.empty()) return;
+  if (mode_q_.empty() && !force) return;
   qn_ = q;
   normalize_configuration(model, qn_);
   llt_.compute(mass_matrix(model, data_, qn_));
   ++dynamics_passes;
   if (llt_.info() != Eigen::Success) throw std::runtime_error("state Jacobian: mass matrix is not positive definite");
-  const MatX k = llt_.solve(elastic_k_), c = llt_.solve(elastic_c_);
-  for (size_t j = 0; j < mode_q_.size(); ++j) {
-    jac.bottomRows(nv).col(mode_q_[j]) = k.col(j);
-    jac.bottomRows(nv).col(nq + mode_v_[j]) = c.col(j);
+  auto v_dot_rows = jac.bottomRows(nv);
+  if (!mode_q_.empty()) {
+    const MatX k = llt_.solve(elastic_k_), c = llt_.solve(elastic_c_);
+    for (size_t j = 0; j < mode_q_.size(); ++j) {
+      v_dot_rows.col(mode_q_[j]) = k.col(j);
+      v_dot_rows.col(nq + mode_v_[j]) = c.col(j);
+    }
   }
+  if (!force) return;
+  // The applied forces, which may be the stiffest part (a high-gain law): M^-1
+  // df/d(q, v) by forward differences of the law alone, at the raw q normalized
+  // as the right-hand side does.
+  f_.setZero();
+  force(t, qn_, v, f_);
+  plus_ = f_;
+  for (int j = 0; j < nq + nv; ++j) {
+    const bool in_q = j < nq;
+    const double x = in_q ? q[j] : v[j - nq];
+    const double h = 1e-7 * std::max(1.0, std::abs(x));
+    qp_ = q;
+    vp_ = v;
+    (in_q ? qp_[j] : vp_[j - nq]) = x + h;
+    normalize_configuration(model, qp_);
+    f_.setZero();
+    force(t, qp_, vp_, f_);
+    columns_.col(j) = (f_ - plus_) / h;
+  }
+  v_dot_rows += llt_.solve(columns_);
 }
 
 }  // namespace postcapture

@@ -532,9 +532,9 @@ class NewtonJacobian:
     
     Members:
     
-      ELASTIC : the beams' stiffness and damping through the mass matrix, M^-1 (-K, -C) (the default; leaves out the applied forces' derivatives)
+      ELASTIC : the beams' stiffness and damping and an applied force law's derivatives through the mass matrix, M^-1 (-K + df/dq, -C + df/dv) in the v_dot rows (the default)
     
-      DIFFERENCE_QUOTIENT : CVODE's difference quotients of the whole right-hand side (for stiff applied forces)
+      DIFFERENCE_QUOTIENT : CVODE's difference quotients of the whole right-hand side
     
       STRUCTURED : central differences using the structure of M v_dot = c + f
     """

@@ -59,9 +59,9 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     ``rtol``/``atol``) or "rk4" (fixed ``step``). ``force(t, q, v) -> f`` adds
     generalized forces (slower: Python is called at every right-hand side).
     ``jacobian`` is the Jacobian of CVODE's Newton iterations: "elastic" (the
-    beams' stiffness and damping through the mass matrix, the default),
-    "difference-quotient" (CVODE's own, of the whole right-hand side: for a stiff
-    ``force``, whose derivatives the elastic one leaves out) or "structured".
+    default: the beams' stiffness and damping and the derivatives of ``force``,
+    through the mass matrix), "difference-quotient" (CVODE's own, of the whole
+    right-hand side) or "structured".
     ``progress=True`` shows a progress bar on stderr.
     """
     if method not in _METHODS:

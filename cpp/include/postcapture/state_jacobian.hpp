@@ -29,8 +29,10 @@ class StateJacobian {
                 double stabilization, Eigen::Ref<MatX> jac);
   // The Jacobian's stiff part alone (NewtonJacobian::Elastic): the exact q_dot
   // rows, and in the v_dot rows M^-1 (-K, -C) in the modal columns, K and C the
-  // beams' stiffness and damping; one mass matrix, no right-hand side.
-  void evaluate_elastic(const Model& model, const VecX& q, const VecX& v, double stabilization, Eigen::Ref<MatX> jac);
+  // beams' stiffness and damping, plus M^-1 df/d(q, v) of an applied force law
+  // (forward differences of the law alone); one mass matrix, no right-hand side.
+  void evaluate_elastic(const Model& model, double t, const VecX& q, const VecX& v, const ForceLaw& force,
+                        double stabilization, Eigen::Ref<MatX> jac);
   long dynamics_passes = 0;  // mass-matrix and bias evaluations so far
 
  private:
