@@ -3,6 +3,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <string>
+#include <vector>
+
 #include "postcapture/model.hpp"
 
 namespace py = pybind11;
@@ -141,6 +144,14 @@ void bind_model(py::module_& m) {
   py::class_<Model>(m, "Model", "Constant description of the multibody system. Pickles as its orbit and bodies.")
       .def(py::init<>(), "An empty model in free space; add the root first, then bodies parents first.")
       .def_property_readonly("bodies", [](const Model& md) { return md.bodies; }, "The bodies in order (a copy: list of Body).")
+      .def_property_readonly(
+          "body_names",
+          [](const Model& md) {
+            std::vector<std::string> names;
+            for (const Body& b : md.bodies) names.push_back(b.name);
+            return names;
+          },
+          "The bodies' names in order (without copying the bodies).")
       .def_readonly("orbit", &Model::orbit, "The circular reference orbit (Orbit).")
       .def_property_readonly("nq", [](Model& md) { finalize(md); return md.nq; }, "Size of q (= nv + 1 with a free root); finalizes.")
       .def_property_readonly("nv", [](Model& md) { finalize(md); return md.nv; }, "Size of v; finalizes.")

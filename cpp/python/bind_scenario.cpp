@@ -157,6 +157,9 @@ void bind_scenario(py::module_& m) {
                     "Per flexible body: peak tip deflection over length.")
       .def_readonly("jacobi_rise", &Extremes::jacobi_rise, "Largest rise of the Jacobi integral over its initial value, J.")
       .def_readonly("samples", &Extremes::samples, "Points of the continuous solution observed.");
+  m.def("calm_root_moment", &calm_root_moment, py::arg("extremes"), py::arg("t"), py::arg("margin"),
+        "The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than "
+        "margin s from every straight and folded passage of the elbow; NaN if none is left.");
 
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
       .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")

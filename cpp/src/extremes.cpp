@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "postcapture/energy.hpp"
 #include "postcapture/outputs.hpp"
@@ -285,6 +288,23 @@ void ExtremesTracker::track_sampled() {
     e_.peak_joint_torque[k] = std::max(e_.peak_joint_torque[k], peak(3 + nj + k));
   }
   for (int a = 0; a < 3; ++a) e_.peak_base_torque[a] = std::max(e_.peak_base_torque[a], peak(3 + 2 * nj + a));
+}
+
+double calm_root_moment(const Extremes& e, const VecX& t_out, double margin) {
+  const MatX& envelope = e.root_moment_envelope;
+  if (envelope.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (envelope.rows() != t_out.size())
+    throw std::invalid_argument("calm_root_moment: " + std::to_string(t_out.size()) + " output times for " +
+                                std::to_string(envelope.rows()) + " envelope rows");
+  double peak = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < t_out.size(); ++k) {
+    const double start = t_out[k > 0 ? k - 1 : 0];
+    auto clear = [&](double tc) { return start > tc + margin || t_out[k] < tc - margin; };
+    if (std::all_of(e.straight_times.begin(), e.straight_times.end(), clear) &&
+        std::all_of(e.folded_times.begin(), e.folded_times.end(), clear))
+      peak = std::max(peak, envelope.row(k).maxCoeff());
+  }
+  return std::isinf(peak) ? std::numeric_limits<double>::quiet_NaN() : peak;
 }
 
 }  // namespace postcapture

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -460,6 +460,11 @@ class Model:
     def bodies(self) -> list[Body]:
         """
         The bodies in order (a copy: list of Body).
+        """
+    @property
+    def body_names(self) -> list[str]:
+        """
+        The bodies' names in order (without copying the bodies).
         """
     @property
     def nq(self) -> int:
@@ -1486,6 +1491,10 @@ def bias_force(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.floa
 def body_states(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> list:
     """
     Kinematics of every body frame (after its joint).
+    """
+def calm_root_moment(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every straight and folded passage of the elbow; NaN if none is left.
     """
 def capture(chaser: ImpactBody, payload: ImpactBody, impact: ImpactResult) -> CapturedSystem:
     """

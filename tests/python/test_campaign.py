@@ -165,6 +165,28 @@ def test_envelope_peaks_agree_with_millisecond_samples(case):
     assert len(passages) == len(crossings) and np.allclose(passages, crossings, rtol=0, atol=1e-6)
 
 
+def test_calm_root_moment_keeps_the_intervals_away_from_every_passage():
+    """calm_root_moment against its definition written out interval by interval:
+    the largest envelope row (t_k-1, t_k] lying wholly more than the margin from
+    every straight or folded passage; NaN when no interval is left."""
+    from postcapture import _core
+    from postcapture.campaign import metrics
+
+    c = campaign.load_campaign(campaign.campaign_path("envelope"))
+    values = c.values(51)
+    run = _core.run_scenario(c.scenario(51, values), **c.run_options(51, values))
+    e, t = run.extremes, np.asarray(run.t)
+    passages = [*e.straight_times, *e.folded_times]
+    assert passages, "the case should pass through the straight arm"
+    envelope = np.asarray(e.root_moment_envelope)
+    for margin in (0.0, 0.5, 2.0, 10.0, 1e4):
+        starts = [t[0], *t[:-1]]
+        calm = [k for k in range(t.size)
+                if all(starts[k] > tc + margin or t[k] < tc - margin for tc in passages)]
+        expected = envelope[calm].max() if calm else math.nan
+        assert metrics.calm_root_moment(run, margin) == pytest.approx(expected, nan_ok=True, rel=0, abs=0), margin
+
+
 def test_campaign_tolerances_reach_every_case(tmp_path):
     c = make(tmp_path, "", cases=2)
     (tmp_path / "t.toml").write_text(BASE.format(cases=2, seed=1).replace("t_end = 4.0", "t_end = 4.0\nrtol = 1e-6\natol = 1e-8")

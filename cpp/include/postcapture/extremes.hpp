@@ -43,6 +43,13 @@ struct Extremes {
   long samples = 0;                  // points observed
 };
 
+// The largest root moment of any flexible body over the output intervals (the
+// rows of e.root_moment_envelope; t_out their output times, row 0 the time t_out[0]
+// alone) lying wholly more than `margin` s from every straight and folded passage
+// of the elbow: the load away from those singular moments. NaN if no interval is
+// left, or if there is no envelope.
+double calm_root_moment(const Extremes& e, const VecX& t_out, double margin);
+
 // Accumulates Extremes over observed states (increasing times; a repeated time is
 // skipped); `applied` is the generalized force acting at that state (empty: none).
 // The attitude, the joint rates and the applied torques, whose rates the state

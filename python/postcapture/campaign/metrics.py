@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _core
+
 FAMILIES = ("peak_root_moment", "calm_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
             "peak_joint_torque", "peak_base_torque", "contact_impulse", "energy_dissipated", "straight_arm")
 ANGLES = ("pitch", "roll", "yaw")
@@ -52,7 +54,7 @@ class Column:
 
 def columns(result) -> tuple:
     """Every metric column of a run's captured system (a ``RunResult``), in order."""
-    names = [b.name for b in result.system.model.bodies]
+    names = result.system.model.body_names
     e = result.extremes
     flexible = [names[b] for b in e.flexible_bodies]
     joints = [names[j] for j in e.joints]
@@ -73,24 +75,15 @@ def calm_root_moment(result, margin: float = PASSAGE_MARGIN) -> float:
     """The peak root moment of any beam over the output intervals (t_k-1, t_k]
     lying wholly more than ``margin`` s from every straight or folded passage of
     the elbow, from the continuous solution; NaN if there is no such interval."""
-    e = result.extremes
-    t = np.asarray(result.t)
-    start = np.concatenate([[t[0]], t[:-1]])
-    calm = np.ones(t.size, dtype=bool)
-    for tc in [*e.straight_times, *e.folded_times]:
-        calm &= (start > tc + margin) | (t < tc - margin)
-    envelope = np.asarray(e.root_moment_envelope)
-    if not calm.any() or envelope.size == 0:
-        return math.nan
-    return float(np.max(envelope[calm]))
+    return _core.calm_root_moment(result.extremes, result.t, margin)
 
 
 def evaluate(result) -> dict:
     """Every metric of a finished run, by column name (floats)."""
-    names = [b.name for b in result.system.model.bodies]
+    names = result.system.model.body_names
     e = result.extremes
     ir = result.impact_result
-    attitude = np.degrees(np.asarray(result.attitude))
+    attitude = np.asarray(result.attitude)
     jacobi = np.asarray(result.jacobi)
     out = {}
     for b, m, d in zip(e.flexible_bodies, e.peak_root_moment, e.peak_tip_deflection):
@@ -99,14 +92,14 @@ def evaluate(result) -> dict:
     if e.flexible_bodies:
         out["calm_root_moment"] = calm_root_moment(result)
     for k, a in enumerate(ANGLES):
-        out[f"attitude_excursion_{a}"] = float(np.degrees(e.attitude_excursion[k]))
-        out[f"attitude_drift_{a}"] = float(attitude[-1, k] - attitude[0, k])
+        out[f"attitude_excursion_{a}"] = math.degrees(e.attitude_excursion[k])
+        out[f"attitude_drift_{a}"] = math.degrees(attitude[-1, k]) - math.degrees(attitude[0, k])
     for j, tau in zip(e.joints, e.peak_joint_torque):
         out[f"peak_joint_torque_{names[j]}"] = float(tau)
     for k, a in enumerate("xyz"):
         out[f"peak_base_torque_{a}"] = float(e.peak_base_torque[k])
-    out["contact_impulse"] = float(np.linalg.norm(ir.impulse_force))
-    out["contact_impulse_moment"] = float(np.linalg.norm(ir.impulse_moment))
+    out["contact_impulse"] = math.hypot(*ir.impulse_force)
+    out["contact_impulse_moment"] = math.hypot(*ir.impulse_moment)
     out["impact_energy_loss"] = float(ir.kinetic_before - ir.kinetic_after)
     out["energy_dissipated"] = float(jacobi[0] - jacobi[-1] + e.applied_work)
     straight = list(e.straight_times)
