@@ -22,12 +22,13 @@ History derive_history(const Model& model, const Trajectory& tr) {
   Data data(model);
   for (int k = 0; k < n; ++k) {
     const VecX q = tr.q.row(k).transpose(), v = tr.v.row(k).transpose();
-    const Energies e = energies(model, data, q, v);
+    Energies e;
+    Momentum p;
+    energies_and_momentum(model, data, q, v, e, p);
     h.kinetic[k] = e.kinetic;
     h.elastic[k] = e.elastic;
     h.gravitational[k] = e.gravitational;
     h.jacobi[k] = e.jacobi;
-    const Momentum p = momentum(model, data, q, v);
     h.linear_momentum.row(k) = p.linear.transpose();
     h.angular_momentum.row(k) = p.angular.transpose();
     h.attitude.row(k) = base_pitch_roll_yaw(model, q).transpose();

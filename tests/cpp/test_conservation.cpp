@@ -173,3 +173,26 @@ TEST(Observer, SeesEveryStepAndCanStopTheRun) {
     EXPECT_LT((part.q - plain.q.topRows(11)).norm(), 1e-12 * plain.q.norm());
   }
 }
+
+// A run's histories take both in one pass over the elements: the same sums, so
+// the same values to the bit, in orbit and with damping and every kind of body.
+TEST(EnergiesAndMomentum, OnePassGivesTheSeparateValues) {
+  std::mt19937 rng(14);
+  const Model m = test::random_tree(rng, JointType::Free, 0.05, 1.1e-3);
+  Data d(m);
+  for (int trial = 0; trial < 3; ++trial) {
+    VecX q, v;
+    test::random_state(m, rng, q, v);
+    Energies e;
+    Momentum h;
+    energies_and_momentum(m, d, q, v, e, h);
+    const Energies e1 = energies(m, d, q, v);
+    const Momentum h1 = momentum(m, d, q, v);
+    EXPECT_EQ(e.kinetic, e1.kinetic);
+    EXPECT_EQ(e.gravitational, e1.gravitational);
+    EXPECT_EQ(e.elastic, e1.elastic);
+    EXPECT_EQ(e.jacobi, e1.jacobi);
+    EXPECT_EQ(h.linear, h1.linear);
+    EXPECT_EQ(h.angular, h1.angular);
+  }
+}

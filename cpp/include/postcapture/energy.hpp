@@ -26,4 +26,8 @@ struct Momentum {
 
 Momentum momentum(const Model& model, Data& data, const VecX& q, const VecX& v);
 
+// Both, in one pass over the mass elements (a run's histories need both at every
+// output); the same values as energies() and momentum().
+void energies_and_momentum(const Model& model, Data& data, const VecX& q, const VecX& v, Energies& e, Momentum& h);
+
 }  // namespace postcapture
