@@ -1,11 +1,11 @@
-// CVODE's Newton systems (I - gamma J) x = b solved by Eigen's partial-pivoting
-// LU, as a SUNDIALS linear solver on CVODE's dense matrix. SUNDIALS' own dense
-// LU (unblocked column loops, in Debian's build without optimization:
-// sundials_kernels.hpp) took a tenth of a scenario-1 capture run in its
-// triangular solves (perf); with this one the whole run is 7 % faster (the
-// campaign envelope's cases, interleaved). A zero or non-finite pivot is reported
-// as SUNDIALS' dense solver reports it (SUNLS_LUFACT_FAIL, recoverable: CVODE
-// then retries with a smaller step).
+// CVODE's Newton systems (I - gamma J) x = b solved by partial-pivoting LU, as a
+// SUNDIALS linear solver on CVODE's dense matrix: SUNDIALS' own algorithm (in
+// place, by columns), compiled here with optimization, where Debian's build of
+// SUNDIALS has none (sundials_kernels.hpp). At these sizes (n ~ 10-80) plain
+// column loops take fewer instructions than Eigen's blocked LU and its
+// triangular solvers (3 % of the 4-mode arm's run, callgrind). A zero or
+// non-finite pivot is reported as SUNDIALS' dense solver reports it
+// (SUNLS_LUFACT_FAIL, recoverable: CVODE then retries with a smaller step).
 #pragma once
 
 #include <sundials/sundials_context.h>

@@ -1,4 +1,4 @@
-// The Eigen LU behind CVODE's Newton systems against SUNDIALS' own dense solver:
+// The LU behind CVODE's Newton systems against SUNDIALS' own dense solver:
 // the same solutions on random systems, the same report of a singular matrix.
 #include <gtest/gtest.h>
 
