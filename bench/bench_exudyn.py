@@ -2,7 +2,7 @@
 
 Usage:  python bench/bench_exudyn.py [--quick] [--repeats N]
 Needs the optional package exudyn (pip install exudyn) and the installed
-postcapture package (make build). Under 2 minutes of CPU on the 2-core
+postcapture package (make build). Under 3 minutes of CPU on the 2-core
 development machine (most of it the converged reference and its refinement
 check); --quick uses a coarser reference, skips the refinement check and times
 fewer repeats (about 20 s; its numbers are indicative only).
@@ -22,7 +22,8 @@ What it measures:
 2. postcapture with stiffened beams and 1 to 8 shape functions per link, of
    both families: the clamped-free modes and the tip-load shapes (CVODE Adams,
    the package's default integrator). Its tolerance is the
-   loosest of rtol 1e-4 .. 1e-8 (atol = rtol/100) whose integration error
+   loosest of rtol 1e-4 .. 1e-8 in steps of 1, 2, 5 a decade, as fine a
+   ladder as the ANCF steps' below (atol = rtol/100), whose integration error
    (difference from an rtol 1e-10 run) is at most a tenth of its error against
    the reference in every output, so that the error is the model's.
 3. A grid of ANCF models, 1 to 16 elements per link x steps 0.1 to 1e-3 s
@@ -59,7 +60,7 @@ TARGET = 10.0
 SHAPES = {"cantilever": "modes", "tip-load": "tip-load"}  # bending_shapes -> its label in the tables
 OUR_MODES = (1, 2, 3, 4, 6, 8)
 FEW_MODES = (2, 3, 4, 6)  # the rows of the table
-OUR_RTOLS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
+OUR_RTOLS = (1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8)
 ANCF_ELEMENTS = (1, 2, 3, 4, 6, 8, 12, 16)
 ANCF_STEPS = (0.1, 0.05, 0.025, 0.01, 0.005, 0.0025, 0.001)
 
