@@ -9,6 +9,7 @@
 //
 //   bench_solver [SCENARIO_DIR] [repetitions]
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -140,12 +141,19 @@ int main(int argc, char** argv) {
                   configs[chosen].label().c_str(), configs[chosen].rtol, cpu, cpu <= 2.0 ? "met" : "not met", ev,
                   ev <= 1.5 ? "met" : "not met", 1e3 * four.cpu);
     }
+  // The step sequences differ, so single runs scatter both ways: the median and
+  // the count say whether the error control moved, the largest ratio how far one run can.
   for (int path = 1; path < kPaths; ++path) {
-    double worst = 0.0;
+    std::vector<double> ratios;
     for (size_t c = path; c < configs.size(); c += kPaths)
-      for (size_t a = 0; a < arms.size(); ++a) worst = std::max(worst, results[c][a].error / results[c - path][a].error);
-    std::printf("largest joint-angle error of %s against CVODE's Jacobian at the same tolerance: x%.2f\n",
-                path == 1 ? "the structured Jacobian" : "the elastic Jacobian", worst);
+      for (size_t a = 0; a < arms.size(); ++a) ratios.push_back(results[c][a].error / results[c - path][a].error);
+    std::sort(ratios.begin(), ratios.end());
+    const size_t n = ratios.size();
+    const double median = n % 2 ? ratios[n / 2] : std::sqrt(ratios[n / 2 - 1] * ratios[n / 2]);
+    const auto below = std::count_if(ratios.begin(), ratios.end(), [](double r) { return r < 1.0; });
+    std::printf("joint-angle error of %s against CVODE's Jacobian at the same tolerance: median x%.2f, "
+                "largest x%.2f, smaller in %td of %zu runs\n",
+                path == 1 ? "the structured Jacobian" : "the elastic Jacobian", median, ratios.back(), below, n);
   }
   return 0;
 }
