@@ -33,7 +33,7 @@ int setup(SUNLinearSolver s, SUNMatrix a) {
   double* d = SM_DATA_D(a);
   c.last_flag = SUNLS_SUCCESS;
   for (sunindextype k = 0; k < n; ++k) {
-    double* __restrict ck = d + k * n;
+    double* ck = d + k * n;
     sunindextype p = k;
     for (sunindextype i = k + 1; i < n; ++i)
       if (std::abs(ck[i]) > std::abs(ck[p])) p = i;
