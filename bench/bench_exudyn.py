@@ -5,7 +5,7 @@ Needs the optional package exudyn (pip install exudyn) and the installed
 postcapture package (make build). Under 3 minutes of CPU on the 2-core
 development machine (most of it the converged reference and its refinement
 check); --quick uses a coarser reference, skips the refinement check and times
-fewer repeats (about 20 s; its numbers are indicative only).
+fewer repeats (about 30 s; its numbers are indicative only).
 
 The arm is the one of tests/python/test_stiffening_exudyn.py (built by its
 ``arm_model``, on the Exudyn side by ``exudyn_reference.two_link_arm``): two
