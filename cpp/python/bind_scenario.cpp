@@ -151,7 +151,7 @@ void bind_scenario(py::module_& m) {
       .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow,
                     "Smallest |sin(elbow angle)| observed: how near the arm came to a singular configuration.")
       .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow, "Time of min_abs_sin_elbow, s.")
-      .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J.")
+      .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J (integrated with the state).")
       .def_readonly("peak_joint_rate", &Extremes::peak_joint_rate, "Per joint: max |rate|, rad/s.")
       .def_readonly("peak_deflection_per_length", &Extremes::peak_deflection_per_length,
                     "Per flexible body: peak tip deflection over length.")

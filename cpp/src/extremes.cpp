@@ -134,7 +134,6 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
   }
   now.sampled.tail<3>() = applied.size() && model_.bodies[0].joint == JointType::Free ? Vec3(applied.segment<3>(3))
                                                                                        : Vec3::Zero();
-  now.power = applied.size() ? applied.dot(v) : 0.0;
 
   const double jacobi = energies(model_, data_, q, v).jacobi;
   if (e_.samples == 0) e_.jacobi_initial = jacobi;
@@ -249,17 +248,6 @@ void ExtremesTracker::track_interval() {
     }
     least(std::abs(sin1), t1);
     if (turns) least(std::abs(std::sin(at(nodes, p, tp).value)), tp);
-  }
-
-  // The applied power's integral: the parabola through the last three points
-  // over the latest interval (the trapezoid over the first one).
-  const double h2 = t1 - t0, p2 = points_[2].power, p1 = points_[1].power;
-  if (held_ < 3) {
-    e_.applied_work += 0.5 * (p1 + p2) * h2;
-  } else {
-    const double h1 = t0 - points_[0].t, p0 = points_[0].power;
-    e_.applied_work +=
-        h2 / (6.0 * h1 * (h1 + h2)) * (p2 * h1 * (3.0 * h1 + 2.0 * h2) + p1 * (3.0 * h1 * h1 + 4.0 * h1 * h2 + h2 * h2) - p0 * h2 * h2);
   }
 }
 

@@ -38,13 +38,18 @@ std::string describe(double t, const std::string& reason) {
 // and a 100 s scenario-1 run takes about a fifth fewer steps.
 constexpr double kQuaternionStabilization = 1.0;
 
-// Points of every CVODE step the observer sees when forces are applied (the last
-// one the step's end; without forces, the end alone).
-constexpr int kForcedObserverPoints = 4;
+// With a force law, its work W is a state of CVODE's beside q and v (W' = f . v,
+// zero Newton row and column: nothing depends on W), left out of the error test
+// as CVODES leaves quadratures, so that it follows the steps the motion takes:
+// its absolute tolerance makes its weight nil, and the motion's tolerances are
+// scaled by sqrt(n / (n + 1)) so that CVODE's RMS norm over n + 1 components is
+// the motion's own over n.
+constexpr double kWorkAtol = 1e100;
 
 struct Rhs {
   const Model& model;
   const ForceLaw& force;
+  const int n_motion;  // nq + nv; the work, with a force law, follows
   Data data;
   VecX q, v, f, qdot;
   StateJacobian jacobian;
@@ -52,15 +57,18 @@ struct Rhs {
   std::exception_ptr error;
   std::string cvode_message;
   Rhs(const Model& m, const ForceLaw& fl)
-      : model(m), force(fl), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), jacobian(m) {}
+      : model(m), force(fl), n_motion(m.nq + m.nv), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), jacobian(m) {}
 
   int jacobian_at(double t, const double* y, double* jac) {
     try {
       q = Eigen::Map<const VecX>(y, model.nq);
       v = Eigen::Map<const VecX>(y + model.nq, model.nv);
-      const int n = model.nq + model.nv;
-      if (elastic) jacobian.evaluate_elastic(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
-      else jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, Eigen::Map<MatX>(jac, n, n));
+      const int n = n_motion + (force ? 1 : 0);
+      Eigen::Map<MatX> full(jac, n, n);
+      auto motion = full.topLeftCorner(n_motion, n_motion);
+      if (elastic) jacobian.evaluate_elastic(model, t, q, v, force, kQuaternionStabilization, motion);
+      else jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, motion);
+      if (force) full.row(n_motion).setZero(), full.col(n_motion).setZero();
       return 0;
     } catch (...) {
       error = std::current_exception();
@@ -81,6 +89,7 @@ struct Rhs {
         if (!std::isfinite(a[i])) throw std::runtime_error("non-finite acceleration v_dot[" + std::to_string(i) + "]");
       Eigen::Map<VecX>(ydot, model.nq) = qdot;
       Eigen::Map<VecX>(ydot + model.nq, model.nv) = a;
+      if (force) ydot[n_motion] = f.dot(v);
       return 0;
     } catch (...) {
       error = std::current_exception();
@@ -162,29 +171,32 @@ SolverStats cvode_stats(void* mem) {
   return s;
 }
 
-// Sets output row k of `tr` (rows before `filled` are set), then reports progress,
-// which may throw an Interrupted.
-void record(Trajectory& tr, int k, const VecX& q, const VecX& v, int& filled,
+// Sets output row k of `tr` (rows before `filled` are set; the work if tr has a
+// column of it), then reports progress, which may throw an Interrupted.
+void record(Trajectory& tr, int k, const VecX& q, const VecX& v, double work, int& filled,
             const std::function<void(double)>& progress) {
   tr.q.row(k) = q.transpose();
   tr.v.row(k) = v.transpose();
+  if (tr.work.size()) tr.work[k] = work;
   filled = k + 1;
   if (progress) progress(static_cast<double>(k) / (tr.t.size() - 1));
 }
 
 // The outputs of `tr` before row `reached`, marked incomplete (an Interrupted stopped them).
 Trajectory truncated(const Trajectory& tr, int reached) {
-  return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached), false, tr.stats};
+  return Trajectory{tr.t.head(reached), tr.q.topRows(reached), tr.v.topRows(reached),
+                    tr.work.head(std::min<Eigen::Index>(reached, tr.work.size())), false, tr.stats};
 }
 
 Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                         const IntegratorOptions& o, const ForceLaw& force,
                         const std::function<void(double)>& progress, const StepObserver& observer) {
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
+  if (force) tr.work = VecX::Zero(t_out.size());
   Rk4Workspace ws(model);
   VecX q = q0, v = v0;
   normalize_configuration(model, q);
-  double t = t_out[0];
+  double t = t_out[0], work = 0.0;
   tr.q.row(0) = q.transpose();
   tr.v.row(0) = v.transpose();
   int filled = 1;  // output rows set
@@ -195,14 +207,14 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
       const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
       const double h = (t_out[k] - t) / n;
       for (long i = 0; i < n; ++i) {
-        rk4_step(model, ws, t, q, v, h, force);
+        rk4_step(model, ws, t, q, v, h, force, &work);
         ++tr.stats.steps;
         tr.stats.rhs += 4;
         t = i + 1 == n ? t_out[k] : t + h;
         if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
         if (observer) observer(t, q, v);
       }
-      record(tr, k, q, v, filled, progress);
+      record(tr, k, q, v, work, filled, progress);
     }
   } catch (const Interrupted&) {
     return truncated(tr, filled);
@@ -253,18 +265,29 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
 
   Rhs rhs(model, force);
   Cvode cv;
-  const int n = model.nq + model.nv;
+  const int n = rhs.n_motion + (force ? 1 : 0);
   check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
   cv.y = N_VNew_Serial(n, cv.ctx);
   detail::use_compiled_kernels(cv.y);  // before CVodeInit, which clones it
   Eigen::Map<VecX> y(N_VGetArrayPointer(cv.y), n);
   y.head(model.nq) = q0;
-  y.tail(model.nv) = v0;
+  y.segment(model.nq, model.nv) = v0;
+  if (force) y[rhs.n_motion] = 0.0;
   cv.mem = CVodeCreate(o.method == Method::Adams ? CV_ADAMS : CV_BDF, cv.ctx);
   check_flag(CVodeInit(cv.mem, cvode_rhs, t_out[0], cv.y), "CVodeInit");
   check_flag(CVodeSetUserData(cv.mem, &rhs), "CVodeSetUserData");
   check_flag(CVodeSetErrHandlerFn(cv.mem, cvode_error, &rhs), "CVodeSetErrHandlerFn");
-  check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
+  if (force) {
+    N_Vector atol = N_VNew_Serial(n, cv.ctx);
+    const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> atol_owner(atol, N_VDestroy);
+    const double scale = std::sqrt(static_cast<double>(rhs.n_motion) / n);
+    Eigen::Map<VecX> a(N_VGetArrayPointer(atol), n);
+    a.setConstant(scale * o.atol);
+    a[rhs.n_motion] = kWorkAtol;
+    check_flag(CVodeSVtolerances(cv.mem, scale * o.rtol, atol), "CVodeSVtolerances");  // CVODE keeps a copy
+  } else {
+    check_flag(CVodeSStolerances(cv.mem, o.rtol, o.atol), "CVodeSStolerances");
+  }
 
   if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
   // Newton iterations with a dense Jacobian for both methods: on these systems
@@ -278,7 +301,9 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   if (o.jacobian != NewtonJacobian::DifferenceQuotient) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
+  if (force) tr.work = VecX::Zero(t_out.size());
   VecX q = q0, v = v0;
+  double work = 0.0;
   normalize_configuration(model, q);
   tr.q.row(0) = q.transpose();
   tr.v.row(0) = v0.transpose();
@@ -290,7 +315,8 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
     const Eigen::Map<const VecX> yd(N_VGetArrayPointer(state), n);
     q = yd.head(model.nq);
     normalize_configuration(model, q);
-    v = yd.tail(model.nv);
+    v = yd.segment(model.nq, model.nv);
+    if (force) work = yd[rhs.n_motion];
   };
   auto state_at = [&](double t) {
     check_flag(CVodeGetDky(cv.mem, t, 0, dense), "CVodeGetDky");
@@ -309,7 +335,6 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
         if (steps >= o.max_steps)
           throw IntegrationError(t, "more than max_steps = " + std::to_string(o.max_steps) +
                                         " steps before the next output (a stiff or diverging system?)");
-        const double t_before = t;
         const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_ONE_STEP);
         if (flag < 0) {
           if (rhs.error) {
@@ -323,19 +348,12 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
                                         (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
         }
         if (observer) {
-          // With applied forces, interior points of the step (dense output) too: the
-          // work of the forces is integrated over the observed points.
-          for (int j = 1; force && j < kForcedObserverPoints; ++j) {
-            const double tj = t_before + (t - t_before) * j / kForcedObserverPoints;
-            state_at(tj);
-            observer(tj, q, v);
-          }
           load(cv.y);  // the step's end: CVODE's solution itself, what its dense output gives there
           observer(t, q, v);
         }
       }
       state_at(t_out[k]);
-      record(tr, k, q, v, filled, progress);
+      record(tr, k, q, v, work, filled, progress);
     }
   } catch (const Interrupted&) {
     tr = truncated(tr, filled);
@@ -349,23 +367,27 @@ Rk4Workspace::Rk4Workspace(const Model& model)
     : data(model), f(VecX::Zero(model.nv)), q1(model.nq), k1q(model.nq), k1v(model.nv), k2q(model.nq),
       k2v(model.nv), k3q(model.nq), k3v(model.nv), k4q(model.nq), k4v(model.nv), qt(model.nq), vt(model.nv) {}
 
-void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force) {
-  auto stage = [&](double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
+void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force,
+              double* work) {
+  double power[4] = {0.0, 0.0, 0.0, 0.0};
+  auto stage = [&](int i, double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
     configuration_rate(model, qs, vs, kq);
     ws.f.setZero();
     if (force) force(ts, qs, vs, ws.f);
+    power[i] = ws.f.dot(vs);
     kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
   };
-  stage(t, q, v, ws.k1q, ws.k1v);
+  stage(0, t, q, v, ws.k1q, ws.k1v);
   ws.qt = q + 0.5 * dt * ws.k1q;
   ws.vt = v + 0.5 * dt * ws.k1v;
-  stage(t + 0.5 * dt, ws.qt, ws.vt, ws.k2q, ws.k2v);
+  stage(1, t + 0.5 * dt, ws.qt, ws.vt, ws.k2q, ws.k2v);
   ws.qt = q + 0.5 * dt * ws.k2q;
   ws.vt = v + 0.5 * dt * ws.k2v;
-  stage(t + 0.5 * dt, ws.qt, ws.vt, ws.k3q, ws.k3v);
+  stage(2, t + 0.5 * dt, ws.qt, ws.vt, ws.k3q, ws.k3v);
   ws.qt = q + dt * ws.k3q;
   ws.vt = v + dt * ws.k3v;
-  stage(t + dt, ws.qt, ws.vt, ws.k4q, ws.k4v);
+  stage(3, t + dt, ws.qt, ws.vt, ws.k4q, ws.k4v);
+  if (work) *work += dt / 6.0 * (power[0] + 2.0 * power[1] + 2.0 * power[2] + power[3]);
   q += dt / 6.0 * (ws.k1q + 2.0 * ws.k2q + 2.0 * ws.k3q + ws.k4q);
   v += dt / 6.0 * (ws.k1v + 2.0 * ws.k2v + 2.0 * ws.k3v + ws.k4v);
   normalize_configuration(model, q);

@@ -272,11 +272,13 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
     }
   };
   VecX q = r.system.q, v = r.system.v;
+  double work = 0.0;  // of the controller, over the chunks so far
   for (long first = 0;;) {
     const long last = std::min(n, first + chunk - 1);
     VecX t_out(last - first + 1);
     for (long k = first; k <= last; ++k) t_out[k - first] = output_time(k);
     r.trajectory = simulate(m, q, v, t_out, io, force, {}, observe);
+    if (const VecX& w = r.trajectory.work; w.size()) work += w[w.size() - 1];
     r.complete = r.trajectory.complete;
     r.rows = first + r.trajectory.t.size();
     derive_outputs(m, controller, r);
@@ -287,6 +289,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
     first = last;
   }
   r.extremes = tracker.result();
+  r.extremes.applied_work = work;
   add_envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after, r.warnings);
   return r;
 }

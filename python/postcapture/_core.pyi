@@ -1220,7 +1220,7 @@ class Extremes:
     @property
     def applied_work(self) -> float:
         """
-        Work of the applied torques, J.
+        Work of the applied torques, J (integrated with the state).
         """
     @property
     def attitude_excursion(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:

@@ -212,8 +212,8 @@ def joint_names(run_: Run) -> list[str]:
 
 def control_work(run_: Run) -> float:
     """Work done by the applied torques, J: base torque times base angular velocity
-    (body axes) plus joint torques times joint rates, integrated over the
-    continuous solution."""
+    (body axes) plus joint torques times joint rates, integrated by the
+    integrator beside the state, along its steps."""
     return float(run_.result.extremes.applied_work)
 
 

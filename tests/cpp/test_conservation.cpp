@@ -90,6 +90,48 @@ INSTANTIATE_TEST_SUITE_P(BeamModelAndPath, Conservation,
                                                                               : "_dq");
                          });
 
+// The work of an applied force law, which the integrator carries beside the
+// state, is the rise of the Jacobi integral of an undamped system in orbit at
+// every output (the energies are sums over the mass elements, independent of it).
+class Work : public ::testing::TestWithParam<int> {};
+
+TEST_P(Work, IsTheRiseOfTheJacobiIntegral) {
+  std::mt19937 rng(15);
+  Model m = test::random_tree(rng, JointType::Free, 0.0, 1.1e-3, false);
+  Data d(m);
+  VecX q, v;
+  test::random_state(m, rng, q, v, 0.2);
+  VecX amplitude(m.nv);
+  for (int i = 0; i < m.nv; ++i) amplitude[i] = 20.0 * std::sin(1.3 * i + 0.4);
+  const ForceLaw law = [&](double t, const VecX&, const VecX& vs, VecX& f) {
+    f = amplitude * std::sin(0.7 * t) - 5.0 * vs;
+  };
+  IntegratorOptions o;
+  const int path = GetParam();
+  if (path < 0) {
+    o.method = Method::RK4;
+    o.step = 1e-3;
+  } else {
+    o.method = kPaths[path].method;
+    o.jacobian = kPaths[path].jacobian;
+    o.rtol = 1e-11;
+    o.atol = 1e-13;
+  }
+  const Trajectory tr = simulate(m, q, v, VecX::LinSpaced(11, 0.0, 20.0), o, law);
+  ASSERT_EQ(tr.work.size(), tr.t.size());
+  EXPECT_EQ(tr.work[0], 0.0);
+  const double j0 = energies(m, d, q, v).jacobi, scale = energies(m, d, q, v).kinetic;
+  for (int k = 1; k < tr.t.size(); ++k) {
+    const double j = energies(m, d, tr.q.row(k).transpose(), tr.v.row(k).transpose()).jacobi;
+    EXPECT_LT(std::abs(j - j0 - tr.work[k]) / scale, 1e-8) << "t = " << tr.t[k];
+  }
+  EXPECT_GT(std::abs(tr.work.maxCoeff() - tr.work.minCoeff()), 0.1 * scale);  // the force does work
+  EXPECT_EQ(simulate(m, q, v, VecX::LinSpaced(3, 0.0, 1.0), o).work.size(), 0);  // none without a law
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, Work, ::testing::Values(-1, 0, 1, 2, 3, 4),
+                         [](const auto& info) { return info.param < 0 ? std::string("rk4") : "path" + std::to_string(info.param); });
+
 TEST(Dissipation, DampingNeverIncreasesEnergy) {
   std::mt19937 rng(13);
   Model m = test::random_tree(rng, JointType::Free, 0.05, 1.1e-3);
@@ -159,6 +201,13 @@ TEST(Observer, SeesEveryStepAndCanStopTheRun) {
     const Trajectory observed = simulate(m, q, v, t, o, {}, {}, [&](double ts, const VecX&, const VecX&) { seen.push_back(ts); });
     EXPECT_EQ((plain.q - observed.q).norm(), 0.0);
     ASSERT_GT(seen.size(), 5u * t.size());
+    EXPECT_EQ(static_cast<long>(seen.size()), observed.stats.steps + 1);  // t0 and every step's end
+    // A force law's work rides with the state: the observer still sees the step ends alone.
+    const ForceLaw zero = [](double, const VecX&, const VecX&, VecX& f) { f.setZero(); };
+    long forced_points = 0;
+    const Trajectory forced = simulate(m, q, v, t, o, zero, {}, [&](double, const VecX&, const VecX&) { ++forced_points; });
+    EXPECT_EQ(forced_points, forced.stats.steps + 1);
+    EXPECT_LT((forced.q - plain.q).norm(), 1e-6 * plain.q.norm());
     EXPECT_EQ(seen.front(), 0.0);
     EXPECT_EQ(seen.back(), 2.0);
     for (size_t k = 1; k < seen.size(); ++k) ASSERT_GT(seen[k], seen[k - 1]);
@@ -170,6 +219,10 @@ TEST(Observer, SeesEveryStepAndCanStopTheRun) {
     EXPECT_FALSE(part.complete);
     ASSERT_EQ(part.t.size(), 11);  // outputs 0, 0.1, ..., 1.0
     EXPECT_EQ(part.q.rows(), 11);
+    const Trajectory forced_part = simulate(m, q, v, t, o, zero, {}, [](double ts, const VecX&, const VecX&) {
+      if (ts > 1.05) throw Interrupted();
+    });
+    EXPECT_EQ(forced_part.work.size(), 11);
     EXPECT_LT((part.q - plain.q.topRows(11)).norm(), 1e-12 * plain.q.norm());
   }
 }

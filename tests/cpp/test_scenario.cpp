@@ -159,14 +159,20 @@ TEST(Scenario2, AppendageHingeInertiaIsTableOnesJzz) {
   EXPECT_NEAR(m(iv, iv), 820.0, 0.01);
 }
 
-TEST(Scenario2, ControlledJointsReturnWithinTwentySeconds) {
-  // Paper Fig. 5: the joint angles are back at their initial values within 20 s.
-  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+namespace {
+// A controlled run's options: t_end (s) and output rate (Hz).
+pc::RunOptions controlled(double t_end, double output_rate) {
   pc::RunOptions o;
   o.control = true;
-  o.t_end = 20.0;
-  o.output_rate = 2.0;
-  const pc::RunResult r = pc::run_scenario(s, o);
+  o.t_end = t_end;
+  o.output_rate = output_rate;
+  return o;
+}
+}  // namespace
+
+TEST(Scenario2, ControlledJointsReturnWithinTwentySeconds) {
+  // Paper Fig. 5: the joint angles are back at their initial values within 20 s.
+  const pc::RunResult r = pc::run_scenario(pc::load_scenario(scenario_path("scenario2")), controlled(20.0, 2.0));
   for (int j = 0; j < 3; ++j) {  // link1, link2, end_effector
     const double initial = r.joint_angles(0, j);
     const double peak = (r.joint_angles.col(j).array() - initial).abs().maxCoeff();
@@ -174,6 +180,29 @@ TEST(Scenario2, ControlledJointsReturnWithinTwentySeconds) {
     EXPECT_LT(std::abs(r.joint_angles(r.joint_angles.rows() - 1, j) - initial), 0.05 * peak) << j;
   }
   EXPECT_GT(r.joint_torque.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The control work the run reports is the integral of the torques it logs times
+// the rates they act on (base torque on the body-axis angular velocity, joint
+// torques on the joint rates), summed here over 1 ms outputs by the trapezoid
+// rule; a streamed run, restarting the integrator at every chunk, adds up the same.
+TEST(Scenario2, ControlWorkIsTheIntegralOfTheLoggedPower) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"));
+  pc::RunOptions o = controlled(10.0, 1000.0);
+  const pc::RunResult r = pc::run_scenario(s, o);
+  const pc::MatX& v = r.trajectory.v;
+  pc::VecX power = (r.joint_torque.array() * r.joint_rates.array()).rowwise().sum();
+  power += (r.base_torque.array() * v.middleCols<3>(3).array()).rowwise().sum().matrix();
+  double trapezoid = 0.0;
+  for (Eigen::Index k = 1; k < power.size(); ++k)
+    trapezoid += 0.5 * (power[k] + power[k - 1]) * (r.trajectory.t[k] - r.trajectory.t[k - 1]);
+  EXPECT_LT(r.extremes.applied_work, -1e-3);  // the controller takes energy out
+  EXPECT_NEAR(r.extremes.applied_work, trapezoid, 1e-5 * std::abs(trapezoid));
+  o.output_rate = 10.0;
+  o.chunk_rows = 7;
+  std::ostringstream csv;
+  const pc::RunResult whole = pc::run_scenario(s, o), streamed = pc::run_scenario_to_csv(s, o, csv);
+  EXPECT_NEAR(streamed.extremes.applied_work, whole.extremes.applied_work, 1e-6 * std::abs(whole.extremes.applied_work));
 }
 
 TEST(Scenario, RkFourAndCvodeAgree) {

@@ -33,7 +33,7 @@ struct Extremes {
   int elbow = -1;
   std::vector<double> straight_times, folded_times;
   double min_abs_sin_elbow = 1.0, t_min_abs_sin_elbow = 0.0;
-  double applied_work = 0.0;         // J: integral of applied . v (quadratic through the observed points)
+  double applied_work = 0.0;         // J: the applied torques' work (set by run_scenario from Trajectory::work)
   // The validity envelope: the largest joint rate (rad/s) and tip deflection per
   // length of each flexible body, and the largest rise of the Jacobi integral over
   // its initial value (J) with its time.
@@ -71,7 +71,6 @@ class ExtremesTracker {
   struct Point {
     double t = 0.0;
     VecX value, rate, sampled;
-    double power = 0.0;
   };
   void track_interval();
   void track_sampled();

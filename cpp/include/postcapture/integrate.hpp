@@ -67,6 +67,9 @@ struct SolverStats {
 struct Trajectory {
   VecX t;                      // output times
   MatX q, v;                   // rows: times
+  // With a force law: its work f . v integrated from t_out[0] to each output time,
+  // J (by the integrator, along the motion's steps); empty without one.
+  VecX work;
   bool complete = true;        // false: stopped by an Interrupted, rows up to the last output reached
   SolverStats stats{};
 };
@@ -86,11 +89,9 @@ class Interrupted : public std::runtime_error {
 };
 
 // Sees the continuous solution between outputs: called in increasing time at
-// t_out[0] and at the end of every internal CVODE or RK4 step, with a force law
-// also at three interior points of each CVODE step (from its dense output), for
-// the work of the applied forces (ExtremesTracker interpolates between the points
-// with the rates the states give). Peaks, crossings and counts taken from it do
-// not depend on the output rate.
+// t_out[0] and at the end of every internal CVODE or RK4 step (ExtremesTracker
+// interpolates between the points with the rates the states give). Peaks,
+// crossings and counts taken from it do not depend on the output rate.
 using StepObserver = std::function<void(double t, const VecX& q, const VecX& v)>;
 
 // Integrates from (t_out[0], q0, v0) and records the state at every t_out
@@ -101,13 +102,15 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
                     const std::function<void(double)>& progress = {}, const StepObserver& observer = {});
 
 // One classical RK4 step of size dt in place (no allocation after the first call
-// with a given workspace). The quaternion is renormalized after the step.
+// with a given workspace). The quaternion is renormalized after the step. If
+// `work` is given, the force's work over the step (RK4's weights on the stages'
+// powers f . v) is added to it.
 struct Rk4Workspace {
   explicit Rk4Workspace(const Model& model);
   Data data;
   VecX f, q1, k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v, qt, vt;
 };
 void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt,
-              const ForceLaw& force);
+              const ForceLaw& force, double* work = nullptr);
 
 }  // namespace postcapture
