@@ -205,6 +205,22 @@ TEST(Scenario2, ControlWorkIsTheIntegralOfTheLoggedPower) {
   EXPECT_NEAR(streamed.extremes.applied_work, whole.extremes.applied_work, 1e-6 * std::abs(whole.extremes.applied_work));
 }
 
+// Without structural damping the controller's work is all that changes the
+// Jacobi integral (energies summed over the mass elements, the work integrated
+// beside the state): they agree at every output of a controlled capture (within
+// 4e-10 of the energy at the file's rtol 1e-8; the bound is the tolerance).
+TEST(Scenario2, UndampedControlledRunsEnergyIsTheControlWork) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario2"), {{"chaser.bodies[*].beam.damping_ratio", "0.0"},
+                                                                          {"payload.bodies[*].beam.damping_ratio", "0.0"}});
+  const pc::RunResult r = pc::run_scenario(s, controlled(20.0, 5.0));
+  const pc::VecX& jacobi = r.history.jacobi;
+  const double scale = r.impact_result.kinetic_after;
+  EXPECT_GT(std::abs(r.extremes.applied_work), 0.2 * scale);  // the controller takes out much of the energy
+  ASSERT_EQ(r.trajectory.work.size(), jacobi.size());
+  for (Eigen::Index k = 0; k < jacobi.size(); ++k)
+    EXPECT_NEAR(jacobi[k] - jacobi[0], r.trajectory.work[k], 1e-8 * scale) << "t = " << r.trajectory.t[k];
+}
+
 TEST(Scenario, RkFourAndCvodeAgree) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
   pc::RunOptions o;
