@@ -69,7 +69,7 @@ struct Trajectory {
   MatX q, v;                   // rows: times
   // With a force law: its work f . v integrated from t_out[0] to each output time,
   // J (by the integrator, along the motion's steps); empty without one.
-  VecX work;
+  VecX work{};
   bool complete = true;        // false: stopped by an Interrupted, rows up to the last output reached
   SolverStats stats{};
 };
