@@ -19,16 +19,12 @@ void beam_points(const Body& b, const BeamDiscretization& d, const VecX& q, cons
   if (!p.foreshortened) return;
   // Point k's u = -1/2 sum_ij H_k,ij eta_i eta_j per plane, H_k,ij (row k, column
   // i n + j of slope_products) = int_0^{x_k} phi_i' phi_j': g_k,i = sum_j H_k,ij eta_j,
-  // u_dot = -g . eta_dot, and the bias -eta_dot^T H_k eta_dot.
+  // u_dot = -g . eta_dot.
   const int nk = static_cast<int>(d.station.size());
   p.g.setZero(nk, ny + nz);
-  p.u_bias.setZero(nk);
   auto plane = [&](const MatX& h, int n, int offset) {
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        p.g.col(offset + i) += h.col(i * n + j) * eta[offset + j];
-        p.u_bias -= h.col(i * n + j) * (rate[offset + i] * rate[offset + j]);
-      }
+      for (int j = 0; j < n; ++j) p.g.col(offset + i) += h.col(i * n + j) * eta[offset + j];
   };
   plane(d.slope_products_y, ny, 0);
   plane(d.slope_products_z, nz, ny);

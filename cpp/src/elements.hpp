@@ -29,14 +29,13 @@ using PointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoints, 1>;
 using PointModes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoints, 24>;
 
 // A beam's Gauss points at (q, v), in the body frame: deflections and their
-// rates, and with geometric stiffening the foreshortening u, its rate, its
-// acceleration when the accelerations are zero, and g = -du/d(eta) per bending
-// mode (columns: y modes, then z modes). Rates are set only if asked for or
-// foreshortened; u and g only if foreshortened.
+// rates, and with geometric stiffening the foreshortening u, its rate and
+// g = -du/d(eta) per bending mode (columns: y modes, then z modes). Rates are
+// set only if asked for or foreshortened; u and g only if foreshortened.
 struct BeamPoints {
   bool foreshortened = false;
   PointValues wy, wz, wy_rate, wz_rate, twist_rate;
-  PointValues u, u_rate, u_bias;
+  PointValues u, u_rate;
   PointModes g;
 };
 void beam_points(const Body& b, const BeamDiscretization& d, const VecX& q, const VecX& v, bool rates,
@@ -67,32 +66,36 @@ inline void rigid_local(const Vec3& r, int n_modes, LocalJacobian& l) {
   l.block<3, 3>(3, 3).setIdentity();
 }
 
-// What a visitor needs of a beam's Gauss points: their whole motion (energies,
-// momenta), or only where they are and how their slices turn (the dynamics,
-// which sums the points' translational inertia and gravity from the beam
-// moments), or nothing (Skipped: the dynamics of a beam whose slices do not
-// twist, where the points carry no load beyond those moments). With
-// Placement their velocity and linear bias are NaN, so any use shows.
-enum class PointMotion { Full, Placement, Skipped };
+// What a visitor needs of the elements: where they are and how fast they move,
+// without accelerations (Velocity: energies, momenta; every element's bias is
+// left unset), or for the dynamics every element's bias too, and of a beam's
+// Gauss points only where they are and how their slices turn (Placement: the
+// dynamics sums the points' translational inertia and gravity from the beam
+// moments) or nothing (Skipped: a beam whose slices do not twist, where the
+// points carry no load beyond those moments). With Placement the points'
+// velocity and linear bias are NaN, so any use shows.
+enum class PointMotion { Velocity, Placement, Skipped };
 
 // The slices' polar inertia twists with the beam only if it has torsion modes;
 // without, it turns with the root frame and is one rigid element.
 inline bool slices_twist(const BeamProperties& beam) { return beam.modes_torsion > 0 && beam.polar_inertia > 0.0; }
 
 // Calls visit(const Element&) for every element of body i; forward_kinematics
-// must have run at (q, v), and for a beam beam_points (with rates for Full).
-template <PointMotion kMotion = PointMotion::Full, class Visit>
+// must have run at (q, v), and for a beam beam_points (with rates for Velocity).
+template <PointMotion kMotion = PointMotion::Velocity, class Visit>
 void body_elements(const Model& model, const Data& data, int i, const VecX& q, const VecX& v,
                    const BeamPoints& points, Visit&& visit) {
   const Body& b = model.bodies[i];
   const FrameState& root = data.body[i];
   const Mat3& rot = root.rotation;
   Element e;
+  constexpr bool biases = kMotion != PointMotion::Velocity;
+  if (!biases) e.bias.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (model.welded[i]) return;  // its mass is in an ancestor's composite
   if (!b.flexible) {
     const RigidProperties& c = model.composite[i];
     const Vec3 r = rot * c.com;
-    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    relative_motion<biases>(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     e.rigidly_attached = true;
     e.arm = r;
     e.mass = c.mass;
@@ -106,7 +109,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const int nm = b.n_modes;
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
   const bool twisting = slices_twist(beam);
-  constexpr bool full = kMotion == PointMotion::Full;
+  constexpr bool full = kMotion == PointMotion::Velocity;
   const BeamPoints& p = points;
   const double rho = beam.mass / beam.length;
   e.rotates = twisting;
@@ -125,7 +128,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const Vec3 omega_rel = ax * (twisting ? p.twist_rate[k] : 0.0);
     if (full) {
       const Vec3 vel = ax * (f ? p.u_rate[k] : 0.0) + ay * p.wy_rate[k] + az * p.wz_rate[k];
-      relative_motion(root, r, vel, ax * (f ? p.u_bias[k] : 0.0), omega_rel, Vec3::Zero(), e);
+      relative_motion<false>(root, r, vel, Vec3::Zero(), omega_rel, Vec3::Zero(), e);
     } else {
       e.position = root.position + r;
       if (twisting) {
@@ -141,7 +144,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   if (!twisting && beam.polar_inertia > 0.0) {
     // Massless, at mid-span: it only carries the slices' rotary inertia.
     const Vec3 r = rot * Vec3(0.5 * beam.length, 0.0, 0.0);
-    relative_motion(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
+    relative_motion<biases>(root, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), e);
     e.rigidly_attached = true;
     e.arm = r;
     e.beam_point = -1;
@@ -155,7 +158,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     StationKinematics st;
     station_kinematics(model, i, d.tip, q, v, st);
     const Vec3 r = rot * st.position;
-    relative_motion(root, r, rot * st.velocity, rot * st.accel_bias, rot * st.omega, rot * st.alpha_bias, e);
+    relative_motion<biases>(root, r, rot * st.velocity, rot * st.accel_bias, rot * st.omega, rot * st.alpha_bias, e);
     rigid_local(r, nm, e.local);
     e.rigidly_attached = false;
     e.local.block(0, 6, 3, nm) = rot * st.sv;

@@ -33,13 +33,14 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
 // the root with velocity vel_rel (bias accel_rel when the accelerations are
 // zero), and of a frame there turning relative to the root with omega_rel (bias
 // alpha_rel). `Out` has position, velocity, omega and bias (a FrameState or a
-// mass element).
-template <class Out>
+// mass element); without kBias the bias is left as it was.
+template <bool kBias = true, class Out>
 void relative_motion(const FrameState& root, const Vec3& r, const Vec3& vel_rel, const Vec3& accel_rel,
                      const Vec3& omega_rel, const Vec3& alpha_rel, Out& out) {
   out.position = root.position + r;
   out.velocity = root.velocity + root.omega.cross(r) + vel_rel;
   out.omega = root.omega + omega_rel;
+  if (!kBias) return;
   out.bias.template head<3>() = root.bias.template head<3>() + root.bias.template tail<3>().cross(r) +
                                 root.omega.cross(root.omega.cross(r)) + 2.0 * root.omega.cross(vel_rel) +
                                 accel_rel;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <tuple>
 
 #include "elements.hpp"
 #include "foreshortening.hpp"
@@ -57,7 +58,15 @@ TEST_P(Foreshortening, PolynomialSumsEqualThePointSums) {
     const VecX& w = d.mass;
     MatX phi(d.station.size(), nb);
     phi << d.shape_y, d.shape_z;
-    const VecX mu = w.cwiseProduct(p.u), mud = w.cwiseProduct(p.u_rate), mub = w.cwiseProduct(p.u_bias);
+    // Point k's bias u_b = -e_dot^T H_k e_dot per plane, H_k from row k of the slope products.
+    VecX ub = VecX::Zero(d.station.size());
+    for (Eigen::Index k = 0; k < ub.size(); ++k)
+      for (const auto& [products, n, first] : {std::tuple<const MatX&, int, int>{d.slope_products_y, ny, 0},
+                                               std::tuple<const MatX&, int, int>{d.slope_products_z, nb - ny, ny}}) {
+        const MatX h = products.row(k).reshaped(n, n);  // column i n + j: entry (j, i); H_k is symmetric
+        ub[k] -= ed.segment(first, n).dot(h * ed.segment(first, n));
+      }
+    const VecX mu = w.cwiseProduct(p.u), mud = w.cwiseProduct(p.u_rate), mub = w.cwiseProduct(ub);
     MatX moments(d.station.size(), 4), rates(d.station.size(), 4);
     moments << w, w.cwiseProduct(d.station) + mu, w.cwiseProduct(p.wy), w.cwiseProduct(p.wz);
     rates << mud, w.cwiseProduct(p.wy_rate), w.cwiseProduct(p.wz_rate), mub;
