@@ -109,13 +109,13 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
   const int nm = b.n_modes;
   const Vec3 ax = rot.col(0), ay = rot.col(1), az = rot.col(2);
   const bool twisting = slices_twist(beam);
-  constexpr bool full = kMotion == PointMotion::Velocity;
+  constexpr bool moving = kMotion == PointMotion::Velocity;  // the points' velocities too
   const BeamPoints& p = points;
   const double rho = beam.mass / beam.length;
   e.rotates = twisting;
   e.inertia.setZero();
   e.local.resize(6, 0);
-  if (!full) {
+  if (!moving) {
     e.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
     e.bias.head<3>().setConstant(std::numeric_limits<double>::quiet_NaN());
     e.omega = root.omega;
@@ -126,7 +126,7 @@ void body_elements(const Model& model, const Data& data, int i, const VecX& q, c
     const Vec3 r = rot * Vec3(d.station[k] + (f ? p.u[k] : 0.0), p.wy[k], p.wz[k]);
     // The slice turns with the twist about the (undeformed) beam axis only.
     const Vec3 omega_rel = ax * (twisting ? p.twist_rate[k] : 0.0);
-    if (full) {
+    if (moving) {
       const Vec3 vel = ax * (f ? p.u_rate[k] : 0.0) + ay * p.wy_rate[k] + az * p.wz_rate[k];
       relative_motion<false>(root, r, vel, Vec3::Zero(), omega_rel, Vec3::Zero(), e);
     } else {
