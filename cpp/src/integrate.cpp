@@ -50,6 +50,7 @@ struct Rhs {
   const Model& model;
   const ForceLaw& force;
   const int n_motion;  // nq + nv; the work, with a force law, follows
+  const int n_state;   // CVODE's state: the motion, and the work with a force law
   Data data;
   VecX q, v, f, qdot;
   StateJacobian jacobian;
@@ -57,14 +58,14 @@ struct Rhs {
   std::exception_ptr error;
   std::string cvode_message;
   Rhs(const Model& m, const ForceLaw& fl)
-      : model(m), force(fl), n_motion(m.nq + m.nv), data(m), q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), jacobian(m) {}
+      : model(m), force(fl), n_motion(m.nq + m.nv), n_state(n_motion + (fl ? 1 : 0)), data(m), q(m.nq), v(m.nv),
+        f(m.nv), qdot(m.nq), jacobian(m) {}
 
   int jacobian_at(double t, const double* y, double* jac) {
     try {
       q = Eigen::Map<const VecX>(y, model.nq);
       v = Eigen::Map<const VecX>(y + model.nq, model.nv);
-      const int n = n_motion + (force ? 1 : 0);
-      Eigen::Map<MatX> full(jac, n, n);
+      Eigen::Map<MatX> full(jac, n_state, n_state);
       auto motion = full.topLeftCorner(n_motion, n_motion);
       if (elastic) jacobian.evaluate_elastic(model, t, q, v, force, kQuaternionStabilization, motion);
       else jacobian.evaluate(model, t, q, v, force, kQuaternionStabilization, motion);
@@ -109,6 +110,9 @@ int cvode_jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix jac, void* use
 void cvode_error(int, const char*, const char* function, char* msg, void* user) {
   static_cast<Rhs*>(user)->cvode_message = std::string(function) + ": " + msg;
 }
+
+// Owns an N_Vector made beside those of Cvode.
+using VectorOwner = std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)>;
 
 // Owns the SUNDIALS objects of one integration.
 struct Cvode {
@@ -265,7 +269,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
 
   Rhs rhs(model, force);
   Cvode cv;
-  const int n = rhs.n_motion + (force ? 1 : 0);
+  const int n = rhs.n_state;
   check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
   cv.y = N_VNew_Serial(n, cv.ctx);
   detail::use_compiled_kernels(cv.y);  // before CVodeInit, which clones it
@@ -279,7 +283,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   check_flag(CVodeSetErrHandlerFn(cv.mem, cvode_error, &rhs), "CVodeSetErrHandlerFn");
   if (force) {
     N_Vector atol = N_VNew_Serial(n, cv.ctx);
-    const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> atol_owner(atol, N_VDestroy);
+    const VectorOwner atol_owner(atol, N_VDestroy);
     const double scale = std::sqrt(static_cast<double>(rhs.n_motion) / n);
     Eigen::Map<VecX> a(N_VGetArrayPointer(atol), n);
     a.setConstant(scale * o.atol);
@@ -310,7 +314,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   // The state at t from CVODE's dense output (t within the last step).
   N_Vector dense = N_VNew_Serial(n, cv.ctx);
   detail::use_compiled_kernels(dense);
-  const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dense_owner(dense, N_VDestroy);
+  const VectorOwner dense_owner(dense, N_VDestroy);
   auto load = [&](N_Vector state) {
     const Eigen::Map<const VecX> yd(N_VGetArrayPointer(state), n);
     q = yd.head(model.nq);
@@ -374,7 +378,7 @@ void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, 
     configuration_rate(model, qs, vs, kq);
     ws.f.setZero();
     if (force) force(ts, qs, vs, ws.f);
-    power[i] = ws.f.dot(vs);
+    if (work) power[i] = ws.f.dot(vs);
     kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
   };
   stage(0, t, q, v, ws.k1q, ws.k1v);
