@@ -107,12 +107,18 @@ void bind_control(py::module_& m) {
           Trajectory tr;
           {
             py::gil_scoped_release release;
-            tr = simulate(md, q0, v0, t_out, options, std::ref(controller), report);
+            tr = simulate_closed_loop(
+                md, q0, v0, t_out, options,
+                [&](double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot) {
+                  controller.closed_loop(t, q, v, f, v_dot);
+                },
+                report);
           }
           return py::make_tuple(tr.t, tr.q, tr.v);
         },
         py::arg("model"), py::arg("q0"), py::arg("v0"), py::arg("t_out"), py::arg("options"), py::arg("controller"),
         py::arg("progress") = py::none(),
         "simulate() under the built-in controller, evaluated in C++ at every right-hand side\n"
-        "(continuous feedback, GIL released); returns (t, q, v). Log the torques with controller.torques(q, v).");
+        "(continuous feedback, GIL released), whose accelerations come from the M and c the\n"
+        "controller formed; returns (t, q, v). Log the torques with controller.torques(q, v).");
 }

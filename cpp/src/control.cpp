@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cholesky.hpp"
 #include "postcapture/dynamics.hpp"
 #include "spatial.hpp"
 
@@ -90,18 +91,19 @@ FeedbackLinearization::FeedbackLinearization(const Model& model, ControllerConfi
   }
 
   const Eigen::Index nb = static_cast<Eigen::Index>(b_.size());
-  // Factor an identity once: sizes the factor's storage (no allocation per call)
-  // and leaves it in a defined state (an LLT(n) is not: copying it reads its unset status).
-  llt_.compute(MatX::Identity(nb, nb));
+  // Sized once: no allocation per call.
   mbb_.resize(nb, nb);
   rhs_.resize(nb, nt + 1);
   mtb_.resize(nt, nb);
   m_hat_.resize(nt, nt);
+  m_hat_factor_.resize(nt, nt);
   c_hat_.resize(nt);
   accel_.resize(nt);
   tau_.resize(nt);
   error_.resize(nt);
   rate_.resize(nt);
+  theta_ddot_.resize(nt);
+  b_ddot_.resize(nb);
 }
 
 const VecX& FeedbackLinearization::torque(const VecX& q, const VecX& v) {
@@ -146,16 +148,19 @@ const VecX& FeedbackLinearization::torque(const VecX& q, const VecX& v) {
     rhs_.leftCols(nt) = m(ib, it);
     rhs_.col(nt) = c(ib);
     mtb_ = m(it, ib);
-    llt_.compute(mbb_);
-    if (llt_.info() != Eigen::Success) throw std::runtime_error("controller: M_bb is not positive definite");
-    llt_.solveInPlace(rhs_);
+    if (!detail::factor_spd(mbb_, mbb_)) throw std::runtime_error("controller: M_bb is not positive definite");
+    for (Eigen::Index k = 0; k <= nt; ++k) {
+      detail::forward_substitute(mbb_, rhs_.col(k));
+      detail::backward_substitute(mbb_, rhs_.col(k));
+    }
     m_hat_.noalias() -= mtb_ * rhs_.leftCols(nt);
     c_hat_.noalias() -= mtb_ * rhs_.col(nt);
   }
   // Eq. 30, then saturation.
   tau_.noalias() = m_hat_ * accel_;
   tau_ -= c_hat_;
-  tau_ = tau_.cwiseMax(-limit_).cwiseMin(limit_);
+  saturated_ = (tau_.array().abs() > limit_.array()).any();
+  if (saturated_) tau_ = tau_.cwiseMax(-limit_).cwiseMin(limit_);
   return tau_;
 }
 
@@ -163,6 +168,26 @@ void FeedbackLinearization::operator()(double, const VecX& q, const VecX& v, Vec
   const VecX& tau = torque(q, v);
   f.setZero(model_.nv);
   for (int k = 0; k < size(); ++k) f[theta_[k]] = tau[k];
+}
+
+void FeedbackLinearization::closed_loop(double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot) {
+  (*this)(t, q, v, f);
+  const Eigen::Index nt = size();
+  theta_ddot_ = accel_;
+  if (saturated_) {
+    // M_hat is a Schur complement of M: positive definite.
+    if (!detail::factor_spd(m_hat_, m_hat_factor_))
+      throw std::runtime_error("controller: M_hat is not positive definite");
+    theta_ddot_ = c_hat_ + tau_;
+    detail::forward_substitute(m_hat_factor_, theta_ddot_);
+    detail::backward_substitute(m_hat_factor_, theta_ddot_);
+  }
+  v_dot.resize(model_.nv);
+  for (Eigen::Index k = 0; k < nt; ++k) v_dot[theta_[k]] = theta_ddot_[k];
+  if (b_.empty()) return;
+  b_ddot_ = rhs_.col(nt);
+  b_ddot_.noalias() -= rhs_.leftCols(nt) * theta_ddot_;
+  for (std::size_t k = 0; k < b_.size(); ++k) v_dot[b_[k]] = b_ddot_[static_cast<Eigen::Index>(k)];
 }
 
 }  // namespace postcapture

@@ -49,17 +49,18 @@ constexpr double kWorkAtol = 1e100;
 struct Rhs {
   const Model& model;
   const ForceLaw& force;
+  const ClosedLoopLaw* closed_loop;  // if set, the accelerations come with `force`'s f from it
   const int n_motion;  // nq + nv; the work, with a force law, follows
   const int n_state;   // CVODE's state: the motion, and the work with a force law
   Data data;
-  VecX q, v, f, qdot;
+  VecX q, v, f, qdot, v_dot;
   StateJacobian jacobian;
   bool elastic = false;  // NewtonJacobian::Elastic, else Structured (when CVODE asks)
   std::exception_ptr error;
   std::string cvode_message;
-  Rhs(const Model& m, const ForceLaw& fl)
-      : model(m), force(fl), n_motion(m.nq + m.nv), n_state(n_motion + (fl ? 1 : 0)), data(m), q(m.nq), v(m.nv),
-        f(m.nv), qdot(m.nq), jacobian(m) {}
+  Rhs(const Model& m, const ForceLaw& fl, const ClosedLoopLaw* cl)
+      : model(m), force(fl), closed_loop(cl), n_motion(m.nq + m.nv), n_state(n_motion + (fl ? 1 : 0)), data(m),
+        q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), v_dot(m.nv), jacobian(m) {}
 
   int jacobian_at(double t, const double* y, double* jac) {
     try {
@@ -84,8 +85,9 @@ struct Rhs {
       configuration_rate(model, q, v, qdot, kQuaternionStabilization);
       normalize_configuration(model, q);
       f.setZero();
-      if (force) force(t, q, v, f);
-      const VecX& a = forward_dynamics(model, data, q, v, f);
+      if (closed_loop) (*closed_loop)(t, q, v, f, v_dot);
+      else if (force) force(t, q, v, f);
+      const VecX& a = closed_loop ? v_dot : forward_dynamics(model, data, q, v, f);
       for (int i = 0; i < model.nv; ++i)
         if (!std::isfinite(a[i])) throw std::runtime_error("non-finite acceleration v_dot[" + std::to_string(i) + "]");
       Eigen::Map<VecX>(ydot, model.nq) = qdot;
@@ -226,29 +228,11 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
   return tr;
 }
 
-}  // namespace
-
-std::string sampling_problem(double t_end, double output_rate, double rk4_step, bool streamed) {
-  using L = IntegratorLimits;
-  std::ostringstream os;
-  if (!(t_end > 0.0 && t_end <= L::t_end_max)) os << "t_end = " << t_end << " s: expected (0, " << L::t_end_max << "] s";
-  else if (!(output_rate > 0.0 && std::isfinite(output_rate))) os << "output rate = " << output_rate << " Hz: expected a positive rate";
-  else if (t_end * output_rate > (streamed ? L::streamed_rows_max : L::rows_max))
-    os << "t_end x output rate = " << t_end * output_rate << " output rows: expected at most "
-       << (streamed ? L::streamed_rows_max : L::rows_max)
-       << (streamed ? "" : " held in memory (postcapture-sim streams up to 1e9 to its CSV)")
-       << "; lower the output rate or t_end";
-  else if (rk4_step > 0.0 && t_end / rk4_step > L::rk4_steps_max)
-    os << "t_end / step = " << t_end / rk4_step << " RK4 steps: expected at most " << L::rk4_steps_max;
-  return os.str();
-}
-
-IntegrationError::IntegrationError(double t, const std::string& reason)
-    : std::runtime_error(describe(t, reason)), time(t) {}
-
-Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
-                    const IntegratorOptions& o, const ForceLaw& force,
-                    const std::function<void(double)>& progress, const StepObserver& observer) {
+// simulate() and simulate_closed_loop(): `force` is the applied law, and
+// `closed_loop` (or null) the same law with the accelerations it causes.
+Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                     const IntegratorOptions& o, const ForceLaw& force, const ClosedLoopLaw* closed_loop,
+                     const std::function<void(double)>& progress, const StepObserver& observer) {
   if (!model.finalized) throw std::logic_error("simulate: model not finalized");
   check_state(model, q0, v0);
   check_options(o);
@@ -267,7 +251,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   }
   if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress, observer);
 
-  Rhs rhs(model, force);
+  Rhs rhs(model, force, closed_loop);
   Cvode cv;
   const int n = rhs.n_state;
   check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
@@ -365,6 +349,41 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
   tr.stats = cvode_stats(cv.mem);
   tr.stats.jacobian_passes = rhs.jacobian.dynamics_passes;
   return tr;
+}
+
+}  // namespace
+
+std::string sampling_problem(double t_end, double output_rate, double rk4_step, bool streamed) {
+  using L = IntegratorLimits;
+  std::ostringstream os;
+  if (!(t_end > 0.0 && t_end <= L::t_end_max)) os << "t_end = " << t_end << " s: expected (0, " << L::t_end_max << "] s";
+  else if (!(output_rate > 0.0 && std::isfinite(output_rate))) os << "output rate = " << output_rate << " Hz: expected a positive rate";
+  else if (t_end * output_rate > (streamed ? L::streamed_rows_max : L::rows_max))
+    os << "t_end x output rate = " << t_end * output_rate << " output rows: expected at most "
+       << (streamed ? L::streamed_rows_max : L::rows_max)
+       << (streamed ? "" : " held in memory (postcapture-sim streams up to 1e9 to its CSV)")
+       << "; lower the output rate or t_end";
+  else if (rk4_step > 0.0 && t_end / rk4_step > L::rk4_steps_max)
+    os << "t_end / step = " << t_end / rk4_step << " RK4 steps: expected at most " << L::rk4_steps_max;
+  return os.str();
+}
+
+IntegrationError::IntegrationError(double t, const std::string& reason)
+    : std::runtime_error(describe(t, reason)), time(t) {}
+
+Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                    const IntegratorOptions& o, const ForceLaw& force,
+                    const std::function<void(double)>& progress, const StepObserver& observer) {
+  return integrate(model, q0, v0, t_out, o, force, nullptr, progress, observer);
+}
+
+Trajectory simulate_closed_loop(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                                const IntegratorOptions& o, const ClosedLoopLaw& law,
+                                const std::function<void(double)>& progress, const StepObserver& observer) {
+  if (!law) throw std::invalid_argument("simulate_closed_loop: the closed-loop law is empty");
+  VecX v_dot(model.nv);
+  const ForceLaw force = [&](double t, const VecX& q, const VecX& v, VecX& f) { law(t, q, v, f, v_dot); };
+  return integrate(model, q0, v0, t_out, o, force, &law, progress, observer);
 }
 
 Rk4Workspace::Rk4Workspace(const Model& model)

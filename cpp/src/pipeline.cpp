@@ -246,10 +246,12 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   const long chunk = streamed ? o.chunk_rows : n + 1;
 
   std::optional<FeedbackLinearization> controller;
-  ForceLaw force;
+  ClosedLoopLaw closed_loop;
   if (r.control) {
     controller.emplace(m, controller_config(s, r.system));
-    force = std::ref(*controller);
+    closed_loop = [&](double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot) {
+      controller->closed_loop(t, q, v, f, v_dot);
+    };
   }
   // Peaks and crossings from every point the integrator observes, with the
   // torques the controller applies there; the per-output envelope only when the
@@ -277,7 +279,8 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
     const long last = std::min(n, first + chunk - 1);
     VecX t_out(last - first + 1);
     for (long k = first; k <= last; ++k) t_out[k - first] = output_time(k);
-    r.trajectory = simulate(m, q, v, t_out, io, force, {}, observe);
+    r.trajectory = closed_loop ? simulate_closed_loop(m, q, v, t_out, io, closed_loop, {}, observe)
+                               : simulate(m, q, v, t_out, io, {}, {}, observe);
     if (const VecX& w = r.trajectory.work; w.size()) work += w[w.size() - 1];
     r.complete = r.trajectory.complete;
     r.rows = first + r.trajectory.t.size();

@@ -1606,7 +1606,8 @@ def simulate(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.fl
 def simulate_controlled(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions, controller: FeedbackLinearization, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
     """
     simulate() under the built-in controller, evaluated in C++ at every right-hand side
-    (continuous feedback, GIL released); returns (t, q, v). Log the torques with controller.torques(q, v).
+    (continuous feedback, GIL released), whose accelerations come from the M and c the
+    controller formed; returns (t, q, v). Log the torques with controller.torques(q, v).
     """
 def solve_impact(chaser: ImpactBody, payload: ImpactBody, options: ImpactOptions = ...) -> ImpactResult:
     """

@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "postcapture/control.hpp"
 #include "postcapture/dynamics.hpp"
@@ -113,6 +114,16 @@ VecX measured_error(const pc::Model& m, const pc::ControllerConfig& c, const Vec
   e.head<3>() = aa.angle() * aa.axis();
   for (size_t j = 0; j < c.joints.size(); ++j) e[3 + j] = q[m.bodies[c.joints[j]].idx_q] - c.theta_desired[j];
   return e;
+}
+
+// A random state of a free-base model: coordinates, rates and a random attitude.
+std::pair<VecX, VecX> random_state(const pc::Model& m, std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  VecX q(m.nq), v(m.nv);
+  for (int i = 0; i < m.nq; ++i) q[i] = 0.05 * n(rng);
+  for (int i = 0; i < m.nv; ++i) v[i] = 0.1 * n(rng);
+  q.segment<4>(3) = xyzw(Eigen::Quaterniond(random_rotation(rng)));
+  return {q, v};
 }
 
 pc::IntegratorOptions tight() {
@@ -229,10 +240,7 @@ TEST(Control, ForwardDynamicsUnderControlSatisfiesEq32) {
     c.attitude_desired = xyzw(Eigen::Quaterniond(random_rotation(rng)));
     pc::FeedbackLinearization ctl(m, c);
     for (int trial = 0; trial < 5; ++trial) {
-      VecX q(m.nq), v(m.nv);
-      for (int i = 0; i < m.nq; ++i) q[i] = 0.05 * n(rng);
-      for (int i = 0; i < m.nv; ++i) v[i] = 0.1 * n(rng);
-      q.segment<4>(3) = xyzw(Eigen::Quaterniond(random_rotation(rng)));
+      const auto [q, v] = random_state(m, rng);
       VecX f = VecX::Constant(m.nv, 7.0);  // stale content must be overwritten
       ctl(0.0, q, v, f);
       EXPECT_TRUE(VecX(f(ctl.b())).isZero(0.0));
@@ -250,6 +258,52 @@ TEST(Control, ForwardDynamicsUnderControlSatisfiesEq32) {
       EXPECT_GT(VecX(a_free(ctl.theta())).norm(), 1e-4);
     }
   }
+}
+
+// The closed loop's accelerations, from the controller's M and c by elimination,
+// are those of the articulated-body forward dynamics under its force, at random
+// states of a flexible system in orbit, with torques within their limits and
+// saturated; and a closed-loop run follows the run that calls forward dynamics.
+TEST(Control, ClosedLoopAccelerationsAreTheForwardDynamics) {
+  const pc::Model m = random_arm(18, true, 0.0011);
+  std::mt19937 rng(5);
+  pc::Data data(m);
+  for (bool limited : {false, true}) {
+    pc::ControllerConfig c = config_for(m, {0.7, 0.9, 1.1, 0.5, 1.3, 0.8}, {1.0, 0.5, 0.3, 0.9, 1.2, 0.1});
+    c.theta_desired << 0.4, -0.3, 0.2;
+    if (limited) c.torque_limit = {2.0, 1.0, std::numeric_limits<double>::infinity(), 0.5, 0.3, 0.2};
+    pc::FeedbackLinearization ctl(m, c);
+    int saturated = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+      const auto [q, v] = random_state(m, rng);
+      VecX f = VecX::Constant(m.nv, 7.0), a = VecX::Constant(m.nv, 7.0);  // stale content is overwritten
+      ctl.closed_loop(0.0, q, v, f, a);
+      VecX f_law(m.nv);
+      ctl(0.0, q, v, f_law);
+      EXPECT_EQ(f, f_law);
+      const VecX expected = pc::forward_dynamics(m, data, q, v, f);
+      EXPECT_LT((a - expected).norm(), 1e-11 * (1.0 + expected.norm())) << "limited " << limited;
+      const VecX tau = f(ctl.theta());
+      for (int i = 0; i < ctl.size(); ++i)
+        if (limited && std::abs(tau[i]) == c.torque_limit[i]) ++saturated;
+    }
+    if (limited) EXPECT_GT(saturated, 8) << "the limits were meant to bind";
+  }
+
+  pc::ControllerConfig c = config_for(m, std::vector<double>(6, 1.0), std::vector<double>(6, 0.8));
+  c.theta_desired << 0.4, -0.3, 0.2;
+  c.torque_limit = {50.0, 40.0, 30.0, 5.0, 3.0, 1.0};
+  pc::FeedbackLinearization ctl(m, c);
+  const VecX q0 = pc::neutral_configuration(m), v0 = VecX::Zero(m.nv), t = linspace(10.0, 21);
+  const pc::Trajectory by_dynamics = pc::simulate(m, q0, v0, t, tight(), std::ref(ctl));
+  const pc::Trajectory closed = pc::simulate_closed_loop(
+      m, q0, v0, t, tight(),
+      [&](double tt, const VecX& q, const VecX& v, VecX& f, VecX& a) { ctl.closed_loop(tt, q, v, f, a); });
+  EXPECT_LT((closed.q - by_dynamics.q).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((closed.v - by_dynamics.v).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_NEAR(closed.work[20], by_dynamics.work[20], 1e-8 * std::abs(by_dynamics.work[20]));
+  EXPECT_GT(std::abs(by_dynamics.work[20]), 1e-3);
+  EXPECT_THROW(pc::simulate_closed_loop(m, q0, v0, t, tight(), pc::ClosedLoopLaw{}), std::invalid_argument);
 }
 
 // At rest in free space, undeformed, at theta_d: c = 0, so tau = 0 for any gains.

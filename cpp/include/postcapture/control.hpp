@@ -18,7 +18,6 @@
 // e_dot = omega + O(|e| |omega|). Joint error: q_joint - theta_d.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <vector>
 
 #include "postcapture/data.hpp"
@@ -49,6 +48,13 @@ class FeedbackLinearization {
   // Generalized force: tau on the theta coordinates, zero elsewhere (size nv).
   void operator()(double t, const VecX& q, const VecX& v, VecX& f);
 
+  // The closed loop at a state (a ClosedLoopLaw, integrate.hpp): f as above, and
+  // the v_dot of M v_dot = c + f from the M and c that f was formed with, so that
+  // no forward dynamics of its own is needed: theta_ddot is Eq. 32's (where a
+  // torque saturates, M_hat theta_ddot = c_hat + tau), b_ddot = M_bb^-1 (c_b -
+  // M_bt theta_ddot).
+  void closed_loop(double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot);
+
   // The applied (saturated) torques at a state, size n_theta; also the way to log
   // them along a trajectory. Returns a reference to internal storage.
   const VecX& torque(const VecX& q, const VecX& v);
@@ -69,10 +75,11 @@ class FeedbackLinearization {
   std::vector<int> theta_, b_;
   VecX d1_, d2_, limit_;
   Data data_;
-  // Workspace: M_bb factor, M_bb^-1 [M_bt c_b], M_tb, M_hat, c_hat, tau.
-  Eigen::LLT<MatX> llt_;
-  MatX mbb_, rhs_, mtb_, m_hat_;
-  VecX c_hat_, accel_, tau_, error_, rate_;
+  // Workspace: M_bb's Cholesky factor, M_bb^-1 [M_bt c_b], M_tb, M_hat (and its
+  // factor when a torque saturates), c_hat, tau, the accelerations.
+  MatX mbb_, rhs_, mtb_, m_hat_, m_hat_factor_;
+  VecX c_hat_, accel_, tau_, error_, rate_, theta_ddot_, b_ddot_;
+  bool saturated_ = false;
 };
 
 }  // namespace postcapture

@@ -15,6 +15,12 @@ namespace postcapture {
 // CVODE: exceptions are caught and reported as an integration failure.
 using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX& f)>;
 
+// A force law that also gives the accelerations it causes: f as a ForceLaw gives
+// it, and v_dot solving M v_dot = c + f. A law that forms M and c for f anyway
+// (FeedbackLinearization::closed_loop) so spares the right-hand side a forward
+// dynamics of its own.
+using ClosedLoopLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot)>;
+
 enum class Method { Adams, BDF, RK4 };
 
 // The Jacobian of CVODE's Newton iterations: CVODE's difference quotients of the
@@ -100,6 +106,14 @@ using StepObserver = std::function<void(double t, const VecX& q, const VecX& v)>
 Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                     const IntegratorOptions& options, const ForceLaw& force = {},
                     const std::function<void(double)>& progress = {}, const StepObserver& observer = {});
+
+// simulate() under a closed-loop law: CVODE's right-hand sides take its v_dot;
+// its Newton Jacobian's differences of the applied forces and RK4's stages see it
+// as the ForceLaw of its f.
+Trajectory simulate_closed_loop(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
+                                const IntegratorOptions& options, const ClosedLoopLaw& law,
+                                const std::function<void(double)>& progress = {},
+                                const StepObserver& observer = {});
 
 // One classical RK4 step of size dt in place (no allocation after the first call
 // with a given workspace). The quaternion is renormalized after the step. If
