@@ -94,7 +94,6 @@ FeedbackLinearization::FeedbackLinearization(const Model& model, ControllerConfi
   // Sized once: no allocation per call.
   mbb_.resize(nb, nb);
   rhs_.resize(nb, nt + 1);
-  mtb_.resize(nt, nb);
   m_hat_.resize(nt, nt);
   m_hat_factor_.resize(nt, nt);
   c_hat_.resize(nt);
@@ -144,17 +143,15 @@ const VecX& FeedbackLinearization::torque(const VecX& q, const VecX& v) {
   m_hat_ = m(it, it);
   c_hat_ = c(it);
   if (!b_.empty()) {
+    // With M_bb = L L^T and L^-1 [M_bt c_b] = [X y]: M_hat = M_tt - X^T X and
+    // c_hat = c_t - X^T y (half the solves of M_bb^-1 itself).
     mbb_ = m(ib, ib);
     rhs_.leftCols(nt) = m(ib, it);
     rhs_.col(nt) = c(ib);
-    mtb_ = m(it, ib);
     if (!detail::factor_spd(mbb_, mbb_)) throw std::runtime_error("controller: M_bb is not positive definite");
-    for (Eigen::Index k = 0; k <= nt; ++k) {
-      detail::forward_substitute(mbb_, rhs_.col(k));
-      detail::backward_substitute(mbb_, rhs_.col(k));
-    }
-    m_hat_.noalias() -= mtb_ * rhs_.leftCols(nt);
-    c_hat_.noalias() -= mtb_ * rhs_.col(nt);
+    for (Eigen::Index k = 0; k <= nt; ++k) detail::forward_substitute(mbb_, rhs_.col(k));
+    m_hat_.noalias() -= rhs_.leftCols(nt).transpose().lazyProduct(rhs_.leftCols(nt));
+    c_hat_.noalias() -= rhs_.leftCols(nt).transpose().lazyProduct(rhs_.col(nt));
   }
   // Eq. 30, then saturation.
   tau_.noalias() = m_hat_ * accel_;
@@ -185,8 +182,9 @@ void FeedbackLinearization::closed_loop(double t, const VecX& q, const VecX& v, 
   v_dot.resize(model_.nv);
   for (Eigen::Index k = 0; k < nt; ++k) v_dot[theta_[k]] = theta_ddot_[k];
   if (b_.empty()) return;
-  b_ddot_ = rhs_.col(nt);
-  b_ddot_.noalias() -= rhs_.leftCols(nt) * theta_ddot_;
+  b_ddot_ = rhs_.col(nt);  // L^-T (y - X theta_ddot)
+  b_ddot_.noalias() -= rhs_.leftCols(nt).lazyProduct(theta_ddot_);
+  detail::backward_substitute(mbb_, b_ddot_);
   for (std::size_t k = 0; k < b_.size(); ++k) v_dot[b_[k]] = b_ddot_[static_cast<Eigen::Index>(k)];
 }
 

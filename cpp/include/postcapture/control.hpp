@@ -75,9 +75,9 @@ class FeedbackLinearization {
   std::vector<int> theta_, b_;
   VecX d1_, d2_, limit_;
   Data data_;
-  // Workspace: M_bb's Cholesky factor, M_bb^-1 [M_bt c_b], M_tb, M_hat (and its
-  // factor when a torque saturates), c_hat, tau, the accelerations.
-  MatX mbb_, rhs_, mtb_, m_hat_, m_hat_factor_;
+  // Workspace: M_bb's Cholesky factor L, L^-1 [M_bt c_b], M_hat (and its factor
+  // when a torque saturates), c_hat, tau, the accelerations.
+  MatX mbb_, rhs_, m_hat_, m_hat_factor_;
   VecX c_hat_, accel_, tau_, error_, rate_, theta_ddot_, b_ddot_;
   bool saturated_ = false;
 };
