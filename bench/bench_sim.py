@@ -1,7 +1,9 @@
 """CPU time of whole postcapture-sim runs of scenario 1 (impact, capture, 100 s
-after it), written as CSV and as .npy, at the file's 10 Hz and at 1 kHz output;
-with --reference, the same runs of another build of postcapture-sim (e.g. an
-earlier commit's) beside them. Runs interleaved, best of seven.
+after it), written as CSV and as .npy, at the file's 10 Hz and at 1 kHz output,
+and of the three scenarios under the feedback-linearization controller
+(--control on, .npy at the files' rates); with --reference, the same runs of
+another build of postcapture-sim (e.g. an earlier commit's) beside them. Runs
+interleaved, best of seven.
 
 Usage: python bench/bench_sim.py [--sim EXE] [--reference EXE]   (after `make build`)
 """
@@ -18,12 +20,15 @@ parser.add_argument("--sim", default=str(root / "build" / "py" / "postcapture-si
 parser.add_argument("--reference", help="another postcapture-sim to time beside it")
 parser.add_argument("--repeat", type=int, default=7)
 args = parser.parse_args()
-scenario = root / "python" / "postcapture" / "scenarios" / "scenario1.toml"
+scenarios = root / "python" / "postcapture" / "scenarios"
+scenario = scenarios / "scenario1.toml"
+controlled = ("scenario1", "scenario2", "scenario3")
 
 
 def cpu_seconds(command):
-    """User + system CPU time of a child process (from its rusage: microseconds, not clock ticks)."""
-    child = subprocess.Popen(command, stdout=subprocess.DEVNULL)
+    """User + system CPU time of a child process (from its rusage: microseconds, not clock ticks).
+    Its warnings (scenario 3's deflections beyond the small-deflection model) are not shown."""
+    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     _, status, usage = os.wait4(child.pid, 0)
     child.returncode = os.waitstatus_to_exitcode(status)
     if child.returncode:
@@ -39,6 +44,11 @@ with tempfile.TemporaryDirectory() as tmp:
             for ext in ("csv", "npy") if not label else ("csv",):
                 out = pathlib.Path(tmp) / f"run.{ext}"
                 cases.append((f"{label}{ext}, {rate} Hz", [exe, str(scenario), "--output-rate", rate, "--out", str(out)]))
+    for name in controlled:
+        for label, exe in builds:
+            out = pathlib.Path(tmp) / "controlled.npy"
+            cases.append((f"{label}{name} controlled", [exe, str(scenarios / f"{name}.toml"), "--control", "on",
+                                                        "--out", str(out)]))
     best = {label: float("inf") for label, _ in cases}
     for _ in range(args.repeat):
         for label, command in cases:
@@ -51,4 +61,12 @@ for rate in ("10", "1000"):
     if args.reference:
         ref = best[f"reference csv, {rate} Hz"]
         print(f"   reference csv {ref:8.3f}   reference / csv {ref / csv:5.2f}", end="")
+    print()
+print(f"postcapture-sim --control on, .npy at the files' rates (CPU s, best of {args.repeat})")
+for name in controlled:
+    this = best[f"{name} controlled"]
+    print(f"{name:>10}  {this:8.3f}", end="")
+    if args.reference:
+        ref = best[f"reference {name} controlled"]
+        print(f"   reference {ref:8.3f}   reference / this {ref / this:5.2f}", end="")
     print()
