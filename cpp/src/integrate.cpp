@@ -194,8 +194,37 @@ Trajectory truncated(const Trajectory& tr, int reached) {
                     tr.work.head(std::min<Eigen::Index>(reached, tr.work.size())), false, tr.stats};
 }
 
+// rk4_step(), its stages' accelerations from `closed_loop` if given (the same law
+// as `force`, with the accelerations it causes).
+void rk4_advance(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force,
+                 const ClosedLoopLaw* closed_loop, double* work) {
+  double power[4] = {0.0, 0.0, 0.0, 0.0};
+  auto stage = [&](int i, double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
+    configuration_rate(model, qs, vs, kq);
+    ws.f.setZero();
+    if (closed_loop) (*closed_loop)(ts, qs, vs, ws.f, kv);
+    else if (force) force(ts, qs, vs, ws.f);
+    if (work) power[i] = ws.f.dot(vs);
+    if (!closed_loop) kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
+  };
+  stage(0, t, q, v, ws.k1q, ws.k1v);
+  ws.qt = q + 0.5 * dt * ws.k1q;
+  ws.vt = v + 0.5 * dt * ws.k1v;
+  stage(1, t + 0.5 * dt, ws.qt, ws.vt, ws.k2q, ws.k2v);
+  ws.qt = q + 0.5 * dt * ws.k2q;
+  ws.vt = v + 0.5 * dt * ws.k2v;
+  stage(2, t + 0.5 * dt, ws.qt, ws.vt, ws.k3q, ws.k3v);
+  ws.qt = q + dt * ws.k3q;
+  ws.vt = v + dt * ws.k3v;
+  stage(3, t + dt, ws.qt, ws.vt, ws.k4q, ws.k4v);
+  if (work) *work += dt / 6.0 * (power[0] + 2.0 * power[1] + 2.0 * power[2] + power[3]);
+  q += dt / 6.0 * (ws.k1q + 2.0 * ws.k2q + 2.0 * ws.k3q + ws.k4q);
+  v += dt / 6.0 * (ws.k1v + 2.0 * ws.k2v + 2.0 * ws.k3v + ws.k4v);
+  normalize_configuration(model, q);
+}
+
 Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
-                        const IntegratorOptions& o, const ForceLaw& force,
+                        const IntegratorOptions& o, const ForceLaw& force, const ClosedLoopLaw* closed_loop,
                         const std::function<void(double)>& progress, const StepObserver& observer) {
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   if (force) tr.work = VecX::Zero(t_out.size());
@@ -213,7 +242,7 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
       const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
       const double h = (t_out[k] - t) / n;
       for (long i = 0; i < n; ++i) {
-        rk4_step(model, ws, t, q, v, h, force, &work);
+        rk4_advance(model, ws, t, q, v, h, force, closed_loop, &work);
         ++tr.stats.steps;
         tr.stats.rhs += 4;
         t = i + 1 == n ? t_out[k] : t + h;
@@ -249,7 +278,7 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
        << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
     throw std::invalid_argument(os.str());
   }
-  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, progress, observer);
+  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, closed_loop, progress, observer);
 
   Rhs rhs(model, force, closed_loop);
   Cvode cv;
@@ -392,28 +421,7 @@ Rk4Workspace::Rk4Workspace(const Model& model)
 
 void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force,
               double* work) {
-  double power[4] = {0.0, 0.0, 0.0, 0.0};
-  auto stage = [&](int i, double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
-    configuration_rate(model, qs, vs, kq);
-    ws.f.setZero();
-    if (force) force(ts, qs, vs, ws.f);
-    if (work) power[i] = ws.f.dot(vs);
-    kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
-  };
-  stage(0, t, q, v, ws.k1q, ws.k1v);
-  ws.qt = q + 0.5 * dt * ws.k1q;
-  ws.vt = v + 0.5 * dt * ws.k1v;
-  stage(1, t + 0.5 * dt, ws.qt, ws.vt, ws.k2q, ws.k2v);
-  ws.qt = q + 0.5 * dt * ws.k2q;
-  ws.vt = v + 0.5 * dt * ws.k2v;
-  stage(2, t + 0.5 * dt, ws.qt, ws.vt, ws.k3q, ws.k3v);
-  ws.qt = q + dt * ws.k3q;
-  ws.vt = v + dt * ws.k3v;
-  stage(3, t + dt, ws.qt, ws.vt, ws.k4q, ws.k4v);
-  if (work) *work += dt / 6.0 * (power[0] + 2.0 * power[1] + 2.0 * power[2] + power[3]);
-  q += dt / 6.0 * (ws.k1q + 2.0 * ws.k2q + 2.0 * ws.k3q + ws.k4q);
-  v += dt / 6.0 * (ws.k1v + 2.0 * ws.k2v + 2.0 * ws.k3v + ws.k4v);
-  normalize_configuration(model, q);
+  rk4_advance(model, ws, t, q, v, dt, force, nullptr, work);
 }
 
 }  // namespace postcapture

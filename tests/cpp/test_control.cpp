@@ -263,7 +263,8 @@ TEST(Control, ForwardDynamicsUnderControlSatisfiesEq32) {
 // The closed loop's accelerations, from the controller's M and c by elimination,
 // are those of the articulated-body forward dynamics under its force, at random
 // states of a flexible system in orbit, with torques within their limits and
-// saturated; and a closed-loop run follows the run that calls forward dynamics.
+// saturated; and a closed-loop run follows the run that calls forward dynamics,
+// by CVODE and by RK4.
 TEST(Control, ClosedLoopAccelerationsAreTheForwardDynamics) {
   const pc::Model m = random_arm(18, true, 0.0011);
   std::mt19937 rng(5);
@@ -295,14 +296,20 @@ TEST(Control, ClosedLoopAccelerationsAreTheForwardDynamics) {
   c.torque_limit = {50.0, 40.0, 30.0, 5.0, 3.0, 1.0};
   pc::FeedbackLinearization ctl(m, c);
   const VecX q0 = pc::neutral_configuration(m), v0 = VecX::Zero(m.nv), t = linspace(10.0, 21);
-  const pc::Trajectory by_dynamics = pc::simulate(m, q0, v0, t, tight(), std::ref(ctl));
-  const pc::Trajectory closed = pc::simulate_closed_loop(
-      m, q0, v0, t, tight(),
-      [&](double tt, const VecX& q, const VecX& v, VecX& f, VecX& a) { ctl.closed_loop(tt, q, v, f, a); });
-  EXPECT_LT((closed.q - by_dynamics.q).cwiseAbs().maxCoeff(), 1e-8);
-  EXPECT_LT((closed.v - by_dynamics.v).cwiseAbs().maxCoeff(), 1e-8);
-  EXPECT_NEAR(closed.work[20], by_dynamics.work[20], 1e-8 * std::abs(by_dynamics.work[20]));
-  EXPECT_GT(std::abs(by_dynamics.work[20]), 1e-3);
+  pc::IntegratorOptions rk4;
+  rk4.method = pc::Method::RK4;
+  rk4.step = 5e-3;
+  for (const pc::IntegratorOptions& o : {tight(), rk4}) {
+    const pc::Trajectory by_dynamics = pc::simulate(m, q0, v0, t, o, std::ref(ctl));
+    const pc::Trajectory closed = pc::simulate_closed_loop(
+        m, q0, v0, t, o,
+        [&](double tt, const VecX& q, const VecX& v, VecX& f, VecX& a) { ctl.closed_loop(tt, q, v, f, a); });
+    const bool is_rk4 = o.method == pc::Method::RK4;
+    EXPECT_LT((closed.q - by_dynamics.q).cwiseAbs().maxCoeff(), 1e-8) << "RK4 " << is_rk4;
+    EXPECT_LT((closed.v - by_dynamics.v).cwiseAbs().maxCoeff(), 1e-8) << "RK4 " << is_rk4;
+    EXPECT_NEAR(closed.work[20], by_dynamics.work[20], 1e-8 * std::abs(by_dynamics.work[20])) << "RK4 " << is_rk4;
+    EXPECT_GT(std::abs(by_dynamics.work[20]), 1e-3);
+  }
   EXPECT_THROW(pc::simulate_closed_loop(m, q0, v0, t, tight(), pc::ClosedLoopLaw{}), std::invalid_argument);
 }
 

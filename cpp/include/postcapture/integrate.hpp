@@ -107,8 +107,8 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
                     const IntegratorOptions& options, const ForceLaw& force = {},
                     const std::function<void(double)>& progress = {}, const StepObserver& observer = {});
 
-// simulate() under a closed-loop law: CVODE's right-hand sides take its v_dot;
-// its Newton Jacobian's differences of the applied forces and RK4's stages see it
+// simulate() under a closed-loop law: CVODE's right-hand sides and RK4's stages
+// take its v_dot; the Newton Jacobian's differences of the applied forces see it
 // as the ForceLaw of its f.
 Trajectory simulate_closed_loop(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                                 const IntegratorOptions& options, const ClosedLoopLaw& law,
