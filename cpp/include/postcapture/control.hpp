@@ -37,8 +37,10 @@ struct ControllerConfig {
   std::vector<double> torque_limit;   // |tau_i| <= limit_i (> 0, inf: none); empty: no limits
 };
 
-// A ForceLaw (pass it as std::ref(controller) to simulate): time-invariant,
-// deterministic, and allocation-free after construction.
+// A ForceLaw (pass it as std::ref(controller) to simulate), and through
+// closed_loop a ClosedLoopLaw (simulate_closed_loop, which then needs no forward
+// dynamics of its own): time-invariant, deterministic, and allocation-free after
+// construction.
 class FeedbackLinearization {
  public:
   // Validates the configuration against the model (std::invalid_argument naming
