@@ -46,6 +46,20 @@ constexpr double kQuaternionStabilization = 1.0;
 // the motion's own over n.
 constexpr double kWorkAtol = 1e100;
 
+// The applied forces at (t, q, v) into f and the accelerations they cause: both
+// from the closed-loop law if there is one, else the force law's f (if any) and
+// a forward dynamics.
+const VecX& applied_dynamics(const Model& model, Data& data, const ForceLaw& force, const ClosedLoopLaw* closed_loop,
+                             double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot) {
+  f.setZero();
+  if (closed_loop) {
+    (*closed_loop)(t, q, v, f, v_dot);
+    return v_dot;
+  }
+  if (force) force(t, q, v, f);
+  return forward_dynamics(model, data, q, v, f);
+}
+
 struct Rhs {
   const Model& model;
   const ForceLaw& force;
@@ -84,10 +98,7 @@ struct Rhs {
       v = Eigen::Map<const VecX>(y + model.nq, model.nv);
       configuration_rate(model, q, v, qdot, kQuaternionStabilization);
       normalize_configuration(model, q);
-      f.setZero();
-      if (closed_loop) (*closed_loop)(t, q, v, f, v_dot);
-      else if (force) force(t, q, v, f);
-      const VecX& a = closed_loop ? v_dot : forward_dynamics(model, data, q, v, f);
+      const VecX& a = applied_dynamics(model, data, force, closed_loop, t, q, v, f, v_dot);
       for (int i = 0; i < model.nv; ++i)
         if (!std::isfinite(a[i])) throw std::runtime_error("non-finite acceleration v_dot[" + std::to_string(i) + "]");
       Eigen::Map<VecX>(ydot, model.nq) = qdot;
@@ -201,11 +212,9 @@ void rk4_advance(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& 
   double power[4] = {0.0, 0.0, 0.0, 0.0};
   auto stage = [&](int i, double ts, const VecX& qs, const VecX& vs, VecX& kq, VecX& kv) {
     configuration_rate(model, qs, vs, kq);
-    ws.f.setZero();
-    if (closed_loop) (*closed_loop)(ts, qs, vs, ws.f, kv);
-    else if (force) force(ts, qs, vs, ws.f);
+    const VecX& a = applied_dynamics(model, ws.data, force, closed_loop, ts, qs, vs, ws.f, kv);
+    kv = a;  // under a closed loop, a is kv itself
     if (work) power[i] = ws.f.dot(vs);
-    if (!closed_loop) kv = forward_dynamics(model, ws.data, qs, vs, ws.f);
   };
   stage(0, t, q, v, ws.k1q, ws.k1v);
   ws.qt = q + 0.5 * dt * ws.k1q;
