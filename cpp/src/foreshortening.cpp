@@ -7,41 +7,71 @@ namespace postcapture::detail {
 
 namespace {
 
-// Per pair of modes of one plane (at most 2 x 12^2).
-using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 288, 1>;
-using PairModes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 288, 24>;
+// Per pair of modes of one plane, i <= j (at most 2 x 12 x 13 / 2).
+constexpr int kMaxPairs = 156;
+using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1>;
+using PairModes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPairs, 24>;
 
 // The sums have a handful of terms each: plain loops that keep their sums in
 // registers. (Eigen's expressions of runtime size, and sums accumulated in
 // memory just zeroed, cost several times the arithmetic here.)
 
-// A bending plane: its modes offset ... offset + size - 1, and its pairs (i, j)
-// at base + i * size + j (ForeshorteningIntegrals::pairs).
+// A bending plane: its modes offset ... offset + size - 1, and its ordered pairs
+// (i, j) at ForeshorteningIntegrals::pair_of[block + i * size + j].
 struct Plane {
-  int offset, size, base;
+  int offset, size, block;
 };
 std::array<Plane, 2> planes(int ny, int nb) { return {{{0, ny, 0}, {ny, nb - ny, ny * ny}}}; }
 
-double dot(const double* __restrict a, const double* __restrict b, int n) {
-  double sum = 0.0;
-  for (int k = 0; k < n; ++k) sum += a[k] * b[k];
+// sum_p a_p x_c[p] for each of the C vectors x_c, their sums in flight together.
+template <std::size_t C>
+std::array<double, C> dots(const double* __restrict a, const std::array<const double*, C>& x, int n) {
+  std::array<double, C> sum{};
+  for (int p = 0; p < n; ++p)
+    for (std::size_t c = 0; c < C; ++c) sum[c] += a[p] * x[c][p];
   return sum;
 }
 
-// Column `col` of a matrix with n rows.
-const double* column(const MatX& m, int col) { return m.data() + static_cast<Eigen::Index>(col) * m.rows(); }
+double dot(const double* __restrict a, const double* __restrict b, int n) { return dots<1>(a, {b}, n)[0]; }
 
-// y = sum over c < count of a_c times column c of cols (np rows each): the first
+// Column `col` of a column-major matrix.
+template <class M>
+const double* column(const M& m, int col) {
+  return m.data() + static_cast<Eigen::Index>(col) * m.rows();
+}
+
+// y = sum over c < count of a_c times the column cols(c) (np entries): the first
 // term written, the rest added (a sum built on memory just zeroed waits on it).
-void combine_columns(const double* __restrict cols, int count, const double* __restrict a, int np,
-                     double* __restrict y) {
+template <class Columns>
+void combine(Columns cols, int count, const double* __restrict a, int np, double* __restrict y) {
   if (count == 0) {
     std::fill(y, y + np, 0.0);
     return;
   }
-  for (int p = 0; p < np; ++p) y[p] = cols[p] * a[0];
-  for (int c = 1; c < count; ++c)
-    for (int p = 0; p < np; ++p) y[p] += cols[static_cast<Eigen::Index>(c) * np + p] * a[c];
+  const double* __restrict first = cols(0);
+  for (int p = 0; p < np; ++p) y[p] = first[p] * a[0];
+  for (int c = 1; c < count; ++c) {
+    const double* __restrict x = cols(c);
+    for (int p = 0; p < np; ++p) y[p] += x[p] * a[c];
+  }
+}
+
+// Consecutive columns of m from `first`.
+template <class M>
+auto columns_from(const M& m, int first) {
+  return [&m, first](int c) { return column(m, first + c); };
+}
+
+// The symmetrized products of a and b per pair p = (i, j): a_i b_j + a_j b_i, and
+// a_i b_i for i = j, so that sum over the ordered pairs of x_ij a_i b_j is
+// sum_p x_p (a b)_p for any symmetric x.
+void pair_products(const ForeshorteningIntegrals& f, const BendingVector& a, const BendingVector& b, PairVector& out) {
+  const int np = static_cast<int>(f.pairs.size());
+  out.resize(np);
+  for (int p = 0; p < np; ++p) {
+    const int i = f.pairs[p][0], j = f.pairs[p][1];
+    out[p] = i == j ? a[i] * b[i] : a[i] * b[j] + a[j] * b[i];
+  }
 }
 
 // sum m H_p w_y and sum m H_p w_z per pair, w the deflection of amplitudes a.
@@ -50,15 +80,8 @@ void deflection_pairs(const ForeshorteningIntegrals& f, int ny, const BendingVec
   const int np = static_cast<int>(f.pairs.size()), nb = static_cast<int>(a.size());
   y.resize(np);
   z.resize(np);
-  combine_columns(f.hphi.data(), ny, a.data(), np, y.data());
-  combine_columns(column(f.hphi, ny), nb - ny, a.data() + ny, np, z.data());
-}
-
-// out_l = scale * sum_p hphi_pl x_p.
-void hphi_transpose_times(const ForeshorteningIntegrals& f, double scale, const PairVector& x, BendingVector& out) {
-  const int nb = static_cast<int>(f.hphi.cols()), np = static_cast<int>(x.size());
-  out.resize(nb);
-  for (int l = 0; l < nb; ++l) out[l] = scale * dot(column(f.hphi, l), x.data(), np);
+  combine(columns_from(f.moments, 2), ny, a.data(), np, y.data());
+  combine(columns_from(f.moments, 2 + ny), nb - ny, a.data() + ny, np, z.data());
 }
 
 // (a_y . b_y, a_z . b_z) of two bending vectors.
@@ -67,18 +90,18 @@ Eigen::Vector2d plane_dots(int ny, const BendingVector& a, const BendingVector& 
   return {dot(a.data(), b.data(), ny), dot(a.data() + ny, b.data() + ny, nb - ny)};
 }
 
-// Entry (i, first + c) of out, for the bending modes i: sum over the pairs
-// p = (i, j) of x_c[p] e_j.
+// Entry (i, first + c) of out, for the bending modes i: sum over the modes j of
+// i's plane of x_c[(i, j)] e_j.
 template <std::size_t C>
-void contract_rows(const std::array<Plane, 2>& ps, const std::array<const double*, C>& x, const BendingVector& e,
-                   int first, BendingMoments& out) {
+void contract_rows(const ForeshorteningIntegrals& f, const std::array<Plane, 2>& ps,
+                   const std::array<const double*, C>& x, const BendingVector& e, int first, BendingMoments& out) {
   for (const Plane& pl : ps)
     for (int i = 0; i < pl.size; ++i) {
-      const int p0 = pl.base + i * pl.size;
+      const int* pair = f.pair_of.data() + pl.block + i * pl.size;
       const double* ep = e.data() + pl.offset;
       std::array<double, C> sum{};
       for (int j = 0; j < pl.size; ++j)
-        for (std::size_t c = 0; c < C; ++c) sum[c] += x[c][p0 + j] * ep[j];
+        for (std::size_t c = 0; c < C; ++c) sum[c] += x[c][pair[j]] * ep[j];
       for (std::size_t c = 0; c < C; ++c) out(pl.offset + i, first + static_cast<int>(c)) = sum[c];
     }
 }
@@ -89,63 +112,85 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
                             const BendingVector* e_dot, ForeshorteningMoments& s, ForeshorteningRateMoments* r) {
   const int np = static_cast<int>(f.pairs.size()), nb = static_cast<int>(e.size());
   const std::array<Plane, 2> ps = planes(ny, nb);
-  // Y_pk = sum_l (sum m H_p H_q) e_l over the pairs q = (k, l): every sum that is
-  // quadratic in the pairs is a contraction of Y, since hh is symmetric and the
-  // pairs come in both orders (hh_p(k,l) = hh_p(l,k) = hh_(k,l)p).
+  // Y_pk = sum_l (sum m H_p H_q) e_l over q = (k, l): every sum that is quadratic
+  // in the pairs is a contraction of Y (hh is symmetric, and so is H_q in k, l).
   PairModes y(np, nb);
   for (const Plane& b : ps)
-    for (int k = 0; k < b.size; ++k)
-      combine_columns(column(f.hh, b.base + k * b.size), b.size, e.data() + b.offset, np,
-                      y.data() + static_cast<Eigen::Index>(b.offset + k) * np);
-  // Per pair p = (i, j): e_i e_j, and its contractions with the integrals.
-  PairVector ee(np), hh_ee(np), wy, wz;
-  for (int p = 0; p < np; ++p) ee[p] = e[f.pairs[p][0]] * e[f.pairs[p][1]];
-  combine_columns(y.data(), nb, e.data(), np, hh_ee.data());  // sum_q hh_pq ee_q = sum_k Y_pk e_k
+    for (int k = 0; k < b.size; ++k) {
+      const int* pair = f.pair_of.data() + b.block + k * b.size;
+      combine([&](int l) { return column(f.hh, pair[l]); }, b.size, e.data() + b.offset, np,
+              y.data() + static_cast<Eigen::Index>(b.offset + k) * np);
+    }
+  // Per pair: e_i e_j (symmetrized), and its contractions with the integrals.
+  PairVector ee, hh_ee(np), wy, wz;
+  pair_products(f, e, e, ee);
+  combine(columns_from(y, 0), nb, e.data(), np, hh_ee.data());  // sum_q hh_pq ee_q = sum_k Y_pk e_k
   deflection_pairs(f, ny, e, wy, wz);
-  s.u = -0.5 * dot(f.h.data(), ee.data(), np);
-  s.ux = -0.5 * dot(f.xh.data(), ee.data(), np);
-  s.uu = 0.25 * dot(ee.data(), hh_ee.data(), np);
-  hphi_transpose_times(f, -0.5, ee, s.phi_u);
-  s.uw = plane_dots(ny, s.phi_u, e);
   // sum m g_i (1, x + u, w_y, w_z): sum m H_p (1, x, w_y, w_z) and -1/2 sum m H_p
   // H_q e_k e_l (q = (k, l)) over the pairs p = (i, j), times e_j.
   PairVector xu(np);
-  for (int p = 0; p < np; ++p) xu[p] = f.xh[p] - 0.5 * hh_ee[p];
+  for (int p = 0; p < np; ++p) xu[p] = f.moments(p, 1) - 0.5 * hh_ee[p];
   s.g.resize(nb, 4);
-  contract_rows<4>(ps, {f.h.data(), xu.data(), wy.data(), wz.data()}, e, 0, s.g);
+  contract_rows<4>(f, ps, {column(f.moments, 0), xu.data(), wy.data(), wz.data()}, e, 0, s.g);
   // sum m g_i g_k = sum of (sum m H_p H_q) e_j e_l over p = (i, j), q = (k, l):
-  // the rows p = (i, j) of Y's column k times e_j.
+  // Y's column k at the pairs (i, j) times e_j; symmetric.
   s.gg.resize(nb, nb);
-  for (int k = 0; k < nb; ++k)
-    for (const Plane& a : ps)
-      for (int i = 0; i < a.size; ++i)
-        s.gg(a.offset + i, k) =
-            dot(y.data() + static_cast<Eigen::Index>(k) * np + a.base + i * a.size, e.data() + a.offset, a.size);
-  if (!r) return;
-  // H is symmetric and the pairs come in both orders, so sum_p H_p e_i e_dot_j is
-  // g . e_dot: u_dot = -sum_p H_p (e e_dot)_p and u_b = -sum_p H_p (e_dot e_dot)_p.
-  const BendingVector& ed = *e_dot;
-  PairVector eed(np), edd(np), wy_dot, wz_dot;
-  for (int p = 0; p < np; ++p) {
-    eed[p] = e[f.pairs[p][0]] * ed[f.pairs[p][1]];
-    edd[p] = ed[f.pairs[p][0]] * ed[f.pairs[p][1]];
+  for (const Plane& a : ps)
+    for (int i = 0; i < a.size; ++i) {
+      const int row = a.offset + i;
+      const int* pair = f.pair_of.data() + a.block + i * a.size;
+      const double* ep = e.data() + a.offset;
+      for (int k = row; k < nb; ++k) {
+        const double* yk = column(y, k);
+        double sum = 0.0;
+        for (int j = 0; j < a.size; ++j) sum += yk[pair[j]] * ep[j];
+        s.gg(row, k) = s.gg(k, row) = sum;
+      }
+    }
+  s.uu = 0.25 * dot(ee.data(), hh_ee.data(), np);
+  s.phi_u.resize(nb);
+  if (!r) {
+    s.u = -0.5 * dot(column(f.moments, 0), ee.data(), np);
+    s.ux = -0.5 * dot(column(f.moments, 1), ee.data(), np);
+    for (int l = 0; l < nb; ++l) s.phi_u[l] = -0.5 * dot(column(f.moments, 2 + l), ee.data(), np);
+    s.uw = plane_dots(ny, s.phi_u, e);
+    return;
   }
-  deflection_pairs(f, ny, ed, wy_dot, wz_dot);
-  r->ud = -dot(f.h.data(), eed.data(), np);
-  r->ud_xu = -dot(f.xh.data(), eed.data(), np) + 0.5 * dot(eed.data(), hh_ee.data(), np);
-  r->ud_w = {-dot(eed.data(), wy.data(), np), -dot(eed.data(), wz.data(), np)};
+  // H is symmetric, so sum_p H_p e_i e_dot_j is g . e_dot: u_dot = -sum_p H_p (e
+  // e_dot)_p and u_b = -sum_p H_p (e_dot e_dot)_p.
+  const BendingVector& ed = *e_dot;
+  PairVector eed, edd, wy_dot, wz_dot;
+  pair_products(f, e, ed, eed);
+  pair_products(f, ed, ed, edd);
+  // The moments' sums against ee, eed and edd together.
+  const std::array<const double*, 3> x{ee.data(), eed.data(), edd.data()};
+  const std::array<double, 3> h = dots<3>(column(f.moments, 0), x, np), xh = dots<3>(column(f.moments, 1), x, np);
+  s.u = -0.5 * h[0];
+  s.ux = -0.5 * xh[0];
+  r->ud = -h[1];
+  r->ub = -h[2];
+  r->phi_ud.resize(nb);
+  for (int l = 0; l < nb; ++l) {
+    const std::array<double, 3> m = dots<3>(column(f.moments, 2 + l), x, np);
+    s.phi_u[l] = -0.5 * m[0];
+    r->phi_ud[l] = -m[1];
+  }
+  s.uw = plane_dots(ny, s.phi_u, e);
+  r->ud_xu = -xh[1] + 0.5 * dot(eed.data(), hh_ee.data(), np);
+  const std::array<const double*, 2> rates{eed.data(), edd.data()};
+  const std::array<double, 2> dy = dots<2>(wy.data(), rates, np), dz = dots<2>(wz.data(), rates, np);
+  r->ud_w = {-dy[0], -dz[0]};
+  r->ub_w = {-dy[1], -dz[1]};
   r->u_wd = plane_dots(ny, s.phi_u, ed);
-  r->ub = -dot(f.h.data(), edd.data(), np);
-  r->ub_w = {-dot(edd.data(), wy.data(), np), -dot(edd.data(), wz.data(), np)};
-  hphi_transpose_times(f, -1.0, eed, r->phi_ud);
   // sum m g_i (u_dot, w_y_dot, w_z_dot, u_b): the rates' deflections as in s.g; the
   // rest -sum_j (sum_q hh_(i,j)q x_q) e_j = -sum_q x_q Y_qi for x = e e_dot, e_dot e_dot.
+  deflection_pairs(f, ny, ed, wy_dot, wz_dot);
   r->g.resize(nb, 4);
-  contract_rows<2>(ps, {wy_dot.data(), wz_dot.data()}, e, 1, r->g);
+  contract_rows<2>(f, ps, {wy_dot.data(), wz_dot.data()}, e, 1, r->g);
   for (int i = 0; i < nb; ++i) {
-    const double* yi = y.data() + static_cast<Eigen::Index>(i) * np;
-    r->g(i, 0) = -dot(yi, eed.data(), np);
-    r->g(i, 3) = -dot(yi, edd.data(), np);
+    const std::array<double, 2> g = dots<2>(column(y, i), rates, np);
+    r->g(i, 0) = -g[0];
+    r->g(i, 3) = -g[1];
   }
 }
 

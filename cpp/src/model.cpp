@@ -209,24 +209,29 @@ MatX modal_damping(const MatX& k, const MatX& m, double zeta) {
 void foreshortening_integrals(const BeamProperties& b, BeamDiscretization& d) {
   ForeshorteningIntegrals& f = d.foreshortening;
   const int ny = b.modes_y, nz = b.modes_z, nk = static_cast<int>(d.station.size());
-  MatX h(nk, ny * ny + nz * nz);
+  MatX h(nk, ny * (ny + 1) / 2 + nz * (nz + 1) / 2);
   f.pairs.clear();
-  auto plane = [&](int n, int offset, const MatX& products) {
+  f.pair_of.assign(static_cast<std::size_t>(ny * ny + nz * nz), -1);
+  auto plane = [&](int n, int offset, int block, const MatX& products) {
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        h.col(static_cast<Eigen::Index>(f.pairs.size())) = products.col(i * n + j);
+      for (int j = i; j < n; ++j) {
+        const int p = static_cast<int>(f.pairs.size());
+        h.col(p) = products.col(i * n + j);
         f.pairs.push_back({offset + i, offset + j});
+        f.pair_of[static_cast<std::size_t>(block + i * n + j)] = p;
+        f.pair_of[static_cast<std::size_t>(block + j * n + i)] = p;
       }
   };
-  plane(ny, 0, d.slope_products_y);
-  plane(nz, ny, d.slope_products_z);
+  plane(ny, 0, 0, d.slope_products_y);
+  plane(nz, ny, ny * ny, d.slope_products_z);
   MatX phi(nk, ny + nz);
   phi.leftCols(ny) = d.shape_y;
   phi.rightCols(nz) = d.shape_z;
   const MatX mh = d.mass.asDiagonal() * h;
-  f.h = mh.colwise().sum().transpose();
-  f.xh = mh.transpose() * d.station;
-  f.hphi = mh.transpose() * phi;
+  f.moments.resize(h.cols(), 2 + ny + nz);
+  f.moments.col(0) = mh.colwise().sum().transpose();
+  f.moments.col(1) = mh.transpose() * d.station;
+  f.moments.rightCols(ny + nz) = mh.transpose() * phi;
   f.hh = mh.transpose() * h;
 }
 

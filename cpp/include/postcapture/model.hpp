@@ -108,16 +108,19 @@ struct BeamIntegrals {
 };
 
 // The foreshortening's mass sums, polynomials in the bending amplitudes e (y
-// modes, then z modes): at point k, u_k = -1/2 sum_p H_k,p e_i e_j over the pairs
-// p = (i, j) of modes of one plane, H_k,p = int_0^{x_k} phi_i' phi_j'. Summed over
-// the points once, so the dynamics does no per-point work for them.
+// modes, then z modes): at point k, u_k = -1/2 sum_(i, j) H_k,ij e_i e_j over the
+// modes i, j of one plane, H_k,ij = int_0^{x_k} phi_i' phi_j'. H is symmetric, so
+// the sums are kept per unordered pair. Summed over the points once, so the
+// dynamics does no per-point work for them.
 struct ForeshorteningIntegrals {
-  // p = (i, j), bending-mode indices: the y plane's pairs first (p = i * modes_y +
-  // j), then the z plane's (the dynamics reads this order by plane too).
+  // p = (i, j), i <= j, bending-mode indices: the y plane's pairs first, then the
+  // z plane's, each plane's in the order (0, 0), (0, 1), ..., (1, 1), ...
   std::vector<std::array<int, 2>> pairs;
-  VecX h, xh;                             // sum m H_p, sum m x H_p
-  MatX hphi;                              // pairs x bending modes: sum m H_p phi_l
-  MatX hh;                                // pairs x pairs: sum m H_p H_p'
+  // The pair of modes i, j of one plane in either order: entry i * n + j of the
+  // y plane's block (n = modes_y), then of the z plane's (n = modes_z).
+  std::vector<int> pair_of;
+  MatX moments;  // pairs x (2 + bending modes): sum m H_p, sum m x H_p, sum m H_p phi_l
+  MatX hh;       // pairs x pairs: sum m H_p H_p'
 };
 
 // Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
