@@ -170,7 +170,7 @@ void ExtremesTracker::track_interval() {
   const int m = nodes.n / 2;
   const double t0 = points_[1].t, t1 = points_[2].t;
   auto interpolant = [&](Eigen::Index c) {
-    double value[3], rate[3];
+    double value[3]{}, rate[3]{};  // m <= 3 filled; zeroed for the compiler, which cannot see it
     for (int i = 0; i < m; ++i) value[i] = first[i].value[c], rate[i] = first[i].rate[c];
     return hermite(nodes, value, rate);
   };
