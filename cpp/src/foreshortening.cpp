@@ -115,12 +115,11 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
   // Y_pk = sum_l (sum m H_p H_q) e_l over q = (k, l): every sum that is quadratic
   // in the pairs is a contraction of Y (hh is symmetric, and so is H_q in k, l).
   PairModes y(np, nb);
-  for (const Plane& b : ps)
-    for (int k = 0; k < b.size; ++k) {
-      const int* pair = f.pair_of.data() + b.block + k * b.size;
-      combine([&](int l) { return column(f.hh, pair[l]); }, b.size, e.data() + b.offset, np,
-              y.data() + static_cast<Eigen::Index>(b.offset + k) * np);
-    }
+  for (int k = 0; k < 2; ++k) {
+    const Plane& b = ps[static_cast<std::size_t>(k)];
+    combine(columns_from(f.hh[static_cast<std::size_t>(k)], 0), b.size, e.data() + b.offset, np * b.size,
+            y.data() + static_cast<Eigen::Index>(b.offset) * np);
+  }
   // Per pair: e_i e_j (symmetrized), and its contractions with the integrals.
   PairVector ee, hh_ee(np), wy, wz;
   pair_products(f, e, e, ee);

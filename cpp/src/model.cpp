@@ -232,7 +232,16 @@ void foreshortening_integrals(const BeamProperties& b, BeamDiscretization& d) {
   f.moments.col(0) = mh.colwise().sum().transpose();
   f.moments.col(1) = mh.transpose() * d.station;
   f.moments.rightCols(ny + nz) = mh.transpose() * phi;
-  f.hh = mh.transpose() * h;
+  const MatX hh = mh.transpose() * h;
+  const int np = static_cast<int>(h.cols());
+  for (int k = 0; k < 2; ++k) {
+    const int n = k ? nz : ny, block = k ? ny * ny : 0;
+    f.hh[k].resize(static_cast<Eigen::Index>(np) * n, n);
+    for (int l = 0; l < n; ++l)
+      for (int i = 0; i < n; ++i)
+        f.hh[k].col(l).segment(static_cast<Eigen::Index>(i) * np, np) =
+            hh.col(f.pair_of[static_cast<std::size_t>(block + i * n + l)]);
+  }
 }
 
 void discretize(const Body& body, BeamDiscretization& d) {

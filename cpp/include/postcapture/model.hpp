@@ -120,7 +120,10 @@ struct ForeshorteningIntegrals {
   // y plane's block (n = modes_y), then of the z plane's (n = modes_z).
   std::vector<int> pair_of;
   MatX moments;  // pairs x (2 + bending modes): sum m H_p, sum m x H_p, sum m H_p phi_l
-  MatX hh;       // pairs x pairs: sum m H_p H_p'
+  // sum m H_p H_q per plane (y, z) of n modes: (pairs * n) x n, column l holding
+  // the columns q = (k, l) of k = 0 ... n - 1 one after another, so that
+  // sum_l (sum m H_p H_(k,l)) e_l is one product per plane.
+  std::array<MatX, 2> hh;
 };
 
 // Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
