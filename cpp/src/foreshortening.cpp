@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <utility>
 
 namespace postcapture::detail {
 
@@ -14,17 +15,21 @@ using PairModes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxP
 
 // The sums have a handful of terms each: plain loops that keep their sums in
 // registers. (Eigen's expressions of runtime size, and sums accumulated in
-// memory just zeroed, cost several times the arithmetic here.)
+// memory just zeroed, cost several times the arithmetic here.) The helpers are
+// inlined into each instance of moments() below, whose sizes then fold into
+// their loops.
 
 // A bending plane: its modes offset ... offset + size - 1, and its ordered pairs
 // (i, j) at ForeshorteningIntegrals::pair_of[block + i * size + j].
 struct Plane {
   int offset, size, block;
 };
+[[gnu::always_inline]] inline
 std::array<Plane, 2> planes(int ny, int nb) { return {{{0, ny, 0}, {ny, nb - ny, ny * ny}}}; }
 
 // sum_p a_p x_c[p] for each of the C vectors x_c, their sums in flight together.
 template <std::size_t C>
+[[gnu::always_inline]] inline
 std::array<double, C> dots(const double* __restrict a, const std::array<const double*, C>& x, int n) {
   std::array<double, C> sum{};
   for (int p = 0; p < n; ++p)
@@ -32,10 +37,12 @@ std::array<double, C> dots(const double* __restrict a, const std::array<const do
   return sum;
 }
 
+[[gnu::always_inline]] inline
 double dot(const double* __restrict a, const double* __restrict b, int n) { return dots<1>(a, {b}, n)[0]; }
 
 // Column `col` of a column-major matrix.
 template <class M>
+[[gnu::always_inline]] inline
 const double* column(const M& m, int col) {
   return m.data() + static_cast<Eigen::Index>(col) * m.rows();
 }
@@ -43,6 +50,7 @@ const double* column(const M& m, int col) {
 // y = sum over c < count of a_c times the column cols(c) (np entries): the first
 // term written, the rest added (a sum built on memory just zeroed waits on it).
 template <class Columns>
+[[gnu::always_inline]] inline
 void combine(Columns cols, int count, const double* __restrict a, int np, double* __restrict y) {
   if (count == 0) {
     std::fill(y, y + np, 0.0);
@@ -58,6 +66,7 @@ void combine(Columns cols, int count, const double* __restrict a, int np, double
 
 // Consecutive columns of m from `first`.
 template <class M>
+[[gnu::always_inline]] inline
 auto columns_from(const M& m, int first) {
   return [&m, first](int c) { return column(m, first + c); };
 }
@@ -65,8 +74,9 @@ auto columns_from(const M& m, int first) {
 // The symmetrized products of a and b per pair p = (i, j): a_i b_j + a_j b_i, and
 // a_i b_i for i = j, so that sum over the ordered pairs of x_ij a_i b_j is
 // sum_p x_p (a b)_p for any symmetric x.
-void pair_products(const ForeshorteningIntegrals& f, const BendingVector& a, const BendingVector& b, PairVector& out) {
-  const int np = static_cast<int>(f.pairs.size());
+[[gnu::always_inline]] inline
+void pair_products(const ForeshorteningIntegrals& f, int np, const BendingVector& a, const BendingVector& b,
+                   PairVector& out) {
   out.resize(np);
   for (int p = 0; p < np; ++p) {
     const int i = f.pairs[p][0], j = f.pairs[p][1];
@@ -75,9 +85,9 @@ void pair_products(const ForeshorteningIntegrals& f, const BendingVector& a, con
 }
 
 // sum m H_p w_y and sum m H_p w_z per pair, w the deflection of amplitudes a.
-void deflection_pairs(const ForeshorteningIntegrals& f, int ny, const BendingVector& a, PairVector& y,
+[[gnu::always_inline]] inline
+void deflection_pairs(const ForeshorteningIntegrals& f, int np, int ny, int nb, const BendingVector& a, PairVector& y,
                       PairVector& z) {
-  const int np = static_cast<int>(f.pairs.size()), nb = static_cast<int>(a.size());
   y.resize(np);
   z.resize(np);
   combine(columns_from(f.moments, 2), ny, a.data(), np, y.data());
@@ -85,14 +95,15 @@ void deflection_pairs(const ForeshorteningIntegrals& f, int ny, const BendingVec
 }
 
 // (a_y . b_y, a_z . b_z) of two bending vectors.
-Eigen::Vector2d plane_dots(int ny, const BendingVector& a, const BendingVector& b) {
-  const int nb = static_cast<int>(a.size());
+[[gnu::always_inline]] inline
+Eigen::Vector2d plane_dots(int ny, int nb, const BendingVector& a, const BendingVector& b) {
   return {dot(a.data(), b.data(), ny), dot(a.data() + ny, b.data() + ny, nb - ny)};
 }
 
 // Entry (i, first + c) of out, for the bending modes i: sum over the modes j of
 // i's plane of x_c[(i, j)] e_j.
 template <std::size_t C>
+[[gnu::always_inline]] inline
 void contract_rows(const ForeshorteningIntegrals& f, const std::array<Plane, 2>& ps,
                    const std::array<const double*, C>& x, const BendingVector& e, int first, BendingMoments& out) {
   for (const Plane& pl : ps)
@@ -106,11 +117,13 @@ void contract_rows(const ForeshorteningIntegrals& f, const std::array<Plane, 2>&
     }
 }
 
-}  // namespace
-
-void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const BendingVector& e,
-                            const BendingVector* e_dot, ForeshorteningMoments& s, ForeshorteningRateMoments* r) {
-  const int np = static_cast<int>(f.pairs.size()), nb = static_cast<int>(e.size());
+// The sums for NY y modes and NZ z modes, or (-1) the sizes ny_given, nz_given:
+// with the sizes known, the compiler unrolls the loops of a few terms each.
+template <int NY, int NZ>
+void moments(const ForeshorteningIntegrals& f, int ny_given, int nz_given, const BendingVector& e,
+             const BendingVector* e_dot, ForeshorteningMoments& s, ForeshorteningRateMoments* r) {
+  const int ny = NY < 0 ? ny_given : NY, nz = NZ < 0 ? nz_given : NZ, nb = ny + nz;
+  const int np = ny * (ny + 1) / 2 + nz * (nz + 1) / 2;
   const std::array<Plane, 2> ps = planes(ny, nb);
   // Y_pk = sum_l (sum m H_p H_q) e_l over q = (k, l): every sum that is quadratic
   // in the pairs is a contraction of Y (hh is symmetric, and so is H_q in k, l).
@@ -122,9 +135,9 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
   }
   // Per pair: e_i e_j (symmetrized), and its contractions with the integrals.
   PairVector ee, hh_ee(np), wy, wz;
-  pair_products(f, e, e, ee);
+  pair_products(f, np, e, e, ee);
   combine(columns_from(y, 0), nb, e.data(), np, hh_ee.data());  // sum_q hh_pq ee_q = sum_k Y_pk e_k
-  deflection_pairs(f, ny, e, wy, wz);
+  deflection_pairs(f, np, ny, nb, e, wy, wz);
   // sum m g_i (1, x + u, w_y, w_z): sum m H_p (1, x, w_y, w_z) and -1/2 sum m H_p
   // H_q e_k e_l (q = (k, l)) over the pairs p = (i, j), times e_j.
   PairVector xu(np);
@@ -152,15 +165,15 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
     s.u = -0.5 * dot(column(f.moments, 0), ee.data(), np);
     s.ux = -0.5 * dot(column(f.moments, 1), ee.data(), np);
     for (int l = 0; l < nb; ++l) s.phi_u[l] = -0.5 * dot(column(f.moments, 2 + l), ee.data(), np);
-    s.uw = plane_dots(ny, s.phi_u, e);
+    s.uw = plane_dots(ny, nb, s.phi_u, e);
     return;
   }
   // H is symmetric, so sum_p H_p e_i e_dot_j is g . e_dot: u_dot = -sum_p H_p (e
   // e_dot)_p and u_b = -sum_p H_p (e_dot e_dot)_p.
   const BendingVector& ed = *e_dot;
   PairVector eed, edd, wy_dot, wz_dot;
-  pair_products(f, e, ed, eed);
-  pair_products(f, ed, ed, edd);
+  pair_products(f, np, e, ed, eed);
+  pair_products(f, np, ed, ed, edd);
   // The moments' sums against ee, eed and edd together.
   const std::array<const double*, 3> x{ee.data(), eed.data(), edd.data()};
   const std::array<double, 3> h = dots<3>(column(f.moments, 0), x, np), xh = dots<3>(column(f.moments, 1), x, np);
@@ -174,16 +187,16 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
     s.phi_u[l] = -0.5 * m[0];
     r->phi_ud[l] = -m[1];
   }
-  s.uw = plane_dots(ny, s.phi_u, e);
+  s.uw = plane_dots(ny, nb, s.phi_u, e);
   r->ud_xu = -xh[1] + 0.5 * dot(eed.data(), hh_ee.data(), np);
   const std::array<const double*, 2> rates{eed.data(), edd.data()};
   const std::array<double, 2> dy = dots<2>(wy.data(), rates, np), dz = dots<2>(wz.data(), rates, np);
   r->ud_w = {-dy[0], -dz[0]};
   r->ub_w = {-dy[1], -dz[1]};
-  r->u_wd = plane_dots(ny, s.phi_u, ed);
+  r->u_wd = plane_dots(ny, nb, s.phi_u, ed);
   // sum m g_i (u_dot, w_y_dot, w_z_dot, u_b): the rates' deflections as in s.g; the
   // rest -sum_j (sum_q hh_(i,j)q x_q) e_j = -sum_q x_q Y_qi for x = e e_dot, e_dot e_dot.
-  deflection_pairs(f, ny, ed, wy_dot, wz_dot);
+  deflection_pairs(f, np, ny, nb, ed, wy_dot, wz_dot);
   r->g.resize(nb, 4);
   contract_rows<2>(f, ps, {wy_dot.data(), wz_dot.data()}, e, 1, r->g);
   for (int i = 0; i < nb; ++i) {
@@ -191,6 +204,36 @@ void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const Bend
     r->g(i, 0) = -g[0];
     r->g(i, 3) = -g[1];
   }
+}
+
+using Moments = void (*)(const ForeshorteningIntegrals&, int, int, const BendingVector&, const BendingVector*,
+                         ForeshorteningMoments&, ForeshorteningRateMoments*);
+constexpr int kUnrolled = 4;  // modes per plane up to which the sizes are compiled in
+
+// (0, 0), no bending modes, has nothing to unroll.
+template <int NY, int NZ>
+constexpr Moments unrolled() {
+  if constexpr (NY == 0 && NZ == 0) return &moments<-1, -1>;
+  else return &moments<NY, NZ>;
+}
+template <int NY, std::size_t... NZ>
+constexpr std::array<Moments, sizeof...(NZ)> unrolled_row(std::index_sequence<NZ...>) {
+  return {unrolled<NY, static_cast<int>(NZ)>()...};
+}
+template <std::size_t... NY>
+constexpr auto unrolled_table(std::index_sequence<NY...>) {
+  return std::array{unrolled_row<static_cast<int>(NY)>(std::make_index_sequence<kUnrolled + 1>())...};
+}
+constexpr auto kMoments = unrolled_table(std::make_index_sequence<kUnrolled + 1>());
+
+}  // namespace
+
+void foreshortening_moments(const ForeshorteningIntegrals& f, int ny, const BendingVector& e,
+                            const BendingVector* e_dot, ForeshorteningMoments& s, ForeshorteningRateMoments* r) {
+  const int nz = static_cast<int>(e.size()) - ny;
+  if (ny <= kUnrolled && nz <= kUnrolled)
+    return kMoments[static_cast<std::size_t>(ny)][static_cast<std::size_t>(nz)](f, ny, nz, e, e_dot, s, r);
+  moments<-1, -1>(f, ny, nz, e, e_dot, s, r);
 }
 
 }  // namespace postcapture::detail

@@ -99,7 +99,8 @@ TEST_P(Foreshortening, PolynomialSumsEqualThePointSums) {
 
 INSTANTIATE_TEST_SUITE_P(Planes, Foreshortening,
                          ::testing::Values(Case{0, 1, BendingShapes::Cantilever}, Case{2, 3, BendingShapes::Cantilever},
-                                           Case{3, 1, BendingShapes::TipLoad}, Case{4, 4, BendingShapes::TipLoad}),
+                                           Case{3, 1, BendingShapes::TipLoad}, Case{4, 4, BendingShapes::TipLoad},
+                                           Case{6, 2, BendingShapes::Cantilever}, Case{5, 0, BendingShapes::TipLoad}),
                          [](const auto& info) {
                            const Case& c = info.param;
                            return std::to_string(c.modes_y) + "y" + std::to_string(c.modes_z) + "z" +
