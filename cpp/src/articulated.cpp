@@ -164,13 +164,14 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
     p.inertia.topLeftCorner<6, 6>() += shift_inertia(r, inertia);
     const Mat6X& modes = data.mount_modes[i];
     const int np = static_cast<int>(modes.cols());
-    // The parent's modes move this root by the columns of `modes`.
+    // The parent's modes move this root by the columns of `modes`: their share of
+    // the parent's top rows and of the lower triangle of its modal block, all the
+    // recursion reads of an articulated inertia (its other entries stay partial).
     for (int c = 0; c < np; ++c) {
       Vec6 im = inertia * modes.col(c);
-      for (int d = 0; d < np; ++d) p.inertia(6 + d, 6 + c) += modes.col(d).dot(im);
+      for (int d = c; d < np; ++d) p.inertia(6 + d, 6 + c) += modes.col(d).dot(im);
       im.tail<3>() += r.cross(im.head<3>());
       p.inertia.col(6 + c).head<6>() += im;
-      p.inertia.row(6 + c).head<6>() += im.transpose();
       p.bias[6 + c] += modes.col(c).dot(bias);
     }
     shift_wrenches(r, bias);

@@ -45,6 +45,27 @@ struct BeamMoments {
   ForeshorteningRateMoments fr;
 };
 
+// m x (m^T x if Transpose) for the beam integrals' few rows and columns, and dots
+// of a few terms: plain loops (Eigen's products and dots of runtime size cost
+// more than their terms here).
+template <bool Transpose, class X>
+ModeVector times(const MatX& m, const X& x) {
+  const Eigen::Index rows = Transpose ? m.cols() : m.rows(), cols = Transpose ? m.rows() : m.cols();
+  ModeVector y(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index j = 0; j < cols; ++j) sum += (Transpose ? m(j, i) : m(i, j)) * x[j];
+    y[i] = sum;
+  }
+  return y;
+}
+template <class A, class B>
+double dot(const A& a, const B& b) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) sum += a[i] * b[i];
+  return sum;
+}
+
 // The bending entries (y modes, then z modes) of the body's modal block of x at offset.
 BendingVector bending_amplitudes(const Body& b, const VecX& x, int offset) {
   return x.segment(offset, b.beam.modes_y + b.beam.modes_z);
@@ -55,13 +76,13 @@ BeamMoments beam_moments(const Body& b, const BeamDiscretization& d, const VecX&
   const int ny = b.beam.modes_y, nz = b.beam.modes_z;
   const auto ey = q.segment(b.idx_modes_q, ny), ez = q.segment(b.idx_modes_q + ny, nz);
   BeamMoments s;
-  s.myy_ey = in.myy.lazyProduct(ey);
-  s.mzz_ez = in.mzz.lazyProduct(ez);
-  s.myz_ez = in.myz.lazyProduct(ez);
-  s.mzy_ey = in.myz.transpose().lazyProduct(ey);
-  s.first = Vec3(in.sx, in.ay.dot(ey), in.az.dot(ez));
-  const double sxy = in.by.dot(ey), sxz = in.bz.dot(ez);
-  const double syy = ey.dot(s.myy_ey), szz = ez.dot(s.mzz_ez), syz = ey.dot(s.myz_ez);
+  s.myy_ey = times<false>(in.myy, ey);
+  s.mzz_ez = times<false>(in.mzz, ez);
+  s.myz_ez = times<false>(in.myz, ez);
+  s.mzy_ey = times<true>(in.myz, ey);
+  s.first = Vec3(in.sx, dot(in.ay, ey), dot(in.az, ez));
+  const double sxy = dot(in.by, ey), sxz = dot(in.bz, ez);
+  const double syy = dot(ey, s.myy_ey), szz = dot(ez, s.mzz_ez), syz = dot(ey, s.myz_ez);
   s.second << in.sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   if (!b.beam.geometric_stiffening) return s;
   const BendingVector e = bending_amplitudes(b, q, b.idx_modes_q);
@@ -142,12 +163,12 @@ void beam_inertial_bias(const Body& b, const BeamDiscretization& d, const BeamMo
   }
   const Mat3 cm = 2.0 * skew(w + big_w);
   // Rate moments: sum m s_dot, sum m s_dot s^T and, per mode, sum m phi s_dot.
-  const ModeVector myy_edy = in.myy.lazyProduct(edy), mzz_edz = in.mzz.lazyProduct(edz);
-  const ModeVector myz_edz = in.myz.lazyProduct(edz), mzy_edy = in.myz.transpose().lazyProduct(edy);
-  Vec3 first_rate(0.0, in.ay.dot(edy), in.az.dot(edz));
+  const ModeVector myy_edy = times<false>(in.myy, edy), mzz_edz = times<false>(in.mzz, edz);
+  const ModeVector myz_edz = times<false>(in.myz, edz), mzy_edy = times<true>(in.myz, edy);
+  Vec3 first_rate(0.0, dot(in.ay, edy), dot(in.az, edz));
   Mat3 rate_second;
-  rate_second << 0.0, 0.0, 0.0, in.by.dot(edy), edy.dot(s.myy_ey), edy.dot(s.myz_ez), in.bz.dot(edz),
-      edz.dot(s.mzy_ey), edz.dot(s.mzz_ez);
+  rate_second << 0.0, 0.0, 0.0, dot(in.by, edy), dot(edy, s.myy_ey), dot(edy, s.myz_ez), dot(in.bz, edz),
+      dot(edz, s.mzy_ey), dot(edz, s.mzz_ez);
   // The foreshortening's share: u_dot in s_dot, u in s, the relative bias.
   const bool f = b.beam.geometric_stiffening;
   Vec3 relative_force = Vec3::Zero(), relative_moment = Vec3::Zero();

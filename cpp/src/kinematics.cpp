@@ -16,13 +16,18 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
   const auto eta = q.segment(b.idx_modes_q, b.n_modes);
   const auto rate = v.segment(b.idx_modes_v, b.n_modes);
-  // Deflections, slopes and twist, and their rates.
-  const double wy = modes.wy.dot(eta.head(ny)), sy = modes.dwy.dot(eta.head(ny));
-  const double wz = modes.wz.dot(eta.segment(ny, nz)), sz = modes.dwz.dot(eta.segment(ny, nz));
-  const double tw = modes.twist.dot(eta.tail(nt));
-  const double wyd = modes.wy.dot(rate.head(ny)), syd = modes.dwy.dot(rate.head(ny));
-  const double wzd = modes.wz.dot(rate.segment(ny, nz)), szd = modes.dwz.dot(rate.segment(ny, nz));
-  const double twd = modes.twist.dot(rate.tail(nt));
+  // Deflections, slopes and twist, and their rates: one pass per direction (a
+  // handful of modes, where an Eigen dot of runtime size costs more than its terms).
+  double wy = 0.0, sy = 0.0, wyd = 0.0, syd = 0.0, wz = 0.0, sz = 0.0, wzd = 0.0, szd = 0.0, tw = 0.0, twd = 0.0;
+  for (int i = 0; i < ny; ++i) {
+    wy += modes.wy[i] * eta[i], sy += modes.dwy[i] * eta[i];
+    wyd += modes.wy[i] * rate[i], syd += modes.dwy[i] * rate[i];
+  }
+  for (int i = 0; i < nz; ++i) {
+    wz += modes.wz[i] * eta[ny + i], sz += modes.dwz[i] * eta[ny + i];
+    wzd += modes.wz[i] * rate[ny + i], szd += modes.dwz[i] * rate[ny + i];
+  }
+  for (int i = 0; i < nt; ++i) tw += modes.twist[i] * eta[ny + nz + i], twd += modes.twist[i] * rate[ny + nz + i];
   const SinCos turn_z = sin_cos(sy);
   out.rotation = rot_zyx(turn_z, sin_cos(-sz), sin_cos(tw));
   // The deflected axis R_z R_y e_x and the once-turned y axis R_z e_y.
@@ -42,13 +47,20 @@ void station_kinematics(const Model& model, int body, const StationModes& modes,
   // Foreshortening u = -1/2 (ey^T hy ey + ez^T hz ez): du/d(eta) = -(hy ey, hz ez).
   double u = 0.0, ud = 0.0, udd = 0.0;
   if (b.beam.geometric_stiffening) {
-    const ModeVector gy = modes.hy.lazyProduct(eta.head(ny)), gz = modes.hz.lazyProduct(eta.segment(ny, nz));
-    const ModeVector gyd = modes.hy.lazyProduct(rate.head(ny)), gzd = modes.hz.lazyProduct(rate.segment(ny, nz));
-    u = -0.5 * (eta.head(ny).dot(gy) + eta.segment(ny, nz).dot(gz));
-    ud = -(rate.head(ny).dot(gy) + rate.segment(ny, nz).dot(gz));
-    udd = -(rate.head(ny).dot(gyd) + rate.segment(ny, nz).dot(gzd));
-    out.sv.block(0, 0, 1, ny) = -gy.transpose();
-    out.sv.block(0, ny, 1, nz) = -gz.transpose();
+    // Per plane (h symmetric): g = h eta, g_dot = h eta_dot; u = -eta.g/2, u_dot =
+    // -eta_dot.g, u_b = -eta_dot.g_dot.
+    auto plane = [&](const MatX& h, int first, int n) {
+      for (int i = 0; i < n; ++i) {
+        double g = 0.0, gd = 0.0;
+        for (int j = 0; j < n; ++j) g += h(i, j) * eta[first + j], gd += h(i, j) * rate[first + j];
+        u -= 0.5 * eta[first + i] * g;
+        ud -= rate[first + i] * g;
+        udd -= rate[first + i] * gd;
+        out.sv(0, first + i) = -g;
+      }
+    };
+    plane(modes.hy, 0, ny);
+    plane(modes.hz, ny, nz);
   }
   out.position = Vec3(modes.station + u, wy, wz);
   out.velocity = Vec3(ud, wyd, wzd);

@@ -30,7 +30,8 @@ struct FrameState {
 // in its local coordinates u = (root velocity, root angular velocity, modal rates)
 // and its own coordinates w (joint rates, then modal rates): u = A u_parent + E w.
 struct ArticulatedBody {
-  MatX inertia;                         // articulated inertia I, (6 + modes)^2
+  MatX inertia;                         // articulated inertia I, (6 + modes)^2: its top six rows and
+                                        // the lower triangle of its modal block (all that is read)
   VecX bias;                            // articulated bias force p
   MatX factor;                          // Cholesky factor L of D = E^T I E
   Mat6X projection;                     // (I E) L^-T, rows of u's first 6 entries
