@@ -15,13 +15,16 @@ double* data(N_Vector v) { return NV_DATA_S(v); }
 sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
 
 // As SUNDIALS rounds it: a (x + y) for a = b, a (x - y) for a = -b (its other
-// special cases round as a x + b y).
+// special cases round as a x + b y). x + y, CVODE's prediction (its Nordsieck
+// array's q (q + 1) / 2 sums a step), without the multiplications by one.
 void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   const double *xd = data(x), *yd = data(y);
   double* zd = data(z);
   const sunindextype n = length(z);
   const bool by_one = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
-  if (!by_one && a == b)
+  if (a == 1.0 && b == 1.0)
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
+  else if (!by_one && a == b)
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
   else if (!by_one && a == -b)
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
