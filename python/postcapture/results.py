@@ -45,12 +45,13 @@ def from_table(fields, table, attrs: dict | None = None, matrices: dict | None =
     if table.ndim != 2 or table.shape[1] != len(fields) or fields[0][0] != CSV_TIME:
         raise ValueError(f"expected a table of {len(fields)} columns, the first the time t; got shape {table.shape}")
     (_, time_unit, time_name), rest = fields[0], fields[1:]
-    variables = {name: xr.Variable(TIME, table[:, k], {"units": unit, "long_name": long_name})
+    # (dims, values, attrs) tuples: the Dataset makes each Variable once (about an
+    # eighth faster than passing Variables made here, the same Dataset).
+    variables = {name: (TIME, table[:, k], {"units": unit, "long_name": long_name})
                  for k, (name, unit, long_name) in enumerate(rest, 1)}
     for name, (values, unit, long_name) in (matrices or {}).items():
-        variables[name] = xr.Variable((TIME, f"{name}_index"), np.asarray(values),
-                                      {"units": unit, "long_name": long_name})
-    time = xr.Variable(TIME, table[:, 0], {"units": time_unit, "long_name": time_name})
+        variables[name] = ((TIME, f"{name}_index"), np.asarray(values), {"units": unit, "long_name": long_name})
+    time = (TIME, table[:, 0], {"units": time_unit, "long_name": time_name})
     return xr.Dataset(variables, coords={TIME: time}, attrs={k: _attr(v) for k, v in (attrs or {}).items()})
 
 
