@@ -5,6 +5,7 @@
 
 #include "foreshortening.hpp"
 #include "gravity.hpp"
+#include "small_sums.hpp"
 
 namespace postcapture::detail {
 
@@ -45,9 +46,9 @@ struct BeamMoments {
   ForeshorteningRateMoments fr;
 };
 
-// m x (m^T x if Transpose) for the beam integrals' few rows and columns, and dots
-// of a few terms: plain loops (Eigen's products and dots of runtime size cost
-// more than their terms here).
+// m x (m^T x if Transpose) for the beam integrals' few rows and columns: plain
+// loops, as small_sums.hpp's dots (Eigen's products of runtime size cost more than
+// their terms here).
 template <bool Transpose, class X>
 ModeVector times(const MatX& m, const X& x) {
   const Eigen::Index rows = Transpose ? m.cols() : m.rows(), cols = Transpose ? m.rows() : m.cols();
@@ -58,12 +59,6 @@ ModeVector times(const MatX& m, const X& x) {
     y[i] = sum;
   }
   return y;
-}
-template <class A, class B>
-double dot(const A& a, const B& b) {
-  double sum = 0.0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) sum += a[i] * b[i];
-  return sum;
 }
 
 // The bending entries (y modes, then z modes) of the body's modal block of x at offset.

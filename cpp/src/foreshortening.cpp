@@ -4,6 +4,8 @@
 #include <array>
 #include <utility>
 
+#include "small_sums.hpp"
+
 namespace postcapture::detail {
 
 namespace {
@@ -26,19 +28,6 @@ struct Plane {
 };
 [[gnu::always_inline]] inline
 std::array<Plane, 2> planes(int ny, int nb) { return {{{0, ny, 0}, {ny, nb - ny, ny * ny}}}; }
-
-// sum_p a_p x_c[p] for each of the C vectors x_c, their sums in flight together.
-template <std::size_t C>
-[[gnu::always_inline]] inline
-std::array<double, C> dots(const double* __restrict a, const std::array<const double*, C>& x, int n) {
-  std::array<double, C> sum{};
-  for (int p = 0; p < n; ++p)
-    for (std::size_t c = 0; c < C; ++c) sum[c] += a[p] * x[c][p];
-  return sum;
-}
-
-[[gnu::always_inline]] inline
-double dot(const double* __restrict a, const double* __restrict b, int n) { return dots<1>(a, {b}, n)[0]; }
 
 // Column `col` of a column-major matrix.
 template <class M>
