@@ -3,9 +3,17 @@
 // place, by columns), compiled here with optimization, where Debian's build of
 // SUNDIALS has none (sundials_kernels.hpp). At these sizes (n ~ 10-80) plain
 // column loops take fewer instructions than Eigen's blocked LU and its
-// triangular solvers (3 % of the 4-mode arm's run, callgrind). A zero or
-// non-finite pivot is reported as SUNDIALS' dense solver reports it
-// (SUNLS_LUFACT_FAIL, recoverable: CVODE then retries with a smaller step).
+// triangular solvers. A zero or non-finite pivot is reported as SUNDIALS' dense
+// solver reports it (SUNLS_LUFACT_FAIL, recoverable: CVODE then retries with a
+// smaller step).
+//
+// Given the number of configuration rows (the state is q, then v and anything
+// after it), a setup whose matrix has their structure q_dot = v (a model without
+// a free base, whose quaternion rows do not have it) eliminates q: the LU is that
+// of the Schur complement on the other rows, and each solve takes half the work
+// (3 % of the instructions of the 4-tip-load arm of bench_exudyn.py). The matrix
+// must then stay unchanged between a setup and its solves, as CVODE keeps it.
+// Any other matrix takes the full LU.
 #pragma once
 
 #include <sundials/sundials_context.h>
@@ -13,7 +21,11 @@
 
 namespace postcapture::detail {
 
-// A solver for n x n dense matrices; free it with SUNLinSolFree.
-SUNLinearSolver dense_lu_solver(int n, SUNContext ctx);
+// A solver for n x n dense matrices whose first `configuration_rows` rows are
+// configuration rates (0: none); free it with SUNLinSolFree.
+SUNLinearSolver dense_lu_solver(int n, SUNContext ctx, int configuration_rows = 0);
+
+// Whether the last setup of `s` eliminated the configuration rows.
+bool dense_lu_solver_reduced(SUNLinearSolver s);
 
 }  // namespace postcapture::detail

@@ -321,7 +321,7 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
   // of convergence the modal frequencies limit.
   cv.a = SUNDenseMatrix(n, n, cv.ctx);
   detail::use_compiled_kernels(cv.a);
-  cv.ls = detail::dense_lu_solver(n, cv.ctx);
+  cv.ls = detail::dense_lu_solver(n, cv.ctx, model.nq);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
   rhs.elastic = o.jacobian == NewtonJacobian::Elastic;
   if (o.jacobian != NewtonJacobian::DifferenceQuotient) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
