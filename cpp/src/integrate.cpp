@@ -350,8 +350,11 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
   };
   // One internal step at a time, so that the observer sees each of them (none
   // beyond the last output); the outputs come from the dense output, as
-  // CV_NORMAL would give them.
-  check_flag(CVodeSetStopTime(cv.mem, t_out[t_out.size() - 1]), "CVodeSetStopTime");
+  // CV_NORMAL would give them. Every call is given the last output time, which
+  // CVODE's first step size is estimated from: the steps, and so the solution,
+  // do not depend on the output times between.
+  const double t_last = t_out[t_out.size() - 1];
+  check_flag(CVodeSetStopTime(cv.mem, t_last), "CVodeSetStopTime");
   double t = t_out[0];
   int filled = 1;  // output rows set
   try {
@@ -361,7 +364,7 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
         if (steps >= o.max_steps)
           throw IntegrationError(t, "more than max_steps = " + std::to_string(o.max_steps) +
                                         " steps before the next output (a stiff or diverging system?)");
-        const int flag = CVode(cv.mem, t_out[k], cv.y, &t, CV_ONE_STEP);
+        const int flag = CVode(cv.mem, t_last, cv.y, &t, CV_ONE_STEP);
         if (flag < 0) {
           if (rhs.error) {
             try {
