@@ -60,6 +60,18 @@ void bind_integrate(py::module_& m) {
       .def_readwrite("max_steps", &IntegratorOptions::max_steps, "Most CVODE steps between two output times.")
       .def_readwrite("jacobian", &IntegratorOptions::jacobian, "CVODE's Newton Jacobian (NewtonJacobian).");
 
+  py::class_<SolverStats>(m, "SolverStats", "What an integration took: CVODE's counters, or RK4's steps.")
+      .def_readonly("steps", &SolverStats::steps, "Steps taken.")
+      .def_readonly("rhs", &SolverStats::rhs, "Right-hand sides (forward dynamics) asked by the method (RK4: 4 a step).")
+      .def_readonly("rhs_jacobian", &SolverStats::rhs_jacobian,
+                    "Right-hand sides of CVODE's difference-quotient Jacobians.")
+      .def_readonly("jacobians", &SolverStats::jacobians, "Newton Jacobian evaluations.")
+      .def_readonly("jacobian_passes", &SolverStats::jacobian_passes,
+                    "Mass-matrix and bias evaluations of the elastic and structured Jacobians.")
+      .def_readonly("newton_iterations", &SolverStats::newton_iterations, "Newton iterations.")
+      .def_readonly("convergence_failures", &SolverStats::convergence_failures, "Newton convergence failures.")
+      .def_readonly("error_test_failures", &SolverStats::error_test_failures, "Local error test failures.");
+
   static py::exception<IntegrationError> integration_error(m, "IntegrationError", PyExc_RuntimeError);
   integration_error.doc() = "The integrator failed (CVODE error, step limit, non-finite state); a RuntimeError.";
   py::register_exception_translator([](std::exception_ptr p) {
@@ -93,11 +105,12 @@ void bind_integrate(py::module_& m) {
             py::gil_scoped_release release;
             tr = simulate(md, q0, v0, t_out, options, law, report);
           }
-          return py::make_tuple(tr.t, tr.q, tr.v);
+          return py::make_tuple(tr.t, tr.q, tr.v, tr.stats);
         },
         py::arg("model"), py::arg("q0"), py::arg("v0"), py::arg("t_out"), py::arg("options") = IntegratorOptions{},
         py::arg("force") = py::none(), py::arg("progress") = py::none(),
-        "Integrate from (t_out[0], q0, v0); returns (t, q, v) with one row per output time.\n"
+        "Integrate from (t_out[0], q0, v0); returns (t, q, v, stats): one row per output time, and the\n"
+        "SolverStats of the integration.\n"
         "force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.");
 
   m.def("derive_history",

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -645,6 +645,50 @@ class IntegratorOptions:
     @step.setter
     def step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class SolverStats:
+    """
+    What an integration took: CVODE's counters, or RK4's steps.
+    """
+    @property
+    def convergence_failures(self) -> int:
+        """
+        Newton convergence failures.
+        """
+    @property
+    def error_test_failures(self) -> int:
+        """
+        Local error test failures.
+        """
+    @property
+    def jacobian_passes(self) -> int:
+        """
+        Mass-matrix and bias evaluations of the elastic and structured Jacobians.
+        """
+    @property
+    def jacobians(self) -> int:
+        """
+        Newton Jacobian evaluations.
+        """
+    @property
+    def newton_iterations(self) -> int:
+        """
+        Newton iterations.
+        """
+    @property
+    def rhs(self) -> int:
+        """
+        Right-hand sides (forward dynamics) asked by the method (RK4: 4 a step).
+        """
+    @property
+    def rhs_jacobian(self) -> int:
+        """
+        Right-hand sides of CVODE's difference-quotient Jacobians.
+        """
+    @property
+    def steps(self) -> int:
+        """
+        Steps taken.
+        """
 class IntegrationError(RuntimeError):
     """
     The integrator failed (CVODE error, step limit, non-finite state); a RuntimeError.
@@ -1598,9 +1642,10 @@ def shipped_scenarios() -> list[str]:
     """
     Names of the scenarios built into the core (load_scenario takes them).
     """
-def simulate(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions = ..., force: collections.abc.Callable | None = None, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+def simulate(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions = ..., force: collections.abc.Callable | None = None, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], SolverStats]:
     """
-    Integrate from (t_out[0], q0, v0); returns (t, q, v) with one row per output time.
+    Integrate from (t_out[0], q0, v0); returns (t, q, v, stats): one row per output time, and the
+    SolverStats of the integration.
     force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.
     """
 def simulate_controlled(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions, controller: FeedbackLinearization, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:

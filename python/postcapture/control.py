@@ -78,7 +78,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     v_out = np.empty((t_out.size, nv))
     if n_ticks == 0:
         # Nothing to integrate: the state at the single output time (quaternion normalized).
-        _, qs, vs = _core.simulate(model, q, v, t_out, options)
+        _, qs, vs, _ = _core.simulate(model, q, v, t_out, options)
         return ControlledResult(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
 
     for k in range(n_ticks):
@@ -93,7 +93,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         mine = np.nonzero((t_out >= a - tol) & ((t_out < b - tol) | last))[0]
         inner = [i for i in mine if a + tol < t_out[i] < b - tol]
         seg = np.concatenate(([a], t_out[inner], [b]))
-        _, qs, vs = _core.simulate(model, q, v, seg, options, lambda t, q_, v_, f=f: f)
+        _, qs, vs, _ = _core.simulate(model, q, v, seg, options, lambda t, q_, v_, f=f: f)
         for i in mine:
             row = 0 if t_out[i] <= a + tol else (len(seg) - 1 if t_out[i] >= b - tol else 1 + inner.index(i))
             q_out[i], v_out[i] = qs[row], vs[row]

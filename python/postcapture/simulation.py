@@ -52,7 +52,12 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     ``moment_y_<beam>``, ``moment_z_<beam>``, ``torsion_<beam>``, ``kinetic``,
     ``elastic``, ``gravitational``, ``jacobi``, ``p_x`` ... ``h_z``) with
     ``units`` and ``long_name`` attributes, ``q`` and ``v`` as (time, index)
-    variables, and the provenance and integrator in its attributes.
+    variables, and in its attributes the provenance, the integrator and (JSON
+    ``solver``) what the integration took: ``steps``, ``rhs`` (forward dynamics),
+    ``jacobians``, ``newton_iterations``, ``convergence_failures``,
+    ``error_test_failures`` and the rest of ``_core.SolverStats``. The outputs
+    come from the integrator's dense output, so that these counts, and the
+    states, do not depend on the output times within the same span.
 
     Give either ``t_end`` (outputs every ``dt_out`` from 0) or an increasing array
     ``t`` of output times. ``method`` is "adams" or "bdf" (CVODE, tolerances
@@ -80,7 +85,15 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
                                       jacobian=_JACOBIANS[jacobian])
     q0 = np.asarray(q0, dtype=float)
     v0 = np.asarray(v0, dtype=float)
-    tt, q, v = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
+    tt, q, v, stats = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
     integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
                   "jacobian": jacobian, "applied_force": force is not None}
-    return history_dataset(model, tt, q, v, {"integrator": integrator})
+    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": _solver_counts(stats)})
+
+
+_SOLVER_COUNTS = ("steps", "rhs", "rhs_jacobian", "jacobians", "jacobian_passes", "newton_iterations",
+                  "convergence_failures", "error_test_failures")
+
+
+def _solver_counts(stats) -> dict:
+    return {name: getattr(stats, name) for name in _SOLVER_COUNTS}

@@ -91,6 +91,22 @@ def test_simulation_dataset_conserves_energy_and_momentum():
     assert np.abs(r["moment_z_link"].values).max() > 0.0
 
 
+def test_solver_counts_are_recorded_and_do_not_depend_on_the_output_times():
+    # The outputs come from CVODE's dense output between its own steps: writing
+    # ten times as often changes neither the steps nor the state at the end.
+    m, q, v = moving_arm()
+    sparse, dense = (pc.simulate(m, q, v, 5.0, dt_out=dt, rtol=1e-9, atol=1e-11) for dt in (0.5, 0.05))
+    counts = json.loads(sparse.attrs["solver"])
+    assert counts == json.loads(dense.attrs["solver"])
+    assert np.array_equal(sparse["q"].values[-1], dense["q"].values[-1])
+    # Adams with Newton: at least one iteration a step, a right-hand side each.
+    assert 0 < counts["steps"] <= counts["newton_iterations"] <= counts["rhs"]
+    assert counts["jacobians"] > 0 and counts["error_test_failures"] >= 0
+    # RK4: 4 right-hand sides a step, 1 ms steps over 0.5 s.
+    rk4 = json.loads(pc.simulate(m, q, v, 0.5, dt_out=0.1, method="rk4", step=1e-3).attrs["solver"])
+    assert (rk4["steps"], rk4["rhs"], rk4["jacobians"]) == (500, 2000, 0)
+
+
 def test_python_force_law_and_errors_from_it():
     m = arm()
     q, v = m.neutral_configuration(), np.zeros(m.nv)
