@@ -55,9 +55,10 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     variables, and in its attributes the provenance, the integrator and (JSON
     ``solver``) what the integration took: ``steps``, ``rhs`` (forward dynamics),
     ``jacobians``, ``newton_iterations``, ``convergence_failures``,
-    ``error_test_failures`` and the rest of ``_core.SolverStats``. The outputs
-    come from the integrator's dense output, so that these counts, and the
-    states, do not depend on the output times within the same span.
+    ``error_test_failures`` and the rest of ``_core.SolverStats``. CVODE's
+    outputs come from its dense output, so that its counts, and the states, do
+    not depend on the output times within the same span (RK4 shortens its last
+    step before each output time).
 
     Give either ``t_end`` (outputs every ``dt_out`` from 0) or an increasing array
     ``t`` of output times. ``method`` is "adams" or "bdf" (CVODE, tolerances
