@@ -409,6 +409,18 @@ std::string sampling_problem(double t_end, double output_rate, double rk4_step, 
   return os.str();
 }
 
+SolverStats& SolverStats::operator+=(const SolverStats& o) {
+  steps += o.steps;
+  rhs += o.rhs;
+  rhs_jacobian += o.rhs_jacobian;
+  jacobians += o.jacobians;
+  jacobian_passes += o.jacobian_passes;
+  newton_iterations += o.newton_iterations;
+  convergence_failures += o.convergence_failures;
+  error_test_failures += o.error_test_failures;
+  return *this;
+}
+
 IntegrationError::IntegrationError(double t, const std::string& reason)
     : std::runtime_error(describe(t, reason)), time(t) {}
 

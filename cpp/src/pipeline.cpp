@@ -282,6 +282,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
     r.trajectory = closed_loop ? simulate_closed_loop(m, q, v, t_out, io, closed_loop, {}, observe)
                                : simulate(m, q, v, t_out, io, {}, {}, observe);
     if (const VecX& w = r.trajectory.work; w.size()) work += w[w.size() - 1];
+    r.solver += r.trajectory.stats;
     r.complete = r.trajectory.complete;
     r.rows = first + r.trajectory.t.size();
     derive_outputs(m, controller, r);

@@ -1490,6 +1490,11 @@ class RunResult:
         Output rows of the whole run (all chunks of a streamed one).
         """
     @property
+    def solver(self) -> SolverStats:
+        """
+        What the integration took (SolverStats), over all chunks.
+        """
+    @property
     def system(self) -> CapturedSystem:
         """
         The combined system after capture (CapturedSystem).

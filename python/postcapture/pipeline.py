@@ -283,6 +283,7 @@ def _summary(run_: Run) -> dict:
         "t_end_s": float(d[results.TIME].values[-1]),
         "samples": int(r.rows),
         "elapsed_s": round(run_.elapsed, 3),
+        "solver": results.solver_counts(r.solver),
         "impact_result": {
             "kinetic_before_J": float(ir.kinetic_before),
             "kinetic_after_J": float(ir.kinetic_after),

@@ -59,10 +59,23 @@ def from_run_result(result, attrs: dict | None = None, table=None):
     """The Dataset of a C++ ``RunResult`` (``_core.run_scenario``): its CSV
     columns (``table``: the rows of them to take, e.g. those a streamed run kept;
     default ``result.table``), with the CSV's provenance line as
-    ``attrs["provenance"]`` beside ``attrs``. ``postcapture.run`` adds the
+    ``attrs["provenance"]`` and what the integration took as ``attrs["solver"]``
+    (``solver_counts``) beside ``attrs``. ``postcapture.run`` adds the
     scenario's provenance and the run's label (``Run.dataset``)."""
     return from_table(result.fields, result.table if table is None else table,
-                      {"provenance": result.provenance, **(attrs or {})})
+                      {"provenance": result.provenance, "solver": solver_counts(result.solver), **(attrs or {})})
+
+
+SOLVER_COUNTS = ("steps", "rhs", "rhs_jacobian", "jacobians", "jacobian_passes", "newton_iterations",
+                 "convergence_failures", "error_test_failures")
+
+
+def solver_counts(stats) -> dict:
+    """A ``_core.SolverStats`` as a dict of its counts (SOLVER_COUNTS): steps,
+    right-hand sides (forward dynamics), those of difference-quotient Jacobians,
+    Jacobian evaluations and their dynamics passes, Newton iterations and
+    convergence failures, error-test failures."""
+    return {name: int(getattr(stats, name)) for name in SOLVER_COUNTS}
 
 
 def _histories(ds):

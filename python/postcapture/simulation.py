@@ -89,12 +89,4 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     tt, q, v, stats = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
     integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
                   "jacobian": jacobian, "applied_force": force is not None}
-    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": _solver_counts(stats)})
-
-
-_SOLVER_COUNTS = ("steps", "rhs", "rhs_jacobian", "jacobians", "jacobian_passes", "newton_iterations",
-                  "convergence_failures", "error_test_failures")
-
-
-def _solver_counts(stats) -> dict:
-    return {name: getattr(stats, name) for name in _SOLVER_COUNTS}
+    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats)})

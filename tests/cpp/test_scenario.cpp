@@ -221,6 +221,32 @@ TEST(Scenario2, UndampedControlledRunsEnergyIsTheControlWork) {
     EXPECT_NEAR(jacobi[k] - jacobi[0], r.trajectory.work[k], 1e-8 * scale) << "t = " << r.trajectory.t[k];
 }
 
+// A streamed run restarts the integrator at each chunk: its counts are the sum of
+// the chunks' own; a run held in memory has its one integration's.
+TEST(Scenario, SolverCountsAreSummedOverTheChunks) {
+  const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
+  pc::RunOptions o;
+  o.t_end = 2.0;
+  o.output_rate = 10.0;
+  const pc::RunResult whole = pc::run_scenario(s, o);
+  EXPECT_EQ(whole.solver.steps, whole.trajectory.stats.steps);
+  EXPECT_GT(whole.solver.steps, 0);
+  EXPECT_GE(whole.solver.rhs, whole.solver.newton_iterations);
+  o.chunk_rows = 7;
+  pc::SolverStats sum;
+  int chunks = 0;
+  const pc::RunResult streamed = pc::run_scenario(s, o, [&](const pc::RunResult& chunk, bool) {
+    sum += chunk.trajectory.stats;
+    ++chunks;
+  });
+  EXPECT_GT(chunks, 2);
+  EXPECT_EQ(streamed.solver.steps, sum.steps);
+  EXPECT_EQ(streamed.solver.rhs, sum.rhs);
+  EXPECT_EQ(streamed.solver.jacobians, sum.jacobians);
+  EXPECT_EQ(streamed.solver.newton_iterations, sum.newton_iterations);
+  EXPECT_EQ(streamed.solver.error_test_failures, sum.error_test_failures);
+}
+
 TEST(Scenario, RkFourAndCvodeAgree) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
   pc::RunOptions o;

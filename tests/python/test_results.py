@@ -37,6 +37,8 @@ def test_run_dataset_is_the_cpp_table_bit_for_bit(run):
     assert ds["moment_z_link1"].attrs["units"] == "N m" and ds[results.TIME].attrs["units"] == "s"
     assert ds.attrs["scenario"] == "scenario1" and json.loads(ds.attrs["integrator"])["method"] == "cvode-adams"
     assert ds.attrs["label"] == run.label and ds.attrs["provenance"] == r.provenance
+    solver = json.loads(ds.attrs["solver"])
+    assert solver["steps"] == r.solver.steps > 0 and solver["rhs"] == r.solver.rhs
     # A RunResult of the core, without the Python run around it, gives the same Dataset.
     bare = results.from_run_result(r)
     assert all(a.values.tobytes() == b.values.tobytes() for a, b in zip(variables(bare), variables(ds)))

@@ -68,6 +68,7 @@ struct SolverStats {
   long jacobian_passes = 0;    // mass-matrix and bias evaluations of structured Jacobians
   long newton_iterations = 0;
   long convergence_failures = 0, error_test_failures = 0;
+  SolverStats& operator+=(const SolverStats& o);
 };
 
 struct Trajectory {

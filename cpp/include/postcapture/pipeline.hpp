@@ -57,6 +57,7 @@ struct RunResult {
   ImpactResult impact_result;
   CapturedSystem system;                    // combined model and its post-impact state
   Trajectory trajectory;                    // of system.model, t from 0 at capture
+  SolverStats solver;                       // what the integration took, over all chunks
   History history;                          // attitude, energies, momenta, tips, root moments
   Extremes extremes;                        // peaks and crossings of the continuous solution
   std::vector<int> joints;                  // revolute bodies of system.model
