@@ -65,7 +65,7 @@ struct SolverStats {
   long rhs = 0;                // right-hand sides asked by the method
   long rhs_jacobian = 0;       // right-hand sides of difference-quotient Jacobians
   long jacobians = 0;          // Jacobian evaluations
-  long jacobian_passes = 0;    // mass-matrix and bias evaluations of structured Jacobians
+  long jacobian_passes = 0;    // mass-matrix and bias evaluations of the elastic and structured Jacobians
   long newton_iterations = 0;
   long convergence_failures = 0, error_test_failures = 0;
   SolverStats& operator+=(const SolverStats& o);
