@@ -10,8 +10,8 @@
 // Given the number of configuration rows (the state is q, then v and anything
 // after it), a setup whose matrix has their structure q_dot = v (a model without
 // a free base, whose quaternion rows do not have it) eliminates q: the LU is that
-// of the Schur complement on the other rows, and each solve takes half the work
-// (3 % of the instructions of the 4-tip-load arm of bench_exudyn.py). The matrix
+// of the Schur complement on the other rows, and each solve takes half the work.
+// The matrix
 // must then stay unchanged between a setup and its solves, as CVODE keeps it.
 // Any other matrix takes the full LU.
 #pragma once
