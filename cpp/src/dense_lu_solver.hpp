@@ -11,9 +11,8 @@
 // after it), a setup whose matrix has their structure q_dot = v (a model without
 // a free base, whose quaternion rows do not have it) eliminates q: the LU is that
 // of the Schur complement on the other rows, and each solve takes half the work.
-// The matrix
-// must then stay unchanged between a setup and its solves, as CVODE keeps it.
-// Any other matrix takes the full LU.
+// The matrix must then stay unchanged between a setup and its solves, as CVODE
+// keeps it. Any other matrix takes the full LU.
 #pragma once
 
 #include <sundials/sundials_context.h>
