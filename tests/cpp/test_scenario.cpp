@@ -160,12 +160,16 @@ TEST(Scenario2, AppendageHingeInertiaIsTableOnesJzz) {
 }
 
 namespace {
-// A controlled run's options: t_end (s) and output rate (Hz).
-pc::RunOptions controlled(double t_end, double output_rate) {
+// A run's options: t_end (s) and output rate (Hz); controlled(), with the control on.
+pc::RunOptions sampled(double t_end, double output_rate) {
   pc::RunOptions o;
-  o.control = true;
   o.t_end = t_end;
   o.output_rate = output_rate;
+  return o;
+}
+pc::RunOptions controlled(double t_end, double output_rate) {
+  pc::RunOptions o = sampled(t_end, output_rate);
+  o.control = true;
   return o;
 }
 }  // namespace
@@ -225,9 +229,7 @@ TEST(Scenario2, UndampedControlledRunsEnergyIsTheControlWork) {
 // the chunks' own; a run held in memory has its one integration's.
 TEST(Scenario, SolverCountsAreSummedOverTheChunks) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
-  pc::RunOptions o;
-  o.t_end = 2.0;
-  o.output_rate = 10.0;
+  pc::RunOptions o = sampled(2.0, 10.0);
   const pc::RunResult whole = pc::run_scenario(s, o);
   EXPECT_EQ(whole.solver.steps, whole.trajectory.stats.steps);
   EXPECT_GT(whole.solver.steps, 0);
@@ -249,9 +251,7 @@ TEST(Scenario, SolverCountsAreSummedOverTheChunks) {
 
 TEST(Scenario, RkFourAndCvodeAgree) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
-  pc::RunOptions o;
-  o.t_end = 1.0;
-  o.output_rate = 10.0;
+  pc::RunOptions o = sampled(1.0, 10.0);
   const pc::RunResult adams = pc::run_scenario(s, o);
   o.method = pc::Method::RK4;
   o.step = 1e-3;

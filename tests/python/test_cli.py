@@ -326,8 +326,8 @@ def test_a_run_too_long_for_memory_streams_its_rows(tmp_path, monkeypatch, run_d
     streamed = json.loads((tmp_path / f"{stem}.json").read_text())
     held = json.loads((run_dir / f"{stem}.json").read_text())  # the same run in memory
     assert streamed["samples"] == held["samples"] == 31
-    # The streamed run restarts its integrator per chunk: more steps, counted over all of them.
-    assert streamed["solver"]["steps"] >= held["solver"]["steps"] > 0
+    # Its 31 rows are one chunk of the core's: the same integration, the same counts.
+    assert streamed["solver"] == held["solver"] and held["solver"]["steps"] > 0
     for link, value in held["peak_root_moment_Nm"].items():
         assert streamed["peak_root_moment_Nm"][link] == pytest.approx(value, rel=1e-6)
     in_memory = np.loadtxt(run_dir / f"{stem}.csv", delimiter=",", skiprows=1)
