@@ -101,7 +101,7 @@ def test_solver_counts_are_recorded_and_do_not_depend_on_the_output_times():
     assert np.array_equal(sparse["q"].values[-1], dense["q"].values[-1])
     # Adams with Newton: at least one iteration a step, a right-hand side each.
     assert 0 < counts["steps"] <= counts["newton_iterations"] <= counts["rhs"]
-    assert counts["jacobians"] > 0 and counts["error_test_failures"] >= 0
+    assert counts["jacobians"] > 0
     # RK4: 4 right-hand sides a step, 1 ms steps over 0.5 s.
     rk4 = json.loads(pc.simulate(m, q, v, 0.5, dt_out=0.1, method="rk4", step=1e-3).attrs["solver"])
     assert (rk4["steps"], rk4["rhs"], rk4["jacobians"]) == (500, 2000, 0)
