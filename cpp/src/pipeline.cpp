@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <ctime>
@@ -264,12 +263,12 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   ExtremesTracker tracker(m, all_outputs);
   VecX applied = VecX::Zero(m.nv);
   const VecX none;
-  auto next_poll = std::chrono::steady_clock::now();
+  long steps_to_poll = 0;
   const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
     if (controller) (*controller)(t, q, v, applied);
     tracker.observe(t, q, v, controller ? applied : none);
-    if (o.interrupted && std::chrono::steady_clock::now() >= next_poll) {
-      next_poll += std::chrono::milliseconds(100);
+    if (o.interrupted && --steps_to_poll <= 0) {
+      steps_to_poll = o.poll_steps;
       if (o.interrupted()) throw Interrupted();
     }
   };

@@ -475,13 +475,18 @@ TEST(RunEnvelope, WarningsAndInterruption) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
   const pc::RunResult normal = pc::run_scenario(s, o);
   EXPECT_TRUE(normal.warnings.empty()) << normal.warnings.front();
+  // Stopped at the second poll, a count of steps: the same place on any machine.
   int polls = 0;
   o.interrupted = [&] { return ++polls > 1; };
   o.t_end = 5000.0;
   const pc::RunResult stopped = pc::run_scenario(s, o);
   EXPECT_FALSE(stopped.complete);
+  EXPECT_EQ(polls, 2);
   const double reached = stopped.trajectory.t[stopped.trajectory.t.size() - 1];
   EXPECT_LT(reached, 5000.0);
+  polls = 0;
+  const pc::RunResult again = pc::run_scenario(s, o);
+  EXPECT_EQ(again.trajectory.t.size(), stopped.trajectory.t.size());
   EXPECT_EQ(stopped.history.jacobi.size(), stopped.trajectory.t.size());
   std::ostringstream csv;
   pc::write_csv(stopped, csv);

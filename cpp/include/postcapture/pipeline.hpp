@@ -26,9 +26,11 @@ struct RunOptions {
   std::optional<Method> method;
   std::optional<double> step;               // RK4 step, s
   std::optional<bool> geometric_stiffening; // every beam of both systems (false: the paper's linear beams)
-  // Polled about ten times a second during the simulation; true stops it and the
+  // Polled every poll_steps steps of the integrator (a count, not a clock, so
+  // that where a run stops depends on the run alone); true stops it and the
   // result holds the outputs reached (complete = false).
   std::function<bool()> interrupted;
+  long poll_steps = 100;
   long chunk_rows = 10000;                  // outputs per chunk of a streamed run
 };
 
