@@ -85,13 +85,13 @@ sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build/sanitize --output-on-failure -j2 \
 	    -E 'capi_no_alloc|sim_vs_python_package|Conservation\..*/(linear_|stiffened_bdf)'
-	@# A fuzz sample through the sanitized postcapture-sim: a rejection exits 1, a
+	@# A fuzz sample through the sanitized postcapture-sim: a rejection exits 2, a
 	@# sanitizer report 99, a crash with a signal (> 128).
 	rm -rf build/sanitize/fuzz && $(PYTHON) tests/python/scenario_fuzz.py --seed 5 --count 300 --write build/sanitize/fuzz
 	@for f in build/sanitize/fuzz/*.toml; do \
 	  ASAN_OPTIONS=detect_leaks=1:exitcode=99 UBSAN_OPTIONS=halt_on_error=1:exitcode=99 \
 	    build/sanitize/postcapture-sim $$f --t-end 0.5 --out /dev/null 2>/dev/null; rc=$$?; \
-	  if [ $$rc -gt 1 ]; then echo "$$f: exit status $$rc"; exit 1; fi; \
+	  if [ $$rc -gt 2 ]; then echo "$$f: exit status $$rc"; exit 1; fi; \
 	done; echo "fuzz sample: 300 cases clean under the sanitizers"
 
 # The scenario-file fuzzer at length (make test runs a 1500-case sample).

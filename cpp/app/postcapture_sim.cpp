@@ -19,15 +19,24 @@ namespace {
 // Set by Ctrl-C (SIGINT) or SIGTERM; the run polls it and stops with what it reached.
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
-// --out as a file: itself if it ends in the format's extension or names an
-// existing file or device; otherwise a folder (created if missing) and the run's
-// file in it.
+// --out as a file: itself if it ends in the format's extension, or is a device
+// such as /dev/null; otherwise a folder (created if missing) and the run's file
+// in it. An existing file of another kind is refused, not replaced, and
+// replacing an earlier output is said.
 std::string output_path(const std::string& out, const std::string& stem, const std::string& extension) {
   namespace fs = std::filesystem;
   const fs::path p(out);
-  if (p.extension() == extension || (fs::exists(p) && !fs::is_directory(p))) return out;
-  fs::create_directories(p);
-  return (p / (stem + extension)).string();
+  fs::path file = p;
+  if (fs::exists(p) && !fs::is_directory(p) && !fs::is_regular_file(p)) return out;  // a device or a pipe
+  if (p.extension() != extension) {
+    if (fs::exists(p) && !fs::is_directory(p))
+      throw std::invalid_argument("--out " + out + ": an existing file that is not a " + extension +
+                  " output; refusing to replace it (give a folder, a " + extension + " path or '-')");
+    fs::create_directories(p);
+    file = p / (stem + extension);
+  }
+  if (fs::exists(file)) std::cerr << "postcapture-sim: replacing " << file.string() << "\n";
+  return file.string();
 }
 }  // namespace
 
@@ -70,7 +79,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;
   }
 
   try {
@@ -102,9 +111,9 @@ int main(int argc, char** argv) {
                 << " s; the output holds the rows reached" << (npy ? "" : " and says it is incomplete") << "\n";
       return 130;
     }
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // exit status 2 for every error, as `postcapture run`
     std::cerr << "postcapture-sim: error: " << e.what() << "\n";
-    return 1;
+    return 2;
   }
   return 0;
 }

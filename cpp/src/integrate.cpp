@@ -6,6 +6,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
+#include "postcapture/natural_frequencies.hpp"
 #include "postcapture/state_jacobian.hpp"
 #include "dense_lu_solver.hpp"
 #include "sundials_kernels.hpp"
@@ -247,23 +249,47 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
   try {
     if (observer) observer(t, q, v);
     for (int k = 1; k < t_out.size(); ++k) {
-      // Whole steps of o.step, the last one shortened to land on the output time.
-      const long n = std::max(1L, static_cast<long>(std::ceil((t_out[k] - t) / o.step - 1e-9)));
-      const double h = (t_out[k] - t) / n;
+      const double h = rk4_step_used(o.step, t_out[k] - t);
+      const long n = std::lround((t_out[k] - t) / h);
       for (long i = 0; i < n; ++i) {
         rk4_advance(model, ws, t, q, v, h, force, closed_loop, &work);
         ++tr.stats.steps;
         tr.stats.rhs += 4;
         t = i + 1 == n ? t_out[k] : t + h;
-        if (!v.allFinite()) throw IntegrationError(t, "state became non-finite (step too large?)");
+        if (!v.allFinite()) throw IntegrationError(t, "RK4 diverged: the state became non-finite (step too large?)");
         if (observer) observer(t, q, v);
       }
       record(tr, k, q, v, work, filled, progress);
     }
   } catch (const Interrupted&) {
     return truncated(tr, filled);
+  } catch (const IntegrationError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // A model failure mid-run (a mass matrix no longer positive definite) after a
+    // valid start is the state running away.
+    throw IntegrationError(t, std::string("RK4 diverged (") + e.what() + "; step too large?)");
   }
   return tr;
+}
+
+// Refuses an RK4 step beyond the stability limit of the system's fastest elastic
+// mode at q0 (a closed-loop law's own dynamics are the caller's to check): such a
+// run diverges, and before it does its numbers are wrong.
+void check_rk4_step(const Model& model, const VecX& q0, const VecX& t_out, double step) {
+  const std::vector<ElasticMode> modes = elastic_modes(model, q0);
+  if (modes.empty()) return;
+  double h = 0.0;
+  for (int k = 1; k < t_out.size(); ++k) h = std::max(h, rk4_step_used(step, t_out[k] - t_out[k - 1]));
+  const ElasticMode& fastest = modes.back();
+  const Rk4StepLimits limits = rk4_step_limits(fastest.frequency, fastest.damping_ratio);
+  if (h <= limits.stability) return;
+  std::ostringstream os;
+  os << "simulate: the RK4 step of " << h << " s is beyond RK4's stability limit of " << limits.stability
+     << " s for the fastest elastic mode (" << fastest.frequency << " rad/s, mostly beam '"
+     << model.bodies[fastest.body].name << "'): the integration would diverge; its accuracy limit is "
+     << limits.accuracy << " s (or use cvode-adams)";
+  throw std::invalid_argument(os.str());
 }
 
 // simulate() and simulate_closed_loop(): `force` is the applied law, and
@@ -287,7 +313,10 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
        << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
     throw std::invalid_argument(os.str());
   }
-  if (o.method == Method::RK4) return simulate_rk4(model, q0, v0, t_out, o, force, closed_loop, progress, observer);
+  if (o.method == Method::RK4) {
+    check_rk4_step(model, q0, t_out, o.step);
+    return simulate_rk4(model, q0, v0, t_out, o, force, closed_loop, progress, observer);
+  }
 
   Rhs rhs(model, force, closed_loop);
   Cvode cv;
@@ -446,6 +475,33 @@ Rk4Workspace::Rk4Workspace(const Model& model)
 void rk4_step(const Model& model, Rk4Workspace& ws, double t, VecX& q, VecX& v, double dt, const ForceLaw& force,
               double* work) {
   rk4_advance(model, ws, t, q, v, dt, force, nullptr, work);
+}
+
+Rk4StepLimits rk4_step_limits(double frequency, double damping_ratio) {
+  if (!(frequency > 0.0)) return {INFINITY, INFINITY};
+  const double z = damping_ratio;
+  const std::complex<double> s =
+      z < 1.0 ? frequency * std::complex<double>(-z, std::sqrt(1.0 - z * z)) : -frequency * (z + std::sqrt(z * z - 1.0));
+  auto grows = [&](double h) {
+    const std::complex<double> w = h * s;
+    return std::abs(1.0 + w * (1.0 + w * (0.5 + w * (1.0 / 6.0 + w / 24.0)))) > 1.0;
+  };
+  // |R| <= 1 from h = 0 up to the region's boundary, which lies within |h s| <= 2.83
+  // (the region's extent along the imaginary axis; 2.79 along the real one).
+  double lo = 0.0, hi = 3.0 / std::abs(s);
+  for (double h = hi / 300.0; h <= hi; h += hi / 300.0)
+    if (grows(h)) {
+      hi = h;
+      break;
+    } else {
+      lo = h;
+    }
+  for (int i = 0; i < 60; ++i) (grows(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+  return {lo, 0.3 / std::abs(s)};
+}
+
+double rk4_step_used(double step, double interval) {
+  return interval / std::max(1.0, std::ceil(interval / step - 1e-9));
 }
 
 }  // namespace postcapture

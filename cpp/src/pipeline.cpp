@@ -17,6 +17,7 @@
 #include "postcapture/control.hpp"
 #include "postcapture/dynamics.hpp"
 #include "postcapture/kinematics.hpp"
+#include "postcapture/natural_frequencies.hpp"
 #include "postcapture/outputs.hpp"
 #include "spatial.hpp"
 
@@ -136,6 +137,44 @@ std::string describe(const std::string& what, double value, const std::string& u
   return os.str();
 }
 
+// RK4's step against the captured system's fastest dynamics at capture: its
+// elastic modes and, under control, the closed loop's (Eq. 32 makes each
+// controlled coordinate theta_ddot + 2 zeta omega theta_dot + omega^2 theta = 0).
+// Beyond the stability limit the run is refused, beyond the accuracy limit it warns.
+void check_rk4_step(const Scenario& s, const RunResult& r, double h, std::vector<std::string>& warnings) {
+  struct Candidate {
+    std::string what;
+    Rk4StepLimits limits;
+  };
+  std::vector<Candidate> candidates;
+  const Model& m = r.system.model;
+  if (const std::vector<ElasticMode> modes = elastic_modes(m, r.system.q); !modes.empty()) {
+    std::ostringstream what;
+    what.precision(4);
+    what << "the fastest elastic mode (" << modes.back().frequency << " rad/s, mostly beam '"
+         << m.bodies[modes.back().body].name << "')";
+    candidates.push_back({what.str(), rk4_step_limits(modes.back().frequency, modes.back().damping_ratio)});
+  }
+  if (r.control)
+    for (size_t k = 0; k < s.control.frequency.size(); ++k) {
+      std::ostringstream what;
+      what.precision(4);
+      what << "control loop " << k << " (" << s.control.frequency[k] << " rad/s, damping ratio " << s.control.damping[k] << ")";
+      candidates.push_back({what.str(), rk4_step_limits(s.control.frequency[k], s.control.damping[k])});
+    }
+  if (candidates.empty()) return;
+  const Candidate& fastest = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.limits.stability < b.limits.stability;
+  });
+  std::ostringstream os;
+  os.precision(4);
+  os << "the RK4 step of " << h << " s is beyond RK4's " << (h > fastest.limits.stability ? "stability" : "accuracy")
+     << " limit for " << fastest.what << ": the stability limit is " << fastest.limits.stability
+     << " s, the accuracy limit (0.3 / omega) " << fastest.limits.accuracy << " s";
+  if (h > fastest.limits.stability) throw std::invalid_argument(s.source + ": " + os.str() + "; the run would diverge");
+  if (h > fastest.limits.accuracy) warnings.push_back(os.str() + ": peaks and loads may be wrong");
+}
+
 void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, double kinetic_after,
                            std::vector<std::string>& warnings) {
   for (size_t k = 0; k < e.flexible_bodies.size(); ++k) {
@@ -217,6 +256,8 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   IntegratorOptions io = s.integrator;
   if (o.method) io.method = *o.method;
   if (o.step) io.step = *o.step;
+  if (io.method == Method::RK4 && rate > 0.0) io.step = rk4_step_used(io.step, 1.0 / rate);
+  r.rk4_step = io.method == Method::RK4 ? io.step : 0.0;
   r.provenance = provenance(s, r, io);
   const bool streamed = static_cast<bool>(sink);
   if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0, streamed);
@@ -238,6 +279,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
                                   ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
   r.system = capture(pre.chaser, pre.payload, r.impact_result);
   const Model& m = r.system.model;
+  if (io.method == Method::RK4) check_rk4_step(s, r, io.step, r.warnings);
 
   // Output times k / rate, k = 0..n, with t_end as the last one.
   const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
@@ -457,9 +499,16 @@ void write_end(const RunResult& r, std::ostream& out) {
 
 // Writes a file under a temporary name and renames it when complete, so that a
 // file of this name is never half-written (a killed or failed write leaves only
-// the temporary, which is removed on failure).
+// the temporary, which is removed on failure). A device or a pipe (/dev/null)
+// is written in place: a rename would replace it with a regular file.
 template <class Write>
 auto write_file_atomically(const std::string& path, Write&& write) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path) && !fs::is_regular_file(path) && !fs::is_directory(path)) {
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw std::invalid_argument("cannot write file '" + path + "'");
+    return write(out);
+  }
   const std::string partial = path + ".partial";
   std::ofstream out(partial, std::ios::binary);
   if (!out) throw std::invalid_argument("cannot write file '" + path + "'");

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <sys/wait.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -18,7 +20,11 @@ namespace {
 
 std::string scenario_path(const std::string& name) { return std::string(POSTCAPTURE_SCENARIO_DIR) + "/" + name + ".toml"; }
 
-int run(const std::string& args) { return std::system((std::string(POSTCAPTURE_SIM_EXE) + " " + args).c_str()); }
+// The exit status of postcapture-sim with `args` (a shell command line).
+int run(const std::string& args) {
+  const int status = std::system((std::string(POSTCAPTURE_SIM_EXE) + " " + args).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
 
 std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 
@@ -105,17 +111,53 @@ TEST(Cli, ShippedNameAndOutputFolder) {
     EXPECT_NE(provenance.find(part), std::string::npos) << part << " in " << provenance;
 }
 
-TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
+TEST(Cli, ErrorsGoToStderrWithExitStatus2) {
   const std::string err = temp_path("cli_err.txt");
-  EXPECT_NE(run("no/such/file.toml --out " + temp_path("x.csv") + " 2> " + err), 0);
+  EXPECT_EQ(run("no/such/file.toml --out " + temp_path("x.csv") + " 2> " + err), 2);
   EXPECT_NE(read_text(err).find("no/such/file.toml"), std::string::npos) << read_text(err);
-  EXPECT_NE(run(scenario_path("scenario1") + " --integrator euler 2> " + err), 0);
+  EXPECT_EQ(run(scenario_path("scenario1") + " --integrator euler 2> " + err), 2);
   EXPECT_NE(read_text(err).find("euler"), std::string::npos) << read_text(err);
-  EXPECT_NE(run(scenario_path("scenario1") + " --t-end -3 2> " + err), 0);
+  EXPECT_EQ(run(scenario_path("scenario1") + " --t-end -3 2> " + err), 2);
   EXPECT_EQ(run("--version > " + err), 0);
   EXPECT_NE(read_text(err).find(POSTCAPTURE_VERSION), std::string::npos);
   EXPECT_EQ(run("--help > " + err), 0);
   EXPECT_NE(read_text(err).find("--impact-model"), std::string::npos);
+  std::remove(err.c_str());
+}
+
+// --out never replaces a file of another kind, and says when it replaces an
+// earlier output.
+TEST(Cli, RefusesToReplaceAFileOfAnotherKindAndAnnouncesReplacements) {
+  const std::string notes = temp_path("notes.txt"), err = temp_path("cli_replace_err.txt");
+  std::ofstream(notes) << "my notes\n";
+  EXPECT_EQ(run("scenario1 --t-end 0.5 --out " + notes + " 2> " + err), 2);
+  EXPECT_EQ(read_text(notes), "my notes\n");
+  EXPECT_NE(read_text(err).find("refusing to replace it"), std::string::npos) << read_text(err);
+  const std::string csv = temp_path("replaced.csv");
+  std::remove(csv.c_str());
+  ASSERT_EQ(run("scenario1 --t-end 0.5 --out " + csv + " 2> " + err), 0);
+  EXPECT_EQ(read_text(err).find("replacing"), std::string::npos) << read_text(err);
+  ASSERT_EQ(run("scenario1 --t-end 0.5 --out " + csv + " 2> " + err), 0);
+  EXPECT_NE(read_text(err).find("replacing " + csv), std::string::npos) << read_text(err);
+  // A device is written in place, not replaced by a regular file.
+  EXPECT_EQ(run("scenario1 --t-end 0.5 --out /dev/null 2> " + err), 0) << read_text(err);
+  EXPECT_EQ(run("scenario1 --t-end 0.5 --out /dev/null --format npy 2> " + err), 0) << read_text(err);
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+  for (const std::string& p : {notes, err, csv}) std::remove(p.c_str());
+}
+
+// An RK4 step beyond the stability limit of the captured arm's fastest mode is
+// refused before the run, naming the mode; one beyond the accuracy limit warns.
+TEST(Cli, Rk4StepsAreCheckedAgainstTheFastestMode) {
+  const std::string err = temp_path("cli_rk4_err.txt");
+  EXPECT_EQ(run("scenario1 --integrator rk4 --step 1 --output-rate 0.5 --t-end 20 --out /dev/null 2> " + err), 2);
+  for (const char* part : {"stability limit", "rad/s", "'link2'", "would diverge"})
+    EXPECT_NE(read_text(err).find(part), std::string::npos) << part << " in " << read_text(err);
+  EXPECT_EQ(run("scenario1 --integrator rk4 --step 0.9 --output-rate 1 --t-end 20 --out /dev/null 2> " + err), 0);
+  EXPECT_NE(read_text(err).find("warning: the RK4 step of 0.5 s is beyond RK4's accuracy limit"), std::string::npos)
+      << read_text(err);
+  EXPECT_EQ(run("scenario1 --integrator rk4 --step 0.01 --output-rate 10 --t-end 20 --out /dev/null 2> " + err), 0);
+  EXPECT_EQ(read_text(err).find("RK4"), std::string::npos) << read_text(err);
   std::remove(err.c_str());
 }
 

@@ -37,4 +37,4 @@ def test_npy_holds_the_csv_values(tmp_path):
 def test_npy_to_standard_output_is_refused():
     r = subprocess.run([str(SIM), str(scenario_path("scenario1")), "--format", "npy"],
                        capture_output=True, text=True, timeout=60)
-    assert r.returncode == 1 and "--out" in r.stderr
+    assert r.returncode == 2 and "--out" in r.stderr

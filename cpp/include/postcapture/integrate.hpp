@@ -49,6 +49,22 @@ struct IntegratorLimits {
 // if it is not.
 std::string sampling_problem(double t_end, double output_rate, double rk4_step = 0.0, bool streamed = false);
 
+// RK4's step limits for a mode of frequency omega and damping ratio zeta, whose
+// eigenvalue is s = omega (-zeta + i sqrt(1 - zeta^2)) (for zeta >= 1, the faster
+// of its real pair): `stability`, the largest h with |R(h s)| <= 1 for RK4's
+// amplification R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 (2 sqrt 2 / omega
+// undamped), beyond which the integration diverges; `accuracy`, 0.3 / |s|,
+// about 21 steps a period, where RK4's amplitude and phase errors are about 1e-4
+// and 4e-4 a period ((omega h)^5 2 pi / 144 and / 120).
+struct Rk4StepLimits {
+  double stability = 0.0, accuracy = 0.0;  // s
+};
+Rk4StepLimits rk4_step_limits(double frequency, double damping_ratio);
+
+// The step RK4 takes between outputs `interval` seconds apart when asked for
+// `step`: the interval in equal whole steps, none longer than asked.
+double rk4_step_used(double step, double interval);
+
 struct IntegratorOptions {
   Method method = Method::Adams;
   double rtol = 1e-8;

@@ -60,6 +60,7 @@ struct RunResult {
   CapturedSystem system;                    // combined model and its post-impact state
   Trajectory trajectory;                    // of system.model, t from 0 at capture
   SolverStats solver;                       // what the integration took, over all chunks
+  double rk4_step = 0.0;                    // the RK4 step taken (the output interval in whole steps), s; 0: CVODE
   History history;                          // attitude, energies, momenta, tips, root moments
   Extremes extremes;                        // peaks and crossings of the continuous solution
   std::vector<int> joints;                  // revolute bodies of system.model
