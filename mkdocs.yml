@@ -16,7 +16,9 @@ nav:
   - Scenario files: scenario-reference.md
   - Campaigns: campaigns.md
   - Equations and conventions: equations.md
+  - Known limitations: limitations.md
   - Tests: tests.md
+  - Benchmarks: benchmarks.md
   - C API: c-api.md
   - Python API: python-api.md
 # Generates the scenario-key and test tables from the code (tools/docs_hooks.py).
