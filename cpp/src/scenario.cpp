@@ -2,11 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <toml++/toml.h>
 #include <vector>
 
@@ -40,10 +42,42 @@ constexpr int kMaxModes = 12;            // per direction (the beam model's limi
 // finiteness checks below then reject.
 double as_double(const toml::node& n) { return n.value<double>().value_or(std::nan("")); }
 
+// Levenshtein distance: single-character insertions, deletions and substitutions.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
 // A value as quoted in a message, shortened if long.
+// Numbers as typed: the shortest text that reads back to the same double (0.15,
+// not toml++'s 0.14999999999999999).
+void show_into(std::ostream& os, const toml::node& n) {
+  if (const auto* x = n.as_floating_point()) {
+    char text[32];
+    const std::string_view shortest(text, static_cast<size_t>(std::to_chars(text, text + sizeof text, x->get()).ptr - text));
+    os << shortest << (shortest.find_first_of(".eni") == std::string_view::npos ? ".0" : "");  // 2.0 stays a float
+  } else if (const toml::array* a = n.as_array()) {
+    os << "[";
+    for (size_t i = 0; i < a->size(); ++i) show_into(os << (i ? ", " : ""), *a->get(i));
+    os << "]";
+  } else {
+    n.visit([&](auto&& v) { os << v; });
+  }
+}
+
 std::string show(const toml::node& n) {
   std::ostringstream os;
-  n.visit([&](auto&& v) { os << v; });
+  show_into(os, n);
   std::string out = os.str();
   if (out.size() > 60) out = out.substr(0, 57) + "...";
   return out;
@@ -315,10 +349,19 @@ class Reader {
       out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", *source_);
     return out;
   }
+  // Rejects the keys nothing read, naming the nearest key this table has (one
+  // the reader asked for) as the likely intent.
   void finish() const {
-    for (auto&& [k, v] : *table_)
-      if (!used_.count(std::string(k.str())))
-        fail(std::string(k.str()), &v, "no such key here (misspelt or misplaced?)");
+    for (auto&& [k, v] : *table_) {
+      const std::string key(k.str());
+      if (used_.count(key)) continue;
+      std::string nearest;
+      size_t best = std::max<size_t>(2, key.size() / 3) + 1;
+      for (const std::string& known : used_)
+        if (const size_t d = edit_distance(key, known); d < best) best = d, nearest = known;
+      fail(key, &v, nearest.empty() ? "no such key here (misspelt or misplaced?)"
+                                    : "no such key here (did you mean '" + nearest + "'?)");
+    }
   }
   const std::string& path() const { return path_; }
   const std::string& source() const { return *source_; }

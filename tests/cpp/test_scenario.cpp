@@ -518,6 +518,19 @@ std::string error_of_overrides(const std::vector<pc::Override>& overrides) {
 }
 }  // namespace
 
+// A value is echoed as it was typed, and an unknown key next to a known one is
+// named as its likely misspelling.
+TEST(ScenarioErrors, EchoValuesAsTypedAndSuggestTheNearestKey) {
+  std::string e = error_of_overrides({{"approach.hard.speed", "-0.15"}});
+  EXPECT_NE(e.find("approach.hard.speed = -0.15: expected"), std::string::npos) << e;
+  e = error_of_edit("spin_rate_rpm = 0.5", "spin_rate_rpm = [0.15, 2.3]");
+  EXPECT_NE(e.find("= [0.15, 2.3]"), std::string::npos) << e;
+  e = error_of_edit("spin_rate_rpm = 0.5", "spin_rate_rpm = 0.5\nspin_rate_rmp = 0.5");
+  EXPECT_NE(e.find("spin_rate_rmp = 0.5: expected no such key here (did you mean 'spin_rate_rpm'?)"), std::string::npos) << e;
+  e = error_of_edit("spin_rate_rpm = 0.5", "spin_rate_rpm = 0.5\nzzzzzzzzzzzz = 1");
+  EXPECT_NE(e.find("zzzzzzzzzzzz = 1: expected no such key here (misspelt or misplaced?)"), std::string::npos) << e;
+}
+
 TEST(Overrides, ReachTheModelAsTheSameEditOfTheFileWould) {
   std::string text = read_text(scenario_path("scenario1"));
   const std::string from = "mass = 1000.0", to = "mass = 1250.0";
