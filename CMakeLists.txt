@@ -117,8 +117,26 @@ if(POSTCAPTURE_PYTHON)
   pybind11_add_module(_core ${BINDING_SOURCES})
   target_link_libraries(_core PRIVATE postcapture_core)
   install(TARGETS _core DESTINATION postcapture)
-  # The commit `make build` stamps (gitignored, so the wheel's file list skips it).
-  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/COMMIT DESTINATION postcapture OPTIONAL)
+  # The commit built, for the outputs' provenance (postcapture.provenance.commit):
+  # the checkout's HEAD, with +dirty for changes to tracked files, written to the
+  # package's COMMIT file at configure time (pip install . and pip wheel . configure
+  # every time). A source tree without git installs none, and the provenance says
+  # "unknown".
+  find_package(Git QUIET)
+  if(GIT_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/.git)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                    OUTPUT_VARIABLE POSTCAPTURE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                    RESULT_VARIABLE commit_failed ERROR_QUIET)
+    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                    RESULT_VARIABLE dirty ERROR_QUIET)
+    if(commit_failed EQUAL 0)
+      if(NOT dirty EQUAL 0)
+        string(APPEND POSTCAPTURE_COMMIT "+dirty")
+      endif()
+      file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/COMMIT "${POSTCAPTURE_COMMIT}\n")
+      install(FILES ${CMAKE_CURRENT_BINARY_DIR}/COMMIT DESTINATION postcapture)
+    endif()
+  endif()
 endif()
 
 if(POSTCAPTURE_TESTS)

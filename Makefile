@@ -30,18 +30,14 @@ build/.deps: Makefile
 	$(PIP) install -q $(PY_PACKAGES)
 	@mkdir -p build && touch $@
 
-# COMMIT records the commit built (with +dirty for local changes) for the outputs' provenance.
-STAMP_COMMIT = @c=$$(git rev-parse HEAD 2>/dev/null) && { git diff --quiet HEAD 2>/dev/null || c=$$c+dirty; }; \
-  echo $${c:-unknown} > python/postcapture/COMMIT
+# The package records the commit it is built from (CMakeLists.txt writes its COMMIT file).
 build: deps
-	$(STAMP_COMMIT)
 	$(INSTALL)
 
 # A wheel from the same build folder, repaired by auditwheel: the libraries outside
 # the manylinux policy (CVODE, toml++) copied into it, its tag manylinux_2_X for
 # this machine's glibc. Written to $(WHEELHOUSE), which holds only that wheel.
 wheel: deps
-	$(STAMP_COMMIT)
 	rm -rf build/dist $(WHEELHOUSE)
 	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) wheel -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) -w build/dist .
 	$(PYTHON) -m auditwheel repair -w $(WHEELHOUSE) build/dist/postcapture-*.whl

@@ -13,21 +13,35 @@ from . import _core
 
 @functools.lru_cache(maxsize=1)
 def commit() -> str:
-    """The git commit the package was built from: the COMMIT file that ``make
-    build`` writes beside this module, else the commit of the source tree it runs
-    from (with "+dirty" if it has local changes), else "unknown"."""
+    """The git commit the package was built from, with "+dirty" if tracked files
+    had local changes: that of the checkout this module is a file of (run from a
+    source tree), else the COMMIT file the build installs beside this module
+    (CMakeLists.txt writes it), else "unknown"."""
     here = Path(__file__).resolve().parent
+    checkout = _checkout_commit(here)
+    if checkout is not None:
+        return checkout
     stamp = here / "COMMIT"
     if stamp.is_file():
         return stamp.read_text().strip() or "unknown"
+    return "unknown"
+
+
+def _checkout_commit(folder: Path) -> str | None:
+    """HEAD (+dirty) of the git checkout that tracks this module's file in
+    ``folder``; None if there is none. An installed copy that merely lies inside
+    some checkout (a virtual environment in a clone) is not tracked by it."""
+    def git(*args):
+        return subprocess.run(["git", "-C", str(folder), *args], capture_output=True, text=True, timeout=5,
+                              check=True).stdout.strip()
+
     try:
-        head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
-                              timeout=5, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+        git("ls-files", "--error-unmatch", Path(__file__).name)
+        head = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return head + ("+dirty" if dirty else "") if head else "unknown"
+        return None
+    return head + ("+dirty" if dirty else "") if head else None
 
 
 def provenance() -> dict:

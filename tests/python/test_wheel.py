@@ -15,8 +15,11 @@ from pathlib import Path
 
 import pytest
 
+from test_provenance import checkout_commit
+
 WHEEL = os.environ.get("POSTCAPTURE_WHEEL")
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
 
 pytestmark = [
     pytest.mark.wheel,
@@ -116,10 +119,9 @@ def test_extension_runs_a_capture_on_the_bundled_libraries(env):
     out = json.loads(r.stdout.splitlines()[-1])
     assert Path(out["module"]).is_relative_to(env.site)
     assert out["rows"] > 10 and out["t_end"] == pytest.approx(2.0) and out["finite"]
-    # The commit `make wheel` stamped travels in the wheel (outside any checkout).
-    stamp = Path(__file__).resolve().parents[2] / "python" / "postcapture" / "COMMIT"
-    if stamp.is_file():
-        assert out["commit"] == stamp.read_text().strip()
+    # The build recorded the commit of the checkout it was made from (pip wheel .,
+    # as pip install . does), and it travels in the wheel, outside any checkout.
+    assert out["commit"] == checkout_commit(ROOT)
     loaded = [m for m in out["maps"] if any(Path(m).name.startswith(b) for b in env.bases)]
     assert {Path(m).name for m in loaded} == set(env.bundled), loaded
     assert all(Path(m).parent == env.site / "postcapture.libs" for m in loaded), loaded
