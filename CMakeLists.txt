@@ -31,17 +31,36 @@ foreach(file ${SHIPPED_SCENARIO_FILES})
   string(APPEND POSTCAPTURE_SHIPPED_SCENARIOS "      {\"${name}\", R\"postcapture_toml(${text})postcapture_toml\"},\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
 endforeach()
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/shipped_scenarios.cpp.in
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/io/shipped_scenarios.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scenarios.cpp @ONLY)
 
-# The core: one static library that every front end (Python, CLI, C API) links.
-file(GLOB POSTCAPTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
-add_library(postcapture_core STATIC ${POSTCAPTURE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scenarios.cpp)
-target_include_directories(postcapture_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
-                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
-target_link_libraries(postcapture_core PUBLIC Eigen3::Eigen SUNDIALS::cvode PRIVATE tomlplusplus::tomlplusplus)
-target_compile_options(postcapture_core PRIVATE -Wall -Wextra)
-target_compile_definitions(postcapture_core PUBLIC POSTCAPTURE_VERSION="${PROJECT_VERSION}")
+# The core's layers, bottom up; each may use the layers listed after it. Each
+# folder of cpp/src is an OBJECT library that sees only its own headers and those
+# of the layers it links (cmake/layers.cmake), so an include that runs up a layer
+# fails to compile (the test layers_refuse_upward_includes shows it).
+include(cmake/layers.cmake)
+postcapture_layer(spatial)
+postcapture_layer(multibody spatial)
+postcapture_layer(algorithm multibody)
+postcapture_layer(solver algorithm)
+postcapture_layer(control algorithm)
+postcapture_layer(impact algorithm solver)
+postcapture_layer(io impact control solver)
+postcapture_layer(study io)
+postcapture_layer(capi study)
+target_sources(pc_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scenarios.cpp)
+# (spatial is headers only.)
+target_link_libraries(pc_spatial INTERFACE Eigen3::Eigen)
+target_compile_definitions(pc_spatial INTERFACE POSTCAPTURE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pc_solver PUBLIC SUNDIALS::cvode)
+target_link_libraries(pc_io PRIVATE tomlplusplus::tomlplusplus)
+# The C API's header, postcapture/postcapture.h, beside the layers' folders.
+target_include_directories(pc_capi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+
+# The core: one static library of every layer's objects, which every front end
+# (Python, CLI, C API) links.
+add_library(postcapture_core STATIC)
+target_link_libraries(postcapture_core PUBLIC ${POSTCAPTURE_LAYERS})
 
 # Command-line front end: reads a scenario file, writes the CSV of the run.
 find_package(CLI11 CONFIG REQUIRED)
@@ -144,9 +163,9 @@ if(POSTCAPTURE_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
   add_executable(postcapture_tests ${TEST_SOURCES})
-  # cpp/src too: some tests check internal pieces against their library counterparts.
-  target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp
-                             ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
+  # Some tests check internal pieces (the layers' own headers, which the layers'
+  # libraries expose) against their library counterparts.
+  target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
   target_link_libraries(postcapture_tests PRIVATE postcapture_core GTest::gtest_main)
   target_compile_definitions(postcapture_tests PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios"
@@ -154,6 +173,20 @@ if(POSTCAPTURE_TESTS)
   add_dependencies(postcapture_tests postcapture-sim)
   include(GoogleTest)
   gtest_discover_tests(postcapture_tests DISCOVERY_TIMEOUT 60)
+
+  # The layering holds: a multibody source that includes an algorithm header does
+  # not compile, while one that includes its own and lower layers' headers does.
+  foreach(probe upward downward)
+    add_library(layer_probe_${probe} OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/${probe}_include.cpp)
+    target_link_libraries(layer_probe_${probe} PRIVATE pc_multibody)
+  endforeach()
+  add_test(NAME layers_refuse_upward_includes
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_CURRENT_BINARY_DIR} --target layer_probe_upward)
+  set_tests_properties(layers_refuse_upward_includes PROPERTIES RESOURCE_LOCK build_tree
+                       PASS_REGULAR_EXPRESSION "postcapture/algorithm/dynamics.hpp: No such file")
+  add_test(NAME layers_allow_downward_includes
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_CURRENT_BINARY_DIR} --target layer_probe_downward)
+  set_tests_properties(layers_allow_downward_includes PROPERTIES RESOURCE_LOCK build_tree)
 
   # pc_step must not allocate: counted by malloc/operator new replacements that
   # would disturb other tests, hence its own binary.
@@ -203,7 +236,6 @@ if(POSTCAPTURE_TESTS)
     target_compile_definitions(${bench} PRIVATE
       POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
   endforeach()
-  # With CVODE's vector kernels and linear solver (cpp/src), as simulate() has them.
+  # With CVODE's vector kernels and linear solver (the solver layer's), as simulate() has them.
   target_link_libraries(bench_arkode PRIVATE SUNDIALS::arkode)
-  target_include_directories(bench_arkode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
 endif()

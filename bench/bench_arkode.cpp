@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "captured_arm.hpp"
-#include "dense_lu_solver.hpp"
-#include "postcapture/dynamics.hpp"
-#include "postcapture/kinematics.hpp"
-#include "sundials_kernels.hpp"
+#include "solver/dense_lu_solver.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "solver/sundials_kernels.hpp"
 
 using namespace postcapture;
 using namespace bench;

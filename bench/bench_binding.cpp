@@ -4,8 +4,8 @@
 #include <ctime>
 #include <string>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/scenario.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/io/scenario.hpp"
 
 using namespace postcapture;
 

@@ -11,8 +11,8 @@
 #include <pinocchio/algorithm/crba.hpp>
 
 #include "bench_support.hpp"
-#include "postcapture/dynamics.hpp"
-#include "postcapture/integrate.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/solver/integrate.hpp"
 
 using namespace postcapture;
 

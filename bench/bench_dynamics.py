@@ -30,7 +30,7 @@ def build(name):
     source = root / "bench" / f"{name}.cpp"
     obj = root / "build" / f"{name}.o"
     exe = root / "build" / name
-    inputs = [source, root / "bench" / "bench_support.hpp", *(root / "cpp" / "include" / "postcapture").glob("*.hpp")]
+    inputs = [source, root / "bench" / "bench_support.hpp", *(root / "cpp" / "include" / "postcapture").rglob("*.hpp")]
     if not obj.exists() or obj.stat().st_mtime < max(p.stat().st_mtime for p in inputs):
         # Pinocchio's headers need these (its CMake config sets them for its users).
         print(f"compiling {name} against Pinocchio (a few minutes, once) ...", flush=True)

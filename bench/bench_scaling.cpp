@@ -15,7 +15,7 @@
 #include <pinocchio/algorithm/aba.hpp>
 
 #include "bench_support.hpp"
-#include "postcapture/dynamics.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
 
 using namespace postcapture;
 

@@ -9,7 +9,7 @@
 
 #include <pinocchio/multibody.hpp>
 
-#include "postcapture/model.hpp"
+#include "postcapture/multibody/model.hpp"
 
 namespace bench {
 

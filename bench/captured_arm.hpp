@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "postcapture/impact.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/pipeline.hpp"
-#include "postcapture/scenario.hpp"
+#include "postcapture/impact/impact.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/study/pipeline.hpp"
+#include "postcapture/io/scenario.hpp"
 
 namespace bench {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "postcapture/pipeline.hpp"
-#include "postcapture/scenario.hpp"
+#include "postcapture/study/pipeline.hpp"
+#include "postcapture/io/scenario.hpp"
 
 namespace pc = postcapture;
 

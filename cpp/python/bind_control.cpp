@@ -8,8 +8,8 @@
 #include <functional>
 #include <optional>
 
-#include "postcapture/control.hpp"
-#include "postcapture/integrate.hpp"
+#include "postcapture/control/control.hpp"
+#include "postcapture/solver/integrate.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

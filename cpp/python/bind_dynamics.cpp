@@ -9,10 +9,10 @@
 #include <optional>
 #include <unordered_map>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/energy.hpp"
-#include "postcapture/kinematics.hpp"
-#include "postcapture/outputs.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/algorithm/outputs.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

@@ -3,7 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "postcapture/impact.hpp"
+#include "postcapture/impact/impact.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

@@ -8,9 +8,9 @@
 #include <tuple>
 #include <vector>
 
-#include "postcapture/history.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/pipeline.hpp"
+#include "postcapture/study/history.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/study/pipeline.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "postcapture/model.hpp"
+#include "postcapture/multibody/model.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

@@ -9,8 +9,8 @@
 #include <tuple>
 #include <vector>
 
-#include "postcapture/pipeline.hpp"
-#include "postcapture/scenario.hpp"
+#include "postcapture/study/pipeline.hpp"
+#include "postcapture/io/scenario.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

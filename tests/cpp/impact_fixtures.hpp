@@ -4,8 +4,8 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "postcapture/energy.hpp"
-#include "postcapture/impact.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/impact/impact.hpp"
 #include "test_support.hpp"
 
 namespace postcapture::test {

@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <limits>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/energy.hpp"
-#include "postcapture/integrate.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/solver/integrate.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;

@@ -5,11 +5,11 @@
 #include <Eigen/Eigenvalues>
 #include <initializer_list>
 
-#include "postcapture/beam_modes.hpp"
-#include "postcapture/dynamics.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/kinematics.hpp"
-#include "postcapture/outputs.hpp"
+#include "postcapture/multibody/beam_modes.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/algorithm/outputs.hpp"
 
 using namespace postcapture;
 

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "postcapture/pipeline.hpp"
+#include "postcapture/study/pipeline.hpp"
 #include "postcapture/postcapture.h"
 
 namespace pc = postcapture;

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "impact_fixtures.hpp"
-#include "postcapture/energy.hpp"
-#include "postcapture/impact.hpp"
-#include "postcapture/kinematics.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/impact/impact.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
 
 using namespace postcapture;
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "postcapture/pipeline.hpp"
+#include "postcapture/study/pipeline.hpp"
 
 namespace pc = postcapture;
 

@@ -1,9 +1,9 @@
 // Integrals of motion over long simulations of a 3D tree with bending and torsion.
 #include <gtest/gtest.h>
 
-#include "postcapture/energy.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/outputs.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/algorithm/outputs.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;

@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "postcapture/control.hpp"
-#include "postcapture/dynamics.hpp"
-#include "postcapture/integrate.hpp"
-#include "postcapture/model.hpp"
+#include "postcapture/control/control.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/multibody/model.hpp"
 #include "test_support.hpp"
 
 namespace pc = postcapture;

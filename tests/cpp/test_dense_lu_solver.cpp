@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "dense_lu_solver.hpp"
+#include "solver/dense_lu_solver.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 // not from M).
 #include <gtest/gtest.h>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/energy.hpp"
-#include "postcapture/kinematics.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "postcapture/extremes.hpp"
+#include "postcapture/study/extremes.hpp"
 
 using namespace postcapture;
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <tuple>
 
-#include "elements.hpp"
-#include "foreshortening.hpp"
+#include "multibody/elements.hpp"
+#include "algorithm/foreshortening.hpp"
 
 using namespace postcapture;
 using namespace postcapture::detail;

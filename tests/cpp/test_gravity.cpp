@@ -4,7 +4,7 @@
 // scenarios against the bound its comment states.
 #include <gtest/gtest.h>
 
-#include "gravity.hpp"
+#include "algorithm/gravity.hpp"
 
 using namespace postcapture;
 

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "impact_fixtures.hpp"
-#include "postcapture/dynamics.hpp"
-#include "postcapture/impact.hpp"
-#include "postcapture/kinematics.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/impact/impact.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
 
 using namespace postcapture;
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "postcapture/integrate.hpp"
-#include "postcapture/natural_frequencies.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/algorithm/natural_frequencies.hpp"
 
 using namespace postcapture;
 

@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/energy.hpp"
-#include "postcapture/kinematics.hpp"
-#include "postcapture/outputs.hpp"
-#include "postcapture/pipeline.hpp"
-#include "postcapture/scenario.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/algorithm/outputs.hpp"
+#include "postcapture/study/pipeline.hpp"
+#include "postcapture/io/scenario.hpp"
 
 namespace pc = postcapture;
 using pc::Vec3;

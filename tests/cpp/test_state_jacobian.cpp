@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/kinematics.hpp"
-#include "postcapture/state_jacobian.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/solver/state_jacobian.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "postcapture/dynamics.hpp"
-#include "postcapture/kinematics.hpp"
-#include "postcapture/outputs.hpp"
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/algorithm/outputs.hpp"
 
 using namespace postcapture;
 

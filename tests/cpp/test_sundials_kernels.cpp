@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "sundials_kernels.hpp"
+#include "solver/sundials_kernels.hpp"
 
 using postcapture::detail::use_compiled_kernels;
 

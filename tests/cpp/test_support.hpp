@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "postcapture/model.hpp"
+#include "postcapture/multibody/model.hpp"
 
 namespace postcapture::test {
 

@@ -1,0 +1,135 @@
+// A capture scenario read from a TOML file: the chaser (spacecraft + manipulator)
+// and payload models, their pre-impact states, the impact and controller options,
+// and the simulation settings. The file format is documented in the shipped
+// scenario files (python/postcapture/scenarios/*.toml), which use every key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "postcapture/control/control.hpp"
+#include "postcapture/impact/impact.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/multibody/model.hpp"
+
+namespace postcapture {
+
+// How the end effector moves just before contact, relative to the payload's
+// grapple point (whose velocity follows from the payload's motion).
+enum class ApproachKind {
+  Matched,   // same linear and angular velocity as the grapple point: no impulse
+  Absolute,  // end-effector speed and angle from the grapple point's tangential velocity
+  Relative,  // grapple-point velocity plus a relative velocity (speed, angle)
+};
+
+struct Approach {
+  ApproachKind kind = ApproachKind::Matched;
+  double speed = 0.0;  // m/s
+  double angle = 0.0;  // rad, about the payload spin axis from the tangential velocity
+};
+
+// The chaser's pre-impact motion apart from its end effector.
+enum class ChaserBase {
+  ZeroMomentum,     // free floating with zero momentum relative to the orbital frame
+  AtRest,           // base at rest in the orbital frame (turning with it, at the orbital rate)
+  InertiallyFixed,  // base not turning in inertial space: -orbital rate about the orbit normal
+};
+
+// The feedback-linearization controller, with joints named by body; resolved
+// against the captured system by the pipeline. Desired values are the states
+// just after capture (the paper returns the joints to their initial values).
+struct ControlSpec {
+  bool enabled = false;
+  bool attitude = true;
+  std::vector<std::string> joints;
+  std::vector<double> frequency, damping, torque_limit;  // one per theta entry
+};
+
+// A change to a scenario before it is read: `key` is a key path as the reader's
+// messages spell it (approach.hard.speed, payload.bodies[0].mass; [*] for every
+// element of an array that has the rest of the path, e.g.
+// chaser.bodies[*].beam.modes_z), `value` the text of one TOML value (0.15,
+// "soft", [1.0, 0.0, 0.0]; a bare word such as soft is taken as a string). The
+// value is validated as if it stood in the file; a key that does not exist in the
+// scenario's format is an error naming it.
+struct Override {
+  std::string key, value;
+};
+
+// "key=value" as given to --set; std::invalid_argument if there is no '='.
+Override parse_override(const std::string& assignment);
+
+struct Scenario {
+  std::string name, description;
+  std::string source;                 // file path or the label given to parse_scenario
+  std::string text;                   // the TOML text read (before the overrides)
+  std::vector<Override> overrides;    // applied to it, in order
+
+  Model chaser, payload;              // finalized, same orbit
+  VecX chaser_q0, payload_q0;         // the payload placed so the contact frames coincide
+  FrameRef chaser_contact, payload_contact;
+
+  // Pre-impact velocities.
+  Vec3 payload_velocity = Vec3::Zero();  // payload base origin, orbital axes, m/s
+  Vec3 payload_spin = Vec3::Zero();      // payload angular velocity, orbital axes, rad/s
+  ChaserBase chaser_base = ChaserBase::ZeroMomentum;
+  Approach soft, hard;
+
+  // Impact: the variant run by default and the contact options.
+  std::string impact = "hard";        // "soft" or "hard"
+  bool flexible_impact = true;        // false: manipulator rigid during the impact
+  ImpactOptions impact_options;
+
+  ControlSpec control;
+
+  double t_end = 0.0;                 // s
+  double output_rate = 0.0;           // Hz
+  IntegratorOptions integrator;
+};
+
+// Reads and validates a scenario -- a file, or else a shipped scenario by name
+// (scenario1, ...: their texts are built into the library) --, with the overrides
+// applied to its parsed text. Throws std::invalid_argument naming the file and
+// line (or the override), the key path (e.g. chaser.bodies[2].beam.ei_z), the
+// value and what was expected.
+Scenario load_scenario(const std::string& path_or_name, const std::vector<Override>& overrides = {});
+
+// Names of the shipped scenarios (python/postcapture/scenarios/*.toml when built),
+// and the text of one (std::invalid_argument naming the shipped ones if unknown).
+std::vector<std::string> shipped_scenarios();
+const std::string& shipped_scenario_text(const std::string& name);
+
+// Sets every beam's geometric_stiffening in both systems (and refinalizes them).
+void set_geometric_stiffening(Scenario& scenario, bool on);
+Scenario parse_scenario(const std::string& text, const std::string& source = "<string>",
+                        const std::vector<Override>& overrides = {});
+
+// One key of the scenario-file format: its path as the reader's messages spell it
+// (array elements as [*], e.g. chaser.bodies[*].beam.ei_z), the kind of TOML value,
+// its unit ("" if none), its default ("required", or the value taken when it is
+// omitted) and what it means.
+struct ScenarioKey {
+  std::string path, type, unit, default_value, meaning;
+};
+
+// Every key the reader asks for, in the order of a scenario file: the scenario-file
+// reference (the docs site's is generated from it).
+const std::vector<ScenarioKey>& scenario_keys();
+
+// The key paths (array indices as [*]) the reader asks for while it reads `text`,
+// whether present or not; throws as parse_scenario. What scenario_keys() must
+// list (tests/python/test_scenario_keys.py).
+std::vector<std::string> scenario_keys_read(const std::string& text);
+
+// Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
+Method parse_method(const std::string& name);
+std::string method_name(Method method);
+std::vector<std::string> method_names();  // every name parse_method accepts
+
+// Chooses CVODE's Newton Jacobian (NewtonJacobian) by its scenario-file name:
+// elastic, difference-quotient, structured.
+NewtonJacobian parse_newton_jacobian(const std::string& name);
+std::string newton_jacobian_name(NewtonJacobian jacobian);
+std::vector<std::string> newton_jacobian_names();  // every name parse_newton_jacobian accepts
+
+}  // namespace postcapture

@@ -1,0 +1,190 @@
+// The constant description of a spacecraft-manipulator-payload system: a tree of
+// rigid and flexible (assumed-mode Euler-Bernoulli beam) bodies on a free-floating
+// base in a circular reference orbit. Algorithms read a Model and write a Data.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "postcapture/multibody/beam_modes.hpp"
+#include "postcapture/spatial/types.hpp"
+
+namespace postcapture {
+
+// How a body is attached to its parent. The root is Free (6 DoF) or Fixed.
+enum class JointType { Free, Revolute, Fixed };
+
+// Mass properties of a rigid body, in its body frame.
+struct RigidProperties {
+  double mass = 0.0;
+  Vec3 com = Vec3::Zero();              // centre of mass
+  Mat3 inertia = Mat3::Zero();          // about the centre of mass
+};
+
+// A uniform beam clamped at its body frame origin and extending along +x.
+// Deflection along local y and z is described by bending_shapes (beam_modes.hpp):
+// by default the clamped-free eigenfunctions normalized to a unit tip value, so a
+// modal amplitude reads as a tip deflection (m); twist about x by clamped-free
+// torsion modes, unit tip twist (rad).
+//
+// With geometric_stiffening the beam is inextensible: a point at station s of
+// the deflected beam sits at axial position s + u(s), with the foreshortening
+// u(s) = -1/2 int_0^s (w_y'^2 + w_z'^2) ds' (second order in the slopes). Its
+// coupling with the motion is what stiffens a beam under tension or spin (Kane,
+// Ryan & Banerjee 1987); M, c, Jacobians and energies all follow from it.
+// Dropped: axial stretch (EA -> infinity), terms of fourth order in the slopes
+// in u, the foreshortening's effect on twist and on the cross-section's
+// orientation (still Rz(w_y') Ry(-w_z') Rx(twist)), shear and the bending
+// slices' rotary inertia. Off, the beam is the paper's linear modal beam.
+struct BeamProperties {
+  double length = 0.0;                  // m
+  double mass = 0.0;                    // kg, total (uniform line density mass/length)
+  double ei_y = 0.0;                    // N m^2, stiffness of deflection along y
+  double ei_z = 0.0;                    // N m^2, stiffness of deflection along z
+  double gj = 0.0;                      // N m^2, torsional stiffness
+  double polar_inertia = 0.0;           // kg m, polar mass inertia per unit length
+  int modes_y = 0;
+  int modes_z = 0;
+  int modes_torsion = 0;
+  double damping_ratio = 0.0;           // modal (structural) damping ratio
+  double tip_mass = 0.0;                // optional rigid tip body, kg
+  Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
+  bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
+  BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), or TipLoad
+};
+
+// A frame fixed to a material point of a body: for a flexible body it follows the
+// deformed beam at `station` (position with deflection, orientation with slopes
+// and twist), then the constant `offset`/`rotation` in that deformed frame.
+struct FrameRef {
+  int body = 0;
+  double station = 0.0;                 // m along a beam; ignored for a rigid body
+  Vec3 offset = Vec3::Zero();
+  Mat3 rotation = Mat3::Identity();
+};
+
+struct Body {
+  std::string name;
+  int parent = -1;                      // index of the parent body, -1 for the root
+  JointType joint = JointType::Fixed;
+  Vec3 axis = Vec3::UnitZ();            // revolute axis, unit, in the joint frame
+  FrameRef mount;                       // joint frame on the parent (mount.body = parent)
+  bool flexible = false;
+  RigidProperties rigid;                // used when !flexible
+  BeamProperties beam;                  // used when flexible
+
+  // Filled by finalize(): where this body's coordinates sit in q and v.
+  int idx_q = -1, idx_v = -1;           // joint coordinates (Free: 7 in q, 6 in v)
+  int nq_joint = 0, nv_joint = 0;
+  int idx_modes_q = -1, idx_modes_v = -1;  // first modal coordinate in q and in v;
+  int n_modes = 0;                      // modes follow all joint coordinates, order y, z, torsion
+};
+
+// Mode values at one station of a beam (per unit modal amplitude): deflections
+// and slopes of both bending planes, and twist.
+// hy, hz: int_0^station phi' phi'^T of each bending plane, so that the
+// foreshortening there is u = -1/2 (eta_y^T hy eta_y + eta_z^T hz eta_z).
+struct StationModes {
+  double station = 0.0;
+  VecX wy, dwy, wz, dwz, twist;
+  MatX hy, hz;
+};
+
+// Mass integrals of a beam's Gauss points in its body frame (x along the beam):
+// with them the beam's mass matrix is a polynomial in the modal amplitudes.
+struct BeamIntegrals {
+  double mass = 0.0, sx = 0.0, sxx = 0.0;  // sum m, sum m x, sum m x^2
+  VecX ay, az, by, bz;                      // sum m phi, sum m x phi (y and z modes)
+  MatX myy, mzz, myz;                       // sum m phi phi^T
+  double polar = 0.0;                       // sum of the slices' polar inertia
+  VecX ct;                                  // sum i_p dx t (torsion modes)
+  MatX ctt;                                 // sum i_p dx t t^T
+};
+
+// The foreshortening's mass sums, polynomials in the bending amplitudes e (y
+// modes, then z modes): at point k, u_k = -1/2 sum_(i, j) H_k,ij e_i e_j over the
+// modes i, j of one plane, H_k,ij = int_0^{x_k} phi_i' phi_j'. H is symmetric, so
+// the sums are kept per unordered pair. Summed over the points once, so the
+// dynamics does no per-point work for them.
+struct ForeshorteningIntegrals {
+  // p = (i, j), i <= j, bending-mode indices: the y plane's pairs first, then the
+  // z plane's, each plane's in the order (0, 0), (0, 1), ..., (1, 1), ...
+  std::vector<std::array<int, 2>> pairs;
+  // The pair of modes i, j of one plane in either order: entry i * n + j of the
+  // y plane's block (n = modes_y), then of the z plane's (n = modes_z).
+  std::vector<int> pair_of;
+  MatX moments;  // pairs x (2 + bending modes): sum m H_p, sum m x H_p, sum m H_p phi_l
+  // sum m H_p H_q per plane (y, z) of n modes: (pairs * n) x n, column l holding
+  // the columns q = (k, l) of k = 0 ... n - 1 one after another, so that
+  // sum_l (sum m H_p H_(k,l)) e_l is one product per plane.
+  std::array<MatX, 2> hh;
+};
+
+// Gauss quadrature of one beam and its modal matrices, precomputed by finalize().
+struct BeamDiscretization {
+  // Per quadrature point k: station, weight (kg), and mode values in the body frame.
+  VecX station, mass;                   // size nk
+  MatX shape_y, shape_z, shape_t;       // nk x modes_*: w_y, w_z, twist per unit amplitude
+  // nk x modes^2 per bending plane: int_0^{x_k} phi_i' phi_j' at point k in column
+  // i * modes + j (the foreshortening; empty without geometric stiffening).
+  MatX slope_products_y, slope_products_z;
+  ForeshorteningIntegrals foreshortening;  // empty without geometric stiffening
+  StationModes tip;                     // mode values at the tip
+  MatX stiffness;                       // n_modes x n_modes (block diagonal y, z, torsion)
+  MatX damping;                         // n_modes x n_modes
+  VecX root_curvature_y, root_curvature_z;  // w''(0) per unit amplitude
+  VecX root_twist_rate;                 // phi'(0) per unit amplitude
+  BeamIntegrals integrals;
+};
+
+struct Orbit {
+  double rate = 0.0;                    // rad/s; 0 means free space (no gravity)
+  double radius = 6.778e6;              // m, reference orbit radius (400 km altitude)
+  double mu() const { return rate * rate * radius * radius * radius; }
+};
+
+struct Model {
+  std::vector<Body> bodies;             // parents before children
+  std::vector<BeamDiscretization> beams;  // beams[i] for body i (empty if rigid)
+  std::vector<StationModes> mount_modes;  // [i]: body i's mount station on a flexible parent
+  std::vector<std::vector<int>> support;  // [i]: v indices that move body i's frame, ascending
+  // A rigid body welded (fixed joint) to a rigid parent moves with it: its mass is
+  // lumped into the parent's composite, and it has no mass elements of its own.
+  std::vector<RigidProperties> composite;  // [i]: body i with its welded rigid descendants
+  std::vector<char> welded;                // [i]: lumped into its parent's composite
+  Orbit orbit;
+  int nq = 0, nv = 0;
+  bool finalized = false;
+
+  int body_index(const std::string& name) const;  // throws if absent
+};
+
+// Builder: each call validates its arguments and throws std::invalid_argument
+// naming the field and the value. Returns the new body's index.
+int add_root(Model& model, const std::string& name, JointType joint, const RigidProperties& rigid);
+int add_rigid_body(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+                   const Vec3& axis, const RigidProperties& rigid);
+int add_beam(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
+             const Vec3& axis, const BeamProperties& beam);
+void set_orbit(Model& model, const Orbit& orbit);
+
+// Index coordinates and precompute beam quadrature and modal matrices. Called by
+// every algorithm's entry point if needed; idempotent.
+void finalize(Model& model);
+
+// Neutral configuration: base at the orbital frame origin, identity attitude,
+// zero joint angles and modal amplitudes.
+VecX neutral_configuration(const Model& model);
+
+// Mode values of a flexible body at a station.
+StationModes station_modes(const Body& body, double station);
+
+// Total mass of the system (bodies, beams and tip masses).
+double total_mass(const Model& model);
+
+// Throws std::invalid_argument if q or v has the wrong size or a non-finite entry.
+void check_state(const Model& model, const VecX& q, const VecX& v);
+
+}  // namespace postcapture

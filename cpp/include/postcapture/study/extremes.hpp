@@ -1,0 +1,91 @@
+// Peaks and crossings of a run from the continuous solution, not the output
+// samples, so that they do not move with the output rate: between the points the
+// integrator's observer sees (StepObserver: the end of every internal step), the
+// beams' root moments and tip deflections and the joint angles are interpolated
+// with their rates (Hermite, through the last three points) and their peaks and
+// crossings taken from the interpolant.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "postcapture/multibody/data.hpp"
+#include "postcapture/multibody/model.hpp"
+
+namespace postcapture {
+
+struct Extremes {
+  std::vector<int> flexible_bodies;  // body indices, in model order
+  VecX peak_root_moment;             // per flexible body: max of hypot(bending toward y, toward z), N m
+  // Row k, column b: that maximum over (t_out[k-1], t_out[k]] (its supremum, the
+  // value at t_out[k-1] included; row 0: at t_out[0]),
+  // so that a peak over any window of outputs comes from the continuous solution.
+  MatX root_moment_envelope;
+  VecX peak_tip_deflection;          // per flexible body: max of hypot(tip y, tip z), m
+  Vec3 attitude_excursion = Vec3::Zero();  // max |pitch, roll, yaw - their initial values|, rad
+  std::vector<int> joints;           // revolute bodies, in model order
+  VecX joint_excursion;              // per joint: max |angle - initial angle|, rad
+  Vec3 peak_base_torque = Vec3::Zero();  // max |applied base torque| per body axis, N m
+  VecX peak_joint_torque;            // per joint, N m
+  // The elbow (the first revolute flexible body on a flexible parent): its passages
+  // through a singular arm, where sin(angle) changes sign (straight at 0, folded at
+  // 180 deg), at the times where its interpolated angle passes them.
+  int elbow = -1;
+  std::vector<double> straight_times, folded_times;
+  double min_abs_sin_elbow = 1.0, t_min_abs_sin_elbow = 0.0;
+  double applied_work = 0.0;         // J: the applied torques' work (set by run_scenario from Trajectory::work)
+  // The validity envelope: the largest joint rate (rad/s) and tip deflection per
+  // length of each flexible body, and the largest rise of the Jacobi integral over
+  // its initial value (J) with its time.
+  VecX peak_joint_rate;
+  VecX peak_deflection_per_length;
+  double jacobi_initial = 0.0, jacobi_rise = 0.0, t_jacobi_rise = 0.0;
+  long samples = 0;                  // points observed
+};
+
+// The largest root moment of any flexible body over the output intervals (the
+// rows of e.root_moment_envelope; t_out their output times, row 0 the time t_out[0]
+// alone) lying wholly more than `margin` s from every straight and folded passage
+// of the elbow: the load away from those singular moments. NaN if no interval is
+// left, or if there is no envelope.
+double calm_root_moment(const Extremes& e, const VecX& t_out, double margin);
+
+// Accumulates Extremes over observed states (increasing times; a repeated time is
+// skipped); `applied` is the generalized force acting at that state (empty: none).
+// The attitude, the joint rates and the applied torques, whose rates the state
+// does not give, peak at the vertex of the parabola through three observed points.
+class ExtremesTracker {
+ public:
+  // t_out: the output times whose intervals root_moment_envelope bins by (empty:
+  // no envelope, as for a streamed run).
+  ExtremesTracker(const Model& model, const VecX& t_out);
+  void observe(double t, const VecX& q, const VecX& v, const VecX& applied);
+  const Extremes& result() const { return e_; }
+
+ private:
+  // Interpolated values: per flexible body root moment y, z and tip deflection y,
+  // z, then per joint its angle.
+  static constexpr int kPerBody = 4;
+  // The last three observed points (index 2 the latest); sampled: the quantities
+  // peaked by parabola (attitude change, joint rates, torques; signed).
+  struct Point {
+    double t = 0.0;
+    VecX value, rate, sampled;
+  };
+  void track_interval();
+  void track_sampled();
+
+  const Model& model_;
+  const VecX t_out_;
+  Eigen::Index row_ = 0;  // the envelope row of the latest observed time
+  Data data_;
+  Extremes e_;
+  Vec3 attitude0_ = Vec3::Zero();
+  VecX angle0_;
+  VecX rates_q_;  // zero but the modal coordinates' rates (the root moments' and tips' rates are their images)
+  Point points_[3];
+  std::vector<std::pair<double, Eigen::Index>> pieces_;  // of the latest interval: (end, envelope row)
+  int held_ = 0;  // points held in points_ (at most 3)
+};
+
+}  // namespace postcapture

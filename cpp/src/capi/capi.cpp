@@ -1,0 +1,347 @@
+// The C interface (postcapture.h) over the scenario, impact and RK4 machinery.
+// Exceptions stop here and become status codes with a thread-local message.
+#include "postcapture/postcapture.h"
+
+#include <cmath>
+#include <memory>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/impact/impact.hpp"
+#include "postcapture/solver/integrate.hpp"
+#include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/algorithm/outputs.hpp"
+#include "postcapture/study/pipeline.hpp"
+#include "postcapture/io/scenario.hpp"
+
+using namespace postcapture;
+
+// The revolute joints and flexible bodies of a model: body indices and names.
+struct Outputs {
+  std::vector<int> joints, flexible;
+  std::vector<std::string> joint_names, flexible_names;
+};
+
+struct pc_sim {
+  Scenario scenario;
+  std::optional<CapturedSystem> system;  // after pc_capture
+  std::unique_ptr<Rk4Workspace> rk4;
+  VecX q, v, q_saved, v_saved, f;        // current state; applied generalized force
+  double t = 0.0;
+  Outputs outputs;                       // of the current model
+  ForceLaw force;                        // returns f; set once, so pc_step does not allocate
+
+  const Model& model() const { return system ? system->model : scenario.chaser; }
+};
+
+namespace {
+
+// The message of this thread's last call: set when it fails, emptied when it succeeds
+// (clear() keeps the capacity, so a successful pc_step still does not allocate).
+thread_local std::string g_error;
+
+pc_status fail(pc_status code, const std::string& message) {
+  g_error = message;
+  return code;
+}
+
+pc_status ok() {
+  g_error.clear();
+  return PC_OK;
+}
+
+// Runs f, mapping exceptions to status codes; `code` is used for invalid_argument.
+template <class F>
+pc_status guarded(const char* where, pc_status code, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    return fail(code, std::string(where) + ": " + e.what());
+  } catch (const std::domain_error& e) {
+    return fail(PC_ERR_IMPACT, std::string(where) + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(PC_ERR_INTERNAL, std::string(where) + ": out of memory");
+  } catch (const std::exception& e) {
+    return fail(PC_ERR_INTERNAL, std::string(where) + ": " + e.what());
+  } catch (...) {
+    return fail(PC_ERR_INTERNAL, std::string(where) + ": unknown error");
+  }
+}
+
+Outputs outputs_of(const Model& m) {
+  Outputs o;
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    if (m.bodies[i].joint == JointType::Revolute) {
+      o.joints.push_back(static_cast<int>(i));
+      o.joint_names.push_back(m.bodies[i].name);
+    }
+    if (m.bodies[i].flexible) {
+      o.flexible.push_back(static_cast<int>(i));
+      o.flexible_names.push_back(m.bodies[i].name);
+    }
+  }
+  return o;
+}
+
+// The pre-impact state of the file's default impact variant. Everything that can
+// fail comes first; the commit only moves (which cannot throw).
+void to_pre_impact(pc_sim& s) {
+  const PreImpact pre = pre_impact_state(s.scenario, s.scenario.impact);
+  VecX q = pre.chaser.q, v = pre.chaser.v;
+  Outputs outputs = outputs_of(s.scenario.chaser);
+  s.system.reset();
+  s.rk4.reset();
+  s.q = std::move(q);
+  s.v = std::move(v);
+  s.t = 0.0;
+  s.outputs = std::move(outputs);
+}
+
+pc_status create(Scenario (*load)(const std::string&, const std::string&), const char* arg, const char* what,
+                 pc_sim** out) {
+  if (!out) return fail(PC_ERR_NULL, std::string(what) + ": out is NULL");
+  *out = nullptr;
+  if (!arg) return fail(PC_ERR_NULL, std::string(what) + ": scenario argument is NULL");
+  return guarded(what, PC_ERR_SCENARIO, [&] {
+    auto sim = std::make_unique<pc_sim>();
+    sim->scenario = load(arg, what);
+    to_pre_impact(*sim);
+    *out = sim.release();
+    return ok();
+  });
+}
+
+pc_status copy_out(const char* where, const VecX& values, double* out, size_t n) {
+  if (!out) return fail(PC_ERR_NULL, std::string(where) + ": output buffer is NULL");
+  if (n != static_cast<size_t>(values.size()))
+    return fail(PC_ERR_ARGUMENT, std::string(where) + ": buffer holds " + std::to_string(n) + " values, expected " +
+                                     std::to_string(values.size()));
+  for (Eigen::Index i = 0; i < values.size(); ++i) out[i] = values[i];
+  return ok();
+}
+
+// Three values per flexible body from `per_body`.
+template <class F>
+pc_status flexible_out(const pc_sim* s, const char* where, double* out, size_t n, F&& per_body) {
+  if (!s) return fail(PC_ERR_NULL, std::string(where) + ": sim is NULL");
+  return guarded(where, PC_ERR_ARGUMENT, [&] {
+    const std::vector<int>& flexible = s->outputs.flexible;
+    VecX all(3 * static_cast<Eigen::Index>(flexible.size()));
+    for (size_t k = 0; k < flexible.size(); ++k)
+      all.segment<3>(3 * static_cast<Eigen::Index>(k)) = per_body(s->model(), flexible[k], s->q);
+    return copy_out(where, all, out, n);
+  });
+}
+
+pc_status joint_out(const pc_sim* s, const char* where, const VecX& x, bool angles, double* out, size_t n) {
+  if (!s) return fail(PC_ERR_NULL, std::string(where) + ": sim is NULL");
+  const std::vector<int>& joints = s->outputs.joints;
+  VecX values(static_cast<Eigen::Index>(joints.size()));
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const Body& b = s->model().bodies[joints[k]];
+    values[static_cast<Eigen::Index>(k)] = x[angles ? b.idx_q : b.idx_v];
+  }
+  return copy_out(where, values, out, n);
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* pc_version(void) { return POSTCAPTURE_VERSION; }
+
+const char* pc_last_error(void) { return g_error.c_str(); }
+
+pc_status pc_create_from_file(const char* path, pc_sim** out) {
+  return create([](const std::string& p, const std::string&) { return load_scenario(p); }, path,
+                "pc_create_from_file", out);
+}
+
+pc_status pc_create_from_string(const char* toml, pc_sim** out) {
+  return create([](const std::string& text, const std::string&) { return parse_scenario(text, "<string>"); }, toml,
+                "pc_create_from_string", out);
+}
+
+void pc_destroy(pc_sim* sim) { delete sim; }
+
+pc_status pc_reset(pc_sim* sim) {
+  if (!sim) return fail(PC_ERR_NULL, "pc_reset: sim is NULL");
+  return guarded("pc_reset", PC_ERR_INTERNAL, [&] {
+    to_pre_impact(*sim);
+    return ok();
+  });
+}
+
+pc_status pc_capture(pc_sim* sim, const char* impact, int flexible) {
+  if (!sim) return fail(PC_ERR_NULL, "pc_capture: sim is NULL");
+  if (sim->system) return fail(PC_ERR_PHASE, "pc_capture: already captured (pc_reset first)");
+  if (flexible < -1 || flexible > 1)
+    return fail(PC_ERR_ARGUMENT, "pc_capture: flexible = " + std::to_string(flexible) + ", expected 1, 0 or -1");
+  return guarded("pc_capture", PC_ERR_ARGUMENT, [&] {
+    const Scenario& s = sim->scenario;
+    const PreImpact pre = pre_impact_state(s, impact ? std::string(impact) : s.impact);
+    ImpactOptions options = s.impact_options;
+    options.flexible_chaser = flexible == -1 ? s.flexible_impact : flexible == 1;
+    const ImpactResult r = solve_impact(pre.chaser, pre.payload, options);
+    // Everything that can fail happens on locals: the captured system, its
+    // workspace, and one evaluation of its dynamics (which also gives every
+    // workspace its final size before pc_step). Then the commit only moves.
+    std::optional<CapturedSystem> captured(capture(pre.chaser, pre.payload, r));
+    const Model& m = captured->model;
+    auto rk4 = std::make_unique<Rk4Workspace>(m);
+    VecX f = VecX::Zero(m.nv), q = captured->q, v = captured->v, q_saved = q, v_saved = v;
+    forward_dynamics(m, rk4->data, q, v, f);
+    Outputs outputs = outputs_of(m);
+    ForceLaw force = [sim](double, const VecX&, const VecX&, VecX& out) { out = sim->f; };
+    sim->system = std::move(captured);  // the model moves with its heap storage: rk4 stays valid
+    sim->rk4 = std::move(rk4);
+    sim->q = std::move(q);
+    sim->v = std::move(v);
+    sim->q_saved = std::move(q_saved);
+    sim->v_saved = std::move(v_saved);
+    sim->f = std::move(f);
+    sim->t = 0.0;
+    sim->outputs = std::move(outputs);
+    sim->force = std::move(force);
+    return ok();
+  });
+}
+
+pc_status pc_is_captured(const pc_sim* sim, int* captured) {
+  if (!sim || !captured) return fail(PC_ERR_NULL, "pc_is_captured: NULL argument");
+  *captured = sim->system ? 1 : 0;
+  return ok();
+}
+
+pc_status pc_get_sizes(const pc_sim* sim, pc_sizes* out) {
+  if (!sim || !out) return fail(PC_ERR_NULL, "pc_get_sizes: NULL argument");
+  out->nq = sim->model().nq;
+  out->nv = sim->model().nv;
+  out->n_joints = static_cast<int>(sim->outputs.joints.size());
+  out->n_flexible = static_cast<int>(sim->outputs.flexible.size());
+  return ok();
+}
+
+pc_status pc_joint_name(const pc_sim* sim, int i, const char** name) {
+  if (!sim || !name) return fail(PC_ERR_NULL, "pc_joint_name: NULL argument");
+  if (i < 0 || i >= static_cast<int>(sim->outputs.joint_names.size()))
+    return fail(PC_ERR_ARGUMENT, "pc_joint_name: index " + std::to_string(i) + " out of range");
+  *name = sim->outputs.joint_names[static_cast<size_t>(i)].c_str();
+  return ok();
+}
+
+pc_status pc_flexible_name(const pc_sim* sim, int i, const char** name) {
+  if (!sim || !name) return fail(PC_ERR_NULL, "pc_flexible_name: NULL argument");
+  if (i < 0 || i >= static_cast<int>(sim->outputs.flexible_names.size()))
+    return fail(PC_ERR_ARGUMENT, "pc_flexible_name: index " + std::to_string(i) + " out of range");
+  *name = sim->outputs.flexible_names[static_cast<size_t>(i)].c_str();
+  return ok();
+}
+
+// No allocation on the success path: the inputs go into the preallocated f, the
+// state is saved into preallocated copies, and rk4_step works in its workspace.
+pc_status pc_step(pc_sim* sim, double dt, const double* joint_torques, size_t n_joint_torques,
+                  const double* base_torque) {
+  if (!sim) return fail(PC_ERR_NULL, "pc_step: sim is NULL");
+  if (!sim->system) return fail(PC_ERR_PHASE, "pc_step: not captured yet (call pc_capture first)");
+  if (!(dt > 0.0) || !std::isfinite(dt)) return fail(PC_ERR_ARGUMENT, "pc_step: dt = " + std::to_string(dt) + ", expected a finite time > 0");
+  const bool no_torques = !joint_torques && n_joint_torques == 0;  // NULL with 0: none
+  if (!no_torques && n_joint_torques != sim->outputs.joints.size())
+    return fail(PC_ERR_ARGUMENT, "pc_step: " + std::to_string(n_joint_torques) + " joint torques, expected " +
+                                     std::to_string(sim->outputs.joints.size()) + " (or NULL with 0 for none)");
+  if (n_joint_torques > 0 && !joint_torques) return fail(PC_ERR_NULL, "pc_step: joint_torques is NULL");
+  for (size_t k = 0; k < n_joint_torques; ++k)
+    if (!std::isfinite(joint_torques[k]))
+      return fail(PC_ERR_ARGUMENT, "pc_step: joint_torques[" + std::to_string(k) + "] = " +
+                                       std::to_string(joint_torques[k]) + " is not finite");
+  const Model& m = sim->system->model;
+  if (base_torque) {
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(base_torque[k]))
+        return fail(PC_ERR_ARGUMENT, "pc_step: base_torque[" + std::to_string(k) + "] = " +
+                                         std::to_string(base_torque[k]) + " is not finite");
+    if (m.bodies[0].joint != JointType::Free)
+      return fail(PC_ERR_ARGUMENT, "pc_step: base_torque given but the base is fixed (pass NULL)");
+  }
+  sim->f.setZero();
+  if (base_torque) sim->f.segment<3>(3) = Eigen::Map<const Vec3>(base_torque);
+  for (size_t k = 0; k < n_joint_torques; ++k) sim->f[m.bodies[sim->outputs.joints[k]].idx_v] = joint_torques[k];
+  sim->q_saved = sim->q;
+  sim->v_saved = sim->v;
+  // A step too large for the system's fastest mode makes the RK4 stages diverge:
+  // the stage states turn non-finite, and the mass matrix at such a state is not
+  // positive definite. Either way the cause is the step, and the state is restored.
+  auto diverged = [&](const std::string& detail) {
+    sim->q = sim->q_saved;
+    sim->v = sim->v_saved;
+    return fail(PC_ERR_NUMERIC, "pc_step: the RK4 step diverged (dt = " + std::to_string(dt) +
+                                    " s too large for the system's fastest mode?)" + detail +
+                                    "; state left at t = " + std::to_string(sim->t));
+  };
+  try {
+    rk4_step(m, *sim->rk4, sim->t, sim->q, sim->v, dt, sim->force);
+  } catch (const std::exception& e) {
+    return diverged(sim->q.allFinite() && sim->v.allFinite() ? std::string(": ") + e.what() : "");
+  }
+  if (!sim->q.allFinite() || !sim->v.allFinite()) return diverged(": the state became non-finite");
+  sim->t += dt;
+  return ok();
+}
+
+pc_status pc_get_time(const pc_sim* sim, double* t) {
+  if (!sim || !t) return fail(PC_ERR_NULL, "pc_get_time: NULL argument");
+  *t = sim->t;
+  return ok();
+}
+
+pc_status pc_get_state(const pc_sim* sim, double* q, size_t nq, double* v, size_t nv) {
+  if (!sim) return fail(PC_ERR_NULL, "pc_get_state: sim is NULL");
+  const pc_status s = copy_out("pc_get_state (q)", sim->q, q, nq);
+  return s != PC_OK ? s : copy_out("pc_get_state (v)", sim->v, v, nv);
+}
+
+pc_status pc_get_base_attitude(const pc_sim* sim, double pitch_roll_yaw[3]) {
+  if (!sim) return fail(PC_ERR_NULL, "pc_get_base_attitude: sim is NULL");
+  return copy_out("pc_get_base_attitude", base_pitch_roll_yaw(sim->model(), sim->q), pitch_roll_yaw, 3);
+}
+
+pc_status pc_get_joint_angles(const pc_sim* sim, double* angles, size_t n) {
+  return joint_out(sim, "pc_get_joint_angles", sim ? sim->q : VecX(), true, angles, n);
+}
+
+pc_status pc_get_joint_rates(const pc_sim* sim, double* rates, size_t n) {
+  return joint_out(sim, "pc_get_joint_rates", sim ? sim->v : VecX(), false, rates, n);
+}
+
+pc_status pc_get_tip_deflections(const pc_sim* sim, double* out, size_t n) {
+  return flexible_out(sim, "pc_get_tip_deflections", out, n, tip_deflection);
+}
+
+pc_status pc_get_root_moments(const pc_sim* sim, double* out, size_t n) {
+  return flexible_out(sim, "pc_get_root_moments", out, n, root_moment);
+}
+
+pc_status pc_get_end_effector_pose(const pc_sim* sim, double position[3], double rotation[9]) {
+  if (!sim || !position || !rotation) return fail(PC_ERR_NULL, "pc_get_end_effector_pose: NULL argument");
+  return guarded("pc_get_end_effector_pose", PC_ERR_INTERNAL, [&] {
+    // The chaser's bodies keep their indices in the captured model, so its contact frame applies to both.
+    // A workspace of its own: readers of one handle on several threads share nothing mutable.
+    const Model& m = sim->model();
+    Data data(m);
+    forward_kinematics(m, data, sim->q, sim->v);
+    FrameState ee;
+    ee.resize(m.nv);
+    frame_kinematics(m, data, sim->scenario.chaser_contact, sim->q, sim->v, ee);
+    for (int i = 0; i < 3; ++i) {
+      position[i] = ee.position[i];
+      for (int j = 0; j < 3; ++j) rotation[3 * i + j] = ee.rotation(i, j);
+    }
+    return ok();
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,298 @@
+#include "postcapture/study/extremes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/algorithm/outputs.hpp"
+
+namespace postcapture {
+
+namespace {
+
+// The Hermite interpolant through values and rates at up to three points, in
+// Newton form over the doubled nodes z.
+constexpr int kMaxNodes = 6;
+struct Nodes {
+  double z[kMaxNodes];
+  int n = 0;
+};
+struct Newton {
+  double c[kMaxNodes];
+};
+
+Newton hermite(const Nodes& nodes, const double* value, const double* rate) {
+  Newton p;
+  const int n = nodes.n;
+  const double* z = nodes.z;
+  for (int i = 0; i < n; ++i) p.c[i] = value[i / 2];
+  for (int i = n - 1; i >= 1; --i) p.c[i] = i % 2 ? rate[i / 2] : (p.c[i] - p.c[i - 1]) / (z[i] - z[i - 1]);
+  for (int j = 2; j < n; ++j)
+    for (int i = n - 1; i >= j; --i) p.c[i] = (p.c[i] - p.c[i - 1]) / (z[i] - z[i - j]);
+  return p;
+}
+
+// The interpolant's value and rate at t.
+struct Eval {
+  double value, rate;
+};
+Eval at(const Nodes& nodes, const Newton& p, double t) {
+  double value = p.c[nodes.n - 1], rate = 0.0;
+  for (int i = nodes.n - 2; i >= 0; --i) {
+    rate = rate * (t - nodes.z[i]) + value;
+    value = value * (t - nodes.z[i]) + p.c[i];
+  }
+  return {value, rate};
+}
+
+// The time in (a, b) where `slope` (positive at a, negative at b) changes sign, by bisection.
+template <class Slope>
+double turning_point(Slope&& slope, double a, double b) {
+  for (int i = 0; i < 60 && b - a > 1e-12 * (1.0 + std::abs(a)); ++i) {
+    const double m = 0.5 * (a + b);
+    (slope(m) > 0.0 ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+// The vertex of the parabola through three samples of y (y1 the largest),
+// clamped to y1 when the parabola opens upward or its vertex lies outside.
+double parabola_peak(const double* t, const double* y) {
+  const double d1 = (y[1] - y[0]) / (t[1] - t[0]), d2 = (y[2] - y[1]) / (t[2] - t[1]);
+  const double a = (d2 - d1) / (t[2] - t[0]);
+  if (!(a < 0.0)) return y[1];
+  const double tv = 0.5 * (t[0] + t[1]) - 0.5 * d1 / a;
+  if (!(tv > t[0] && tv < t[2])) return y[1];
+  return std::max(y[1], y[0] + (tv - t[0]) * (d1 + a * (tv - t[1])));
+}
+
+}  // namespace
+
+ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out) : model_(model), t_out_(t_out), data_(model) {
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.flexible) e_.flexible_bodies.push_back(static_cast<int>(i));
+    if (b.joint != JointType::Revolute) continue;
+    e_.joints.push_back(static_cast<int>(i));
+    if (e_.elbow < 0 && b.flexible && b.parent >= 0 && model.bodies[b.parent].flexible) e_.elbow = static_cast<int>(i);
+  }
+  e_.peak_root_moment = VecX::Zero(static_cast<Eigen::Index>(e_.flexible_bodies.size()));
+  e_.peak_tip_deflection = VecX::Zero(e_.peak_root_moment.size());
+  e_.joint_excursion = VecX::Zero(static_cast<Eigen::Index>(e_.joints.size()));
+  e_.peak_joint_torque = VecX::Zero(e_.joint_excursion.size());
+  e_.peak_joint_rate = VecX::Zero(e_.joint_excursion.size());
+  e_.peak_deflection_per_length = VecX::Zero(e_.peak_root_moment.size());
+  e_.root_moment_envelope = MatX::Zero(t_out.size(), e_.peak_root_moment.size());
+  rates_q_ = VecX::Zero(model.nq);
+  const Eigen::Index nb = e_.peak_root_moment.size(), nj = e_.joint_excursion.size();
+  for (Point& p : points_) {
+    p.value.resize(kPerBody * nb + nj);
+    p.rate.resize(kPerBody * nb + nj);
+    p.sampled.resize(3 + 2 * nj + 3);
+  }
+}
+
+void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX& applied) {
+  if (held_ > 0 && !(t > points_[2].t)) return;  // a chunk's first point repeats the last one
+  std::rotate(points_, points_ + 1, points_ + 3);  // the latest point is points_[2]
+  held_ = std::min(held_ + 1, 3);
+  Point& now = points_[2];
+  now.t = t;
+
+  const Eigen::Index nb = e_.peak_root_moment.size(), nj = e_.joint_excursion.size();
+  const Vec3 attitude = base_pitch_roll_yaw(model_, q);
+  if (e_.samples == 0) {
+    attitude0_ = attitude;
+    angle0_.resize(nj);
+    for (Eigen::Index k = 0; k < nj; ++k) angle0_[k] = q[model_.bodies[e_.joints[k]].idx_q];
+  }
+  for (Eigen::Index k = 0; k < nb; ++k) {
+    const Body& b = model_.bodies[e_.flexible_bodies[static_cast<size_t>(k)]];
+    const int body = e_.flexible_bodies[static_cast<size_t>(k)];
+    const Vec3 m = root_moment(model_, body, q), d = tip_deflection(model_, body, q);
+    // The modal coordinates' rates are the modal velocities: the same linear maps give the rates.
+    rates_q_.segment(b.idx_modes_q, b.n_modes) = v.segment(b.idx_modes_v, b.n_modes);
+    const Vec3 dm = root_moment(model_, body, rates_q_), dd = tip_deflection(model_, body, rates_q_);
+    now.value.segment<kPerBody>(kPerBody * k) << m.x(), m.y(), d.x(), d.y();
+    now.rate.segment<kPerBody>(kPerBody * k) << dm.x(), dm.y(), dd.x(), dd.y();
+  }
+  for (Eigen::Index k = 0; k < nj; ++k) {
+    const Body& b = model_.bodies[e_.joints[static_cast<size_t>(k)]];
+    now.value[kPerBody * nb + k] = q[b.idx_q];
+    now.rate[kPerBody * nb + k] = v[b.idx_v];
+  }
+  // Attitude angles within (-pi, pi], as in the outputs (excursions along the
+  // unwrapped angle would need the history).
+  now.sampled.head<3>() = attitude - attitude0_;
+  for (Eigen::Index k = 0; k < nj; ++k) {
+    const Body& b = model_.bodies[e_.joints[static_cast<size_t>(k)]];
+    now.sampled[3 + k] = v[b.idx_v];
+    now.sampled[3 + nj + k] = applied.size() ? applied[b.idx_v] : 0.0;
+  }
+  now.sampled.tail<3>() = applied.size() && model_.bodies[0].joint == JointType::Free ? Vec3(applied.segment<3>(3))
+                                                                                       : Vec3::Zero();
+
+  const double jacobi = energies(model_, data_, q, v).jacobi;
+  if (e_.samples == 0) e_.jacobi_initial = jacobi;
+  if (jacobi - e_.jacobi_initial > e_.jacobi_rise) {
+    e_.jacobi_rise = jacobi - e_.jacobi_initial;
+    e_.t_jacobi_rise = t;
+  }
+  if (e_.samples == 0) {
+    // The initial point alone: its values are the first peaks (envelope row 0).
+    for (Eigen::Index k = 0; k < nb; ++k) {
+      const double moment = std::hypot(now.value[kPerBody * k], now.value[kPerBody * k + 1]);
+      e_.peak_root_moment[k] = moment;
+      if (e_.root_moment_envelope.rows()) e_.root_moment_envelope(0, k) = moment;
+      e_.peak_tip_deflection[k] = std::hypot(now.value[kPerBody * k + 2], now.value[kPerBody * k + 3]);
+    }
+    if (e_.elbow >= 0) e_.min_abs_sin_elbow = std::abs(std::sin(q[model_.bodies[e_.elbow].idx_q]));
+    e_.t_min_abs_sin_elbow = t;
+  } else {
+    track_interval();
+  }
+  track_sampled();
+  for (Eigen::Index k = 0; k < nb; ++k)
+    e_.peak_deflection_per_length[k] =
+        e_.peak_tip_deflection[k] / model_.bodies[e_.flexible_bodies[static_cast<size_t>(k)]].beam.length;
+  ++e_.samples;
+}
+
+// The interval from the previous point to the latest one, on the Hermite
+// interpolant through the last (up to) three points.
+void ExtremesTracker::track_interval() {
+  const Point* first = points_ + 3 - held_;
+  Nodes nodes;
+  for (const Point* p = first; p != points_ + 3; ++p) nodes.z[nodes.n++] = p->t, nodes.z[nodes.n++] = p->t;
+  const int m = nodes.n / 2;
+  const double t0 = points_[1].t, t1 = points_[2].t;
+  auto interpolant = [&](Eigen::Index c) {
+    double value[3]{}, rate[3]{};  // m <= 3 filled; zeroed for the compiler, which cannot see it
+    for (int i = 0; i < m; ++i) value[i] = first[i].value[c], rate[i] = first[i].rate[c];
+    return hermite(nodes, value, rate);
+  };
+
+  // (t0, t1] split at the output times within it: each piece's end and envelope row.
+  pieces_.clear();
+  while (row_ + 1 < t_out_.size() && t1 > t_out_[row_]) {
+    if (t_out_[row_] > t0) pieces_.emplace_back(t_out_[row_], row_);
+    ++row_;
+  }
+  if (row_ < t_out_.size()) pieces_.emplace_back(t1, row_);
+
+  const Eigen::Index nb = e_.peak_root_moment.size(), nj = e_.joint_excursion.size();
+  for (Eigen::Index k = 0; k < nb; ++k) {
+    // |(y, z)| of the moment and of the tip deflection: ends, and where its
+    // square turns from rising to falling within the interval.
+    for (int which = 0; which < 2; ++which) {
+      const Newton py = interpolant(kPerBody * k + 2 * which), pz = interpolant(kPerBody * k + 2 * which + 1);
+      auto norm_at = [&](double t) { return std::hypot(at(nodes, py, t).value, at(nodes, pz, t).value); };
+      auto slope = [&](double t) {
+        const Eval y = at(nodes, py, t), z = at(nodes, pz, t);
+        return y.value * y.rate + z.value * z.rate;
+      };
+      const double s0 = slope(t0), s1 = slope(t1);
+      const bool turns = s0 > 0.0 && s1 < 0.0;
+      const double tp = turns ? turning_point(slope, t0, t1) : t1;
+      const double top = turns ? norm_at(tp) : 0.0;
+      auto peak_over = [&](double a, double b) {
+        double best = std::max(norm_at(a), norm_at(b));
+        if (turns && tp > a && tp < b) best = std::max(best, top);
+        return best;
+      };
+      if (which == 1) {
+        e_.peak_tip_deflection[k] = std::max(e_.peak_tip_deflection[k], peak_over(t0, t1));
+        continue;
+      }
+      // The moment's envelope, over the pieces of (t0, t1] between output times.
+      double a = t0;
+      for (const auto& [b, row] : pieces_) {
+        const double piece = peak_over(a, b);
+        e_.root_moment_envelope(row, k) = std::max(e_.root_moment_envelope(row, k), piece);
+        e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], piece);
+        a = b;
+      }
+      e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], peak_over(a, t1));
+    }
+  }
+  for (Eigen::Index k = 0; k < nj; ++k) {
+    const Eigen::Index c = kPerBody * nb + k;
+    const Newton p = interpolant(c);
+    const double a0 = angle0_[k];
+    const Eval e0 = at(nodes, p, t0), e1 = at(nodes, p, t1);
+    double reach = std::max(std::abs(e0.value - a0), std::abs(e1.value - a0));
+    // Where the joint turns within the interval (its rate changes sign).
+    double tp = t1;
+    const bool turns = (e0.rate > 0.0) != (e1.rate > 0.0) && e0.rate != 0.0 && e1.rate != 0.0;
+    if (turns) {
+      const double sign = e0.rate > 0.0 ? 1.0 : -1.0;
+      tp = turning_point([&](double t) { return sign * at(nodes, p, t).rate; }, t0, t1);
+      reach = std::max(reach, std::abs(at(nodes, p, tp).value - a0));
+    }
+    e_.joint_excursion[k] = std::max(e_.joint_excursion[k], reach);
+    if (e_.joints[static_cast<size_t>(k)] != e_.elbow) continue;
+    // The elbow: sign changes of sin(angle) (straight or folded arm), and the
+    // smallest |sin(angle)|, at the ends or where it turns.
+    const double sin0 = std::sin(e0.value), sin1 = std::sin(e1.value);
+    auto least = [&](double value, double t) {
+      if (value < e_.min_abs_sin_elbow) e_.min_abs_sin_elbow = value, e_.t_min_abs_sin_elbow = t;
+    };
+    if (std::signbit(sin0) != std::signbit(sin1)) {
+      const double sign = sin0 > 0.0 || (sin0 == 0.0 && !std::signbit(sin0)) ? 1.0 : -1.0;
+      const double tc = turning_point([&](double t) { return sign * std::sin(at(nodes, p, t).value); }, t0, t1);
+      (std::cos(at(nodes, p, tc).value) > 0.0 ? e_.straight_times : e_.folded_times).push_back(tc);
+      least(0.0, tc);
+    }
+    least(std::abs(sin1), t1);
+    if (turns) least(std::abs(std::sin(at(nodes, p, tp).value)), tp);
+  }
+}
+
+// The attitude change, joint rates and applied torques: the largest |value|
+// observed, raised to the vertex of the parabola through the three latest points
+// where the middle one is a local maximum of |value|.
+void ExtremesTracker::track_sampled() {
+  const Eigen::Index nj = e_.joint_excursion.size();
+  const VecX& now = points_[2].sampled;
+  auto peak = [&](Eigen::Index c) {
+    double best = std::abs(now[c]);
+    if (held_ == 3) {
+      const double x[3] = {points_[0].sampled[c], points_[1].sampled[c], now[c]};
+      const double sign = x[1] >= 0.0 ? 1.0 : -1.0;
+      const double y[3] = {sign * x[0], sign * x[1], sign * x[2]};
+      if (y[0] > 0.0 && y[2] > 0.0 && y[1] >= y[0] && y[1] >= y[2]) {
+        const double t[3] = {points_[0].t, points_[1].t, points_[2].t};
+        best = std::max(best, parabola_peak(t, y));
+      }
+    }
+    return best;
+  };
+  for (int a = 0; a < 3; ++a) e_.attitude_excursion[a] = std::max(e_.attitude_excursion[a], peak(a));
+  for (Eigen::Index k = 0; k < nj; ++k) {
+    e_.peak_joint_rate[k] = std::max(e_.peak_joint_rate[k], peak(3 + k));
+    e_.peak_joint_torque[k] = std::max(e_.peak_joint_torque[k], peak(3 + nj + k));
+  }
+  for (int a = 0; a < 3; ++a) e_.peak_base_torque[a] = std::max(e_.peak_base_torque[a], peak(3 + 2 * nj + a));
+}
+
+double calm_root_moment(const Extremes& e, const VecX& t_out, double margin) {
+  const MatX& envelope = e.root_moment_envelope;
+  if (envelope.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (envelope.rows() != t_out.size())
+    throw std::invalid_argument("calm_root_moment: " + std::to_string(t_out.size()) + " output times for " +
+                                std::to_string(envelope.rows()) + " envelope rows");
+  double peak = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < t_out.size(); ++k) {
+    const double start = t_out[k > 0 ? k - 1 : 0];
+    auto clear = [&](double tc) { return start > tc + margin || t_out[k] < tc - margin; };
+    if (std::all_of(e.straight_times.begin(), e.straight_times.end(), clear) &&
+        std::all_of(e.folded_times.begin(), e.folded_times.end(), clear))
+      peak = std::max(peak, envelope.row(k).maxCoeff());
+  }
+  return std::isinf(peak) ? std::numeric_limits<double>::quiet_NaN() : peak;
+}
+
+}  // namespace postcapture
