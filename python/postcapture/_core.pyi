@@ -1480,6 +1480,11 @@ class RunResult:
         Configurations, N x nq of system.model.
         """
     @property
+    def rk4_step(self) -> float:
+        """
+        The RK4 step taken, s: the output interval in whole steps, none longer than asked (0 for CVODE).
+        """
+    @property
     def root_moment(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
         """
         Per flexible body: root bending moments y, z and torsion, N m (N x 3).
