@@ -116,7 +116,7 @@ void bind_scenario(py::module_& m) {
       py::arg("scenario"), py::arg("impact") = py::none(), py::arg("impact_model") = py::none(),
       py::arg("control") = py::none(), py::arg("geometric_stiffening") = py::none(),
       "File stem of a run's outputs, e.g. scenario1_hard_flexible_uncontrolled (_linear for the paper's linear "
-      "beams); None keeps the file's choice.");
+      "beams, _set-<8 hex digits> for a scenario with overrides, a hash of them); None keeps the file's choice.");
   py::class_<ScenarioKey>(m, "ScenarioKey", "One key of the scenario-file format (see scenario_keys).")
       .def_readonly("path", &ScenarioKey::path, "Key path, array elements as [*], e.g. chaser.bodies[*].beam.ei_z.")
       .def_readonly("type", &ScenarioKey::type, "Kind of TOML value: number, integer, string, boolean, table, ...")

@@ -4,20 +4,20 @@ Beams are drawn through points along their deformed centre line; a rigid body
 is drawn as the uniform box with its principal moments of inertia (sides
 a^2 = 6 (I_yy + I_zz - I_xx)/m along x, b^2 = 6 (I_xx + I_yy - I_zz)/m along z),
 centred on its centre of mass, so the picture needs nothing beyond the model.
+Both are made with matplotlib's object-oriented API and returned, not written:
+``files.save_figure`` writes a snapshot, ``write_gif`` an animation.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.animation import FuncAnimation
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import _core  # noqa: E402
-from .files import write_atomically  # noqa: E402
+from . import _core
+from .files import write_atomically
 
 _STATIONS = 9  # points per beam
 
@@ -75,7 +75,8 @@ def _draw(ax, shapes, alpha=1.0):
 
 
 def _axes(frames, title):
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))
+    ax = fig.subplots()
     xlim, zlim = _limits(frames)
     ax.set_xlim(*xlim)
     ax.set_ylim(*zlim)
@@ -87,8 +88,8 @@ def _axes(frames, title):
     return fig, ax
 
 
-def snapshot_figure(model, t, q_rows, path, title: str = "", count: int = 6) -> Path:
-    """``count`` configurations overlaid (earliest faint, latest dark) as a PNG."""
+def snapshot_figure(model, t, q_rows, title: str = "", count: int = 6) -> Figure:
+    """``count`` configurations overlaid (earliest faint, latest dark)."""
     t = np.asarray(t)
     rows = np.unique(np.linspace(0, len(t) - 1, count).round().astype(int))
     frames = [planar_shapes(model, np.asarray(q_rows)[k]) for k in rows]
@@ -98,10 +99,7 @@ def snapshot_figure(model, t, q_rows, path, title: str = "", count: int = 6) -> 
         lines[-1].set_label(f"t = {t[k]:.0f} s")
     ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
-    path = Path(path)
-    write_atomically(path, lambda p: fig.savefig(p, dpi=110))
-    plt.close(fig)
-    return path
+    return fig
 
 
 def pillow_available() -> bool:
@@ -113,13 +111,10 @@ def pillow_available() -> bool:
     return True
 
 
-def animate(model, t, q_rows, path, title: str = "", max_frames: int = 120, fps: int = 12) -> Path | None:
-    """GIF of the planar motion (matplotlib's PillowWriter); None if pillow is not
-    installed."""
-    if not pillow_available():
-        return None
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
+def animate(model, t, q_rows, title: str = "", max_frames: int = 120, fps: int = 12):
+    """The planar motion as a ``matplotlib.animation.FuncAnimation`` of up to
+    ``max_frames`` frames at ``fps`` frames per second (a notebook shows it with
+    ``IPython.display.HTML(anim.to_jshtml())``; ``write_gif`` writes it)."""
     t = np.asarray(t)
     rows, frames = trajectory_shapes(model, q_rows, max_frames)
     fig, ax = _axes(frames, title)
@@ -132,8 +127,11 @@ def animate(model, t, q_rows, path, title: str = "", max_frames: int = 120, fps:
         clock.set_text(f"t = {t[rows[n]]:5.1f} s")
         return [*lines, clock]
 
-    anim = FuncAnimation(fig, update, frames=len(frames), blit=True)
-    path = Path(path)
-    write_atomically(path, lambda p: anim.save(p, writer=PillowWriter(fps=fps)))
-    plt.close(fig)
-    return path
+    return FuncAnimation(fig, update, frames=len(frames), interval=1000.0 / fps, blit=True)
+
+
+def write_gif(anim, path) -> Path:
+    """Write an animation (``animate``) as a GIF at its frame rate, under a
+    temporary name renamed when complete; needs pillow (``pillow_available``)."""
+    # Without an fps, save takes the frame rate from the animation's frame interval.
+    return write_atomically(path, lambda p: anim.save(p, writer="pillow"))

@@ -68,6 +68,9 @@ def _parser() -> argparse.ArgumentParser:
     camp.add_argument("--resume", action="store_true", help="continue an interrupted campaign in --out")
     camp.add_argument("--limit", type=_count, help="stop after this many more cases (--resume continues)")
     camp.add_argument("--case", type=_index, help="re-run one case: its full histories and figures into --out")
+    camp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                      help="hold a scenario value in every case, as for run --set (repeatable; replaces the "
+                           "campaign file's [set] value of the same key)")
     sub.add_parser("scenarios", help="list the shipped scenarios and campaigns",
                    description="The shipped scenario and campaign files, by the names the commands take.")
     show = sub.add_parser("show", help="print a shipped scenario or campaign file (to copy and edit)",
@@ -94,7 +97,7 @@ def _index(text: str) -> int:
 def _campaign(args) -> int:
     from . import campaign
 
-    c = campaign.load_campaign(campaign.campaign_path(args.campaign))
+    c = campaign.load_campaign(args.campaign, args.set)
     out = Path(args.out) if args.out else Path("out") / Path(c.label).stem
     if args.case is not None:
         if args.case >= c.cases:
@@ -180,9 +183,8 @@ def _run(args) -> int:
     except pipeline.Interrupted as stop:  # keep what was reached, marked incomplete
         result, interrupted = stop.run, stop
     r = result.result
-    paths = pipeline.save(result, out, stem)
     label = result.label + (f" (every {result.keep_every}th output)" if result.keep_every > 1 else "")
-    figures = plots.run_figures(result.dataset, out, stem, label)
+    paths = pipeline.save(result, out, stem, plots.run_figures(result.dataset, label))
     if result.streamed is not None:
         print(f"postcapture run: {r.rows} rows streamed to {result.streamed}; no NPZ (it would hold them all); "
               f"figures show every {result.keep_every}th output", file=sys.stderr)
@@ -190,7 +192,7 @@ def _run(args) -> int:
     print(json.dumps({"peak_root_moment_Nm": s["peak_root_moment_Nm"],
                       "attitude_drift_deg": s["attitude_drift_deg"],
                       "singular_crossings": {"times_s": s["singular_crossings"]["times_s"]}}, indent=1))
-    for p in [*paths.values(), *figures]:
+    for p in paths.values():
         print(p)
     for w in r.warnings:
         print(f"postcapture run: warning: {w}", file=sys.stderr)
@@ -224,6 +226,8 @@ def main(argv=None) -> int:
         print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as stop:
-        print(f"postcapture {args.command}: interrupted ({stop})", file=sys.stderr)
+        # An interrupted run (pipeline.Interrupted) says where it stopped; Ctrl-C
+        # anywhere else raises a KeyboardInterrupt without text.
+        print(f"postcapture {args.command}: {str(stop) or 'interrupted by Ctrl-C'}", file=sys.stderr)
         return 130
 

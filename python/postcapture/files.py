@@ -20,6 +20,16 @@ def write_atomically(path, write) -> Path:
     return path
 
 
+FIGURE_DPI = 110  # of the figure files the commands write
+
+
+def save_figure(fig, path) -> Path:
+    """Write a matplotlib Figure to ``path`` at FIGURE_DPI, in the format its suffix
+    names (PNG if it has none), as ``write_atomically`` does. Returns ``path``."""
+    path = Path(path)
+    return write_atomically(path, lambda p: fig.savefig(p, dpi=FIGURE_DPI, format=path.suffix[1:] or "png"))
+
+
 def shipped_names(folder: Path) -> list[str]:
     """Names (stems) of the TOML files shipped in a package folder."""
     return sorted(p.stem for p in Path(folder).glob("*.toml"))

@@ -3,7 +3,7 @@
 ``run`` calls the C++ pipeline (pre-impact states -> impact -> combined system ->
 post-capture simulation) and returns a :class:`Run` whose ``dataset`` is an
 ``xarray.Dataset`` (``postcapture.results``) of every CSV column (documented in
-``cpp/include/postcapture/pipeline.hpp``) over the dimension ``time``, with
+``cpp/include/postcapture/study/pipeline.hpp``) over the dimension ``time``, with
 units, long names and the run's provenance. ``summary`` condenses a run into the
 engineering numbers; ``save`` writes CSV (by the C++ writer, so it equals
 ``postcapture-sim``'s), NPZ and JSON.
@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import json
 import sys
+import tempfile
 import threading
 import time
 import warnings
@@ -23,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core, results
-from .files import write_atomically
+from .files import save_figure, write_atomically
 from .provenance import provenance
 from .scenario import load_scenario
 
@@ -100,7 +101,7 @@ class Interrupted(KeyboardInterrupt):
     """Ctrl-C stopped a run: ``run`` holds what it reached (``run.result.complete`` is False)."""
 
     def __init__(self, run_: "Run"):
-        super().__init__(f"{run_.label}: interrupted at t = {run_.dataset[results.TIME].values[-1]:g} s")
+        super().__init__(f"{run_.label}: interrupted by Ctrl-C at t = {run_.dataset[results.TIME].values[-1]:g} s")
         self.run = run_
 
 
@@ -155,6 +156,8 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
     keep_every = 1
     if stream_to is not None:
         keep_every = max(1, int(np.ceil(output_rows(scenario, t_end, output_rate) / FIGURE_ROWS)))
+        # The rows replace an earlier run's CSV as they come: said now, not when saved.
+        _note_replacing([stream_to] if Path(stream_to).exists() else [])
 
     def go():
         if stream_to is None:
@@ -312,42 +315,62 @@ def _summary(run_: Run) -> dict:
 
 def output_folder(out_dir) -> Path:
     """``out_dir`` as a folder to write into (created if missing); ValueError if it
-    is empty or names a file."""
+    is empty, names a file, or cannot be made or written into."""
     if str(out_dir).strip() == "":
         raise ValueError("--out is empty: expected a folder to write into")
     out = Path(out_dir)
     for parent in (out, *out.parents):
         if parent.exists() and not parent.is_dir():
             raise ValueError(f"--out {str(out)!r}: {str(parent)!r} is a file, not a folder")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        # A file written and removed: what the mode bits do not tell (root, a
+        # read-only or immutable file system) is found out before the run, not after.
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as error:
+        raise ValueError(f"--out {str(out)!r}: cannot write there ({error.strerror or error})") from None
     return out
 
 
-def save(run_: Run, out_dir, stem: str) -> dict:
-    """Write ``<stem>.csv`` (C++ writer), ``<stem>.npz`` (one array per CSV column)
-    and ``<stem>.json`` (``summary``; its ``complete`` says whether the run reached
-    its end) into ``out_dir``, each under a temporary name renamed when complete,
-    the JSON last. Files of an earlier run are replaced, which is said on stderr.
-    Returns the paths by kind."""
+def _note_replacing(paths) -> None:
+    """Say on stderr which files of an earlier run are about to be replaced."""
+    if paths:
+        sys.stderr.write(f"  replacing the earlier run's {', '.join(str(p) for p in paths)}\n")
+
+
+def save(run_: Run, out_dir, stem: str, figures=None) -> dict:
+    """Write ``<stem>.csv`` (C++ writer), ``<stem>.npz`` (one array per CSV column),
+    the ``figures`` given (a mapping of kind to matplotlib Figure, such as
+    ``plots.run_figures`` returns) as ``<stem>_<kind>.png`` and ``<stem>.json``
+    (``summary``; its ``complete`` says whether the run reached its end) into
+    ``out_dir``, each under a temporary name renamed when complete, the JSON
+    last. Files of an earlier run are replaced, which one line on stderr says,
+    naming each. Returns the paths by kind ("csv", "npz", "json" and the
+    figures')."""
     out = output_folder(out_dir)
-    paths = {"csv": out / f"{stem}.csv", "npz": out / f"{stem}.npz", "json": out / f"{stem}.json"}
+    figures = figures or {}
+    paths = {"csv": out / f"{stem}.csv", "npz": out / f"{stem}.npz", "json": out / f"{stem}.json",
+             **{kind: out / f"{stem}_{kind}.png" for kind in figures}}
     if run_.streamed is not None:
-        # Its CSV is written already; an NPZ of every row would not fit in memory.
-        paths = {"csv": run_.streamed, "json": out / f"{stem}.json"}
-        write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
-        return paths
-    replaced = [str(p) for p in paths.values() if p.exists()]
-    if replaced:
-        sys.stderr.write(f"  replacing the earlier run's {', '.join(replaced)}\n")
+        # Its CSV is written already (run said what it replaced); an NPZ of every
+        # row would not fit in memory.
+        del paths["npz"]
+        paths["csv"] = run_.streamed
+    _note_replacing([p for p in paths.values() if p.exists() and p != run_.streamed])
     # The JSON of the earlier run goes first, so no stale summary sits beside new data.
     paths["json"].unlink(missing_ok=True)
-    run_.result.write_csv(str(paths["csv"]))  # the C++ writer renames when complete
-    def npz(path):
-        # "meta": a JSON string (units of every column, provenance), readable without pickle.
-        meta = json.dumps({"units": results.units(run_.dataset), "provenance": provenance_of(run_)})
-        with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
-            np.savez_compressed(f, meta=np.array(meta), **results.columns(run_.dataset))
+    if run_.streamed is None:
+        run_.result.write_csv(str(paths["csv"]))  # the C++ writer renames when complete
 
-    write_atomically(paths["npz"], npz)
+        def npz(path):
+            # "meta": a JSON string (units of every column, provenance), readable without pickle.
+            meta = json.dumps({"units": results.units(run_.dataset), "provenance": provenance_of(run_)})
+            with path.open("wb") as f:  # a file object: savez would append ".npz" to a name
+                np.savez_compressed(f, meta=np.array(meta), **results.columns(run_.dataset))
+
+        write_atomically(paths["npz"], npz)
+    for kind, fig in figures.items():
+        save_figure(fig, paths[kind])
     write_atomically(paths["json"], lambda p: p.write_text(json.dumps(summary(run_), indent=2) + "\n"))
     return paths

@@ -1,26 +1,27 @@
-"""Figures of capture runs (matplotlib, Agg backend: files only, no display).
+"""Figures of capture runs, as matplotlib Figures.
 
 Every function takes time histories as an ``xarray.Dataset``
 (``postcapture.results``: ``Run.dataset``, what ``simulate`` returns), its
 variables named as the CSV columns; a mapping of CSV columns (a run's NPZ file
 read by ``numpy.load``) is taken as the Dataset ``results.as_dataset`` makes of
 it. The paper's style: solid line hard impact, dashed line soft impact.
+
+The figures are made with matplotlib's object-oriented API
+(``matplotlib.figure.Figure``), so that importing this module leaves the
+backend alone and no figure stays open in pyplot. They are returned, not
+written: a notebook shows one as a cell's value (with ``%matplotlib inline``),
+a script writes it with ``postcapture.files.save_figure`` or ``Figure.savefig``.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import results  # noqa: E402
-from .files import write_atomically  # noqa: E402
+from . import results
 
 DEG = 180.0 / math.pi
 HARD = {"color": "k", "linestyle": "-", "linewidth": 1.2}
@@ -68,13 +69,14 @@ class Case:
         self.dataset = results.as_dataset(self.dataset)
 
 
-def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path:
+def history_figure(cases, panels, title: str = "", ncols: int = 2) -> Figure:
     """Grid of time-history panels, one line per case; panels whose column a case
-    lacks are skipped for that case. Writes a PNG and returns its path."""
+    lacks are skipped for that case. Returns the Figure."""
     panels = list(panels)
     nrows = math.ceil(len(panels) / ncols)
     height = 2.4 * nrows + 0.6
-    fig, axes = plt.subplots(nrows, ncols, figsize=(5.0 * ncols, height), squeeze=False, sharex=True)
+    fig = Figure(figsize=(5.0 * ncols, height))
+    axes = fig.subplots(nrows, ncols, squeeze=False, sharex=True)
     for ax, panel in zip(axes.flat, panels):
         spans, peak = [], 0.0
         for case in cases:
@@ -109,10 +111,7 @@ def history_figure(cases, panels, path, title: str = "", ncols: int = 2) -> Path
     if title:
         fig.suptitle(title, x=0.02, ha="left", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.4 / height))
-    path = Path(path)
-    write_atomically(path, lambda p: fig.savefig(p, dpi=110))
-    plt.close(fig)
-    return path
+    return fig
 
 
 def bodies_with(dataset, prefix: str) -> list[str]:
@@ -164,20 +163,21 @@ def energy_panels(envelope=None) -> list[Panel]:
             Panel("kinetic", f"kinetic energy{over} (J)", envelope=envelope)]
 
 
-def run_figures(dataset, out_dir, stem: str, label: str = "") -> list[Path]:
-    """The figures of one run (angles, tip deflections, root moments, energies and,
-    if any torque was applied, torques) as ``<stem>_<kind>.png``, from its
-    Dataset (``Run.dataset``; or a mapping of CSV columns)."""
-    out = Path(out_dir)
+def run_figures(dataset, label: str = "") -> dict:
+    """The figures of one run by kind: "angles" (attitude and joint angles),
+    "tips" (tip deflections), "moments" (root moments), "energy" and, if any
+    torque was applied, "torques"; from its Dataset (``Run.dataset``; or a
+    mapping of CSV columns). ``postcapture run`` writes them as
+    ``<stem>_<kind>.png`` (``pipeline.save``)."""
     ds = results.as_dataset(dataset)
-    case = [Case(label or stem, ds, HARD)]
-    figures = [
-        history_figure(case, angle_panels(ds), out / f"{stem}_angles.png", f"{label}: attitude and joint angles"),
-        history_figure(case, tip_panels(ds), out / f"{stem}_tips.png", f"{label}: tip deflections"),
-        history_figure(case, moment_panels(ds), out / f"{stem}_moments.png", f"{label}: root bending moments"),
-        history_figure(case, energy_panels(), out / f"{stem}_energy.png", f"{label}: energies"),
-    ]
+    case = [Case(label, ds, HARD)]
+    figures = {
+        "angles": history_figure(case, angle_panels(ds), f"{label}: attitude and joint angles"),
+        "tips": history_figure(case, tip_panels(ds), f"{label}: tip deflections"),
+        "moments": history_figure(case, moment_panels(ds), f"{label}: root bending moments"),
+        "energy": history_figure(case, energy_panels(), f"{label}: energies"),
+    }
     torques = [c for c in ds.data_vars if c.startswith("tau_")]
     if any(np.any(ds[c].values != 0.0) for c in torques):
-        figures.append(history_figure(case, torque_panels(ds), out / f"{stem}_torques.png", f"{label}: torques"))
+        figures["torques"] = history_figure(case, torque_panels(ds), f"{label}: torques")
     return figures

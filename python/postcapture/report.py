@@ -21,7 +21,7 @@ import numpy as np
 
 from . import _core, animation, campaign, pipeline, plots
 from .document import Document
-from .files import write_atomically
+from .files import save_figure, write_atomically
 from .plots import DEG, HARD, SOFT, Case
 from .campaign.metrics import PASSAGE_MARGIN, calm_root_moment
 from .scenario import every_beam, load_scenario
@@ -241,14 +241,16 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
                           Case("rigid impact", d["scenario1_hard_rigid_impact"], {"color": "tab:green", "linestyle": ":"})],
                          angles + tips, "Scenario 1, hard impact: rigid versus flexible impact model"),
     }
-    out = {key: plots.history_figure(c, p, fig_dir / f"{key}.png", title) for key, (c, p, title) in specs.items()}
+    out = {key: save_figure(plots.history_figure(c, p, title), fig_dir / f"{key}.png")
+           for key, (c, p, title) in specs.items()}
     for key, (scenario, control) in PAPER_FIGURES.items():
         k = run_key(scenario, "hard", control)
         compare = [Case("linear beams (paper)", d[k], LINEAR_STYLE), Case("geometric stiffening", d_stiff[k], HARD)]
         _, panels, title = specs[key]
         # The case only ("Scenario 1, uncontrolled"): the full title would run under the legend.
-        out[key + STIFFENED] = plots.history_figure(compare, panels, fig_dir / f"{key}{STIFFENED}.png",
-                                                    f"{title.split(':')[0]}, hard impact: linear vs stiffened beams")
+        out[key + STIFFENED] = save_figure(
+            plots.history_figure(compare, panels, f"{title.split(':')[0]}, hard impact: linear vs stiffened beams"),
+            fig_dir / f"{key}{STIFFENED}.png")
     # Curves that nearly coincide stay apart by line style and width as well as colour.
     styles = [{"color": "k", "linewidth": 2.4, "linestyle": "-", "alpha": 0.5},
               {"color": "tab:blue", "linewidth": 1.4, "linestyle": "--"},
@@ -256,17 +258,20 @@ def figures(all_runs, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict:
               {"color": "tab:green", "linewidth": 1.0, "linestyle": ":"}]
     for name in ("scenario1", "scenario3"):
         mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)], styles[n - 1]) for n in MODES]
-        out[f"modes_{name}"] = plots.history_figure(
-            mode_cases, plots.angle_panels(names=["link2"], symbols=PAPER_SYMBOLS)
-            + plots.tip_panels(names=["link1", "link2"])
-            + plots.moment_panels(names=["link1", "link2"], clip=0.95 if name == "scenario3" else None),
-            fig_dir / f"modes_{name}.png", f"{name.capitalize()}, hard impact: modes per beam 1 to 4")
+        panels = (plots.angle_panels(names=["link2"], symbols=PAPER_SYMBOLS) + plots.tip_panels(names=["link1", "link2"])
+                  + plots.moment_panels(names=["link1", "link2"], clip=0.95 if name == "scenario3" else None))
+        out[f"modes_{name}"] = save_figure(
+            plots.history_figure(mode_cases, panels, f"{name.capitalize()}, hard impact: modes per beam 1 to 4"),
+            fig_dir / f"modes_{name}.png")
     base = runs["scenario1_hard_uncontrolled"]
     motion = (base.model, history(base, "time"), base.result.q)
-    out["snapshots_scenario1"] = animation.snapshot_figure(
-        *motion, fig_dir / "snapshots_scenario1.png", "Scenario 1, hard impact: configurations (orbital x-z plane)")
-    out["scenario1_hard_gif"] = animation.animate(*motion, fig_dir / "scenario1_hard.gif", "Scenario 1, hard impact",
-                                                  max_frames=gif_frames)
+    out["snapshots_scenario1"] = save_figure(
+        animation.snapshot_figure(*motion, "Scenario 1, hard impact: configurations (orbital x-z plane)"),
+        fig_dir / "snapshots_scenario1.png")
+    out["scenario1_hard_gif"] = None  # matplotlib writes GIFs with pillow only
+    if animation.pillow_available():
+        gif = animation.animate(*motion, "Scenario 1, hard impact", max_frames=gif_frames)
+        out["scenario1_hard_gif"] = animation.write_gif(gif, fig_dir / "scenario1_hard.gif")
     return out
 
 

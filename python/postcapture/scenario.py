@@ -74,17 +74,26 @@ def override_pairs(overrides) -> list[tuple[str, str]]:
     return pairs
 
 
+def _load(name_or_path, pairs):
+    """The scenario of a shipped name or a path with (key path, TOML text) override
+    pairs. A shipped one has its file name for its source (``scenario1.toml``), as
+    in postcapture-sim, so that its messages and outputs name no install path."""
+    path = scenario_path(name_or_path)
+    if str(name_or_path) in shipped_scenarios():
+        return _core.parse_scenario(path.read_text(), path.name, pairs)
+    return _core.load_scenario(str(path), pairs)
+
+
 def load_scenario(name_or_path, overrides=None):
     """Read and validate a scenario (``_core.Scenario``): a shipped name or a TOML
     path, with ``overrides`` (a mapping of key paths to values) applied first."""
-    return _core.load_scenario(str(scenario_path(name_or_path)), override_pairs(overrides))
+    return _load(name_or_path, override_pairs(overrides))
 
 
 def load_with_assignments(name_or_path, assignments=()):
     """A scenario with ``--set`` style ``key=value`` assignments, the values TOML
     text (a bare word is a string)."""
-    pairs = [_core.parse_override(a) for a in assignments]
-    return _core.load_scenario(str(scenario_path(name_or_path)), pairs)
+    return _load(name_or_path, [_core.parse_override(a) for a in assignments])
 
 
 def every_beam(name_or_path, key: str, value) -> dict:

@@ -270,6 +270,7 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err[-1000:]
+    assert "interrupted by Ctrl-C at t = " in err
     stem = tmp_path / "scenario1_hard_flexible_uncontrolled"
     s = json.loads(stem.with_suffix(".json").read_text())
     assert s["complete"] is False and 0.0 < s["t_end_s"] < 400000.0

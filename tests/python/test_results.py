@@ -95,11 +95,16 @@ def test_simulation_dataset_is_the_cpp_history_table(run):
 
 
 def test_plots_take_a_dataset_or_an_npz_file(run, tmp_path):
-    paths = plots.run_figures(run.dataset, tmp_path, "ds", "scenario1 from a Dataset")
-    assert paths and all(p.stat().st_size > 1000 for p in paths)
+    def plotted(figures):
+        """The y values of every line of every figure, by figure kind."""
+        return {kind: [line.get_ydata().tolist() for ax in fig.axes for line in ax.lines]
+                for kind, fig in figures.items()}
+
+    from_dataset = plotted(plots.run_figures(run.dataset, "scenario1 from a Dataset"))
+    assert from_dataset and all(from_dataset.values())
     saved = pipeline.save(run, tmp_path, "saved")
     with np.load(saved["npz"]) as npz:
         ds = results.as_dataset(npz)
         assert ds["moment_z_link1"].attrs["units"] == "N m"
         assert ds["pitch"].values.tobytes() == run.dataset["pitch"].values.tobytes()
-        assert plots.run_figures(npz, tmp_path, "npz", "scenario1 from its NPZ")
+        assert plotted(plots.run_figures(npz, "scenario1 from its NPZ")) == from_dataset

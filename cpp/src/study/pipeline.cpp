@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cmath>
 #include <ctime>
@@ -652,9 +653,18 @@ std::string run_stem(const Scenario& scenario, const RunOptions& options) {
         if (b.flexible) ++beams, stiffened += b.beam.geometric_stiffening;
     linear = beams > 0 && stiffened == 0;
   }
-  return scenario.name + "_" + options.impact.value_or(scenario.impact) + "_" +
-         options.impact_model.value_or(scenario.flexible_impact ? "flexible" : "rigid") + "_" +
-         (control ? "controlled" : "uncontrolled") + (linear ? "_linear" : "");
+  std::string stem = scenario.name + "_" + options.impact.value_or(scenario.impact) + "_" +
+                     options.impact_model.value_or(scenario.flexible_impact ? "flexible" : "rigid") + "_" +
+                     (control ? "controlled" : "uncontrolled") + (linear ? "_linear" : "");
+  if (scenario.overrides.empty()) return stem;
+  // Studies of one scenario with different overrides keep their own files in one
+  // folder: 32 bits of the overrides' FNV-1a hash (each output's provenance lists them).
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const Override& v : scenario.overrides)
+    for (const char c : v.key + "=" + v.value + "\n") hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(hash >> 32));
+  return stem + "_set-" + hex;
 }
 
 RunResult run_scenario_to_npy(const Scenario& s, const RunOptions& o, const std::string& path) {

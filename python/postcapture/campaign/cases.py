@@ -10,7 +10,6 @@ import numpy as np
 
 from .. import pipeline, plots
 from ..files import write_atomically
-from ..scenario import override_pairs
 
 
 def retained(campaign, rows) -> list:
@@ -34,9 +33,8 @@ def write_case(campaign, case: int, folder, figures: bool = True) -> list:
     folder = pipeline.output_folder(folder)
     values = campaign.values(case)
     stem = f"case{case}"
-    spec = {"campaign": campaign.label, "case": case, "seed": campaign.seed, "values": values,
-            "overrides": override_pairs({k: v for k, v in values.items() if not k.startswith("run.")}),
-            "run_options": campaign.run_options(case, values)}
+    spec = {"campaign": campaign.name, "case": case, "seed": campaign.seed, "values": values,
+            "overrides": campaign.overrides(case, values), "run_options": campaign.run_options(case, values)}
     written = [write_atomically(folder / f"{stem}_case.json",
                                 lambda p: Path(p).write_text(json.dumps(spec, indent=1) + "\n"))]
     options = {k: v for k, v in campaign.run_options(case, values).items() if k != "output_rate"}
@@ -46,7 +44,6 @@ def write_case(campaign, case: int, folder, figures: bool = True) -> list:
         message = f"{type(error).__name__}: {error}\n"
         written.append(write_atomically(folder / f"{stem}_error.txt", lambda p: Path(p).write_text(message)))
         return written
-    written += list(pipeline.save(run, folder, stem).values())
-    if figures:
-        written += plots.run_figures(run.dataset, folder, stem, f"{Path(campaign.label).stem} case {case}: {run.label}")
+    drawn = plots.run_figures(run.dataset, f"{Path(campaign.label).stem} case {case}: {run.label}") if figures else {}
+    written += list(pipeline.save(run, folder, stem, drawn).values())
     return written

@@ -4,8 +4,9 @@ data), written beside the results table.
 It shows the provenance and the campaign file, counts of passed and failed
 cases, a histogram of each metric with its allowables, each metric against each
 scalar parameter, contour maps over two-parameter grids with the allowable's
-level drawn, the worst cases with the command that re-runs each, and the
-failures with their messages.
+level drawn (over the points that ran, if the campaign stopped early), the
+worst cases with the command that re-runs each, and the failures with their
+messages.
 """
 
 from __future__ import annotations
@@ -17,13 +18,12 @@ import shlex
 from pathlib import Path
 
 import jinja2
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..files import write_atomically  # noqa: E402
+from ..files import write_atomically
+from . import sampling
+from .spec import command_path
 
 WORST = 5
 PAGE = jinja2.Template("""<!DOCTYPE html>
@@ -62,6 +62,7 @@ def _png(fig) -> str:
 
 
 def _grid(n: int):
+    """A figure of n >= 1 small axes, four to a row."""
     cols = min(4, max(1, n))
     rows = math.ceil(n / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False, constrained_layout=True)
@@ -97,14 +98,12 @@ def _metrics(table):
 
 
 def _note(table, field):
-    """Why a metric is not drawn: the same in every case that ran, or zero to
-    round-off (e.g. roll and yaw of a planar motion); None if it varies."""
+    """Why a metric is not drawn: the same in every case that ran (round-off is
+    written as 0: e.g. roll and yaw of a planar motion); None if it varies."""
     x = _values(table, field.name)
     x = x[np.isfinite(x)]
     if x.size == 0:
         return f"{field.name}: no finite value"
-    if np.max(np.abs(x)) <= 1e-12:
-        return f"{field.name}: zero to round-off in every case (below 1e-12 {_unit(field)})"
     if np.ptp(x) == 0.0:
         return f"{field.name}: {x[0]:.6g} in every case"
     return None
@@ -129,6 +128,8 @@ def metric_ranges(table) -> list:
 
 def _histograms(table, campaign, ok):
     fields = _metrics(table)
+    if not fields:
+        return []
     fig, axes = _grid(len(fields))
     for ax, f in zip(axes, fields):
         x = _values(table, f.name)[ok]
@@ -147,7 +148,7 @@ def _histograms(table, campaign, ok):
 def _scatters(table, campaign, ok, passed):
     figures = []
     fields = _metrics(table)
-    for p in _scalar_parameters(table):
+    for p in _scalar_parameters(table) if fields else ():
         x = _values(table, p.name)
         fig, axes = _grid(len(fields))
         for ax, f in zip(axes, fields):
@@ -165,37 +166,67 @@ def _scatters(table, campaign, ok, passed):
     return figures
 
 
-def _contours(table, campaign):
+def _map_axes(campaign):
+    """The two grid parameters a map is drawn over -- numbers, not relative, each
+    of two values or more, one case per point --, or None."""
     grid = [p for p in campaign.parameters if p.distribution == "grid" and not p.relative]
-    if len(grid) != 2 or campaign.cases != len(grid[0].values) * len(grid[1].values):
-        return []
+    if len(grid) != 2 or campaign.cases != sampling.grid_size(campaign.parameters):
+        return None
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for p in grid for v in p.values):
-        return []
-    a, b = grid
-    shape = (len(a.values), len(b.values))
-    if min(shape) < 2:
-        return []
+        return None
+    if min(len(p.values) for p in grid) < 2:
+        return None
+    return tuple(grid)
+
+
+def grid_map(campaign, table, column: str) -> np.ndarray:
+    """A metric over a two-parameter grid: element [i, j] is that of the case at
+    the first grid parameter's i-th value and the second's j-th, NaN where no case
+    ran (a campaign stopped by --limit or Ctrl-C). ValueError if the campaign
+    draws no map (see the report's "Maps over the grid")."""
+    axes = _map_axes(campaign)
+    if axes is None:
+        raise ValueError(f"{campaign.label}: no map: it needs exactly two numeric grid parameters, one case a point")
+    a, b = axes
+    z = np.full((len(a.values), len(b.values)), np.nan)
+    for case, value in zip(table.column("case").to_pylist(), _values(table, column)):
+        point = sampling.grid_point(campaign.parameters, case)
+        z[point[a.key], point[b.key]] = value
+    return z
+
+
+def _contours(table, campaign):
+    axes = _map_axes(campaign)
     fields = _metrics(table)
+    if axes is None or not fields:
+        return []
+    a, b = axes
     fig, axes = _grid(len(fields))
     for ax, f in zip(axes, fields):
-        z = _values(table, f.name).reshape(shape)
-        if np.isfinite(z).any() and np.nanmax(z) > np.nanmin(z):
+        z = np.ma.masked_invalid(grid_map(campaign, table, f.name))
+        if z.count() and z.max() > z.min():
             cs = ax.contourf(b.values, a.values, z, levels=12, cmap="viridis")
             fig.colorbar(cs, ax=ax, shrink=0.8).ax.tick_params(labelsize=6)
             for low, high in _bounds(campaign, f.name):
-                levels = [v for v in (low, high) if math.isfinite(v) and np.nanmin(z) < v < np.nanmax(z)]
+                levels = [v for v in (low, high) if math.isfinite(v) and z.min() < v < z.max()]
                 if levels:
                     ax.contour(b.values, a.values, z, levels=levels, colors="red", linewidths=1.5)
         ax.set_title(_label(f), fontsize=7)
         ax.set_xlabel(b.key, fontsize=7)
         ax.set_ylabel(a.key, fontsize=7)
         ax.tick_params(labelsize=7)
-    return [(f"Each metric over the grid of {a.key} and {b.key} (red line: an allowable)", _png(fig))]
+    ran = "" if table.num_rows == campaign.cases else f"; {table.num_rows} of the grid's {campaign.cases} points ran"
+    return [(f"Each metric over the grid of {a.key} and {b.key} (red line: an allowable{ran})", _png(fig))]
 
 
-def _rerun(campaign, case, out) -> str:
-    return " ".join(["postcapture", "campaign", shlex.quote(campaign.label), "--case", str(case), "--out",
-                     shlex.quote(str(Path(out) / f"case{case}"))])
+def rerun_command(campaign, case: int, out) -> str:
+    """The command that re-runs one case of the campaign with its histories and
+    figures into ``out``/case<N>: the campaign by its shipped name or its path,
+    with the campaign's --set assignments; paths relative to the working folder
+    where they lie inside it."""
+    held = [word for a in campaign.assignments for word in ("--set", a)]
+    return shlex.join(["postcapture", "campaign", campaign.name, *held, "--case", str(case),
+                       "--out", command_path(Path(out) / f"case{case}")])
 
 
 def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
@@ -209,7 +240,7 @@ def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
               f"{int((ok & ~passed).sum())} outside an allowable, {int((~ok).sum())} failed to run"
               + (f"; {elapsed:.1f} s" if elapsed is not None else "") + ".")
     provenance = [(k, meta[k]) for k in ("postcapture_version", "commit", "date", "python", "platform", "campaign",
-                                         "scenario", "seed", "cases", "digest") if k in meta]
+                                         "scenario", "held", "seed", "cases", "digest") if k in meta]
     allowables = [(a.column, a.low, a.high, sum(1 for r in rows if r["status"] == "ok" and not a.holds(r[a.column])))
                   for a in campaign.allowables]
     sections = [("Distributions", _histograms(table, campaign, ok)),
@@ -222,13 +253,13 @@ def write_report(campaign, table, out, elapsed: float | None = None) -> Path:
     for column in dict.fromkeys([a.column for a in campaign.allowables] + ([campaign.retain_by] if campaign.retain_by else [])):
         worst = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-r[column], r["case"]))[:WORST]
         tables.append((f"Worst cases by {column}", ["case", column, *keys, "re-run"],
-                       [[r["case"], f"{r[column]:.6g}", *[_fmt(r[k]) for k in keys], _rerun(campaign, r["case"], out)]
-                        for r in worst]))
+                       [[r["case"], f"{r[column]:.6g}", *[_fmt(r[k]) for k in keys],
+                         rerun_command(campaign, r["case"], out)] for r in worst]))
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
         tables.append(("Cases that failed to run", ["case", "error", *keys, "re-run"],
-                       [[r["case"], r["error"], *[_fmt(r[k]) for k in keys], _rerun(campaign, r["case"], out)]
-                        for r in failed[:50]]))
+                       [[r["case"], r["error"], *[_fmt(r[k]) for k in keys],
+                         rerun_command(campaign, r["case"], out)] for r in failed[:50]]))
     notes = [n for f in table.schema if (f.metadata or {}).get(b"role") == b"metric" for n in [_note(table, f)] if n]
     page = PAGE.render(title=f"Campaign {Path(campaign.label).name}: {campaign.scenario_name}", counts=counts, notes=notes,
                        provenance=provenance, campaign_text=campaign.text, allowables=allowables,

@@ -78,7 +78,8 @@ struct RunResult {
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
 
 // The file stem of a run's outputs: <name>_<impact>_<impact model>_<controlled or
-// uncontrolled>, with _linear when every beam is the paper's linear beam.
+// uncontrolled>, with _linear when every beam is the paper's linear beam, and
+// _set-<8 hex digits of a hash of the overrides> when the scenario has any.
 std::string run_stem(const Scenario& scenario, const RunOptions& options = {});
 
 // A streamed run: the outputs come chunk by chunk (RunOptions::chunk_rows outputs;
