@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "postcapture/scenario.hpp"
+#include "postcapture/io/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
