@@ -24,7 +24,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
-from .. import _core
+from .. import _core, pipeline
 from . import metrics, table
 
 RESULTS = "results.parquet"
@@ -39,10 +39,11 @@ def run_case(campaign, case: int) -> dict:
     try:
         values = campaign.values(case)
         row.update(values)
-        result = _core.run_scenario(campaign.scenario(case, values), **campaign.run_options(case, values))
+        scenario = campaign.scenario(case, values)
+        result = _core.run_scenario(scenario, **campaign.run_options(case, values))
         if not result.complete:
             raise KeyboardInterrupt(f"case {case} interrupted")
-        row.update(metrics.evaluate(result))
+        row.update(metrics.evaluate(result, scenario.integrator.atol))
         row["warnings"] = "; ".join(result.warnings)
     except (ValueError, RuntimeError, ArithmeticError) as error:  # IntegrationError is a RuntimeError
         row.update(status="failed", error=f"{type(error).__name__}: {error}")
@@ -87,8 +88,8 @@ class _Journal:
             for part in sorted(self.dir.glob("*.parquet")):
                 t = pq.read_table(part)
                 if t.schema.metadata.get(b"digest", b"").decode() != campaign.digest:
-                    raise ValueError(f"--resume: {part} belongs to another campaign (its campaign or scenario text "
-                                     f"differs from {campaign.label}'s)")
+                    raise ValueError(f"--resume: {part} belongs to another campaign (its campaign or scenario text, "
+                                     f"run options or held values differ from {campaign.label}'s)")
                 self.rows += t.to_pylist()
         elif resume and (out / RESULTS).exists():
             t = table.read(out / RESULTS)
@@ -163,8 +164,7 @@ def run_campaign(campaign, out, workers: int | None = None, scheduler=None, resu
     journal is kept for a later resume). On Ctrl-C the finished cases are
     written and KeyboardInterrupt is raised again."""
     start = time.monotonic()
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = pipeline.output_folder(out)  # ValueError if it names a file
     journal = _Journal(campaign, out, resume)
     done = journal.done()
     todo = [i for i in range(campaign.cases) if i not in done]

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from .. import _core, pipeline
 
 FAMILIES = ("peak_root_moment", "calm_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
             "peak_joint_torque", "peak_base_torque", "contact_impulse", "energy_dissipated", "straight_arm")
@@ -78,8 +78,12 @@ def calm_root_moment(result, margin: float = PASSAGE_MARGIN) -> float:
     return _core.calm_root_moment(result.extremes, result.t, margin)
 
 
-def evaluate(result) -> dict:
-    """Every metric of a finished run, by column name (floats)."""
+def evaluate(result, atol: float) -> dict:
+    """Every metric of a finished run, by column name (floats), with round-off
+    written as 0 by the run summary's rule (``postcapture.pipeline``): angles
+    within ten times the integrator's absolute tolerance ``atol`` of zero, and
+    any value within ``pipeline.ZERO``; so a planar capture's roll and yaw are 0,
+    as in its run's JSON."""
     names = result.system.model.body_names
     e = result.extremes
     ir = result.impact_result
@@ -91,9 +95,11 @@ def evaluate(result) -> dict:
         out[f"peak_tip_deflection_{names[b]}"] = float(d)
     if e.flexible_bodies:
         out["calm_root_moment"] = calm_root_moment(result)
-    for k, a in enumerate(ANGLES):
-        out[f"attitude_excursion_{a}"] = math.degrees(e.attitude_excursion[k])
-        out[f"attitude_drift_{a}"] = math.degrees(attitude[-1, k]) - math.degrees(attitude[0, k])
+    excursion = pipeline._angles_deg(dict(zip(ANGLES, e.attitude_excursion)), atol)
+    drift = pipeline._angles_deg(dict(zip(ANGLES, attitude[-1] - attitude[0])), atol)
+    for a in ANGLES:
+        out[f"attitude_excursion_{a}"] = excursion[a]
+        out[f"attitude_drift_{a}"] = drift[a]
     for j, tau in zip(e.joints, e.peak_joint_torque):
         out[f"peak_joint_torque_{names[j]}"] = float(tau)
     for k, a in enumerate("xyz"):
@@ -105,4 +111,4 @@ def evaluate(result) -> dict:
     straight = list(e.straight_times)
     out["straight_arm_passages"] = float(len(straight))
     out["first_straight_arm_s"] = float(straight[0]) if straight else math.nan
-    return out
+    return pipeline._zeroed(out)

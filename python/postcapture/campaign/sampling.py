@@ -2,7 +2,9 @@
 
 Case i's values are a pure function of (parameters, seed, i): its random numbers
 come from ``numpy.random.default_rng([seed, i])``, drawn parameter by parameter in
-the file's order, so any case can be computed alone, anywhere, in any order.
+the file's order, so any case can be computed alone, anywhere, in any order. A
+grid point draws no random number: a campaign of grid parameters alone needs no
+seed.
 
 Distributions (keys of a ``[parameters."<key path>"]`` table):
 
@@ -10,15 +12,18 @@ Distributions (keys of a ``[parameters."<key path>"]`` table):
 - ``normal``: ``mean``, ``std``
 - ``truncnormal``: ``mean``, ``std``, ``low``, ``high`` (the normal restricted to [low, high])
 - ``loguniform``: ``low``, ``high`` (both > 0): log-uniform
-- ``choice``: ``values`` (a list), optional ``weights``
-- ``grid``: ``values`` (a list), or ``low``, ``high``, ``num`` (linspace); the grid
+- ``choice``: ``values`` (a list of one kind: numbers, booleans, strings or lists
+  of numbers), optional ``weights``
+- ``grid``: ``values`` (a list, as for choice), or ``low``, ``high``, ``num`` (linspace); the grid
   parameters form a full factorial, case i taking point i mod (grid size)
 - ``cone``: ``axis`` (3 numbers), ``half_angle_deg``: unit vectors uniform over the
   cone's solid angle (for a direction such as ``payload.initial.spin_axis``)
 
-``relative = true`` makes the drawn number a factor of the scenario file's value
-(a number or an array, e.g. ``payload.bodies[0].inertia``): normal with mean 1.0
-and std 0.05 is a 5 % dispersion. The values recorded are those applied.
+``relative = true`` makes the drawn number, or the choice or grid value, a factor
+of the scenario file's value (a number, or an array whose every element it
+scales, e.g. ``payload.bodies[0].inertia``): normal with mean 1.0 and std 0.05 is
+a 5 % dispersion, a grid of values [0.9, 1.1] two cases at -10 and +10 %. The
+values recorded are those applied.
 
 Key paths starting with ``run.`` choose run options per case: ``run.impact``
 ("soft"/"hard"), ``run.impact_model``, ``run.control``, ``run.geometric_stiffening``
@@ -73,13 +78,29 @@ def base_value(doc: dict, key: str):
     return node
 
 
-def _numbers(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) or (
-        isinstance(value, list) and value and all(_numbers(v) for v in value))
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def read_parameter(key: str, r, base_scenario, scenario_text: str) -> Parameter:
-    """A parameter from its campaign table (a spec._Reader)."""
+def _numbers(value) -> bool:
+    """Whether value is a number or a non-empty list of numbers."""
+    return _number(value) or isinstance(value, list) and bool(value) and all(map(_number, value))
+
+
+def _kind(value):
+    """The kind of a choice or grid value, which fixes its column's type: "number",
+    "bool", "string" or "list" (of numbers); None for any other value."""
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, str):
+        return "string"
+    if _number(value):
+        return "number"
+    return "list" if _numbers(value) else None
+
+
+def read_parameter(key: str, r, scenario_text: str) -> Parameter:
+    """A parameter from its campaign table (a spec._Reader) and the scenario's text."""
     kind = r.choice("distribution", DISTRIBUTIONS)
     relative = r.get("relative", False)
     if not isinstance(relative, bool):
@@ -133,8 +154,11 @@ def read_parameter(key: str, r, base_scenario, scenario_text: str) -> Parameter:
             r.fail("values", "a non-empty list of at most 100 000 values", values)
         if key in RUN_KEYS and any(v not in RUN_KEYS[key] for v in values):
             r.fail("values", f"values from {list(RUN_KEYS[key])}", values)
-        if relative and not all(_numbers(v) for v in values):
+        if relative and not all(map(_number, values)):
             r.fail("values", "numbers (factors of the scenario's value)", values)
+        kinds = {_kind(v) for v in values}  # the values fill one column of the table
+        if len(kinds) > 1 or None in kinds:
+            r.fail("values", "values of one kind: numbers, true/false, strings or lists of numbers", values)
         values = tuple(values)
         if kind == "choice" and "weights" in r.table:
             w = r.get("weights")
@@ -147,6 +171,17 @@ def read_parameter(key: str, r, base_scenario, scenario_text: str) -> Parameter:
 def grid_size(parameters) -> int:
     """Points of the full-factorial grid of the grid parameters (1 if none)."""
     return math.prod(len(p.values) for p in parameters if p.distribution == "grid")
+
+
+def grid_point(parameters, case: int) -> dict:
+    """Case ``case``'s point of the grid: the index into each grid parameter's
+    values, by key path. Case i takes point i mod the grid's size, the first grid
+    parameter of the file varying slowest."""
+    grid = [p for p in parameters if p.distribution == "grid"]
+    if not grid:
+        return {}
+    point = np.unravel_index(case % grid_size(parameters), [len(p.values) for p in grid])
+    return {p.key: int(i) for p, i in zip(grid, point)}
 
 
 def _cone(p: Parameter, rng) -> list:
@@ -189,13 +224,12 @@ def _scaled(base, factor):
     return float(base) * float(factor)
 
 
-def draw(parameters, seed: int, case: int) -> dict:
-    """The values of case ``case``, by key path, as plain Python values."""
-    grid = [p for p in parameters if p.distribution == "grid"]
+def draw(parameters, seed: int | None, case: int) -> dict:
+    """The values of case ``case``, by key path, as plain Python values (``seed``
+    may be None if every parameter is a grid's)."""
+    index = grid_point(parameters, case)
     # Only the random distributions draw (a grid point takes none, so a pure grid needs no generator).
-    rng = np.random.default_rng([seed, case]) if len(grid) < len(parameters) else None
-    point = np.unravel_index(case % grid_size(parameters), [len(p.values) for p in grid]) if grid else ()
-    index = {p.key: int(i) for p, i in zip(grid, point)}
+    rng = np.random.default_rng([seed, case]) if len(index) < len(parameters) else None
     out = {}
     for p in parameters:
         value = p.values[index[p.key]] if p.distribution == "grid" else _sample(p, rng)

@@ -1,6 +1,7 @@
 """The results table of a campaign: one row per case, as Parquet (pyarrow), with
 the units of every column in its field metadata and the provenance (package
-version, commit, campaign and scenario text, seed, platform) in the schema's.
+version, commit, campaign and scenario text, the values held in every case,
+seed -- "none" for a pure grid --, platform) in the schema's.
 
 Columns: ``case`` (0-based), ``status`` ("ok" or "failed"), ``error`` (the
 failure's message), ``passed`` (status ok and every allowable met),
@@ -34,15 +35,14 @@ def parameter_unit(key: str) -> str:
 
 
 def _parameter_type(p):
-    values = list(p.values) or [p.base]
-    if p.distribution == "cone" or any(isinstance(v, list) for v in values):
+    """The Arrow type of the values a parameter applies."""
+    if p.distribution == "cone":
         return pa.list_(pa.float64())
-    if p.distribution in ("choice", "grid") and not p.relative:
-        if all(isinstance(v, bool) for v in values):
-            return pa.bool_()
-        if all(isinstance(v, str) for v in values):
-            return pa.string()
-    return pa.float64()
+    if p.relative:  # a factor of the file's value, shaped like it
+        return pa.list_(pa.float64()) if isinstance(p.base, list) else pa.float64()
+    kind = {bool: pa.bool_(), str: pa.string(), list: pa.list_(pa.float64())}
+    # Choice and grid values are of one kind (sampling.read_parameter); the others draw numbers.
+    return kind.get(type(p.values[0]), pa.float64()) if p.values else pa.float64()
 
 
 def schema(campaign) -> pa.Schema:
@@ -55,9 +55,11 @@ def schema(campaign) -> pa.Schema:
     fields += [field(p.key, _parameter_type(p), parameter_unit(p.key), role="parameter", distribution=p.distribution)
                for p in campaign.parameters]
     fields += [field(c.name, pa.float64(), c.unit, role="metric", family=c.family) for c in campaign.columns]
-    meta = {**provenance(), "campaign": campaign.label, "campaign_text": campaign.text,
+    meta = {**provenance(), "campaign": campaign.name, "campaign_text": campaign.text,
             "scenario": campaign.scenario_name, "scenario_text": campaign.scenario_text,
-            "seed": str(campaign.seed), "cases": str(campaign.cases), "digest": campaign.digest,
+            "held": json.dumps([list(pair) for pair in campaign.held]),
+            "seed": "none" if campaign.seed is None else str(campaign.seed), "cases": str(campaign.cases),
+            "digest": campaign.digest,
             "allowables": json.dumps([[a.column, a.low, a.high] for a in campaign.allowables])}
     return pa.schema(fields, metadata=meta)
 
