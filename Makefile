@@ -1,4 +1,5 @@
-# make demo: reproduce the paper's study into out/.  make test: ctest + pytest.
+# make demo: reproduce the paper's study into out/.  make test: ctest + the fast pytest
+# tier.  make check: the slow tier (wheel, browser, bench scripts, peers, docs, sanitizers).
 # Both install what they need first; the build folder build/py is reused (make
 # test and make bench turn on its tests, benchmarks and examples, which pip
 # install . leaves out; switching reconfigures it and compiles only what is new).
@@ -17,7 +18,7 @@ WHEELHOUSE := build/wheelhouse
 # developer configuration where a target sets CMAKE_SETTINGS).
 INSTALL = CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) .
 
-.PHONY: deps build wheel test demo campaigns bench sanitize fuzz libfuzz stubs docs clean
+.PHONY: deps build wheel test check demo campaigns bench sanitize fuzz libfuzz stubs docs clean
 
 # Redone when this file (and so a package list) changes.
 deps: build/.deps
@@ -42,12 +43,18 @@ wheel: deps
 	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) wheel -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) -w build/dist .
 	$(PYTHON) -m auditwheel repair -w $(WHEELHOUSE) build/dist/postcapture-*.whl
 
-# pytest includes the wheel's test (tests/python/test_wheel.py: a fresh virtual
-# environment, the system's copies of the bundled libraries hidden; about 30 s).
-test bench: CMAKE_SETTINGS := $(DEVELOPER)
-test: build wheel
+# The fast tier: the build, ctest and pytest without the slow tier's tests.
+test check bench: CMAKE_SETTINGS := $(DEVELOPER)
+test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j2
-	cd tests/python && POSTCAPTURE_WHEEL=$$(ls $(CURDIR)/$(WHEELHOUSE)/postcapture-*.whl) $(PYTHON) -m pytest -q
+	cd tests/python && $(PYTHON) -m pytest -q -m "not slow"
+
+# The slow tier: the wheel repaired by auditwheel and its test in a fresh virtual
+# environment (the system's copies of the bundled libraries hidden), the browser
+# test, the bench scripts and the peer comparisons (pytest -m slow), the docs site
+# with --strict, and the C++ suite and a fuzz sample under the sanitizers.
+check: build wheel docs sanitize
+	cd tests/python && POSTCAPTURE_WHEEL=$$(ls $(CURDIR)/$(WHEELHOUSE)/postcapture-*.whl) $(PYTHON) -m pytest -q -m slow
 
 # The type stubs of postcapture._core (committed, shipped with py.typed) from the
 # installed extension, then installed with the package; tests/python/test_stubs.py

@@ -208,6 +208,7 @@ def images_in_browser(page: Path, tmp_path: Path) -> tuple[int, int]:
     return int(found.group(1)), int(found.group(2))
 
 
+@pytest.mark.slow  # a real browser: make check
 @pytest.mark.skipif(BROWSER is None, reason="chromium-headless-shell is not installed (make deps installs it)")
 def test_reports_are_self_contained_in_a_browser(reproduced, tmp_path):
     (tmp_path / "main").mkdir()

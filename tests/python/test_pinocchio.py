@@ -7,6 +7,7 @@ import pytest
 import postcapture as pc
 
 pin = pytest.importorskip("pinocchio")
+pytestmark = pytest.mark.slow  # a peer comparison: make check
 
 
 def random_rotation(rng):

@@ -15,6 +15,8 @@ import pytest
 import postcapture as pc
 import exudyn_reference as ref
 
+pytestmark = pytest.mark.slow  # a peer comparison: make check
+
 # Kane, Ryan & Banerjee's beam: L = 10 m, rho A = 1.2 kg/m, EI = 14 000 N m^2,
 # spun up to 6 rad/s in 15 s (their unstable case for the linear model).
 SPIN_L, SPIN_MASS, SPIN_EI, OMEGA_S, T_SPIN = 10.0, 12.0, 14000.0, 6.0, 15.0

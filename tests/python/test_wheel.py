@@ -23,7 +23,8 @@ EXAMPLES = ROOT / "examples"
 
 pytestmark = [
     pytest.mark.wheel,
-    pytest.mark.skipif(not WHEEL, reason="POSTCAPTURE_WHEEL (the repaired wheel) not given; make test gives it"),
+    pytest.mark.slow,
+    pytest.mark.skipif(not WHEEL, reason="POSTCAPTURE_WHEEL (the repaired wheel) not given; make check gives it"),
 ]
 
 # Outside the manylinux policy, so the wheel must carry them.
