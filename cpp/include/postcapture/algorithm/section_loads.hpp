@@ -1,0 +1,37 @@
+// Internal loads at the root section of a body, recovered by force summation:
+// the wrench that the parent side exerts on the body and everything outboard of
+// it, from the D'Alembert forces (inertial, gravity and gravity gradient, the
+// rotating orbital frame's) of all their mass elements at the solved
+// accelerations. It converges as fast as the accelerations do, unlike the modal
+// EI w''(0) (outputs.hpp), and about a joint's axis it is the joint's torque.
+// Pinocchio's convention for the force a joint transmits (data.f: from the parent
+// to the child).
+#pragma once
+
+#include <vector>
+
+#include "postcapture/multibody/data.hpp"
+#include "postcapture/multibody/model.hpp"
+
+namespace postcapture {
+
+// In the body's root frame axes (x along a beam; the undeformed axes), about the
+// root frame origin: force.x is axial (negative in tension: the parent pulls the
+// body inward), force.y, .z the shears; moment.x the torsion, moment.y, .z the
+// bending moments about y and z (moment.z bends a beam toward y).
+struct SectionLoad {
+  Vec3 force = Vec3::Zero();   // N
+  Vec3 moment = Vec3::Zero();  // N m
+};
+
+// The root section loads of every body at (q, v) with accelerations v_dot (those
+// of M v_dot = c + f, e.g. forward_dynamics with the applied forces f). The loads
+// that f applies are taken to be joint torques and forces on the base (what the
+// controllers apply): a joint's torque is part of its section's load, and a
+// modal entry of f, a load spread over a beam, would be missed. A body
+// welded to a rigid parent has its mass lumped into the parent's (model.hpp): its
+// entry is NaN. Runs forward kinematics itself.
+std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                            const VecX& v_dot);
+
+}  // namespace postcapture
