@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+
+#include <Eigen/Geometry>
 
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/section_loads.hpp"
@@ -63,7 +66,7 @@ TEST(SectionLoads, JointAxisMomentIsTheJointTorque) {
 
 // A uniform beam (and a tip mass) spun about a joint axis normal to it at a steady
 // rate: the parent pulls it inward by the centrifugal force m W^2 L / 2 + m_tip W^2 L,
-// and nothing else.
+// and nothing else; along the span the tension falls as the mass outboard does.
 TEST(SectionLoads, SpinningBeamCarriesItsCentrifugalTension) {
   for (bool stiffening : {false, true}) {
     Model m;
@@ -88,5 +91,131 @@ TEST(SectionLoads, SpinningBeamCarriesItsCentrifugalTension) {
     const double tension = rate * rate * (b.mass * b.length / 2.0 + b.tip_mass * b.length);
     EXPECT_NEAR(root.force.x(), -tension, 1e-9 * tension) << stiffening;
     EXPECT_LT(root.force.tail<2>().norm() + root.moment.norm(), 1e-9 * tension) << root.moment.transpose();
+    // Along the span: N(s) = W^2 (rho (L^2 - s^2) / 2 + m_tip L).
+    const std::vector<double> stations{0.0, 0.7, 1.5, 2.9, 3.0};
+    const std::vector<SectionLoad> span = beam_section_loads(m, d, q, v, v_dot, beam, stations);
+    for (size_t k = 0; k < stations.size(); ++k) {
+      const double s = stations[k], l = b.length;
+      const double n = rate * rate * (b.mass / l * (l * l - s * s) / 2.0 + b.tip_mass * l);
+      EXPECT_NEAR(span[k].force.x(), -n, 1e-9 * tension) << s;
+      EXPECT_LT(span[k].force.tail<2>().norm() + span[k].moment.norm(), 1e-9 * tension) << s;
+    }
+  }
+}
+
+namespace {
+
+// Base, a twisting beam with a body on a joint at mid-span and a second beam on a
+// joint at its tip, and a payload welded to the second beam's tip; no tip masses.
+Model chain(std::mt19937& rng, double orbit, bool stiffening) {
+  Model m;
+  add_root(m, "base", JointType::Free, RigidProperties{500.0, test::random_vec(rng, 0.3), test::random_inertia(rng, 300.0)});
+  auto beam = [&](int modes_t) {
+    BeamProperties b = test::random_beam(rng, 2, 2, modes_t, 0.02, stiffening);
+    b.tip_mass = 0.0;
+    b.tip_inertia.setZero();
+    return b;
+  };
+  const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, Vec3(1.0, 0.2, 0.0)}, JointType::Revolute, Vec3::UnitZ(), beam(2));
+  add_rigid_body(m, "side", FrameRef{l1, 1.1, Vec3(0.0, 0.3, 0.1), test::random_rotation(rng)}, JointType::Revolute,
+                 Vec3::UnitY(), RigidProperties{8.0, test::random_vec(rng, 0.2), test::random_inertia(rng, 1.0)});
+  const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, Vec3::Zero(), test::random_rotation(rng)},
+                          JointType::Revolute, Vec3::UnitY(), beam(0));
+  add_rigid_body(m, "payload", FrameRef{l2, m.bodies[l2].beam.length}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{60.0, test::random_vec(rng, 0.5), test::random_inertia(rng, 20.0)});
+  set_orbit(m, Orbit{orbit, 6.778e6});
+  finalize(m);
+  return m;
+}
+
+// A body's root load in its parent beam's root axes, about its own root origin.
+SectionLoad in_parent_axes(const Data& d, int parent, int child, const SectionLoad& l) {
+  const Mat3 r = d.body[parent].rotation.transpose() * d.body[child].rotation;
+  return {r * l.force, r * l.moment};
+}
+
+}  // namespace
+
+// Along a beam the loads are the root's less the stretch inboard of the section,
+// integrated by Gauss points of their own: they meet what the dynamics' closed-form
+// beam integrals give (the root loads) at both ends. At the tip the section
+// carries exactly the next body's root load; past a body on the span the loads
+// drop by its root load; at the root they are the root load.
+TEST(SectionLoads, AlongTheSpanTheyMeetTheRootLoadsAtBothEnds) {
+  std::mt19937 rng(5);
+  for (double orbit : {0.0, 0.0011})
+    for (bool stiffening : {false, true}) {
+      const Model m = chain(rng, orbit, stiffening);
+      Data d(m);
+      VecX q, v;
+      test::random_state(m, rng, q, v);
+      const VecX v_dot = forward_dynamics(m, d, q, v, VecX());
+      const std::vector<SectionLoad> roots = root_section_loads(m, d, q, v, v_dot);
+      const double scale = std::max(roots[1].force.norm(), roots[1].moment.norm());
+      for (auto [beam, tip_body] : {std::pair{1, 3}, std::pair{3, 4}}) {
+        const double length = m.bodies[beam].beam.length;
+        const std::vector<SectionLoad> s = beam_section_loads(m, d, q, v, v_dot, beam, {0.0, length});
+        EXPECT_LT((s[0].force - roots[beam].force).norm() + (s[0].moment - roots[beam].moment).norm(), 1e-12 * scale);
+        const SectionLoad tip = in_parent_axes(d, beam, tip_body, roots[tip_body]);
+        EXPECT_LT((s[1].force - tip.force).norm(), 1e-9 * scale) << m.bodies[beam].name << " " << orbit << stiffening
+                                                                 << "\n" << s[1].force.transpose() << "\n" << tip.force.transpose();
+        EXPECT_LT((s[1].moment - tip.moment).norm(), 1e-9 * scale) << m.bodies[beam].name << " " << orbit << stiffening
+                                                                   << "\n" << s[1].moment.transpose() << "\n" << tip.moment.transpose();
+      }
+      // Across the body at 1.1 m on link1 the shear drops by its root load (the
+      // stretch between the two stations adds its own O(1e-7) share).
+      const std::vector<SectionLoad> across = beam_section_loads(m, d, q, v, v_dot, 1, {1.1 - 1e-7, 1.1 + 1e-7});
+      const SectionLoad side = in_parent_axes(d, 1, 2, roots[2]);
+      EXPECT_LT((across[0].force - across[1].force - side.force).norm(), 1e-5 * scale);
+    }
+}
+
+// A stiff cantilever held at rest in the orbital frame, tilted by theta from the
+// along-track axis toward the radial one, carries the tidal field's load
+// g = 3 W^2 z e_z (Hill): per unit length 3 W^2 x sin(theta) (cos, sin) across
+// and along it. In the static deflection (found by Newton's method on the modal
+// forces) the section loads are, to the deflection's order,
+//   axial   -3 W^2 rho sin^2 (L^2 - s^2) / 2        (tension)
+//   shear   -3 W^2 rho sin cos (L^2 - s^2) / 2
+//   bending  3 W^2 rho sin cos ((L^3 - s^3) / 3 - s (L^2 - s^2) / 2)  (about y).
+TEST(SectionLoads, StaticCantileverInTheTidalFieldMatchesTheClosedForm) {
+  const double theta = 0.6, rate = 0.01, length = 3.0, mass = 6.0;
+  Model m;
+  add_root(m, "station", JointType::Fixed, RigidProperties{1000.0, Vec3::Zero(), Mat3::Identity() * 100.0});
+  BeamProperties b;
+  b.length = length;
+  b.mass = mass;
+  b.ei_y = b.ei_z = 1e6;
+  b.modes_z = 3;
+  const Mat3 tilt = Eigen::AngleAxisd(-theta, Vec3::UnitY()).toRotationMatrix();  // x to (cos, 0, sin)
+  const int beam = add_beam(m, "boom", FrameRef{0, 0.0, Vec3::Zero(), tilt}, JointType::Fixed, Vec3::UnitZ(), b);
+  set_orbit(m, Orbit{rate, 6.778e6});
+  finalize(m);
+  Data d(m);
+  VecX q = neutral_configuration(m);
+  const VecX v = VecX::Zero(m.nv);
+  for (int it = 0; it < 4; ++it) {  // modal forces c(eta) = 0
+    const VecX c = bias_force(m, d, q, v);
+    MatX jac(m.nv, m.nv);
+    for (int j = 0; j < m.nv; ++j) {
+      VecX dq = q;
+      dq[j] += 1e-9;
+      jac.col(j) = (bias_force(m, d, dq, v) - c) / 1e-9;
+    }
+    q -= jac.lu().solve(c);
+  }
+  const VecX v_dot = forward_dynamics(m, d, q, v, VecX());
+  ASSERT_LT(v_dot.norm(), 1e-9);
+  const double rho = mass / length, sn = std::sin(theta), cs = std::cos(theta), g = 3.0 * rate * rate * rho;
+  const std::vector<double> stations{0.0, 1.0, 2.2, 3.0};
+  const std::vector<SectionLoad> loads = beam_section_loads(m, d, q, v, v_dot, beam, stations);
+  const double scale = g * length * length * length;
+  for (size_t k = 0; k < stations.size(); ++k) {
+    const double s = stations[k], l = length;
+    EXPECT_NEAR(loads[k].force.x(), -g * sn * sn * (l * l - s * s) / 2.0, 1e-7 * scale) << s;
+    EXPECT_NEAR(loads[k].force.z(), -g * sn * cs * (l * l - s * s) / 2.0, 1e-7 * scale) << s;
+    EXPECT_NEAR(loads[k].moment.y(), g * sn * cs * ((l * l * l - s * s * s) / 3.0 - s * (l * l - s * s) / 2.0),
+                1e-7 * scale) << s;
+    EXPECT_LT(std::abs(loads[k].force.y()) + std::abs(loads[k].moment.x()) + std::abs(loads[k].moment.z()), 1e-7 * scale);
   }
 }

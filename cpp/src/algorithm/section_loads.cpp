@@ -5,7 +5,10 @@
 #include <string>
 
 #include "algorithm/body_dynamics.hpp"
+#include "algorithm/gravity.hpp"
+#include "multibody/station.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/multibody/beam_modes.hpp"
 
 namespace postcapture {
 
@@ -51,6 +54,81 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
     else loads[i] = {r.transpose() * force[i], r.transpose() * moment[i]};
   }
   return loads;
+}
+
+std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                            const VecX& v_dot, int body, const std::vector<double>& stations) {
+  if (body < 0 || body >= static_cast<int>(model.bodies.size()) || !model.bodies[body].flexible)
+    throw std::invalid_argument("beam_section_loads: body " + std::to_string(body) + " is not a beam");
+  const Body& b = model.bodies[body];
+  for (double s : stations)
+    if (!(s >= 0.0 && s <= b.beam.length))
+      throw std::invalid_argument("beam_section_loads: station " + std::to_string(s) + " m of '" + b.name +
+                                  "' is outside 0 to its length " + std::to_string(b.beam.length) + " m");
+  const std::vector<SectionLoad> roots = root_section_loads(model, data, q, v, v_dot);  // and the kinematics
+  const FrameState& root = data.body[body];
+  const Mat3& rot = root.rotation;
+  const Vec3 ax = rot.col(0), big_omega(0.0, model.orbit.rate, 0.0);
+  const Vec6 acc = root.jacobian * v_dot + root.bias;  // the root's linear and angular acceleration
+  const auto eta_ddot = v_dot.segment(b.idx_modes_v, b.n_modes);
+  // The tidal field to first order about the root, as the dynamics sums a beam's points.
+  detail::TidalField field{Vec3::Zero(), Mat3::Zero()};
+  if (model.orbit.rate != 0.0) field = detail::tidal_field(model.orbit, root.position);
+  const bool twisting = detail::slices_twist(b.beam);
+  const int nt = b.beam.modes_torsion, it = b.idx_modes_v + b.beam.modes_y + b.beam.modes_z;
+  const double rho = b.beam.mass / b.beam.length;
+  auto kinematics = [&](double x, detail::StationKinematics& st) {
+    const StationModes modes = station_modes(b, x);
+    detail::station_kinematics(model, body, modes, q, v, st);
+    return modes;
+  };
+  std::vector<SectionLoad> out;
+  Eigen::VectorXd x, w;
+  detail::StationKinematics st;
+  for (double s : stations) {
+    kinematics(s, st);
+    const Vec3 p = root.position + rot * st.position;  // the section's centre
+    Vec3 force = rot * roots[body].force;
+    Vec3 moment = rot * roots[body].moment - (p - root.position).cross(force);
+    // Less the stretch from the root to s: a point's D'Alembert force m (g - a - 2 W x v).
+    gauss_legendre(model.beams[body].station.size(), 0.0, s, x, w);
+    for (Eigen::Index k = 0; k < (s > 0.0 ? x.size() : 0); ++k) {
+      const StationModes modes = kinematics(x[k], st);
+      const Vec3 r = rot * st.position, vel_rel = rot * st.velocity;
+      const Vec3 a_rel = rot * (st.sv * eta_ddot + st.accel_bias);
+      const Vec3 position = root.position + r;
+      const Vec3 velocity = root.velocity + root.omega.cross(r) + vel_rel;
+      const Vec3 accel = acc.head<3>() + acc.tail<3>().cross(r) + root.omega.cross(root.omega.cross(r)) +
+                         2.0 * root.omega.cross(vel_rel) + a_rel;
+      const double mass = rho * w[k];
+      Vec3 f = mass * (field.acceleration + field.gradient * r - accel - 2.0 * big_omega.cross(velocity));
+      Vec3 tau = Vec3::Zero();
+      if (b.beam.polar_inertia > 0.0) {  // the slice's rotary inertia about the beam axis (local_bias's terms)
+        double twist_rate = 0.0, twist_accel = 0.0;
+        for (int j = 0; twisting && j < nt; ++j)
+          twist_rate += modes.twist[j] * v[it + j], twist_accel += modes.twist[j] * v_dot[it + j];
+        const Vec3 omega = root.omega + ax * twist_rate;
+        const Vec3 alpha = acc.tail<3>() + ax * twist_accel + root.omega.cross(ax * twist_rate);
+        const Mat3 inertia = (b.beam.polar_inertia * w[k]) * ax * ax.transpose();
+        const Vec3 w_inertial = big_omega + omega;
+        const detail::GravityGradient gg = detail::gravity_gradient(model.orbit, position, inertia);
+        f += gg.force;
+        tau = gg.torque - inertia * (alpha + big_omega.cross(omega)) - w_inertial.cross(inertia * w_inertial);
+      }
+      force += f;
+      moment += (position - p).cross(f) + tau;
+    }
+    // Less the bodies mounted between the root and s (what the beam exerts on them).
+    for (size_t c = static_cast<size_t>(body) + 1; c < model.bodies.size(); ++c) {
+      const Body& child = model.bodies[c];
+      if (child.parent != body || !(child.mount.station < s) || model.welded[c]) continue;
+      const Vec3 fc = data.body[c].rotation * roots[c].force;
+      force -= fc;
+      moment -= data.body[c].rotation * roots[c].moment + (data.body[c].position - p).cross(fc);
+    }
+    out.push_back({rot.transpose() * force, rot.transpose() * moment});
+  }
+  return out;
 }
 
 }  // namespace postcapture

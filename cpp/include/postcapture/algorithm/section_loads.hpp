@@ -34,4 +34,15 @@ struct SectionLoad {
 std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot);
 
+// The section loads of flexible body `body` at `stations` (m from its root, within
+// [0, length]): the wrench the inboard part exerts on all outboard of the
+// section, about the section's (deflected) centre, in the body's root frame axes
+// as above. From the root's load less the D'Alembert forces of the beam between
+// the root and the station (Gauss points of its own on that stretch, as many as
+// the beam's) and the root loads of the bodies mounted there. At a station, a
+// body mounted there is outboard: the tip station carries the tip mass and the
+// tip's bodies. The slices' rotary inertia is taken as the dynamics takes it.
+std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                            const VecX& v_dot, int body, const std::vector<double>& stations);
+
 }  // namespace postcapture
