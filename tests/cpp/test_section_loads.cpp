@@ -93,7 +93,7 @@ TEST(SectionLoads, SpinningBeamCarriesItsCentrifugalTension) {
     EXPECT_LT(root.force.tail<2>().norm() + root.moment.norm(), 1e-9 * tension) << root.moment.transpose();
     // Along the span: N(s) = W^2 (rho (L^2 - s^2) / 2 + m_tip L).
     const std::vector<double> stations{0.0, 0.7, 1.5, 2.9, 3.0};
-    const std::vector<SectionLoad> span = beam_section_loads(m, d, q, v, v_dot, beam, stations);
+    const std::vector<SectionLoad> span = beam_section_loads(m, d, q, v, v_dot, section_stations(m, beam, stations));
     for (size_t k = 0; k < stations.size(); ++k) {
       const double s = stations[k], l = b.length;
       const double n = rate * rate * (b.mass / l * (l * l - s * s) / 2.0 + b.tip_mass * l);
@@ -154,7 +154,7 @@ TEST(SectionLoads, AlongTheSpanTheyMeetTheRootLoadsAtBothEnds) {
       const double scale = std::max(roots[1].force.norm(), roots[1].moment.norm());
       for (auto [beam, tip_body] : {std::pair{1, 3}, std::pair{3, 4}}) {
         const double length = m.bodies[beam].beam.length;
-        const std::vector<SectionLoad> s = beam_section_loads(m, d, q, v, v_dot, beam, {0.0, length});
+        const std::vector<SectionLoad> s = beam_section_loads(m, d, q, v, v_dot, section_stations(m, beam, {0.0, length}));
         EXPECT_LT((s[0].force - roots[beam].force).norm() + (s[0].moment - roots[beam].moment).norm(), 1e-12 * scale);
         const SectionLoad tip = in_parent_axes(d, beam, tip_body, roots[tip_body]);
         EXPECT_LT((s[1].force - tip.force).norm(), 1e-9 * scale) << m.bodies[beam].name << " " << orbit << stiffening
@@ -162,9 +162,16 @@ TEST(SectionLoads, AlongTheSpanTheyMeetTheRootLoadsAtBothEnds) {
         EXPECT_LT((s[1].moment - tip.moment).norm(), 1e-9 * scale) << m.bodies[beam].name << " " << orbit << stiffening
                                                                    << "\n" << s[1].moment.transpose() << "\n" << tip.moment.transpose();
       }
+      // A station's loads do not depend on the other stations asked for (the
+      // stretches between them are integrated apart).
+      const double l1 = m.bodies[1].beam.length;
+      const SectionLoad alone = beam_section_loads(m, d, q, v, v_dot, section_stations(m, 1, {0.8 * l1}))[0];
+      const SectionLoad among =
+          beam_section_loads(m, d, q, v, v_dot, section_stations(m, 1, even_stations(l1, 9)))[8];  // 0.8 L
+      EXPECT_LT((alone.force - among.force).norm() + (alone.moment - among.moment).norm(), 1e-10 * scale);
       // Across the body at 1.1 m on link1 the shear drops by its root load (the
       // stretch between the two stations adds its own O(1e-7) share).
-      const std::vector<SectionLoad> across = beam_section_loads(m, d, q, v, v_dot, 1, {1.1 - 1e-7, 1.1 + 1e-7});
+      const std::vector<SectionLoad> across = beam_section_loads(m, d, q, v, v_dot, section_stations(m, 1, {1.1 - 1e-7, 1.1 + 1e-7}));
       const SectionLoad side = in_parent_axes(d, 1, 2, roots[2]);
       EXPECT_LT((across[0].force - across[1].force - side.force).norm(), 1e-5 * scale);
     }
@@ -208,7 +215,7 @@ TEST(SectionLoads, StaticCantileverInTheTidalFieldMatchesTheClosedForm) {
   ASSERT_LT(v_dot.norm(), 1e-9);
   const double rho = mass / length, sn = std::sin(theta), cs = std::cos(theta), g = 3.0 * rate * rate * rho;
   const std::vector<double> stations{0.0, 1.0, 2.2, 3.0};
-  const std::vector<SectionLoad> loads = beam_section_loads(m, d, q, v, v_dot, beam, stations);
+  const std::vector<SectionLoad> loads = beam_section_loads(m, d, q, v, v_dot, section_stations(m, beam, stations));
   const double scale = g * length * length * length;
   for (size_t k = 0; k < stations.size(); ++k) {
     const double s = stations[k], l = length;

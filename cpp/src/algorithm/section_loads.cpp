@@ -56,15 +56,48 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
   return loads;
 }
 
-std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
-                                            const VecX& v_dot, int body, const std::vector<double>& stations) {
+SectionStations section_stations(const Model& model, int body, const std::vector<double>& stations) {
+  if (!model.finalized) throw std::logic_error("section_stations: model not finalized");
   if (body < 0 || body >= static_cast<int>(model.bodies.size()) || !model.bodies[body].flexible)
-    throw std::invalid_argument("beam_section_loads: body " + std::to_string(body) + " is not a beam");
+    throw std::invalid_argument("section_stations: body " + std::to_string(body) + " is not a beam");
   const Body& b = model.bodies[body];
-  for (double s : stations)
-    if (!(s >= 0.0 && s <= b.beam.length))
-      throw std::invalid_argument("beam_section_loads: station " + std::to_string(s) + " m of '" + b.name +
-                                  "' is outside 0 to its length " + std::to_string(b.beam.length) + " m");
+  SectionStations out;
+  out.body = body;
+  out.station = stations;
+  const double rho = b.beam.mass / b.beam.length;
+  const int n = static_cast<int>(model.beams[body].station.size());
+  double from = 0.0;
+  for (double s : stations) {
+    if (!(s >= from && s <= b.beam.length))
+      throw std::invalid_argument("section_stations: station " + std::to_string(s) + " m of '" + b.name +
+                                  "': expected ascending stations from 0 to its length " +
+                                  std::to_string(b.beam.length) + " m");
+    out.at.push_back(station_modes(b, s));
+    out.mass.emplace_back();
+    out.points.emplace_back();
+    if (s > from) {
+      Eigen::VectorXd x, w;
+      gauss_legendre(n, from, s, x, w);
+      for (Eigen::Index k = 0; k < x.size(); ++k) {
+        out.mass.back().push_back(rho * w[k]);
+        out.points.back().push_back(station_modes(b, x[k]));
+      }
+    }
+    from = s;
+  }
+  return out;
+}
+
+std::vector<double> even_stations(double length, int interior) {
+  std::vector<double> s;
+  for (int k = 0; k <= interior + 1; ++k) s.push_back(length * k / (interior + 1));
+  return s;
+}
+
+std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
+                                            const VecX& v_dot, const SectionStations& stations) {
+  const int body = stations.body;
+  const Body& b = model.bodies[body];
   const std::vector<SectionLoad> roots = root_section_loads(model, data, q, v, v_dot);  // and the kinematics
   const FrameState& root = data.body[body];
   const Mat3& rot = root.rotation;
@@ -76,57 +109,53 @@ std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, cons
   if (model.orbit.rate != 0.0) field = detail::tidal_field(model.orbit, root.position);
   const bool twisting = detail::slices_twist(b.beam);
   const int nt = b.beam.modes_torsion, it = b.idx_modes_v + b.beam.modes_y + b.beam.modes_z;
-  const double rho = b.beam.mass / b.beam.length;
-  auto kinematics = [&](double x, detail::StationKinematics& st) {
-    const StationModes modes = station_modes(b, x);
-    detail::station_kinematics(model, body, modes, q, v, st);
-    return modes;
-  };
-  std::vector<SectionLoad> out;
-  Eigen::VectorXd x, w;
+  // The load carried past the stretches so far: force, and moment about the root origin.
+  Vec3 force = rot * roots[body].force, moment = rot * roots[body].moment;
+  double from = 0.0;
   detail::StationKinematics st;
-  for (double s : stations) {
-    kinematics(s, st);
-    const Vec3 p = root.position + rot * st.position;  // the section's centre
-    Vec3 force = rot * roots[body].force;
-    Vec3 moment = rot * roots[body].moment - (p - root.position).cross(force);
-    // Less the stretch from the root to s: a point's D'Alembert force m (g - a - 2 W x v).
-    gauss_legendre(model.beams[body].station.size(), 0.0, s, x, w);
-    for (Eigen::Index k = 0; k < (s > 0.0 ? x.size() : 0); ++k) {
-      const StationModes modes = kinematics(x[k], st);
+  std::vector<SectionLoad> out;
+  for (size_t j = 0; j < stations.station.size(); ++j) {
+    // Less the stretch before this station: a point's D'Alembert force m (g - a - 2 W x v).
+    for (size_t k = 0; k < stations.points[j].size(); ++k) {
+      const StationModes& modes = stations.points[j][k];
+      detail::station_kinematics(model, body, modes, q, v, st);
       const Vec3 r = rot * st.position, vel_rel = rot * st.velocity;
       const Vec3 a_rel = rot * (st.sv * eta_ddot + st.accel_bias);
-      const Vec3 position = root.position + r;
       const Vec3 velocity = root.velocity + root.omega.cross(r) + vel_rel;
       const Vec3 accel = acc.head<3>() + acc.tail<3>().cross(r) + root.omega.cross(root.omega.cross(r)) +
                          2.0 * root.omega.cross(vel_rel) + a_rel;
-      const double mass = rho * w[k];
+      const double mass = stations.mass[j][k];
       Vec3 f = mass * (field.acceleration + field.gradient * r - accel - 2.0 * big_omega.cross(velocity));
       Vec3 tau = Vec3::Zero();
       if (b.beam.polar_inertia > 0.0) {  // the slice's rotary inertia about the beam axis (local_bias's terms)
         double twist_rate = 0.0, twist_accel = 0.0;
-        for (int j = 0; twisting && j < nt; ++j)
-          twist_rate += modes.twist[j] * v[it + j], twist_accel += modes.twist[j] * v_dot[it + j];
+        for (int i = 0; twisting && i < nt; ++i)
+          twist_rate += modes.twist[i] * v[it + i], twist_accel += modes.twist[i] * v_dot[it + i];
         const Vec3 omega = root.omega + ax * twist_rate;
         const Vec3 alpha = acc.tail<3>() + ax * twist_accel + root.omega.cross(ax * twist_rate);
-        const Mat3 inertia = (b.beam.polar_inertia * w[k]) * ax * ax.transpose();
+        const Mat3 inertia = (b.beam.polar_inertia * mass * b.beam.length / b.beam.mass) * ax * ax.transpose();
         const Vec3 w_inertial = big_omega + omega;
-        const detail::GravityGradient gg = detail::gravity_gradient(model.orbit, position, inertia);
+        const detail::GravityGradient gg = detail::gravity_gradient(model.orbit, root.position + r, inertia);
         f += gg.force;
         tau = gg.torque - inertia * (alpha + big_omega.cross(omega)) - w_inertial.cross(inertia * w_inertial);
       }
       force += f;
-      moment += (position - p).cross(f) + tau;
+      moment += r.cross(f) + tau;
     }
-    // Less the bodies mounted between the root and s (what the beam exerts on them).
+    // Less the bodies mounted on that stretch (what the beam exerts on them).
+    const double s = stations.station[j];
     for (size_t c = static_cast<size_t>(body) + 1; c < model.bodies.size(); ++c) {
       const Body& child = model.bodies[c];
-      if (child.parent != body || !(child.mount.station < s) || model.welded[c]) continue;
+      if (child.parent != body || model.welded[c] || !(child.mount.station >= from && child.mount.station < s)) continue;
       const Vec3 fc = data.body[c].rotation * roots[c].force;
       force -= fc;
-      moment -= data.body[c].rotation * roots[c].moment + (data.body[c].position - p).cross(fc);
+      moment -= data.body[c].rotation * roots[c].moment + (data.body[c].position - root.position).cross(fc);
     }
-    out.push_back({rot.transpose() * force, rot.transpose() * moment});
+    // From the root origin to the section's centre.
+    detail::station_kinematics(model, body, stations.at[j], q, v, st);
+    const Vec3 centre = rot * st.position;
+    out.push_back({rot.transpose() * force, rot.transpose() * (moment - centre.cross(force))});
+    from = s;
   }
   return out;
 }

@@ -34,15 +34,29 @@ struct SectionLoad {
 std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot);
 
-// The section loads of flexible body `body` at `stations` (m from its root, within
-// [0, length]): the wrench the inboard part exerts on all outboard of the
-// section, about the section's (deflected) centre, in the body's root frame axes
-// as above. From the root's load less the D'Alembert forces of the beam between
-// the root and the station (Gauss points of its own on that stretch, as many as
-// the beam's) and the root loads of the bodies mounted there. At a station, a
-// body mounted there is outboard: the tip station carries the tip mass and the
-// tip's bodies. The slices' rotary inertia is taken as the dynamics takes it.
+// The stations of a beam at which its section loads are recovered, with the mode
+// values the recovery needs there and at the Gauss points between them (as many
+// per stretch as the beam has): made once, since mode values cost more than loads.
+struct SectionStations {
+  int body = -1;
+  std::vector<double> station;              // m from the root, ascending, within [0, length]
+  std::vector<StationModes> at;             // per station
+  std::vector<std::vector<double>> mass;    // per station: the Gauss points of the stretch before it
+  std::vector<std::vector<StationModes>> points;
+};
+SectionStations section_stations(const Model& model, int body, const std::vector<double>& stations);
+
+// `interior` stations evenly between the root and the tip, and both ends.
+std::vector<double> even_stations(double length, int interior);
+
+// The section loads of a beam at its stations: the wrench the inboard part exerts
+// on all outboard of the section, about the section's (deflected) centre, in the
+// body's root frame axes as above. From the root's load less the D'Alembert
+// forces of the stretch between the root and the station and the root loads of
+// the bodies mounted there. A body mounted at a station is outboard of it: the
+// tip station carries the tip mass and the tip's bodies. The slices' rotary
+// inertia is taken as the dynamics takes it.
 std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
-                                            const VecX& v_dot, int body, const std::vector<double>& stations);
+                                            const VecX& v_dot, const SectionStations& stations);
 
 }  // namespace postcapture
