@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from . import _core
+from .extras import MissingExtra
 
 
 def _positive(text: str) -> float:
@@ -125,11 +126,16 @@ def _campaign(args) -> int:
 
 
 def _scenarios(args) -> int:
-    from . import campaign, scenario
+    from . import scenario
 
     print("scenarios:")
     for name in scenario.shipped_scenarios():
         print(f"  {name:16s} {scenario.load_scenario(name).description}")
+    try:
+        from . import campaign
+    except MissingExtra as missing:  # the scenarios are listed all the same
+        print(f"campaigns: {missing}")
+        return 0
     print("campaigns:")
     for name in campaign.shipped_campaigns():
         print(f"  {name:16s} {campaign.load_campaign(campaign.campaign_path(name)).description}")
@@ -137,11 +143,14 @@ def _scenarios(args) -> int:
 
 
 def _show(args) -> int:
-    from . import campaign, scenario
+    from . import scenario
 
     if args.name in scenario.shipped_scenarios():
         sys.stdout.write(scenario.scenario_path(args.name).read_text())
-    elif args.name in campaign.shipped_campaigns():
+        return 0
+    from . import campaign  # only now: a scenario shows without the campaign extra
+
+    if args.name in campaign.shipped_campaigns():
         sys.stdout.write(campaign.campaign_path(args.name).read_text())
     else:
         raise ValueError(f"{args.name!r} is neither a shipped scenario ({', '.join(scenario.shipped_scenarios())}) "
@@ -204,9 +213,9 @@ def _run(args) -> int:
 
 
 def _reproduce(args) -> int:
-    from . import report
+    from .study import reproduce
 
-    path = report.reproduce(Path(args.out), quick=args.quick, progress=True)
+    path = reproduce(Path(args.out), quick=args.quick, progress=True)
     print(path)
     print(path.with_suffix(".html"))
     return 0
@@ -222,7 +231,7 @@ def main(argv=None) -> int:
     try:
         return {"run": _run, "reproduce": _reproduce, "campaign": _campaign, "scenarios": _scenarios,
                 "show": _show}[args.command](args)
-    except (ValueError, FileNotFoundError, RuntimeError) as error:
+    except (ValueError, FileNotFoundError, RuntimeError, MissingExtra) as error:
         print(f"postcapture {args.command}: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as stop:

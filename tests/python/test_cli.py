@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postcapture import campaign, cli, pipeline, report
+from postcapture import campaign, cli, pipeline
+from postcapture.study import measures
 from postcapture.scenario import every_beam, load_scenario, scenario_path
 
 from interrupt_support import children_get_default_sigint
@@ -101,7 +102,7 @@ def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
             assert slow[key][name] == pytest.approx(value, rel=5e-3, abs=1e-12), (key, name)
     # The report's peak moment away from the straight-arm passages (output intervals
     # wholly 2 s from them) takes the continuous solution's maximum in each interval.
-    away = [report.peak_moment_away_from_singular(r) for r in runs]
+    away = [measures.peak_moment_away_from_singular(r) for r in runs]
     assert away[0] == pytest.approx(away[1], rel=5e-3) and away[1] > 0.0
     s_slow, s_fast = slow["singular_crossings"], fast["singular_crossings"]
     assert s_slow["kinds"] == s_fast["kinds"] and len(s_fast["kinds"]) >= 1

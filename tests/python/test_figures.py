@@ -23,7 +23,7 @@ def run():
 def test_importing_the_package_keeps_the_backend_chosen():
     """A notebook's backend (here svg, chosen as Jupyter chooses its own: by
     MPLBACKEND) is still the backend after the figure modules are imported."""
-    code = ("import matplotlib, postcapture.plots, postcapture.animation, postcapture.campaign, postcapture.report; "
+    code = ("import matplotlib, postcapture.plots, postcapture.animation, postcapture.campaign, postcapture.study; "
             "print(matplotlib.get_backend())")
     env = {**os.environ, "MPLBACKEND": "svg"}
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)

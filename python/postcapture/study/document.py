@@ -1,4 +1,22 @@
-"""A minimal report document rendered both as Markdown and as a standalone HTML page."""
+"""A minimal report document rendered both as Markdown and as a standalone HTML page.
+
+The report's templates write a small subset of Markdown, which ``Document.parse``
+reads into blocks:
+
+- ``# Title`` (once, first) and ``## Heading`` (``###`` and below for sub-headings);
+- paragraphs: lines up to a blank line, joined and with every run of spaces
+  made one, so that prose may wrap anywhere in a template;
+- lists: ``- item`` lines, an item continued on the following lines that do not
+  start a new item;
+- tables: ``| a | b |`` rows, the second row the ``|---|`` rule; ``\\|`` is a
+  literal bar inside a cell;
+- images: a line ``![caption](path)`` (an italic line of the same caption
+  right after it, as ``markdown()`` writes, is that caption again).
+
+``markdown()`` writes the blocks back in one canonical layout (an image also
+gets its caption as an italic line), ``html()`` as a page; both understand
+`code` spans and **bold** inside text.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +26,8 @@ import re
 from pathlib import Path
 
 _MIME = {".png": "image/png", ".gif": "image/gif", ".jpg": "image/jpeg", ".svg": "image/svg+xml"}
+_IMAGE = re.compile(r"!\[(?P<caption>.*)\]\((?P<path>[^)]*)\)")
+_CELL_BAR = re.compile(r"(?<!\\)\|")  # a bar that separates cells, not an escaped one
 
 
 class Document:
@@ -36,6 +56,50 @@ class Document:
     def image(self, path: str, caption: str):
         """An image by path relative to the report, with a caption."""
         self.blocks.append(("img", path, caption))
+
+    @classmethod
+    def parse(cls, text: str) -> "Document":
+        """The document written in the Markdown subset of this module's docstring."""
+        lines = text.splitlines()
+        first = next((k for k, line in enumerate(lines) if line.strip()), None)
+        if first is None or not lines[first].startswith("# "):
+            raise ValueError("a document starts with its title, '# Title'")
+        doc = cls(lines[first][2:].strip())
+        for block in _paragraphs(lines[first + 1:]):
+            doc._add(block)
+        return doc
+
+    def _add(self, lines: list[str]) -> None:
+        """Add the block that ``lines`` (no blank one among them) write."""
+        head = lines[0]
+        heading = re.match(r"(#{2,6}) (.*)", head)
+        image = _IMAGE.fullmatch(head)
+        if (heading or image) and len(lines) > 1:
+            raise ValueError(f"a heading or an image stands alone between blank lines: {head!r}")
+        if heading:
+            self.heading(heading.group(2).strip(), len(heading.group(1)))
+        elif image:
+            self.image(image.group("path"), image.group("caption"))
+        elif head.startswith("|"):
+            header, rule, *rows = [_cells(line) for line in lines]
+            if not all(re.fullmatch(r"-{3,}", c) for c in rule):
+                raise ValueError(f"a table's second row is its |---| rule, not {lines[1]!r}")
+            for row in rows:
+                if len(row) != len(header):
+                    raise ValueError(f"a table row has {len(row)} cells, its header {len(header)}: {row}")
+            self.table(header, rows)
+        elif head.startswith("- "):
+            items = []
+            for line in lines:
+                if line.startswith("- "):
+                    items.append(line[2:])
+                else:
+                    items[-1] += " " + line
+            self.bullets(_collapse(item) for item in items)
+        elif self.blocks and self.blocks[-1][0] == "img" and lines == [f"*{self.blocks[-1][2]}*"]:
+            pass  # the caption line markdown() writes under an image: already the image's
+        else:
+            self.paragraph(_collapse(" ".join(lines)))
 
     def markdown(self) -> str:
         """The document as Markdown."""
@@ -84,6 +148,31 @@ class Document:
         return ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">"
                 f"<title>{html.escape(self.title)}</title><style>{style}</style></head>\n<body>\n"
                 + "\n".join(body) + "\n</body></html>\n")
+
+
+def _paragraphs(lines):
+    """The runs of non-blank lines (stripped), one list each."""
+    block = []
+    for line in lines + [""]:
+        if line.strip():
+            block.append(line.strip())
+        elif block:
+            yield block
+            block = []
+
+
+def _collapse(text: str) -> str:
+    """Runs of spaces as one space: a template's line breaks and the space around
+    a part left out do not show."""
+    return " ".join(text.split())
+
+
+def _cells(row: str) -> list[str]:
+    """The cells of a table row ``| a | b |``, escaped bars made literal again."""
+    inner = row.strip()
+    if not (inner.startswith("|") and inner.endswith("|") and len(inner) > 1):
+        raise ValueError(f"a table row starts and ends with '|': {row!r}")
+    return [c.strip().replace("\\|", "|") for c in _CELL_BAR.split(inner[1:-1])]
 
 
 def _inline(text: str) -> str:
