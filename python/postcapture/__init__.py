@@ -1,9 +1,10 @@
 """postcapture: dynamics of a spacecraft, its flexible manipulator and a captured payload.
 
 The C++ core (``postcapture._core``) holds the model and the algorithms; this package
-adds convenience constructors, time histories as ``xarray.Dataset`` results
-(``postcapture.results``: what ``simulate`` returns, ``run(...).dataset``),
-scenarios, control helpers and plotting.
+adds convenience constructors, scenarios, control helpers and plotting, and gives
+every simulation's time histories as one result type, an ``xarray.Dataset``
+(``postcapture.results``): what ``simulate`` and ``simulate_controlled`` return,
+and ``run(...).dataset``.
 
 Coordinates: ``q = [base position (3), base quaternion (x, y, z, w), joint angles,
 modal amplitudes]`` and ``v = [base velocity (orbital axes), base angular velocity
@@ -45,12 +46,14 @@ from ._core import (  # noqa: F401
     ImpactBody,
     ImpactOptions,
     capture,
-    simulate_controlled,
     solve_impact,
 )
 from . import control, impact, results  # noqa: F401
+from .control import simulate_controlled  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import simulate  # noqa: F401
-from ._core import RunResult, Scenario, parse_scenario, run_scenario  # noqa: F401,E402
+# A scenario runs through run (a Run holding its Dataset); _core.run_scenario is
+# the bare C++ run beneath it.
+from ._core import Scenario, parse_scenario  # noqa: F401,E402
 from .scenario import load_scenario, shipped_scenarios  # noqa: F401,E402
 from .pipeline import Run, run, summary  # noqa: F401,E402

@@ -6,19 +6,20 @@ no Python in the loop)::
 
     config = ControllerConfig(joints=[1, 2], frequency=[...], damping=[...])
     ctl = FeedbackLinearization(model, config)
-    t, q, v = _core.simulate_controlled(model, q0, v0, t_out, IntegratorOptions(), ctl)
-    tau = ctl.torques(q, v)          # applied torques along the trajectory
+    ds = simulate_controlled(model, q0, v0, t_out, ctl)   # an xarray.Dataset, as simulate returns
+    tau = ctl.torques(ds.q.values, ds.v.values)          # applied torques along the trajectory
 
 A controller written in Python is called by :func:`simulate_with_controller` once
 per control period and its output is held in between (zero-order hold, as a
 digital controller would). That is much slower than the built-in controller:
 the integrator restarts at every tick and calls back into Python at every
 right-hand side evaluation.
+
+Both return the one result type of time histories, an ``xarray.Dataset``
+(``postcapture.results``), with the controller and the integrator in its attrs.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -27,21 +28,27 @@ from ._core import ControllerConfig, FeedbackLinearization  # noqa: F401
 from .simulation import history_dataset
 
 
-@dataclass
-class ControlledResult:
-    """A sampled-data closed-loop run: ``result``, the time histories at the
-    requested output times as an ``xarray.Dataset`` (as ``simulate`` returns;
-    ``postcapture.results``), the control tick times, and the generalized force
-    (size nv) held from each tick to the next (row k applies on [ticks[k],
-    ticks[k] + 1 / rate_hz))."""
-
-    result: object  # xarray.Dataset
-    ticks: np.ndarray
-    forces: np.ndarray
+def _integrator_attrs(options) -> dict:
+    """The integrator options, as a result's ``integrator`` attribute records them."""
+    return {"method": _core.method_name(options.method), "rtol": options.rtol, "atol": options.atol,
+            "step_s": options.step}
 
 
-def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *, options=None,
-                             progress=None) -> ControlledResult:
+def simulate_controlled(model, q0, v0, t_out, controller, *, options=None, progress=None):
+    """Integrate from (q0, v0) under the built-in :class:`FeedbackLinearization`
+    ``controller``, evaluated in C++ at every right-hand side (continuous
+    feedback); returns the time histories at the output times ``t_out`` as an
+    ``xarray.Dataset``, as ``simulate`` does (``q`` and ``v`` among its
+    variables). ``options`` is an ``IntegratorOptions`` (default CVODE Adams);
+    ``progress(fraction)`` is called after each output. The torques it applied
+    are ``controller.torques(ds.q.values, ds.v.values)``."""
+    options = _core.IntegratorOptions() if options is None else options
+    t, q, v = _core.simulate_controlled(model, q0, v0, t_out, options, controller, progress)
+    return history_dataset(model, t, q, v, {"controller": "feedback linearization (continuous)",
+                                            "integrator": _integrator_attrs(options)})
+
+
+def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *, options=None, progress=None):
     """Integrate ``M v_dot = c + f`` with ``f = controller(t_k, q(t_k), v(t_k))``
     evaluated at the ticks ``t_k = t_out[0] + k / rate_hz`` and held constant until
     the next tick.
@@ -51,6 +58,12 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     :class:`FeedbackLinearization` qualifies too. ``options`` is an
     ``IntegratorOptions`` (default CVODE Adams); ``progress(fraction)`` is called
     after each tick. Slower than the built-in controller (see the module notes).
+
+    Returns the time histories at the output times ``t_out`` as an
+    ``xarray.Dataset``, as ``simulate`` does, and beside them the control ticks
+    as the coordinate ``tick`` (s) and the force held from each one as the
+    variable ``force`` (tick, v_index): row k applies on [tick[k], tick[k] + 1 /
+    rate_hz).
     """
     model.finalize()
     t_out = np.asarray(t_out, dtype=float)
@@ -64,8 +77,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     q = np.array(q0, dtype=float)
     v = np.array(v0, dtype=float)
     nv = model.nv
-    sampled = {"control_rate_hz": float(rate_hz), "integrator": {
-        "method": _core.method_name(options.method), "rtol": options.rtol, "atol": options.atol, "step_s": options.step}}
+    sampled = {"control_rate_hz": float(rate_hz), "integrator": _integrator_attrs(options)}
 
     t0, t_end = t_out[0], t_out[-1]
     period = 1.0 / rate_hz
@@ -79,7 +91,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     if n_ticks == 0:
         # Nothing to integrate: the state at the single output time (quaternion normalized).
         _, qs, vs, _ = _core.simulate(model, q, v, t_out, options)
-        return ControlledResult(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
+        return _with_ticks(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
 
     for k in range(n_ticks):
         a, b = bounds[k], bounds[k + 1]
@@ -100,4 +112,14 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         q, v = qs[-1].copy(), vs[-1].copy()
         if progress is not None:
             progress((b - t0) / (t_end - t0))
-    return ControlledResult(history_dataset(model, t_out, q_out, v_out, sampled), ticks, forces)
+    return _with_ticks(history_dataset(model, t_out, q_out, v_out, sampled), ticks, forces)
+
+
+def _with_ticks(ds, ticks, forces):
+    """``ds`` with the control ticks (coordinate ``tick``) and the force held from each (``force``)."""
+    ds = ds.assign_coords(tick=("tick", ticks, {"units": "s", "long_name": "control tick"}))
+    # Laid out as v, so it shares v's index: forces at translations, torques at rotations.
+    ds["force"] = (("tick", "v_index"), forces,
+                   {"units": "N, N m, N m, N (see postcapture's v layout)",
+                    "long_name": "generalized force held from each control tick to the next (zero-order hold)"})
+    return ds

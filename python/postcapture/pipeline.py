@@ -17,7 +17,6 @@ import sys
 import tempfile
 import threading
 import time
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -50,22 +49,6 @@ class Run:
     streamed: Path | None = None
     keep_every: int = 1
     options: dict = field(default_factory=dict)  # the run options given (None: the file's)
-
-    @property
-    def data(self) -> dict:
-        """Deprecated: ``results.columns(run.dataset)``, the histories as numpy
-        arrays by CSV column (``t`` for the times). Use ``dataset``."""
-        warnings.warn("Run.data is deprecated: use Run.dataset (an xarray.Dataset); "
-                      "postcapture.results.columns(run.dataset) gives this dict", DeprecationWarning, stacklevel=2)
-        return results.columns(self.dataset)
-
-    @property
-    def units(self) -> dict:
-        """Deprecated: ``results.units(run.dataset)``, the unit of each CSV column
-        (s, rad, rad/s, m, N m, J, ...). Use ``dataset[name].attrs["units"]``."""
-        warnings.warn("Run.units is deprecated: use Run.dataset[name].attrs['units'] "
-                      "(postcapture.results.units(run.dataset) gives this dict)", DeprecationWarning, stacklevel=2)
-        return results.units(self.dataset)
 
     @property
     def model(self):
@@ -145,7 +128,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
     every beam (False: the paper's linear beams), ``integrator`` one of
     ``_core.method_names()`` and ``step`` its fixed step (s, rk4). With ``stream_to`` (a CSV path)
     the rows go to that file as they are computed and only about FIGURE_ROWS of
-    them stay in ``data``, so memory does not grow with t_end. ``progress`` (True
+    them stay in ``dataset``, so memory does not grow with t_end. ``progress`` (True
     or a label) ticks the elapsed time on stderr. Raises ``Interrupted`` (with
     the outputs reached) on Ctrl-C."""
     if not hasattr(scenario, "chaser"):

@@ -10,11 +10,13 @@ integrator, date, ...) is in the Dataset's ``attrs``, as strings and numbers
 (nested values as JSON text) so that ``.to_netcdf(path)`` keeps it.
 ``.to_dataframe()`` gives a table indexed by time.
 
-Where they come from: ``postcapture.simulate`` returns one (with ``q`` and ``v``
-as ``(time, q_index)`` and ``(time, v_index)`` variables), ``postcapture.run``
-gives one as ``Run.dataset``, ``simulate_with_controller`` as
-``ControlledResult.result``, and :func:`from_run_result` makes one of a C++
-``RunResult`` (``_core.run_scenario``). The plots and the report read them.
+Where they come from: ``postcapture.simulate``, ``simulate_controlled`` and
+``simulate_with_controller`` return one (with ``q`` and ``v`` as ``(time,
+q_index)`` and ``(time, v_index)`` variables; the last also the control ticks
+and the force held from each), ``postcapture.run`` gives one as ``Run.dataset``
+(a ``Run`` holds it beside the C++ ``RunResult``), and :func:`from_run_result`
+makes one of a C++ ``RunResult`` (``_core.run_scenario``). The plots and the
+report read them.
 :func:`columns` gives the histories back as numpy arrays by CSV column (``t``
 for the times), as a run's NPZ file holds them.
 """

@@ -1,12 +1,15 @@
 """Controllers from Python: the built-in feedback linearization and a user-written
-controller at a fixed rate (zero-order hold)."""
+controller at a fixed rate (zero-order hold), each run giving a Dataset."""
+
+import json
 
 import numpy as np
 import pytest
+import xarray as xr
 
 import postcapture as pc
 from postcapture import _core
-from postcapture.control import ControllerConfig, FeedbackLinearization, simulate_with_controller
+from postcapture.control import ControllerConfig, FeedbackLinearization, simulate_controlled, simulate_with_controller
 
 
 def rigid_arm():
@@ -46,7 +49,8 @@ def test_builtin_controller_follows_eq32_on_a_rigid_arm():
     v0 = np.zeros(m.nv)
     v0[6] = 0.1
     t = np.linspace(0.0, 10.0, 41)
-    tt, q, v = _core.simulate_controlled(m, q0, v0, t, pc.IntegratorOptions(rtol=1e-11, atol=1e-12), ctl)
+    ds = simulate_controlled(m, q0, v0, t, ctl, options=pc.IntegratorOptions(rtol=1e-11, atol=1e-12))
+    tt, q, v = ds["time"].values, ds["q"].values, ds["v"].values
     for j, (e0, r0) in enumerate([(-0.5, 0.1), (0.6, 0.0)]):
         np.testing.assert_allclose(q[:, 7 + j] - cfg.theta_desired[j], critically_damped(w[3 + j], e0, r0, tt), atol=1e-8)
     # The base is held at the desired (identity) attitude despite the arm's reaction.
@@ -54,6 +58,24 @@ def test_builtin_controller_follows_eq32_on_a_rigid_arm():
     tau = ctl.torques(q, v)
     assert tau.shape == (len(t), 5)
     assert np.max(np.abs(tau[:, :3])) > 1e-3  # reaction wheels work against the arm
+
+
+def test_controlled_runs_are_datasets_of_the_cores_trajectory():
+    m = rigid_arm()
+    cfg = ControllerConfig(joints=[1, 2], frequency=[1.0] * 5, damping=[1.0] * 5, theta_desired=[0.3, -0.2])
+    ctl = FeedbackLinearization(m, cfg)
+    q0, v0, t = m.neutral_configuration(), np.zeros(m.nv), np.linspace(0.0, 2.0, 5)
+    assert pc.simulate_controlled is simulate_controlled  # the package's, not the extension's tuple
+    ds = simulate_controlled(m, q0, v0, t, ctl)
+    tt, q, v = _core.simulate_controlled(m, q0, v0, t, pc.IntegratorOptions(), ctl)
+    assert isinstance(ds, xr.Dataset) and set(ds.dims) == {"time", "q_index", "v_index"}
+    for name, values in (("time", tt), ("q", q), ("v", v)):
+        assert ds[name].values.tobytes() == values.tobytes(), name
+    assert ds.attrs["controller"].startswith("feedback linearization")
+    assert json.loads(ds.attrs["integrator"])["method"] == "cvode-adams" and "jacobi" in ds
+    sampled = simulate_with_controller(m, q0, v0, t, ctl, 10.0)
+    assert isinstance(sampled, xr.Dataset) and sampled.attrs["control_rate_hz"] == 10.0
+    assert sampled["force"].shape == (20, m.nv) and sampled["force"].attrs["units"].startswith("N")
 
 
 def test_zero_gains_cancel_the_coupling():
@@ -83,17 +105,18 @@ def test_zero_order_hold_matches_the_exact_sampled_response():
         return np.array([-gain * q[0] - 1.5 * v[0]])
 
     t_out = np.linspace(0.0, 3.0, 13)  # every third output on a tick, others in between
-    run = simulate_with_controller(m, [0.5], [0.0], t_out, pd, rate_hz,
-                                   options=pc.IntegratorOptions(rtol=1e-11, atol=1e-13))
-    assert len(run.ticks) == 12
+    ds = simulate_with_controller(m, [0.5], [0.0], t_out, pd, rate_hz,
+                                  options=pc.IntegratorOptions(rtol=1e-11, atol=1e-13))
+    assert ds.sizes["tick"] == 12 and ds["force"].dims == ("tick", "v_index")
+    assert ds["tick"].attrs["units"] == "s" and json.loads(ds.attrs["integrator"])["rtol"] == 1e-11
     period = 1.0 / rate_hz
     th, om = 0.5, 0.0
-    for k, tk in enumerate(run.ticks):
+    for k, tk in enumerate(ds["tick"].values):
         tau = -gain * th - 1.5 * om
-        assert run.forces[k, 0] == pytest.approx(tau, abs=1e-9)
+        assert ds["force"].values[k, 0] == pytest.approx(tau, abs=1e-9)
         for i in np.nonzero((t_out >= tk - 1e-12) & (t_out <= tk + period + 1e-12))[0]:
             s = t_out[i] - tk
-            assert run.result["q"].values[i, 0] == pytest.approx(th + om * s + tau * s * s / (2 * inertia), abs=1e-9)
+            assert ds["q"].values[i, 0] == pytest.approx(th + om * s + tau * s * s / (2 * inertia), abs=1e-9)
         th, om = th + om * period + tau * period**2 / (2 * inertia), om + tau * period / inertia
 
 
@@ -104,12 +127,12 @@ def test_sampled_builtin_controller_converges_to_the_continuous_one():
     q0 = m.neutral_configuration()
     v0 = np.zeros(m.nv)
     t = np.linspace(0.0, 4.0, 9)
-    _, qc, _ = _core.simulate_controlled(m, q0, v0, t, pc.IntegratorOptions(), ctl)
+    qc = simulate_controlled(m, q0, v0, t, ctl)["q"].values
     gaps = []
     for rate in (10.0, 40.0):
-        run = simulate_with_controller(m, q0, v0, t, ctl, rate)
-        assert np.array_equal(run.result["time"].values, t)
-        gaps.append(np.max(np.abs(run.result["q"].values[:, 7:9] - qc[:, 7:9])))
+        ds = simulate_with_controller(m, q0, v0, t, ctl, rate)
+        assert np.array_equal(ds["time"].values, t)
+        gaps.append(np.max(np.abs(ds["q"].values[:, 7:9] - qc[:, 7:9])))
     # The hold lags by about half a period: the gap shrinks in proportion to it.
     assert 0.2 * gaps[0] < gaps[1] < 0.3 * gaps[0]
     assert gaps[1] < 3e-3
@@ -121,8 +144,8 @@ def test_torque_limits_and_bad_input():
                            torque_limit=[10.0, 10.0, 10.0, 2.0, 1.0])
     ctl = FeedbackLinearization(m, cfg)
     t = np.linspace(0.0, 2.0, 21)
-    _, q, v = _core.simulate_controlled(m, m.neutral_configuration(), np.zeros(m.nv), t, pc.IntegratorOptions(), ctl)
-    tau = ctl.torques(q, v)
+    ds = simulate_controlled(m, m.neutral_configuration(), np.zeros(m.nv), t, ctl)
+    tau = ctl.torques(ds["q"].values, ds["v"].values)
     assert np.all(np.abs(tau) <= np.array(cfg.torque_limit))
     assert np.isclose(np.max(np.abs(tau[:, 3])), 2.0)
 
@@ -135,4 +158,4 @@ def test_torque_limits_and_bad_input():
     with pytest.raises(ValueError, match="shape"):
         simulate_with_controller(m, m.neutral_configuration(), np.zeros(m.nv), t, lambda t, q, v: np.zeros(3), 5.0)
     with pytest.raises(ValueError, match="another model"):
-        _core.simulate_controlled(rigid_arm(), m.neutral_configuration(), np.zeros(m.nv), t, pc.IntegratorOptions(), ctl)
+        simulate_controlled(rigid_arm(), m.neutral_configuration(), np.zeros(m.nv), t, ctl)

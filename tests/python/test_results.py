@@ -2,7 +2,7 @@
 xarray Dataset over ``time`` whose names, units and long names come from the
 core's one table of output columns, whose values are the C++ table's bit for bit,
 which round-trips through netCDF with its units and provenance, and which the
-plots take; the deprecated ``Run.data`` and ``Run.units`` are views of it."""
+plots take. (The controlled simulations' Datasets: test_control.py.)"""
 
 import json
 
@@ -59,11 +59,8 @@ def test_dataset_round_trips_through_netcdf_with_units_and_provenance(run, tmp_p
     assert np.array_equal(frame["pitch"].to_numpy(), ds["pitch"].values)
 
 
-def test_deprecated_run_views_are_the_dataset(run):
-    with pytest.warns(DeprecationWarning, match="Run.dataset"):
-        data = run.data
-    with pytest.warns(DeprecationWarning, match="Run.dataset"):
-        units = run.units
+def test_columns_and_units_are_views_of_the_dataset(run):
+    data, units = results.columns(run.dataset), results.units(run.dataset)
     assert list(data) == run.result.columns and list(units) == run.result.columns
     assert units == dict(zip(run.result.columns, run.result.units))
     assert np.array_equal(data["t"], run.dataset[results.TIME].values)

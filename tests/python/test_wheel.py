@@ -3,7 +3,9 @@ into a fresh virtual environment without the system's site packages, then run wi
 the system's copies of the libraries auditwheel bundled (CVODE, toml++) hidden by
 empty files bind-mounted over them in a private mount namespace, so that only the
 wheel's copies can load. The extension runs a capture, both command lines run, and
-the C example builds against the wheel's CMake package and runs."""
+the C example builds against the wheel's CMake package and runs. The environment has
+no extras (the wheel's own dependencies only): a scenario runs, and a campaign says
+which extra to install."""
 
 import json
 import os
@@ -139,6 +141,20 @@ def test_command_lines_run_and_agree_on_the_version(env):
     assert r.returncode == 0, r.stderr
     rows = [line for line in (env.work / "s1.csv").read_text().splitlines() if line and not line.startswith("#")]
     assert rows[0].startswith("t,") and len(rows) > 5
+
+
+def test_without_extras_a_scenario_runs_and_a_campaign_names_the_extra(env):
+    r = env.run(env.python, "-c", "import importlib.util as u; "
+                "print([m for m in ('pyarrow', 'scipy', 'tqdm', 'dask') if u.find_spec(m)])")
+    assert (r.returncode, r.stdout.strip()) == (0, "[]"), r.stdout + r.stderr  # installed without extras
+    r = env.run("postcapture", "run", "scenario1", "--t-end", "1", "--out", "core")
+    assert r.returncode == 0, r.stderr
+    written = {p.suffix for p in (env.work / "core").glob("scenario1_*")}
+    assert {".csv", ".npz", ".json", ".png"} <= written, written
+    r = env.run("postcapture", "campaign", "envelope", "--limit", "1", "--out", "campaign")
+    assert r.returncode == 2, r.stderr
+    assert r.stderr == ("postcapture campaign: error: campaigns need the 'campaign' extra: "
+                        "pip install 'postcapture[campaign]' (missing: pyarrow, scipy, tqdm)\n")
 
 
 def test_c_example_builds_against_the_wheel_and_runs(env):

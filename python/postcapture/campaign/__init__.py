@@ -9,11 +9,21 @@ local cores by default or on a ``dask.distributed`` cluster.
 The file format is described in ``postcapture.campaign.spec``, the
 distributions in ``postcapture.campaign.sampling``, the metrics in
 ``postcapture.campaign.metrics`` and the table in ``postcapture.campaign.table``.
+
+Campaigns need the ``campaign`` extra (``pip install 'postcapture[campaign]'``):
+pyarrow for the table, scipy for the distributions, tqdm for the progress bar
+and, to run on a cluster, dask.distributed.
 """
 
-from .cases import retained, write_case  # noqa: F401
-from .execute import Outcome, run_campaign, run_case  # noqa: F401
-from .report import metric_ranges, write_report  # noqa: F401
-from .spec import (SHIPPED, Campaign, CampaignError, campaign_path, load_campaign, parse_campaign,  # noqa: F401
+from .. import extras
+
+# Checked here, before any module of the package imports them, so that a missing
+# one is a single line naming the extra rather than a traceback.
+extras.require("campaign", "campaigns", "pyarrow", "scipy", "tqdm")
+
+from .cases import retained, write_case  # noqa: F401,E402
+from .execute import Outcome, run_campaign, run_case  # noqa: F401,E402
+from .report import metric_ranges, write_report  # noqa: F401,E402
+from .spec import (SHIPPED, Campaign, CampaignError, campaign_path, load_campaign, parse_campaign,  # noqa: F401,E402
                    shipped_campaigns)
-from .table import read as read_results  # noqa: F401
+from .table import read as read_results  # noqa: F401,E402

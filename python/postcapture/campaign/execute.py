@@ -24,7 +24,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
-from .. import _core, pipeline
+from .. import _core, extras, pipeline
 from . import metrics, table
 
 RESULTS = "results.parquet"
@@ -164,6 +164,8 @@ def run_campaign(campaign, out, workers: int | None = None, scheduler=None, resu
     journal is kept for a later resume). On Ctrl-C the finished cases are
     written and KeyboardInterrupt is raised again."""
     start = time.monotonic()
+    if scheduler is not None:  # before the journal is made, which a failed start would leave behind
+        extras.require("campaign", "campaigns on a Dask cluster", "dask.distributed")
     out = pipeline.output_folder(out)  # ValueError if it names a file
     journal = _Journal(campaign, out, resume)
     done = journal.done()
