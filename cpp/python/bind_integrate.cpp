@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -114,8 +115,8 @@ void bind_integrate(py::module_& m) {
         "force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.");
 
   m.def("derive_history",
-        [](Model& md, const VecX& t, const MatX& q, const MatX& v) {
-          const History h = derive_history(md, checked_trajectory("derive_history", md, t, q, v));
+        [](Model& md, const VecX& t, const MatX& q, const MatX& v, const std::optional<MatX>& f) {
+          const History h = derive_history(md, checked_trajectory("derive_history", md, t, q, v), f.value_or(MatX()));
           py::dict d;
           d["kinetic"] = h.kinetic;
           d["elastic"] = h.elastic;
@@ -127,18 +128,23 @@ void bind_integrate(py::module_& m) {
           d["flexible_bodies"] = h.flexible_bodies;
           d["tip_deflection"] = h.tip_deflection;
           d["root_moment"] = h.root_moment;
+          d["section_root"] = h.section_root;
+          d["span_peak"] = h.span_peak;
           return d;
         },
-        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"),
-        "Energies, momenta, base attitude, tip deflections and root moments along a trajectory.");
+        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(),
+        "Energies, momenta, base attitude, tip deflections, modal root moments and section loads along a\n"
+        "trajectory; f (N x nv) holds the generalized forces applied at the output times, which the section\n"
+        "loads' accelerations need (None: no applied forces).");
   m.def("history_table",
-        [](Model& md, const VecX& t, const MatX& q, const MatX& v) {
+        [](Model& md, const VecX& t, const MatX& q, const MatX& v, const std::optional<MatX>& f) {
           const Trajectory tr = checked_trajectory("history_table", md, t, q, v);
-          const History h = derive_history(md, tr);
+          const History h = derive_history(md, tr, f.value_or(MatX()));
           return py::make_tuple(field_tuples(history_fields(md, h)), history_table(tr, h));
         },
-        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"),
+        py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"), py::arg("f") = py::none(),
         "The histories of a trajectory as (fields, table): (name, unit, meaning) of each column and the values, one "
         "row per output time. The columns of a run's CSV without its joint and torque columns (same names, units "
-        "and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, energies, p_*, h_*).");
+        "and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, section_*, span_*, energies, p_*, h_*); f as "
+        "for derive_history.");
 }

@@ -1558,9 +1558,11 @@ def configuration_rate(model: Model, q: typing.Annotated[numpy.typing.ArrayLike,
     """
     q_dot from v (quaternion rate from the body angular velocity).
     """
-def derive_history(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> dict:
+def derive_history(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> dict:
     """
-    Energies, momenta, base attitude, tip deflections and root moments along a trajectory.
+    Energies, momenta, base attitude, tip deflections, modal root moments and section loads along a
+    trajectory; f (N x nv) holds the generalized forces applied at the output times, which the section
+    loads' accelerations need (None: no applied forces).
     """
 def energies(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> dict:
     """
@@ -1579,9 +1581,9 @@ def frame_state(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.flo
     Dict of a frame's rotation (3 x 3), position (m), velocity (m/s), omega (rad/s), 6 x nv Jacobian
     (rows: linear, angular; orbital axes) and bias acceleration (m/s^2, rad/s^2).
     """
-def history_table(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> tuple[list[tuple[str, str, str]], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+def history_table(model: Model, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> tuple[list[tuple[str, str, str]], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
     """
-    The histories of a trajectory as (fields, table): (name, unit, meaning) of each column and the values, one row per output time. The columns of a run's CSV without its joint and torque columns (same names, units and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, energies, p_*, h_*).
+    The histories of a trajectory as (fields, table): (name, unit, meaning) of each column and the values, one row per output time. The columns of a run's CSV without its joint and torque columns (same names, units and order: t, pitch, roll, yaw, tip_*, moment_*, torsion_*, section_*, span_*, energies, p_*, h_*); f as for derive_history.
     """
 def integrate_configuration(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
@@ -1638,7 +1640,7 @@ def run_scenario_to_csv(scenario: Scenario, path: str, keep_every: typing.Suppor
     """
 def run_stem(scenario: Scenario, impact: str | None = None, impact_model: str | None = None, control: bool | None = None, geometric_stiffening: bool | None = None) -> str:
     """
-    File stem of a run's outputs, e.g. scenario1_hard_flexible_uncontrolled (_linear for the paper's linear beams); None keeps the file's choice.
+    File stem of a run's outputs, e.g. scenario1_hard_flexible_uncontrolled (_linear for the paper's linear beams, _set-<8 hex digits> for a scenario with overrides, a hash of them); None keeps the file's choice.
     """
 def scenario_keys() -> list[ScenarioKey]:
     """

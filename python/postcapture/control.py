@@ -44,8 +44,9 @@ def simulate_controlled(model, q0, v0, t_out, controller, *, options=None, progr
     are ``controller.torques(ds.q.values, ds.v.values)``."""
     options = _core.IntegratorOptions() if options is None else options
     t, q, v = _core.simulate_controlled(model, q0, v0, t_out, options, controller, progress)
+    applied = np.array([controller(tk, qk, vk) for tk, qk, vk in zip(t, q, v)], dtype=float)
     return history_dataset(model, t, q, v, {"controller": "feedback linearization (continuous)",
-                                            "integrator": _integrator_attrs(options)})
+                                            "integrator": _integrator_attrs(options)}, applied)
 
 
 def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *, options=None, progress=None):
@@ -93,6 +94,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         _, qs, vs, _ = _core.simulate(model, q, v, t_out, options)
         return _with_ticks(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
 
+    held = np.empty((t_out.size, nv))  # the force applied at each output time
     for k in range(n_ticks):
         a, b = bounds[k], bounds[k + 1]
         f = np.asarray(controller(a, q.copy(), v.copy()), dtype=float)
@@ -108,11 +110,11 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         _, qs, vs, _ = _core.simulate(model, q, v, seg, options, lambda t, q_, v_, f=f: f)
         for i in mine:
             row = 0 if t_out[i] <= a + tol else (len(seg) - 1 if t_out[i] >= b - tol else 1 + inner.index(i))
-            q_out[i], v_out[i] = qs[row], vs[row]
+            q_out[i], v_out[i], held[i] = qs[row], vs[row], f
         q, v = qs[-1].copy(), vs[-1].copy()
         if progress is not None:
             progress((b - t0) / (t_end - t0))
-    return _with_ticks(history_dataset(model, t_out, q_out, v_out, sampled), ticks, forces)
+    return _with_ticks(history_dataset(model, t_out, q_out, v_out, sampled, held), ticks, forces)
 
 
 def _with_ticks(ds, ticks, forces):

@@ -22,13 +22,15 @@ V_ATTRS = ("m/s, rad/s, rad/s, m/s (see postcapture's v layout)",
            "modal rates")
 
 
-def history_dataset(model, t, q, v, attrs: dict | None = None):
+def history_dataset(model, t, q, v, attrs: dict | None = None, f=None):
     """The ``xarray.Dataset`` (``postcapture.results``) of a trajectory (t, q, v)
     of ``model``: the histories the C++ core derives from it (base attitude, tip
-    deflections, root moments, energies, momenta; names, units and long names
-    from the core's table of output columns), q and v, the provenance and
-    ``attrs`` in its attributes."""
-    fields, table = _core.history_table(model, t, q, v)
+    deflections, modal root moments, section loads by force summation, energies,
+    momenta; names, units and long names from the core's table of output
+    columns), q and v, the provenance and ``attrs`` in its attributes. ``f``
+    (one row of nv generalized forces per output time) is what was applied at
+    the outputs: the section loads' accelerations need it (None: nothing)."""
+    fields, table = _core.history_table(model, t, q, v, None if f is None else np.asarray(f, dtype=float))
     return results.from_table(fields, table, {**provenance(), **(attrs or {})},
                               {"q": (q, *Q_ATTRS), "v": (v, *V_ATTRS)})
 
@@ -89,4 +91,6 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     tt, q, v, stats = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
     integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
                   "jacobian": jacobian, "applied_force": force is not None}
-    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats)})
+    applied = None if force is None else np.array([force(tk, qk, vk) for tk, qk, vk in zip(tt, q, v)], dtype=float)
+    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats)},
+                           applied)

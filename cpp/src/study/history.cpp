@@ -1,12 +1,21 @@
 #include "postcapture/study/history.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/energy.hpp"
 #include "postcapture/algorithm/outputs.hpp"
+#include "postcapture/algorithm/section_loads.hpp"
 
 namespace postcapture {
 
-History derive_history(const Model& model, const Trajectory& tr) {
+History derive_history(const Model& model, const Trajectory& tr, const MatX& applied) {
   const int n = static_cast<int>(tr.t.size());
+  if (applied.size() != 0 && (applied.rows() != n || applied.cols() != model.nv))
+    throw std::invalid_argument("derive_history: applied forces of " + std::to_string(applied.rows()) + " x " +
+                                std::to_string(applied.cols()) + ", expected " + std::to_string(n) + " x nv = " +
+                                std::to_string(model.nv));
   History h;
   h.kinetic.resize(n);
   h.elastic.resize(n);
@@ -19,7 +28,13 @@ History derive_history(const Model& model, const Trajectory& tr) {
     if (model.bodies[i].flexible) h.flexible_bodies.push_back(static_cast<int>(i));
   h.tip_deflection.assign(h.flexible_bodies.size(), MatX(n, 3));
   h.root_moment.assign(h.flexible_bodies.size(), MatX(n, 3));
+  h.section_root.assign(h.flexible_bodies.size(), MatX(n, 6));
+  h.span_peak.assign(h.flexible_bodies.size(), MatX(n, 2));
+  std::vector<SectionStations> stations;
+  for (int b : h.flexible_bodies)
+    stations.push_back(section_stations(model, b, even_stations(model.bodies[b].beam.length, kInteriorStations)));
   Data data(model);
+  VecX f;
   for (int k = 0; k < n; ++k) {
     const VecX q = tr.q.row(k).transpose(), v = tr.v.row(k).transpose();
     Energies e;
@@ -35,6 +50,20 @@ History derive_history(const Model& model, const Trajectory& tr) {
     for (size_t j = 0; j < h.flexible_bodies.size(); ++j) {
       h.tip_deflection[j].row(k) = tip_deflection(model, h.flexible_bodies[j], q).transpose();
       h.root_moment[j].row(k) = root_moment(model, h.flexible_bodies[j], q).transpose();
+    }
+    if (h.flexible_bodies.empty()) continue;
+    if (applied.size() != 0) f = applied.row(k).transpose();
+    const VecX v_dot = forward_dynamics(model, data, q, v, f);
+    const std::vector<SectionLoad> roots = root_section_loads(model, data, q, v, v_dot);
+    for (size_t j = 0; j < h.flexible_bodies.size(); ++j) {
+      const std::vector<SectionLoad> loads = beam_section_loads(model, data, q, v, v_dot, roots, stations[j]);
+      const SectionLoad& r = loads[0];  // in the signs of the modal outputs (history.hpp)
+      h.section_root[j].row(k) << -r.force.x(), r.force.y(), r.force.z(), -r.moment.x(), -r.moment.z(), r.moment.y();
+      double peak = -1.0, where = 0.0;
+      for (size_t i = 0; i < loads.size(); ++i)
+        if (const double bending = loads[i].moment.tail<2>().norm(); bending > peak)
+          peak = bending, where = stations[j].station[i];
+      h.span_peak[j].row(k) << peak, where;
     }
   }
   return h;

@@ -200,7 +200,6 @@ void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, d
 // The per-output histories of r.trajectory: energies and outputs, joint angles and
 // rates, and the torques the controller (if any) applies.
 void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& controller, RunResult& r) {
-  r.history = derive_history(m, r.trajectory);
   r.joints = revolute_bodies(m);
   const Eigen::Index nt = r.trajectory.t.size(), nj = static_cast<Eigen::Index>(r.joints.size());
   r.joint_angles.resize(nt, nj);
@@ -208,6 +207,8 @@ void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& contro
   r.base_torque = MatX::Zero(nt, 3);
   r.joint_torque = MatX::Zero(nt, nj);
   VecX f = VecX::Zero(m.nv);
+  MatX applied;  // at the outputs, for the section loads' accelerations
+  if (controller) applied.resize(nt, m.nv);
   for (Eigen::Index k = 0; k < nt; ++k) {
     const VecX q = r.trajectory.q.row(k).transpose(), v = r.trajectory.v.row(k).transpose();
     for (Eigen::Index j = 0; j < nj; ++j) {
@@ -217,9 +218,11 @@ void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& contro
     if (!controller) continue;
     // The law is a function of the state alone, so re-evaluating it logs the torques applied.
     (*controller)(r.trajectory.t[k], q, v, f);
+    applied.row(k) = f.transpose();
     if (m.bodies[0].joint == JointType::Free) r.base_torque.row(k) = f.segment<3>(3).transpose();
     for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = f[m.bodies[r.joints[j]].idx_v];
   }
+  r.history = derive_history(m, r.trajectory, applied);
 }
 
 // The provenance line of a run (no machine path: the scenario's file name only).
@@ -395,6 +398,18 @@ std::vector<OutputField> output_fields(const Model& m, const std::vector<int>& f
     for (auto [p, what] : {std::pair{"moment_y_", "root bending moment toward y of "},
                            {"moment_z_", "root bending moment toward z of "}, {"torsion_", "root torsion of "}})
       c.push_back({p + m.bodies[b].name, "N m", what + m.bodies[b].name});
+  for (int b : flexible) {
+    const std::string& n = m.bodies[b].name;
+    const std::string how = " by force summation, of " + n;
+    c.push_back({"section_axial_" + n, "N", "root section's axial force (positive in tension)" + how});
+    c.push_back({"section_shear_y_" + n, "N", "root section's shear along y" + how});
+    c.push_back({"section_shear_z_" + n, "N", "root section's shear along z" + how});
+    c.push_back({"section_torsion_" + n, "N m", "root section's torsion" + how});
+    c.push_back({"section_moment_y_" + n, "N m", "root section's bending moment toward y" + how});
+    c.push_back({"section_moment_z_" + n, "N m", "root section's bending moment toward z" + how});
+    c.push_back({"span_moment_" + n, "N m", "largest bending moment over the span's stations" + how});
+    c.push_back({"span_station_" + n, "m", "station of the largest bending moment over the span of " + n});
+  }
   c.push_back({"kinetic", "J", "kinetic energy relative to the orbital frame"});
   c.push_back({"elastic", "J", "elastic energy"});
   c.push_back({"gravitational", "J", "gravitational and centrifugal potential energy"});
@@ -416,6 +431,7 @@ MatX output_table(const Trajectory& tr, const History& h, const RunResult* run) 
   if (run) blocks.insert(blocks.end(), {run->joint_angles, run->joint_rates});
   for (const MatX& d : h.tip_deflection) blocks.push_back(d);
   for (const MatX& d : h.root_moment) blocks.push_back(d);
+  for (size_t j = 0; j < h.section_root.size(); ++j) blocks.insert(blocks.end(), {h.section_root[j], h.span_peak[j]});
   for (const VecX* e : {&h.kinetic, &h.elastic, &h.gravitational, &h.jacobi}) blocks.push_back(*e);
   blocks.push_back(h.linear_momentum);
   blocks.push_back(h.angular_momentum);

@@ -58,5 +58,10 @@ std::vector<double> even_stations(double length, int interior);
 // inertia is taken as the dynamics takes it.
 std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot, const SectionStations& stations);
+// The same from the root loads at (q, v, v_dot) (root_section_loads, which leaves
+// data's kinematics at that state), for several beams at one state.
+std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data, const VecX& q, const VecX& v,
+                                            const VecX& v_dot, const std::vector<SectionLoad>& roots,
+                                            const SectionStations& stations);
 
 }  // namespace postcapture

@@ -114,7 +114,12 @@ RunResult run_scenario_to_npy(const Scenario& scenario, const RunOptions& option
 //   pitch, roll, yaw                    base attitude relative to the orbital frame
 //   theta_<body>, rate_<body>           each revolute joint: angle, rate
 //   tip_y_<body>, tip_z_<body>, tip_twist_<body>     each flexible body: tip deflection
-//   moment_y_<body>, moment_z_<body>, torsion_<body> root bending moments EI w''(0), GJ phi'(0)
+//   moment_y_<body>, moment_z_<body>, torsion_<body> modal root moments EI w''(0), GJ phi'(0)
+//   section_axial_<body>, section_shear_y_<body>, section_shear_z_<body>,
+//   section_torsion_<body>, section_moment_y_<body>, section_moment_z_<body>
+//                                       root section loads by force summation (history.hpp)
+//   span_moment_<body>, span_station_<body>          the largest bending moment over the
+//                                       span's stations (both ends and 9 between), its station
 //   kinetic, elastic, gravitational, jacobi           energies, J
 //   p_x, p_y, p_z, h_x, h_y, h_z        linear momentum, angular momentum about the orbital origin
 //   tau_base_x, tau_base_y, tau_base_z  applied base torque, body axes

@@ -1,0 +1,57 @@
+"""Section loads by force summation in the histories: at a joint they are the
+joint's torque, whatever the mode count, where the modal EI w''(0) is not. The
+README's two-link arm, driven at its shoulder and free at its elbow."""
+
+import numpy as np
+import pytest
+
+import postcapture as pc
+
+TORQUE = 3.0  # N m at the shoulder, about its axis y
+
+
+def arm(modes: int) -> pc.Model:
+    m = pc.Model()
+    m.add_root("spacecraft", pc.JointType.FREE, pc.rigid(10000.0, [40000.0, 40000.0, 40000.0]))
+    link = dict(length=8.13, mass=20.0, ei_y=881.0, ei_z=881.0, modes_z=modes, damping_ratio=0.02)
+    m.add_beam("link1", pc.frame(0, offset=[2.0, 0, 0]), pc.JointType.REVOLUTE, [0, 1, 0], pc.beam(**link))
+    m.add_beam("link2", pc.frame(1, station=8.13), pc.JointType.REVOLUTE, [0, 1, 0], pc.beam(**link))
+    m.add_rigid_body("payload", pc.frame(2, station=8.13, offset=[1.0, 0, 0]), pc.JointType.FIXED, [0, 1, 0],
+                     pc.rigid(1000.0, [500.0, 500.0, 500.0]))
+    m.finalize()
+    return m
+
+
+def run(modes: int):
+    m = arm(modes)
+    q = m.neutral_configuration()
+    q[m.bodies[2].idx_q] = 1.2
+    shoulder = m.bodies[1].idx_v
+
+    def force(t, q, v):
+        f = np.zeros(m.nv)
+        f[shoulder] = TORQUE
+        return f
+
+    return pc.simulate(m, q, np.zeros(m.nv), 20.0, dt_out=0.5, force=force)
+
+
+@pytest.mark.parametrize("modes", [1, 3])
+def test_root_moment_about_a_joint_axis_is_the_joint_torque(modes):
+    ds = run(modes)
+    # Bending toward z is about the root frame's y, the joints' axis.
+    np.testing.assert_allclose(ds.section_moment_z_link1.values, TORQUE, rtol=1e-9)
+    np.testing.assert_allclose(ds.section_moment_z_link2.values, 0.0, atol=1e-9 * TORQUE)
+    # The modal moment at the free elbow reports a load that is not there.
+    assert np.abs(ds.moment_z_link2.values[1:]).max() > 1e-3 * TORQUE
+    assert ds.section_moment_z_link1.attrs["units"] == "N m"
+
+
+def test_the_span_peak_lies_on_the_span_and_bounds_the_root_moment():
+    ds = run(2)
+    for link in ("link1", "link2"):
+        peak, station = ds[f"span_moment_{link}"].values, ds[f"span_station_{link}"].values
+        root = np.hypot(ds[f"section_moment_y_{link}"].values, ds[f"section_moment_z_{link}"].values)
+        assert np.all(peak >= root - 1e-12) and np.all((station >= 0.0) & (station <= 8.13))
+    # At the free elbow the root carries nothing about the axis: the peak is out on the span.
+    assert np.all(ds.span_station_link2.values[1:] > 0.0)
