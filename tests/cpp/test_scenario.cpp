@@ -531,6 +531,27 @@ TEST(ScenarioErrors, EchoValuesAsTypedAndSuggestTheNearestKey) {
   EXPECT_NE(e.find("zzzzzzzzzzzz = 1: expected no such key here (misspelt or misplaced?)"), std::string::npos) << e;
 }
 
+// A body's mass overridden without its inertia is said to change the body's
+// size (its radii of gyration by sqrt(m_file / m)); with the inertia scaled too,
+// or by a tenth or less, nothing is said.
+TEST(Overrides, AMassChangedWithoutItsInertiaWarns) {
+  const std::string path = scenario_path("scenario1");
+  const pc::Scenario doubled = pc::load_scenario(path, {{"payload.bodies[0].mass", "2000.0"}});
+  ASSERT_EQ(doubled.warnings.size(), 1u);
+  EXPECT_NE(doubled.warnings[0].find("payload.bodies[0].mass = 2000.0 kg is 2 times the file's 1000 kg"),
+            std::string::npos) << doubled.warnings[0];
+  EXPECT_NE(doubled.warnings[0].find("change by 0.707"), std::string::npos) << doubled.warnings[0];
+  pc::RunOptions o;
+  o.t_end = 1.0;
+  const pc::RunResult r = pc::run_scenario(doubled, o);
+  EXPECT_EQ(r.warnings.front(), doubled.warnings[0]);
+  EXPECT_TRUE(pc::load_scenario(path, {{"payload.bodies[0].mass", "2000.0"},
+                                       {"payload.bodies[0].inertia", "[1166.6, 1000.0, 1166.6]"}})
+                  .warnings.empty());
+  EXPECT_TRUE(pc::load_scenario(path, {{"payload.bodies[0].mass", "1050.0"}}).warnings.empty());
+  EXPECT_EQ(pc::load_scenario(path, {{"payload.bodies[*].mass", "500.0"}}).warnings.size(), 1u);
+}
+
 TEST(Overrides, ReachTheModelAsTheSameEditOfTheFileWould) {
   std::string text = read_text(scenario_path("scenario1"));
   const std::string from = "mass = 1000.0", to = "mass = 1250.0";

@@ -759,8 +759,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     }
     last = Parsed{text, source, root};
   }
+  std::vector<std::string> warnings = mass_override_warnings(root, overrides);
   apply_overrides(root, overrides, source);
   Scenario s;
+  s.warnings = std::move(warnings);
   s.source = source;
   s.text = text;
   s.overrides = overrides;

@@ -1,6 +1,9 @@
 #include "io/scenario_overrides.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 
 namespace postcapture {
@@ -133,6 +136,47 @@ void apply_overrides(toml::table& root, const std::vector<Override>& overrides, 
       t->insert_or_assign(last.key, std::move(*value.get("value")));
     }
   }
+}
+
+std::vector<std::string> mass_override_warnings(const toml::table& file, const std::vector<Override>& overrides) {
+  static const std::regex mass(R"(^(chaser|payload)\.bodies\[(\d+|\*)\]\.mass$)");
+  static const std::regex inertia(R"(^(chaser|payload)\.bodies\[(\d+|\*)\]\.inertia$)");
+  std::vector<std::string> warnings;
+  for (const Override& o : overrides) {
+    std::smatch m;
+    if (!std::regex_match(o.key, m, mass)) continue;
+    const std::string side = m[1], index = m[2];
+    bool inertia_set = false;
+    for (const Override& other : overrides) {
+      std::smatch n;
+      inertia_set |= std::regex_match(other.key, n, inertia) && n[1] == side && (n[2] == index || n[2] == "*" || index == "*");
+    }
+    double value = NAN;
+    try {
+      value = toml::parse("v = " + o.value)["v"].value<double>().value_or(NAN);
+    } catch (const toml::parse_error&) {
+      continue;  // apply_overrides names the bad value
+    }
+    const toml::array* bodies = file[side]["bodies"].as_array();
+    if (inertia_set || !bodies || !(value > 0.0)) continue;
+    for (size_t i = 0; i < bodies->size(); ++i) {
+      if (index != "*" && std::to_string(i) != index) continue;
+      const toml::table* body = bodies->get(i)->as_table();
+      const double before = body ? (*body)["mass"].value<double>().value_or(NAN) : NAN;
+      if (!(before > 0.0) || !body->contains("inertia") || std::abs(value / before - 1.0) <= 0.1) continue;
+      std::ostringstream os, ratio, gyration;
+      ratio.precision(3);
+      gyration.precision(3);
+      ratio << value / before;
+      gyration << std::sqrt(before / value);
+      os << side << ".bodies[" << i << "].mass = " << o.value << " kg is " << ratio.str() << " times the file's "
+         << before << " kg while its inertia is the file's: its radii of gyration change by " << gyration.str()
+         << ", as if the body were another size; scale " << side << ".bodies[" << i
+         << "].inertia with the mass for the same body, or set it";
+      warnings.push_back(os.str());
+    }
+  }
+  return warnings;
 }
 
 }  // namespace postcapture

@@ -18,4 +18,11 @@ std::string override_label(const std::string& source);
 // does not exist, or its value is not one TOML value.
 void apply_overrides(toml::table& root, const std::vector<Override>& overrides, const std::string& source);
 
+// Warnings for overrides that change a body's mass by more than 10 % while no
+// override touches its inertia: the body's radii of gyration, sqrt(I / m), then
+// shrink or grow by sqrt(m_file / m), as if it were another size, which a
+// changed mass of the same body does not do. `file` is the document before the
+// overrides; an override it cannot resolve is left to apply_overrides to reject.
+std::vector<std::string> mass_override_warnings(const toml::table& file, const std::vector<Override>& overrides);
+
 }  // namespace postcapture

@@ -250,6 +250,7 @@ std::string provenance(const Scenario& s, const RunResult& r, const IntegratorOp
 // The whole run in one chunk (no sink), or in chunks handed to `sink`.
 RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   RunResult r;
+  r.warnings = s.warnings;
   r.impact = o.impact.value_or(s.impact);
   r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
   if (r.impact_model != "flexible" && r.impact_model != "rigid")

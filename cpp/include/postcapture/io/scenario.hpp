@@ -64,6 +64,7 @@ struct Scenario {
   std::string source;                 // file path or the label given to parse_scenario
   std::string text;                   // the TOML text read (before the overrides)
   std::vector<Override> overrides;    // applied to it, in order
+  std::vector<std::string> warnings;  // what the overrides make implausible (a run reports them)
 
   Model chaser, payload;              // finalized, same orbit
   VecX chaser_q0, payload_q0;         // the payload placed so the contact frames coincide
