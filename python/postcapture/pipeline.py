@@ -97,9 +97,11 @@ class _Ticker:
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._start = time.monotonic()
+        self._ticked = False
 
     def _loop(self):
         while not self._stop.wait(1.0):
+            self._ticked = True
             sys.stderr.write(f"\r  {self.label}: {time.monotonic() - self._start:5.0f} s")
             sys.stderr.flush()
 
@@ -107,11 +109,16 @@ class _Ticker:
         self._thread.start()
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, kind, *_):
         self._stop.set()
         self._thread.join()
-        how = "interrupted" if exc[0] is not None else "done"
-        sys.stderr.write(f"\r  {self.label}: {how} in {time.monotonic() - self._start:.1f} s\n")
+        elapsed = time.monotonic() - self._start
+        if kind is None:
+            sys.stderr.write(f"\r  {self.label}: done in {elapsed:.1f} s\n")
+        elif issubclass(kind, KeyboardInterrupt):
+            sys.stderr.write(f"\r  {self.label}: interrupted after {elapsed:.1f} s\n")
+        elif self._ticked:  # a failed run: its error follows, on a line of its own
+            sys.stderr.write(f"\r  {self.label}: failed after {elapsed:.1f} s\n")
         sys.stderr.flush()
 
 

@@ -157,6 +157,39 @@ def test_without_extras_a_scenario_runs_and_a_campaign_names_the_extra(env):
                         "pip install 'postcapture[campaign]' (missing: pyarrow, scipy, tqdm)\n")
 
 
+def _readme_block(heading: str) -> list[str]:
+    """The commands of the first sh block under ``heading`` in README.md, comments dropped."""
+    text = (ROOT / "README.md").read_text()
+    block = text.split(heading, 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    return [line.split("#", 1)[0].strip() for line in block.splitlines() if line.split("#", 1)[0].strip()]
+
+
+def test_a_first_study_runs_as_the_readme_writes_it_and_its_stumbles_are_clear_errors(env):
+    """A newcomer's first study in the fresh environment: the README's commands as
+    written, then the mistakes a first study made (a file of notes given as
+    --out, an RK4 step beyond its stability limit, a misspelt key, a mass changed
+    without its inertia): each a one-line message, exit status 2, no traceback."""
+    study = env.work / "first-study"
+    study.mkdir()
+    sh = lambda line: env.run("sh", "-c", f"cd {study} && {line}")  # noqa: E731
+    for line in _readme_block("## One run"):
+        r = sh(line)
+        assert r.returncode == 0 and "Traceback" not in r.stderr, (line, r.stderr[-2000:])
+    (study / "notes.txt").write_text("my notes\n")
+    for line, says in [
+        ("postcapture-sim scenario1 --out notes.txt", "refusing to replace it"),
+        ("postcapture run scenario1 --integrator rk4 --step 1 --output-rate 0.5 --out rk4", "stability limit"),
+        ("postcapture run scenario1 --set approach.hard.sped=0.15 --out typo", "approach.hard.sped"),
+        ("postcapture campaign envelope --limit 20", "pip install"),
+    ]:
+        r = sh(line)
+        assert r.returncode == 2 and says in r.stderr and "Traceback" not in r.stderr, (line, r.stderr[-2000:])
+        assert len(r.stderr.strip().splitlines()) == 1, (line, r.stderr)
+    assert (study / "notes.txt").read_text() == "my notes\n"
+    r = sh("postcapture run scenario1 --t-end 1 --set payload.bodies[0].mass=2000 --out heavy")
+    assert r.returncode == 0 and "radii of gyration change by 0.707" in r.stderr, r.stderr[-2000:]
+
+
 def test_c_example_builds_against_the_wheel_and_runs(env):
     cmake = shutil.which("cmake")
     if cmake is None:
