@@ -79,6 +79,36 @@ TEST(CApi, ZeroTorqueStepsReproduceThePipelinesRk4Run) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(att[c], r.history.attitude(1, c), 1e-9);
 }
 
+// The section loads at a driven joint's root carry its torque about the joint's
+// axis (the links' axis is y: bending toward z), whatever the modes; a station
+// off the beam is an error naming it.
+TEST(CApi, SectionLoadsCarryTheJointTorques) {
+  Sim sim("scenario1");
+  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
+  const pc_sizes n = sim.sizes();
+  std::vector<double> tau(n.n_joints);
+  for (int j = 0; j < n.n_joints; ++j) tau[j] = 2.0 + j;
+  for (int k = 0; k < 50; ++k) ASSERT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), nullptr), PC_OK);
+  for (int b = 0; b < n.n_flexible; ++b) {
+    const char* beam = nullptr;
+    ASSERT_EQ(pc_flexible_name(sim.p, b, &beam), PC_OK);
+    int joint = -1;
+    for (int j = 0; j < n.n_joints; ++j) {
+      const char* name = nullptr;
+      pc_joint_name(sim.p, j, &name);
+      if (std::string(name) == beam) joint = j;
+    }
+    ASSERT_GE(joint, 0) << beam;
+    double out[6];
+    ASSERT_EQ(pc_get_section_loads(sim.p, b, 0.0, out), PC_OK) << pc_last_error();
+    EXPECT_NEAR(out[5], tau[joint], 1e-9 * tau[joint]) << beam;
+  }
+  double out[6];
+  EXPECT_EQ(pc_get_section_loads(sim.p, 0, 99.0, out), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("station 99"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(pc_get_section_loads(sim.p, n.n_flexible, 0.0, out), PC_ERR_ARGUMENT);
+}
+
 TEST(CApi, BaseTorqueChangesAngularMomentumByItsImpulse) {
   // Free space would make this exact; in orbit the gravity-gradient torque over
   // 0.1 s is tiny next to a 1000 N m torque. Compare the pitch rate response with

@@ -87,6 +87,13 @@ pc_status pc_get_joint_rates(const pc_sim* sim, double* rates, size_t n);
 pc_status pc_get_tip_deflections(const pc_sim* sim, double* out, size_t n);
 /* 3 per flexible body: root moments EI w''(0) toward y and z, torsion GJ phi'(0), N m. */
 pc_status pc_get_root_moments(const pc_sim* sim, double* out, size_t n);
+/* The section loads of flexible body i (as pc_flexible_name) at `station` m from
+ * its root (0 to its length), by force summation at the current state's
+ * accelerations under the torques of the last pc_step (none before one):
+ * out[6] = axial force (positive in tension), shear along y and z (N), torsion,
+ * bending moment toward y and toward z (N m), signed as pc_get_root_moments.
+ * About a joint's axis the root's is the joint torque. */
+pc_status pc_get_section_loads(const pc_sim* sim, int i, double station, double out[6]);
 /* End-effector (chaser contact) frame: position in the orbital frame and
  * rotation matrix to the orbital frame, row-major. */
 pc_status pc_get_end_effector_pose(const pc_sim* sim, double position[3], double rotation[9]);

@@ -57,6 +57,10 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
   return loads;
 }
 
+std::array<double, 6> section_resultants(const SectionLoad& l) {
+  return {-l.force.x(), l.force.y(), l.force.z(), -l.moment.x(), -l.moment.z(), l.moment.y()};
+}
+
 SectionStations section_stations(const Model& model, int body, const std::vector<double>& stations) {
   if (!model.finalized) throw std::logic_error("section_stations: model not finalized");
   if (body < 0 || body >= static_cast<int>(model.bodies.size()) || !model.bodies[body].flexible)

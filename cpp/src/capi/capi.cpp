@@ -2,6 +2,8 @@
 // Exceptions stop here and become status codes with a thread-local message.
 #include "postcapture/postcapture.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <new>
@@ -15,6 +17,7 @@
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
 #include "postcapture/algorithm/outputs.hpp"
+#include "postcapture/algorithm/section_loads.hpp"
 #include "postcapture/study/pipeline.hpp"
 #include "postcapture/io/scenario.hpp"
 
@@ -323,6 +326,25 @@ pc_status pc_get_tip_deflections(const pc_sim* sim, double* out, size_t n) {
 
 pc_status pc_get_root_moments(const pc_sim* sim, double* out, size_t n) {
   return flexible_out(sim, "pc_get_root_moments", out, n, root_moment);
+}
+
+pc_status pc_get_section_loads(const pc_sim* sim, int i, double station, double out[6]) {
+  if (!sim || !out) return fail(PC_ERR_NULL, "pc_get_section_loads: NULL argument");
+  const int n = static_cast<int>(sim->outputs.flexible.size());
+  if (i < 0 || i >= n)
+    return fail(PC_ERR_ARGUMENT, "pc_get_section_loads: flexible body " + std::to_string(i) + ", expected 0 to " +
+                                     std::to_string(n - 1));
+  return guarded("pc_get_section_loads", PC_ERR_ARGUMENT, [&] {
+    // A workspace of its own, as pc_get_end_effector_pose.
+    const Model& m = sim->model();
+    Data data(m);
+    const VecX f = sim->f.size() == m.nv ? sim->f : VecX::Zero(m.nv);
+    const VecX v_dot = forward_dynamics(m, data, sim->q, sim->v, f);
+    const SectionStations at = section_stations(m, sim->outputs.flexible[i], {station});
+    const std::array<double, 6> r = section_resultants(beam_section_loads(m, data, sim->q, sim->v, v_dot, at)[0]);
+    std::copy(r.begin(), r.end(), out);
+    return ok();
+  });
 }
 
 pc_status pc_get_end_effector_pose(const pc_sim* sim, double position[3], double rotation[9]) {

@@ -1,5 +1,6 @@
 #include "postcapture/study/history.hpp"
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -57,8 +58,8 @@ History derive_history(const Model& model, const Trajectory& tr, const MatX& app
     const std::vector<SectionLoad> roots = root_section_loads(model, data, q, v, v_dot);
     for (size_t j = 0; j < h.flexible_bodies.size(); ++j) {
       const std::vector<SectionLoad> loads = beam_section_loads(model, data, q, v, v_dot, roots, stations[j]);
-      const SectionLoad& r = loads[0];  // in the signs of the modal outputs (history.hpp)
-      h.section_root[j].row(k) << -r.force.x(), r.force.y(), r.force.z(), -r.moment.x(), -r.moment.z(), r.moment.y();
+      const std::array<double, 6> root = section_resultants(loads[0]);
+      h.section_root[j].row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 6>>(root.data());
       double peak = -1.0, where = 0.0;
       for (size_t i = 0; i < loads.size(); ++i)
         if (const double bending = loads[i].moment.tail<2>().norm(); bending > peak)

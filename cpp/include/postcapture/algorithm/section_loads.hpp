@@ -8,6 +8,7 @@
 // to the child).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "postcapture/multibody/data.hpp"
@@ -33,6 +34,12 @@ struct SectionLoad {
 // entry is NaN. Runs forward kinematics itself.
 std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot);
+
+// A section load as six resultants in the signs of the modal outputs
+// (outputs.hpp's root_moment): axial force (positive in tension), shear along y
+// and along z (of the inboard part on the outboard), N; torsion, bending moment
+// toward y and toward z, signed as GJ phi' and EI w'', N m.
+std::array<double, 6> section_resultants(const SectionLoad& load);
 
 // The stations of a beam at which its section loads are recovered, with the mode
 // values the recovery needs there and at the Gauss points between them (as many
