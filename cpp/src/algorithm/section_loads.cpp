@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -40,8 +41,8 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
     moment[i] = w.tail<3>();
   }
   // Children after parents: summed from the leaves in, each child's moved from its
-  // root origin to its parent's.
-  // A welded body's own share is in its parent's composite; its children's it passes on.
+  // root origin to its parent's (a welded body's own share is in its parent's
+  // composite; its children's it passes on).
   for (size_t i = n; i-- > 1;) {
     const int p = model.bodies[i].parent;
     force[p] += force[i];
@@ -77,9 +78,12 @@ SectionStations section_stations(const Model& model, int body, const std::vector
   double from = 0.0;
   for (double s : stations) {
     if (!(s >= from && s <= b.beam.length))
-      throw std::invalid_argument("section_stations: station " + std::to_string(s) + " m of '" + b.name +
-                                  "': expected ascending stations from 0 to its length " +
-                                  std::to_string(b.beam.length) + " m");
+    {
+      std::ostringstream os;
+      os << "section_stations: station " << s << " m of '" << b.name
+         << "': expected ascending stations from 0 to its length " << b.beam.length << " m";
+      throw std::invalid_argument(os.str());
+    }
     out.at.push_back(station_modes(b, s));
     out.mass.emplace_back();
     out.points.emplace_back();
