@@ -77,8 +77,7 @@ SectionStations section_stations(const Model& model, int body, const std::vector
   const int n = static_cast<int>(model.beams[body].station.size());
   double from = 0.0;
   for (double s : stations) {
-    if (!(s >= from && s <= b.beam.length))
-    {
+    if (!(s >= from && s <= b.beam.length)) {
       std::ostringstream os;
       os << "section_stations: station " << s << " m of '" << b.name
          << "': expected ascending stations from 0 to its length " << b.beam.length << " m";
