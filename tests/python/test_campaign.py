@@ -278,7 +278,8 @@ def test_ctrl_c_keeps_the_finished_cases(tmp_path):
     """SIGINT to a running campaign: exit 130, results.parquet holds the finished
     cases, and --resume completes it."""
     path = tmp_path / "long.toml"
-    path.write_text(BASE.format(cases=400, seed=1).replace("t_end = 4.0", "t_end = 20.0") + DISPERSED)
+    # More cases than any machine runs before the second journal file is seen.
+    path.write_text(BASE.format(cases=4000, seed=1).replace("t_end = 4.0", "t_end = 20.0") + DISPERSED)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "postcapture", "campaign", str(path), "--out", str(out), "--workers", "2"]
     with children_get_default_sigint():
@@ -293,7 +294,7 @@ def test_ctrl_c_keeps_the_finished_cases(tmp_path):
         p.kill()
     assert p.returncode == 130, err
     kept = campaign.read_results(out / "results.parquet")
-    assert 0 < kept.num_rows < 400 and "--resume" in err
+    assert 0 < kept.num_rows < 4000 and "--resume" in err
 
 
 @pytest.mark.parametrize("kind, args, cdf", [

@@ -260,11 +260,13 @@ def test_malformed_scenario_file_names_the_key(tmp_path):
 
 
 def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
-    """SIGINT during the C++ run: it stops within a second or so, the files hold the
-    rows reached and say so (summary complete = false), exit status 130. (The run,
-    400 000 s at 1 Hz, lasts well beyond the signal: tens of seconds.)"""
+    """SIGINT during the C++ run: it stops within a poll, the files hold the rows
+    reached and say so (summary complete = false), exit status 130. The signal
+    follows the progress ticker's first tick (a second into the C++ run) and a
+    second more; the run, 1 000 000 s at 1 Hz (held in memory, as its NPZ needs),
+    lasts far longer on any machine."""
     with children_get_default_sigint():
-        proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "400000",
+        proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "1000000",
                                  "--output-rate", "1", "--out", str(tmp_path)],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     proc.stderr.read(1)  # the run's progress ticker has started: the C++ run is under way
@@ -275,7 +277,7 @@ def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     assert "interrupted by Ctrl-C at t = " in err
     stem = tmp_path / "scenario1_hard_flexible_uncontrolled"
     s = json.loads(stem.with_suffix(".json").read_text())
-    assert s["complete"] is False and 0.0 < s["t_end_s"] < 400000.0
+    assert s["complete"] is False and 0.0 < s["t_end_s"] < 1000000.0
     assert "# incomplete" in stem.with_suffix(".csv").read_text()[-200:]
     assert np.load(stem.with_suffix(".npz"))["t"][-1] == pytest.approx(s["t_end_s"])
     assert not list(tmp_path.glob("*.partial*"))

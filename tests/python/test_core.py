@@ -2,7 +2,6 @@
 
 import json
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -126,20 +125,28 @@ def test_gil_is_released_while_integrating():
     m = arm(modes=3)
     q, v = m.neutral_configuration(), np.zeros(m.nv)
     v[6] = 0.1
-    ticks = []
+    # Another thread counts only while simulate runs. Holding the GIL, the call
+    # would let it run at most at the interpreter's switch points (every 5 ms of
+    # Python bytecode, and the call runs none); released, it counts freely, so
+    # the bound holds whatever the machine's speed, idle or loaded.
+    ticks = 0
+    inside = threading.Event()
     stop = threading.Event()
 
     def counter():
+        nonlocal ticks
         while not stop.is_set():
-            ticks.append(1)
-            time.sleep(0.001)
+            if inside.is_set():
+                ticks += 1
 
     thread = threading.Thread(target=counter)
     thread.start()
+    inside.set()
     pc.simulate(m, q, v, 200.0, dt_out=50.0, rtol=1e-12, atol=1e-14)
+    inside.clear()
     stop.set()
     thread.join()
-    assert len(ticks) > 5
+    assert ticks > 100
 
 
 def test_nan_in_an_unused_beam_field_is_still_an_error():
