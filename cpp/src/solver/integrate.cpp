@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
@@ -277,19 +278,13 @@ Trajectory simulate_rk4(const Model& model, const VecX& q0, const VecX& v0, cons
 // mode at q0 (a closed-loop law's own dynamics are the caller's to check): such a
 // run diverges, and before it does its numbers are wrong.
 void check_rk4_step(const Model& model, const VecX& q0, const VecX& t_out, double step) {
-  const std::vector<ElasticMode> modes = elastic_modes(model, q0);
-  if (modes.empty()) return;
+  const std::optional<Rk4Mode> fastest = fastest_elastic_mode(model, q0);
+  if (!fastest) return;
   double h = 0.0;
   for (int k = 1; k < t_out.size(); ++k) h = std::max(h, rk4_step_used(step, t_out[k] - t_out[k - 1]));
-  const ElasticMode& fastest = modes.back();
-  const Rk4StepLimits limits = rk4_step_limits(fastest.frequency, fastest.damping_ratio);
-  if (h <= limits.stability) return;
-  std::ostringstream os;
-  os << "simulate: the RK4 step of " << h << " s is beyond RK4's stability limit of " << limits.stability
-     << " s for the fastest elastic mode (" << fastest.frequency << " rad/s, mostly beam '"
-     << model.bodies[fastest.body].name << "'): the integration would diverge; its accuracy limit is "
-     << limits.accuracy << " s (or use cvode-adams)";
-  throw std::invalid_argument(os.str());
+  bool unstable = false;
+  const std::string problem = rk4_step_problem(h, {*fastest}, unstable);
+  if (unstable) throw std::invalid_argument("simulate: " + problem + "; the integration would diverge");
 }
 
 // simulate() and simulate_closed_loop(): `force` is the applied law, and
@@ -498,6 +493,32 @@ Rk4StepLimits rk4_step_limits(double frequency, double damping_ratio) {
     }
   for (int i = 0; i < 60; ++i) (grows(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
   return {lo, 0.3 / std::abs(s)};
+}
+
+std::optional<Rk4Mode> fastest_elastic_mode(const Model& model, const VecX& q) {
+  const std::vector<ElasticMode> modes = elastic_modes(model, q);
+  if (modes.empty()) return std::nullopt;
+  const ElasticMode& m = modes.back();
+  std::ostringstream what;
+  what.precision(4);
+  what << "the fastest elastic mode (" << m.frequency << " rad/s, mostly beam '" << model.bodies[m.body].name << "')";
+  return Rk4Mode{what.str(), rk4_step_limits(m.frequency, m.damping_ratio)};
+}
+
+std::string rk4_step_problem(double h, const std::vector<Rk4Mode>& modes, bool& unstable) {
+  unstable = false;
+  if (modes.empty()) return "";
+  const Rk4Mode& fastest = *std::min_element(modes.begin(), modes.end(), [](const Rk4Mode& a, const Rk4Mode& b) {
+    return a.limits.stability < b.limits.stability;
+  });
+  if (h <= fastest.limits.accuracy) return "";
+  unstable = h > fastest.limits.stability;
+  std::ostringstream os;
+  os.precision(4);
+  os << "the RK4 step of " << h << " s is beyond RK4's " << (unstable ? "stability" : "accuracy") << " limit for "
+     << fastest.what << ": the stability limit is " << fastest.limits.stability
+     << " s, the accuracy limit (0.3 / omega) " << fastest.limits.accuracy << " s";
+  return os.str();
 }
 
 double rk4_step_used(double step, double interval) {

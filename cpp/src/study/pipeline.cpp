@@ -18,7 +18,6 @@
 #include "postcapture/control/control.hpp"
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
-#include "postcapture/algorithm/natural_frequencies.hpp"
 #include "postcapture/algorithm/outputs.hpp"
 #include "spatial/spatial.hpp"
 
@@ -143,37 +142,19 @@ std::string describe(const std::string& what, double value, const std::string& u
 // controlled coordinate theta_ddot + 2 zeta omega theta_dot + omega^2 theta = 0).
 // Beyond the stability limit the run is refused, beyond the accuracy limit it warns.
 void check_rk4_step(const Scenario& s, const RunResult& r, double h, std::vector<std::string>& warnings) {
-  struct Candidate {
-    std::string what;
-    Rk4StepLimits limits;
-  };
-  std::vector<Candidate> candidates;
-  const Model& m = r.system.model;
-  if (const std::vector<ElasticMode> modes = elastic_modes(m, r.system.q); !modes.empty()) {
-    std::ostringstream what;
-    what.precision(4);
-    what << "the fastest elastic mode (" << modes.back().frequency << " rad/s, mostly beam '"
-         << m.bodies[modes.back().body].name << "')";
-    candidates.push_back({what.str(), rk4_step_limits(modes.back().frequency, modes.back().damping_ratio)});
-  }
+  std::vector<Rk4Mode> modes;
+  if (std::optional<Rk4Mode> elastic = fastest_elastic_mode(r.system.model, r.system.q)) modes.push_back(*elastic);
   if (r.control)
     for (size_t k = 0; k < s.control.frequency.size(); ++k) {
       std::ostringstream what;
       what.precision(4);
       what << "control loop " << k << " (" << s.control.frequency[k] << " rad/s, damping ratio " << s.control.damping[k] << ")";
-      candidates.push_back({what.str(), rk4_step_limits(s.control.frequency[k], s.control.damping[k])});
+      modes.push_back({what.str(), rk4_step_limits(s.control.frequency[k], s.control.damping[k])});
     }
-  if (candidates.empty()) return;
-  const Candidate& fastest = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.limits.stability < b.limits.stability;
-  });
-  std::ostringstream os;
-  os.precision(4);
-  os << "the RK4 step of " << h << " s is beyond RK4's " << (h > fastest.limits.stability ? "stability" : "accuracy")
-     << " limit for " << fastest.what << ": the stability limit is " << fastest.limits.stability
-     << " s, the accuracy limit (0.3 / omega) " << fastest.limits.accuracy << " s";
-  if (h > fastest.limits.stability) throw std::invalid_argument(s.source + ": " + os.str() + "; the run would diverge");
-  if (h > fastest.limits.accuracy) warnings.push_back(os.str() + ": peaks and loads may be wrong");
+  bool unstable = false;
+  const std::string problem = rk4_step_problem(h, modes, unstable);
+  if (unstable) throw std::invalid_argument(s.source + ": " + problem + "; the run would diverge");
+  if (!problem.empty()) warnings.push_back(problem + ": peaks and loads may be wrong");
 }
 
 void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, double kinetic_after,

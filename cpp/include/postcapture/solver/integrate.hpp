@@ -2,8 +2,10 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "postcapture/multibody/data.hpp"
 #include "postcapture/multibody/model.hpp"
@@ -60,6 +62,19 @@ struct Rk4StepLimits {
   double stability = 0.0, accuracy = 0.0;  // s
 };
 Rk4StepLimits rk4_step_limits(double frequency, double damping_ratio);
+
+// A mode an RK4 step must resolve: what it is, for messages, and its limits.
+struct Rk4Mode {
+  std::string what;
+  Rk4StepLimits limits;
+};
+// The fastest elastic mode of a finalized model at q (natural_frequencies.hpp);
+// none without beams.
+std::optional<Rk4Mode> fastest_elastic_mode(const Model& model, const VecX& q);
+// An RK4 step h against the mode of the smallest stability limit: "" within its
+// accuracy limit, else which limit h passes and both limits; `unstable` is set
+// when it passes the stability limit.
+std::string rk4_step_problem(double h, const std::vector<Rk4Mode>& modes, bool& unstable);
 
 // The step RK4 takes between outputs `interval` seconds apart when asked for
 // `step`: the interval in equal whole steps, none longer than asked.
