@@ -9,6 +9,9 @@
 #include <tuple>
 #include <vector>
 
+#include "postcapture/algorithm/energy.hpp"
+#include "postcapture/study/envelope.hpp"
+#include "postcapture/study/extremes.hpp"
 #include "postcapture/study/history.hpp"
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/study/pipeline.hpp"
@@ -27,6 +30,7 @@ Trajectory checked_trajectory(const char* who, Model& md, const VecX& t, const M
     throw std::invalid_argument(std::string(who) + ": expected q (len(t) x nq) and v (len(t) x nv)");
   return Trajectory{t, q, v};
 }
+
 }  // namespace
 
 void bind_integrate(py::module_& m) {
@@ -83,6 +87,8 @@ void bind_integrate(py::module_& m) {
     }
   });
 
+  m.attr("MAX_JOINT_TURNS") = kMaxJointTurns;
+
   m.def("simulate",
         [](Model& md, const VecX& q0, const VecX& v0, const VecX& t_out, const IntegratorOptions& options,
            std::optional<py::function> force, std::optional<py::function> progress) {
@@ -101,17 +107,25 @@ void bind_integrate(py::module_& m) {
           }
           std::function<void(double)> report;
           if (progress) report = [fn = *progress](double x) { py::gil_scoped_acquire gil; fn(x); };
+          // The envelope's warnings from every step the integrator takes, as a run's.
+          ExtremesTracker tracker(md, VecX());
+          const VecX none;
           Trajectory tr;
           {
             py::gil_scoped_release release;
-            tr = simulate(md, q0, v0, t_out, options, law, report);
+            tr = simulate(md, q0, v0, t_out, options, law, report,
+                          [&](double t, const VecX& q, const VecX& v) { tracker.observe(t, q, v, none); });
           }
-          return py::make_tuple(tr.t, tr.q, tr.v, tr.stats);
+          Data data(md);
+          const double kinetic0 = energies(md, data, q0, v0).kinetic;
+          return py::make_tuple(tr.t, tr.q, tr.v, tr.stats,
+                                envelope_warnings(md, tracker.result(), static_cast<bool>(law), kinetic0));
         },
         py::arg("model"), py::arg("q0"), py::arg("v0"), py::arg("t_out"), py::arg("options") = IntegratorOptions{},
         py::arg("force") = py::none(), py::arg("progress") = py::none(),
-        "Integrate from (t_out[0], q0, v0); returns (t, q, v, stats): one row per output time, and the\n"
-        "SolverStats of the integration.\n"
+        "Integrate from (t_out[0], q0, v0); returns (t, q, v, stats, warnings): one row per output time,\n"
+        "the SolverStats of the integration and where the motion left the model's validity envelope.\n"
+
         "force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.");
 
   m.def("derive_history",

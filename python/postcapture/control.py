@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _core
 from ._core import ControllerConfig, FeedbackLinearization  # noqa: F401
-from .simulation import history_dataset
+from .simulation import check_joint_angles, history_dataset
 
 
 def _integrator_attrs(options) -> dict:
@@ -43,6 +43,7 @@ def simulate_controlled(model, q0, v0, t_out, controller, *, options=None, progr
     ``progress(fraction)`` is called after each output. The torques it applied
     are ``controller.torques(ds.q.values, ds.v.values)``."""
     options = _core.IntegratorOptions() if options is None else options
+    check_joint_angles(model, np.asarray(q0, dtype=float))
     t, q, v = _core.simulate_controlled(model, q0, v0, t_out, options, controller, progress)
     applied = np.array([controller(tk, qk, vk) for tk, qk, vk in zip(t, q, v)], dtype=float)
     return history_dataset(model, t, q, v, {"controller": "feedback linearization (continuous)",
@@ -76,6 +77,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         raise ValueError(f"rate_hz = {rate_hz!r} must be a positive number (control ticks per second)")
     options = _core.IntegratorOptions() if options is None else options
     q = np.array(q0, dtype=float)
+    check_joint_angles(model, q)
     v = np.array(v0, dtype=float)
     nv = model.nv
     sampled = {"control_rate_hz": float(rate_hz), "integrator": _integrator_attrs(options)}
@@ -91,7 +93,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
     v_out = np.empty((t_out.size, nv))
     if n_ticks == 0:
         # Nothing to integrate: the state at the single output time (quaternion normalized).
-        _, qs, vs, _ = _core.simulate(model, q, v, t_out, options)
+        _, qs, vs, _, _ = _core.simulate(model, q, v, t_out, options)
         return _with_ticks(history_dataset(model, t_out, qs, vs, sampled), ticks, forces)
 
     held = np.empty((t_out.size, nv))  # the force applied at each output time
@@ -107,7 +109,7 @@ def simulate_with_controller(model, q0, v0, t_out, controller, rate_hz: float, *
         mine = np.nonzero((t_out >= a - tol) & ((t_out < b - tol) | last))[0]
         inner = [i for i in mine if a + tol < t_out[i] < b - tol]
         seg = np.concatenate(([a], t_out[inner], [b]))
-        _, qs, vs, _ = _core.simulate(model, q, v, seg, options, lambda t, q_, v_, f=f: f)
+        _, qs, vs, _, _ = _core.simulate(model, q, v, seg, options, lambda t, q_, v_, f=f: f)
         for i in mine:
             row = 0 if t_out[i] <= a + tol else (len(seg) - 1 if t_out[i] >= b - tol else 1 + inner.index(i))
             q_out[i], v_out[i], held[i] = qs[row], vs[row], f

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import warnings
 
 import numpy as np
 
@@ -33,6 +34,17 @@ def history_dataset(model, t, q, v, attrs: dict | None = None, f=None):
     fields, table = _core.history_table(model, t, q, v, None if f is None else np.asarray(f, dtype=float))
     return results.from_table(fields, table, {**provenance(), **(attrs or {})},
                               {"q": (q, *Q_ATTRS), "v": (v, *V_ATTRS)})
+
+
+def check_joint_angles(model, q0) -> None:
+    """ValueError for a joint angle of ``q0`` beyond ``_core.MAX_JOINT_TURNS``
+    (ten turns), the bound a scenario file's angles meet: more is a mistyped
+    value, degrees for radians most likely."""
+    limit = _core.MAX_JOINT_TURNS * 2.0 * np.pi
+    for body in model.bodies:
+        if body.joint == _core.JointType.REVOLUTE and body.idx_q < q0.size and not abs(q0[body.idx_q]) <= limit:
+            raise ValueError(f"q0[{body.idx_q}] = {q0[body.idx_q]:g} rad, the angle of joint {body.name!r}: expected "
+                             f"at most {_core.MAX_JOINT_TURNS:g} turns ({limit:.4g} rad); degrees for radians?")
 
 
 def _progress_bar(fraction: float) -> None:
@@ -71,6 +83,13 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     through the mass matrix), "difference-quotient" (CVODE's own, of the whole
     right-hand side) or "structured".
     ``progress=True`` shows a progress bar on stderr.
+
+    Where the motion leaves the model's validity envelope (a tip deflecting by
+    more than a tenth of its beam, a joint faster than 1 rad/s, the Jacobi
+    integral rising without inputs), as found over every integrator step, each
+    is a ``RuntimeWarning`` and a line of ``attrs["warnings"]``, as a run's. A
+    joint angle in ``q0`` beyond ten turns is refused (ValueError), as a
+    scenario file refuses it.
     """
     if method not in _METHODS:
         raise ValueError(f"method = {method!r} is not one of {sorted(_METHODS)}")
@@ -88,9 +107,12 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
                                       jacobian=_JACOBIANS[jacobian])
     q0 = np.asarray(q0, dtype=float)
     v0 = np.asarray(v0, dtype=float)
-    tt, q, v, stats = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
+    check_joint_angles(model, q0)
+    tt, q, v, stats, envelope = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
+    for w in envelope:
+        warnings.warn(w, RuntimeWarning, stacklevel=2)
     integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
                   "jacobian": jacobian, "applied_force": force is not None}
     applied = None if force is None else np.array([force(tk, qk, vk) for tk, qk, vk in zip(tt, q, v)], dtype=float)
-    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats)},
-                           applied)
+    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats),
+                                             "warnings": list(envelope)}, applied)

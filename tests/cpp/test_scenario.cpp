@@ -552,6 +552,35 @@ TEST(Overrides, AMassChangedWithoutItsInertiaWarns) {
   EXPECT_EQ(pc::load_scenario(path, {{"payload.bodies[*].mass", "500.0"}}).warnings.size(), 1u);
 }
 
+// An angle typed in radians into a _deg key, or a rate in rad/s into an _rpm key,
+// is said to be likely mistyped, with the value meant; the shipped files' values
+// and degrees of no more than three significant digits say nothing.
+TEST(Overrides, RadiansInDegreeKeysAndRadPerSecondInRpmKeysWarn) {
+  const std::string path = scenario_path("scenario1");
+  const pc::Scenario rad = pc::load_scenario(path, {{"chaser.bodies[1].angle_deg", "-1.0472"},
+                                                    {"payload.initial.spin_rate_rpm", "0.05236"}});
+  ASSERT_EQ(rad.warnings.size(), 2u);
+  EXPECT_NE(rad.warnings[0].find("chaser.bodies[1].angle_deg = -1.0472 deg: if rad were meant, that is -60 deg"),
+            std::string::npos) << rad.warnings[0];
+  EXPECT_NE(rad.warnings[1].find("payload.initial.spin_rate_rpm = 0.05236 rpm: if rad/s were meant, that is 0.5 rpm"),
+            std::string::npos) << rad.warnings[1];
+  // 74 deg in radians, typed to five digits, from the file's line.
+  std::string text = read_text(path);
+  const std::string from = "angle_deg = 74.0", to = "angle_deg = 1.2915";
+  text.replace(text.find(from), from.size(), to);
+  const pc::Scenario edited = pc::parse_scenario(text, "edited.toml");
+  ASSERT_EQ(edited.warnings.size(), 1u);
+  EXPECT_NE(edited.warnings[0].find("edited.toml:81: chaser.bodies[2].angle_deg = 1.2915 deg: if rad were meant, "
+                                    "that is 74 deg"), std::string::npos) << edited.warnings[0];
+  EXPECT_EQ(pc::load_scenario(path, {{"chaser.bodies[1].angle_deg", "0.5236"}}).warnings.size(), 1u);  // 30 deg
+  for (const char* deg : {"-60.0", "1.25", "2.5", "12.5", "-3.75", "1.234"})
+    EXPECT_TRUE(pc::load_scenario(path, {{"chaser.bodies[1].angle_deg", deg}}).warnings.empty()) << deg;
+  for (const char* rpm : {"0.5", "1.25", "3.0", "0.0524"})
+    EXPECT_TRUE(pc::load_scenario(path, {{"payload.initial.spin_rate_rpm", rpm}}).warnings.empty()) << rpm;
+  for (const char* name : {"scenario1", "scenario2", "scenario3"})
+    EXPECT_TRUE(pc::load_scenario(scenario_path(name), {}).warnings.empty()) << name;
+}
+
 TEST(Overrides, ReachTheModelAsTheSameEditOfTheFileWould) {
   std::string text = read_text(scenario_path("scenario1"));
   const std::string from = "mass = 1000.0", to = "mass = 1250.0";

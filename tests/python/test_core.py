@@ -57,6 +57,34 @@ def test_bad_state_is_a_value_error():
         pc.simulate(m, q, v, 1.0, jacobian="exact")
 
 
+def test_simulate_refuses_a_joint_angle_beyond_ten_turns_and_warns_outside_the_envelope():
+    """A 70 rad joint angle (4011 deg) is refused as a scenario file refuses it;
+    a joint turning at 3 rad/s, beyond the envelope's 1 rad/s, warns as a run
+    does, and a calm motion says nothing."""
+    import warnings
+
+    m = arm()
+    q = m.neutral_configuration()
+    v = np.zeros(m.nv)
+    joint = m.bodies[1]
+    q_bad = q.copy()
+    q_bad[joint.idx_q] = 70.0
+    with pytest.raises(ValueError, match=rf"q0\[{joint.idx_q}\] = 70 rad, the angle of joint 'link': expected at most "
+                                         r"10 turns \(62.83 rad\)"):
+        pc.simulate(m, q_bad, v, 1.0)
+    q_ok = q.copy()
+    q_ok[joint.idx_q] = 62.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        calm = pc.simulate(m, q_ok, v, 1.0)
+    assert json.loads(calm.attrs["warnings"]) == []
+    fast = v.copy()
+    fast[joint.idx_v] = 3.0
+    with pytest.warns(RuntimeWarning, match=r"joint 'link' turns at up to 3 rad/s"):
+        r = pc.simulate(m, q, fast, 1.0, dt_out=0.5)
+    assert len(json.loads(r.attrs["warnings"])) == 1
+
+
 def moving_arm():
     """The two-mode arm with its joint and base turning."""
     m = arm(modes=2)

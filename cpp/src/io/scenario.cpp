@@ -29,7 +29,7 @@ constexpr double kRpm = 2.0 * M_PI / 60.0;
 // Bounds every scenario value must meet, so that no product or norm of them
 // overflows and no count or allocation runs away.
 constexpr double kLargest = 1e15;        // magnitude of any number
-constexpr double kMaxTurnsDeg = 3600.0;  // angles: ten turns at most (a double resolves them to 1e-13 deg)
+constexpr double kMaxTurnsDeg = 360.0 * kMaxJointTurns;  // angles
 constexpr double kMaxRows = 1e6;         // output rows of a run (t_end x output_rate)
 constexpr size_t kMaxText = 1 << 20;     // bytes of a scenario file
 constexpr size_t kMaxLine = 4096;        // characters of a line
@@ -73,6 +73,24 @@ void show_into(std::ostream& os, const toml::node& n) {
   } else {
     n.visit([&](auto&& v) { os << v; });
   }
+}
+
+// Whether x, with at least four significant digits as typed (its shortest
+// text), becomes a number of two significant digits when multiplied by `factor`,
+// to within the resolution of those digits: a value converted into the other
+// unit of a key (1.0472 = 60 deg in radians).
+bool typed_in_other_unit(double x, double factor) {
+  if (!(std::isfinite(x) && x != 0.0)) return false;
+  char text[32];
+  const std::string digits(text, static_cast<size_t>(std::to_chars(text, text + sizeof text, std::abs(x),
+                                                                   std::chars_format::scientific).ptr - text));
+  const size_t mantissa = digits.find('e');
+  const int significant = static_cast<int>(mantissa) - (mantissa > 1 ? 1 : 0);  // "1.0472e+00": 5
+  if (significant < 4) return false;  // with fewer, round products are common by chance
+  const double resolution = 0.5 * std::pow(10.0, 1 - significant) / std::stod(digits.substr(0, mantissa));
+  const double y = std::abs(x * factor);
+  const double two = y / std::pow(10.0, std::floor(std::log10(y)) - 1.0);  // in [10, 100)
+  return std::abs(two - std::round(two)) <= resolution * two;
 }
 
 std::string show(const toml::node& n) {
@@ -158,8 +176,10 @@ std::string key_pattern(const std::string& path) {
 // finish() can reject misspelt keys instead of silently ignoring them.
 class Reader {
  public:
-  Reader(const toml::table& table, std::string path, const std::string& source)
-      : table_(&table), path_(std::move(path)), source_(&source) {}
+  // `warnings` collects what reads as plausible but likely mistyped (may be null).
+  Reader(const toml::table& table, std::string path, const std::string& source,
+         std::vector<std::string>* warnings = nullptr)
+      : table_(&table), path_(std::move(path)), source_(&source), warnings_(warnings) {}
 
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
@@ -231,7 +251,22 @@ class Reader {
   }
   // An angle given in degrees, returned in radians.
   double angle(const std::string& key, double fallback_deg) {
-    return within(key, fallback_deg, -kMaxTurnsDeg, kMaxTurnsDeg, "deg, within ten turns") * kDeg;
+    const double deg = within(key, fallback_deg, -kMaxTurnsDeg, kMaxTurnsDeg, "deg, within ten turns");
+    if (const toml::node* n = find(key); n && std::abs(deg) <= 360.0 * kDeg) warn_unit(key, *n, deg, 1.0 / kDeg, "rad", "deg");
+    return deg * kDeg;
+  }
+  // Warns when `value` (of `key`, typed in `unit`) reads as a round number of
+  // `unit` once multiplied by `factor`, as if it were in `other`: radians typed
+  // into a _deg key (1.0472 for 60 deg), rad/s into an _rpm key (0.05236 for
+  // 0.5 rpm). Round: see typed_in_other_unit.
+  void warn_unit(const std::string& key, const toml::node& n, double value, double factor, const std::string& other,
+                 const std::string& unit) {
+    if (!warnings_ || !typed_in_other_unit(value, factor)) return;
+    std::ostringstream os;
+    os.precision(2);
+    os << where_of(n) << ": " << key_path(key) << " = " << show(n) << " " << unit << ": if " << other
+       << " were meant, that is " << value * factor << " " << unit << "; type " << value * factor;
+    warnings_->push_back(os.str());
   }
   double angle(const std::string& key) {
     if (!has(key)) fail(key, nullptr, "a number (deg)");
@@ -337,7 +372,12 @@ class Reader {
   Reader table(const std::string& key) {
     const toml::node& n = need(key, "a table");
     if (!n.is_table()) fail(key, &n, "a table");
-    return Reader(*n.as_table(), key_path(key), *source_);
+    return Reader(*n.as_table(), key_path(key), *source_, warnings_);
+  }
+  // A table that is absent: its keys' defaults apply.
+  Reader empty(const std::string& key) const {
+    static const toml::table kEmpty;
+    return Reader(kEmpty, key_path(key), *source_, warnings_);
   }
   std::vector<Reader> tables(const std::string& key) {
     const toml::node& n = need(key, "an array of tables ([[" + key_path(key) + "]])");
@@ -346,7 +386,7 @@ class Reader {
       fail(key, &n, "a non-empty array of tables ([[" + key_path(key) + "]])");
     std::vector<Reader> out;
     for (size_t i = 0; i < a->size(); ++i)
-      out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", *source_);
+      out.emplace_back(*a->get(i)->as_table(), key_path(key) + "[" + std::to_string(i) + "]", *source_, warnings_);
     return out;
   }
   // Rejects the keys nothing read, naming the nearest key this table has (one
@@ -368,6 +408,11 @@ class Reader {
   // The line of the table's header (1 for the file's top level).
   unsigned line() const { return std::max(1u, static_cast<unsigned>(table_->source().begin.line)); }
   std::string where() const { return *source_ + ":" + std::to_string(line()); }
+  // Where a value was typed: its file and line, or an override's label.
+  std::string where_of(const toml::node& n) const {
+    if (n.source().path && *n.source().path != *source_) return *n.source().path;
+    return *source_ + ":" + std::to_string(n.source().begin.line);
+  }
 
  private:
   void mark(const std::string& key) {
@@ -410,6 +455,7 @@ class Reader {
   const toml::table* table_;
   std::string path_;
   const std::string* source_;
+  std::vector<std::string>* warnings_;
   std::set<std::string> used_;
 };
 
@@ -521,11 +567,14 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
         attitude = r.vec3("attitude_deg", Vec3::Zero());
         if (attitude.cwiseAbs().maxCoeff() > kMaxTurnsDeg)
           r.fail("attitude_deg", r.find("attitude_deg"), "3 angles within ten turns (deg)");
+        if (const toml::node* n = r.find("attitude_deg"); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
+          for (int i = 0; i < 3; ++i) r.warn_unit("attitude_deg[" + std::to_string(i) + "]", *n->as_array()->get(i),
+                                                  attitude[i], 1.0 / kDeg, "rad", "deg");
         attitude *= kDeg;
       }
     } else {
       static const toml::table kEmpty;
-      Reader mount = r.has("mount") ? r.table("mount") : Reader(kEmpty, r.key_path("mount"), r.source());
+      Reader mount = r.has("mount") ? r.table("mount") : r.empty("mount");
       // The parent is named in the body itself; the mount holds where on it.
       FrameRef frame;
       {
@@ -766,7 +815,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   s.source = source;
   s.text = text;
   s.overrides = overrides;
-  Reader top(root, "", source);
+  Reader top(root, "", source, &s.warnings);
   s.name = top.string("name");
   s.description = top.string("description", "");
   const Orbit orbit = read_orbit(top.table("orbit"));
@@ -795,7 +844,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
       init.fail("velocity", init.find("velocity"), "3 numbers of magnitude at most 1e4 (m/s)");
     if (!init.has("spin_rate_rpm")) init.fail("spin_rate_rpm", nullptr, "a number (rpm)");
     spin_line = init.find("spin_rate_rpm")->source().begin.line;
-    const double spin = init.within("spin_rate_rpm", 0.0, -1e4, 1e4, "rpm") * kRpm;
+    const double rpm = init.within("spin_rate_rpm", 0.0, -1e4, 1e4, "rpm");
+    init.warn_unit("spin_rate_rpm", *init.find("spin_rate_rpm"), rpm, 1.0 / kRpm, "rad/s", "rpm");
+    const double spin = rpm * kRpm;
     s.payload_spin = spin * init.direction("spin_axis", Vec3::UnitY());
     init.finish();
   }

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "postcapture/control/control.hpp"
+#include "postcapture/study/envelope.hpp"
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
 #include "postcapture/algorithm/outputs.hpp"
@@ -130,13 +131,6 @@ PreImpact pre_impact_state(const Scenario& s, const std::string& impact) {
 
 namespace {
 
-std::string describe(const std::string& what, double value, const std::string& unit_and_why) {
-  std::ostringstream os;
-  os.precision(4);
-  os << what << " " << value << " " << unit_and_why;
-  return os.str();
-}
-
 // RK4's step against the captured system's fastest dynamics at capture: its
 // elastic modes and, under control, the closed loop's (Eq. 32 makes each
 // controlled coordinate theta_ddot + 2 zeta omega theta_dot + omega^2 theta = 0).
@@ -155,27 +149,6 @@ void check_rk4_step(const Scenario& s, const RunResult& r, double h, std::vector
   const std::string problem = rk4_step_problem(h, modes, unstable);
   if (unstable) throw std::invalid_argument(s.source + ": " + problem + "; the run would diverge");
   if (!problem.empty()) warnings.push_back(problem + ": peaks and loads may be wrong");
-}
-
-void add_envelope_warnings(const Model& m, const Extremes& e, bool controlled, double kinetic_after,
-                           std::vector<std::string>& warnings) {
-  for (size_t k = 0; k < e.flexible_bodies.size(); ++k) {
-    const double ratio = e.peak_deflection_per_length[static_cast<Eigen::Index>(k)];
-    if (ratio > Envelope::deflection_per_length)
-      warnings.push_back(describe("the tip of '" + m.bodies[e.flexible_bodies[k]].name + "' deflects by", ratio,
-                                  "of its length: beyond the small-deflection beam model"));
-  }
-  for (size_t k = 0; k < e.joints.size(); ++k) {
-    const double rate = e.peak_joint_rate[static_cast<Eigen::Index>(k)];
-    if (rate > Envelope::joint_rate)
-      warnings.push_back(describe("joint '" + m.bodies[e.joints[k]].name + "' turns at up to", rate,
-                                  "rad/s: far beyond a space manipulator's rates (near a singular configuration?)"));
-  }
-  const double scale = std::max({std::abs(e.jacobi_initial), kinetic_after, 1e-12});
-  if (!controlled && e.jacobi_rise > Envelope::energy_rise * scale)
-    warnings.push_back(describe("without inputs the Jacobi integral rises by", e.jacobi_rise,
-                                "J (at t = " + std::to_string(e.t_jacobi_rise) +
-                                    " s): the integrator's tolerances are too loose for this system"));
 }
 
 // The per-output histories of r.trajectory: energies and outputs, joint angles and
@@ -321,7 +294,8 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   }
   r.extremes = tracker.result();
   r.extremes.applied_work = work;
-  add_envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after, r.warnings);
+  for (std::string& w : envelope_warnings(m, r.extremes, r.control, r.impact_result.kinetic_after))
+    r.warnings.push_back(std::move(w));
   return r;
 }
 

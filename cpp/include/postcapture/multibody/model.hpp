@@ -16,6 +16,10 @@ namespace postcapture {
 // How a body is attached to its parent. The root is Free (6 DoF) or Fixed.
 enum class JointType { Free, Revolute, Fixed };
 
+// The largest joint angle an input (a scenario, an initial state) may give:
+// ten turns (a double resolves them to 1e-13 deg); more is a mistyped value.
+constexpr double kMaxJointTurns = 10.0;
+
 // Mass properties of a rigid body, in its body frame.
 struct RigidProperties {
   double mass = 0.0;

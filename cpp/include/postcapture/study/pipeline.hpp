@@ -34,15 +34,6 @@ struct RunOptions {
   long chunk_rows = 10000;                  // outputs per chunk of a streamed run
 };
 
-// Where a run leaves the model's validity envelope (a warning), and above which
-// the impact problem is reported as ill-conditioned.
-struct Envelope {
-  static constexpr double deflection_per_length = 0.1;  // small-deflection beams: tip/length
-  static constexpr double joint_rate = 1.0;             // rad/s: far beyond a space manipulator's
-  static constexpr double energy_rise = 1e-5;           // relative to the energy scale, uncontrolled runs
-  static constexpr double impact_condition = 1e8;
-};
-
 // The two systems just before contact, with the velocities the scenario asks for:
 // the payload spinning, the end effector moving as the approach variant says,
 // the chaser's other rates from its base condition (zero momentum or base at
