@@ -167,6 +167,9 @@ if(POSTCAPTURE_TESTS)
   # libraries expose) against their library counterparts.
   target_include_directories(postcapture_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
   target_link_libraries(postcapture_tests PRIVATE postcapture_core GTest::gtest_main)
+  # The suite's own code is checks around the library's calls: -O1 (after the
+  # configuration's -O3, so it wins) compiles it in two thirds of the time.
+  target_compile_options(postcapture_tests PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(postcapture_tests PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios"
     POSTCAPTURE_SIM_EXE="$<TARGET_FILE:postcapture-sim>")
@@ -222,7 +225,8 @@ if(POSTCAPTURE_TESTS)
   set_tests_properties(example_pd_loop PROPERTIES FIXTURES_REQUIRED capi_prefix)
 
   # Fixed-step C API benchmark (steps per second for scenarios 1 and 3).
-  add_executable(bench_capi ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_capi.cpp)
+  # Built by make bench (not by make test).
+  add_executable(bench_capi EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_capi.cpp)
   target_link_libraries(bench_capi PRIVATE postcapture_core)
   target_compile_definitions(bench_capi PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")
@@ -231,7 +235,7 @@ if(POSTCAPTURE_TESTS)
   # ARKODE's explicit and IMEX methods against CVODE on the same arm.
   find_package(SUNDIALS REQUIRED COMPONENTS arkode)
   foreach(bench bench_solver bench_arkode)
-    add_executable(${bench} ${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cpp)
+    add_executable(${bench} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cpp)
     target_link_libraries(${bench} PRIVATE postcapture_core)
     target_compile_definitions(${bench} PRIVATE
       POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios")

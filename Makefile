@@ -8,7 +8,7 @@ PIP := $(PYTHON) -m pip
 BUILD := build/py
 APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
   chromium-headless-shell
-PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pin exudyn \
+PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pytest-xdist pin exudyn \
   scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0 auditwheel patchelf
 # The docs site's builders (make docs installs them).
 DOCS_PACKAGES := mkdocs-material "mkdocstrings[python]"
@@ -43,11 +43,12 @@ wheel: deps
 	CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) wheel -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) -w build/dist .
 	$(PYTHON) -m auditwheel repair -w $(WHEELHOUSE) build/dist/postcapture-*.whl
 
-# The fast tier: the build, ctest and pytest without the slow tier's tests.
+# The fast tier: the build, ctest and pytest without the slow tier's tests, both
+# on two workers (pytest-xdist's -n 2: most of the tier is subprocesses' start-up).
 test check bench: CMAKE_SETTINGS := $(DEVELOPER)
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j2
-	cd tests/python && $(PYTHON) -m pytest -q -m "not slow"
+	cd tests/python && $(PYTHON) -m pytest -q -n 2 -m "not slow"
 
 # The slow tier: the wheel repaired by auditwheel and its test in a fresh virtual
 # environment (the system's copies of the bundled libraries hidden), the browser
@@ -118,6 +119,7 @@ libfuzz: deps
 	  -artifact_prefix=build/libfuzz/ build/libfuzz/corpus
 
 bench: build
+	cmake --build $(BUILD) -j2 --target bench_capi bench_solver bench_arkode
 	$(PYTHON) bench/bench_dynamics.py
 	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi
