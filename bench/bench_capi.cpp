@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   for (const char* name : {"scenario1", "scenario3"}) {
     pc_sim* sim = nullptr;
     if (pc_create_from_file((dir + "/" + name + ".toml").c_str(), &sim) != PC_OK ||
-        pc_capture(sim, "hard", -1) != PC_OK) {
+        pc_capture(sim, "hard", nullptr) != PC_OK) {
       std::fprintf(stderr, "%s: %s\n", name, pc_last_error());
       return 1;
     }

@@ -29,14 +29,14 @@ constexpr NewtonJacobian kJacobians[] = {NewtonJacobian::DifferenceQuotient, New
 constexpr int kPaths = 3;
 
 struct Config {
-  std::string method;
+  std::string integrator;
   NewtonJacobian jacobian;
   double rtol;
   std::string label() const {
     switch (jacobian) {
-      case NewtonJacobian::DifferenceQuotient: return method + " dq";
-      case NewtonJacobian::Structured: return method + " structured";
-      default: return method;  // the elastic Jacobian, the default
+      case NewtonJacobian::DifferenceQuotient: return integrator + " dq";
+      case NewtonJacobian::Structured: return integrator + " structured";
+      default: return integrator;  // the elastic Jacobian, the default
     }
   }
 };
@@ -48,8 +48,8 @@ struct Result {
 
 Result run(const Arm& arm, const Config& c) {
   IntegratorOptions o;
-  o.method = parse_method(c.method);
-  o.jacobian = c.jacobian;
+  o.integrator = parse_integrator(c.integrator);
+  o.newton_jacobian = c.jacobian;
   o.rtol = c.rtol;
   o.atol = 1e-2 * c.rtol;  // the shipped scenarios' ratio
   const double t0 = cpu_seconds();
@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
   std::vector<Config> configs;
   const std::vector<double> tolerances{1e-7, 1e-8};
   for (double rtol : tolerances)
-    for (const char* method : {"cvode-adams", "cvode-bdf"})
+    for (const char* integrator : {"cvode-adams", "cvode-bdf"})
       for (NewtonJacobian j : kJacobians)
-        configs.push_back({method, j, rtol});
+        configs.push_back({integrator, j, rtol});
 
   // results[c][a]: best CPU time of the repetitions, interleaved over everything.
   std::vector<std::vector<Result>> results(configs.size(), std::vector<Result>(arms.size()));

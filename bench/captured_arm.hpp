@@ -74,7 +74,7 @@ inline const VecX& output_times() {
 // The arm's reference: its joint angles by BDF at rtol 1e-12.
 inline void set_reference(Arm& a) {
   IntegratorOptions tight;
-  tight.method = Method::BDF;
+  tight.integrator = Integrator::CvodeBdf;
   tight.rtol = 1e-12;
   tight.atol = 1e-14;
   a.reference = joint_angles(a, simulate(a.system.model, a.system.q, a.system.v, output_times(), tight));

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
 
   pc_sim* sim = NULL;
   if (!check(pc_create_from_file(argv[1], &sim), "pc_create_from_file")) return 1;
-  if (!check(pc_capture(sim, "hard", -1), "pc_capture")) return 1;
+  if (!check(pc_capture(sim, "hard", NULL), "pc_capture")) return 1;
   pc_sizes n;
   if (!check(pc_get_sizes(sim, &n), "pc_get_sizes") || n.n_joints > MAX_JOINTS) return 1;
 

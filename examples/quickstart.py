@@ -16,7 +16,7 @@ q[m.bodies[2].idx_q] = 1.2                      # elbow angle, rad
 v = np.zeros(m.nv)
 v[m.bodies[1].idx_v] = 0.01                     # shoulder rate, rad/s
 
-ds = pc.simulate(m, q, v, 60.0, dt_out=0.5)    # an xarray.Dataset over time (s), units in each variable's attrs
+ds = pc.simulate(m, q, v, 60.0, output_rate=2)    # an xarray.Dataset over time (s), units in each variable's attrs
 print(f"peak tip deflection of link1: {np.abs(ds.tip_z_link1.values).max():.4f} {ds.tip_z_link1.units}")
 print(f"peak root moment of link1:    {np.abs(ds.moment_z_link1.values).max():.3f} {ds.moment_z_link1.units}")
 print(f"base pitch after 60 s:        {np.degrees(ds.pitch.values[-1]):.4f} deg")

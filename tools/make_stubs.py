@@ -14,10 +14,10 @@ import tempfile
 from importlib.metadata import version
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-# Enum defaults print as <Method.ADAMS: 0> and object defaults with their address:
+# Enum defaults print as <Integrator.CVODE_ADAMS: 0> and object defaults with their address:
 # the former are named by their class, the latter written as "..." (stable output).
 OPTIONS = ["--exit-code",
-           "--enum-class-locations", "Method:postcapture._core",
+           "--enum-class-locations", "Integrator:postcapture._core",
            "--enum-class-locations", "ContactModel:postcapture._core",
            "--enum-class-locations", "NewtonJacobian:postcapture._core",
            "--ignore-invalid-expressions", r"<postcapture\._core\.\w+ object at 0x[0-9a-f]+>"]

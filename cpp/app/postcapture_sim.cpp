@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--integrator", integrator, "Integrator (default: the file's)")
-      ->check(CLI::IsMember(pc::method_names()));
+      ->check(CLI::IsMember(pc::integrator_names()));
   app.add_option("--step", step, "RK4 step, s (default: the file's)")->check(CLI::PositiveNumber);
   app.add_option("--impact", impact, "Pre-impact variant (default: the file's)")->check(CLI::IsMember({"soft", "hard"}));
   app.add_option("--impact-model", impact_model, "Arm model during the impact (default: the file's)")
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     o.impact_model = impact_model;
     if (control) o.control = *control == "on";
     if (stiffening) o.geometric_stiffening = *stiffening == "on";
-    if (integrator) o.method = pc::parse_method(*integrator);
+    if (integrator) o.integrator = pc::parse_integrator(*integrator);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };

@@ -98,7 +98,7 @@ void bind_control(py::module_& m) {
       .def_property_readonly("size", &FeedbackLinearization::size, "Number of controlled coordinates n_theta.")
       .def_property_readonly("config", &FeedbackLinearization::config, "The ControllerConfig it was built with.");
 
-  m.def("simulate_controlled",
+  m.def("simulate_closed_loop",
         [](Model& md, const VecX& q0, const VecX& v0, const VecX& t_out, const IntegratorOptions& options,
            FeedbackLinearization& controller, std::optional<py::function> progress) {
           if (&controller.model() != &md) throw std::invalid_argument("controller was built for another model");

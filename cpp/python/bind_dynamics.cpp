@@ -178,7 +178,7 @@ void bind_dynamics(py::module_& m) {
           return MatX(frame_jacobian(md, w.data(), w.q(), frame));
         },
         py::arg("model"), py::arg("q"), py::arg("frame"), "6 x nv Jacobian of a frame (paper Eqs. 4-7).");
-  m.def("body_states",
+  m.def("forward_kinematics",
         [](Model& md, const Vector& q, const Vector& v) {
           Workspace w(md, q, &v);
           forward_kinematics(md, w.data(), w.q(), w.v());

@@ -41,7 +41,7 @@ void bind_impact(py::module_& m) {
            py::arg("model"), py::arg("q"), py::arg("v"), py::arg("contact"), py::keep_alive<1, 2>(),
            "model (finalized here; kept alive by this object), its state q (nq) and v (nv), the contact FrameRef.")
       .def_property_readonly("model", [](const ImpactBody& b) -> const Model& { return *b.model; },
-                             py::return_value_policy::reference, "The side's Model.")
+                             py::return_value_policy::reference_internal, "The side's Model.")
       .def_readwrite("q", &ImpactBody::q, "Configuration (nq), both sides in the same orbital frame.")
       .def_readwrite("v", &ImpactBody::v, "Pre-impact generalized velocity (nv).")
       .def_readwrite("contact", &ImpactBody::contact, "Frame where this side is touched (FrameRef).");

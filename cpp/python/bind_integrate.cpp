@@ -34,10 +34,10 @@ Trajectory checked_trajectory(const char* who, Model& md, const VecX& t, const M
 }  // namespace
 
 void bind_integrate(py::module_& m) {
-  py::enum_<Method>(m, "Method", "Time integrator (method_name gives its command-line name).")
-      .value("ADAMS", Method::Adams, "SUNDIALS CVODE, variable-order Adams-Moulton, variable step (cvode-adams)")
-      .value("BDF", Method::BDF, "SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)")
-      .value("RK4", Method::RK4, "classical fourth-order Runge-Kutta, fixed step (rk4)");
+  py::enum_<Integrator>(m, "Integrator", "Time integrator (integrator_name gives its command-line name).")
+      .value("CVODE_ADAMS", Integrator::CvodeAdams, "SUNDIALS CVODE, variable-order Adams-Moulton, variable step (cvode-adams)")
+      .value("CVODE_BDF", Integrator::CvodeBdf, "SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)")
+      .value("RK4", Integrator::RK4, "classical fourth-order Runge-Kutta, fixed step (rk4)");
 
   py::enum_<NewtonJacobian>(m, "NewtonJacobian",
                             "Jacobian of CVODE's Newton iterations (simulation.newton_jacobian in a scenario file).")
@@ -50,20 +50,20 @@ void bind_integrate(py::module_& m) {
              "central differences using the structure of M v_dot = c + f");
 
   py::class_<IntegratorOptions>(m, "IntegratorOptions", "Integrator and its tolerances or step.")
-      .def(py::init([](Method method, double rtol, double atol, double max_step, double step, long max_steps,
-                       NewtonJacobian jacobian) {
-             return IntegratorOptions{method, rtol, atol, max_step, step, max_steps, jacobian};
+      .def(py::init([](Integrator integrator, double rtol, double atol, double max_step, double step, long max_steps,
+                       NewtonJacobian newton_jacobian) {
+             return IntegratorOptions{integrator, rtol, atol, max_step, step, max_steps, newton_jacobian};
            }),
-           py::arg("method") = Method::Adams, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
+           py::arg("integrator") = Integrator::CvodeAdams, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
            py::arg("max_step") = 0.0, py::arg("step") = 1e-3, py::arg("max_steps") = 500000,
-           py::arg("jacobian") = NewtonJacobian::Elastic, "See the attributes.")
-      .def_readwrite("method", &IntegratorOptions::method, "The integrator (Method).")
+           py::arg("newton_jacobian") = NewtonJacobian::Elastic, "See the attributes.")
+      .def_readwrite("integrator", &IntegratorOptions::integrator, "The integrator (Integrator).")
       .def_readwrite("rtol", &IntegratorOptions::rtol, "CVODE relative tolerance.")
       .def_readwrite("atol", &IntegratorOptions::atol, "CVODE absolute tolerance (in the units of each coordinate of q and v).")
       .def_readwrite("max_step", &IntegratorOptions::max_step, "Largest CVODE step, s; 0: no limit.")
       .def_readwrite("step", &IntegratorOptions::step, "RK4 step, s.")
       .def_readwrite("max_steps", &IntegratorOptions::max_steps, "Most CVODE steps between two output times.")
-      .def_readwrite("jacobian", &IntegratorOptions::jacobian, "CVODE's Newton Jacobian (NewtonJacobian).");
+      .def_readwrite("newton_jacobian", &IntegratorOptions::newton_jacobian, "CVODE's Newton Jacobian (NewtonJacobian).");
 
   py::class_<SolverStats>(m, "SolverStats", "What an integration took: CVODE's counters, or RK4's steps.")
       .def_readonly("steps", &SolverStats::steps, "Steps taken.")

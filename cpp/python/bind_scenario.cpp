@@ -69,17 +69,21 @@ void bind_scenario(py::module_& m) {
       .def_readonly("soft", &Scenario::soft, "Approach before the soft impact (approach.soft).")
       .def_readonly("hard", &Scenario::hard, "Approach before the hard impact (approach.hard).")
       .def_readonly("impact", &Scenario::impact, "The variant run by default: 'soft' or 'hard'.")
-      .def_readonly("flexible_impact", &Scenario::flexible_impact,
-                    "True: the beams take part in the impact (impact.model = flexible); False: rigid.")
+      .def_readonly("impact_model", &Scenario::impact_model,
+                    "The impact model run by default (impact.model): 'flexible' (the beams take part) or 'rigid'.")
       .def_readonly("impact_options", &Scenario::impact_options, "ImpactOptions of the capture (a weld).")
       .def_property_readonly("control_enabled", [](const Scenario& s) { return s.control.enabled; },
                              "Whether runs are controlled by default (control.enabled).")
       .def_readonly("t_end", &Scenario::t_end, "Duration simulated after the capture, s.")
       .def_readonly("output_rate", &Scenario::output_rate, "Output rows per second, Hz.")
-      .def_readonly("integrator", &Scenario::integrator, "IntegratorOptions of the simulation table.")
-      .def("pre_impact", [](const Scenario& s, const std::string& impact) {
-             const PreImpact p = pre_impact_state(s, impact);
-             return py::make_tuple(p.chaser, p.payload);
+      .def_readonly("integrator_options", &Scenario::integrator_options, "IntegratorOptions of the simulation table.")
+      .def("pre_impact", [](py::object self, const std::string& impact) {
+             const PreImpact p = pre_impact_state(self.cast<const Scenario&>(), impact);
+             // Each side points at a model of the scenario, which it keeps alive.
+             py::object chaser = py::cast(p.chaser), payload = py::cast(p.payload);
+             py::detail::keep_alive_impl(chaser, self);
+             py::detail::keep_alive_impl(payload, self);
+             return py::make_tuple(chaser, payload);
            },
            py::arg("impact"), "(chaser, payload) ImpactBody pair just before contact for 'soft' or 'hard'.")
       .def(py::pickle([](const Scenario& s) { return py::make_tuple(s.text, s.source, to_pairs(s.overrides)); },
@@ -100,10 +104,15 @@ void bind_scenario(py::module_& m) {
         py::arg("text"), py::arg("source") = "<string>", py::arg("overrides") = OverridePairs{},
         "Parse and validate scenario TOML text, with (key path, TOML value text) overrides.");
   m.def("shipped_scenarios", &shipped_scenarios, "Names of the scenarios built into the core (load_scenario takes them).");
-  m.def("method_names", &method_names, "Names of the integrators (simulation.integrator, --integrator).");
-  m.def("method_name", &method_name, py::arg("method"), "The name of an integrator Method (e.g. cvode-adams).");
-  m.def("newton_jacobian_name", &newton_jacobian_name, py::arg("jacobian"),
+  m.def("integrator_names", &integrator_names, "Names of the integrators (simulation.integrator, --integrator).");
+  m.def("integrator_name", &integrator_name, py::arg("integrator"), "The name of an Integrator (e.g. cvode-adams).");
+  m.def("parse_integrator", &parse_integrator, py::arg("name"),
+        "The Integrator of a name of integrator_names(); ValueError naming the choices otherwise.");
+  m.def("newton_jacobian_names", &newton_jacobian_names, "Names of the Newton Jacobians (simulation.newton_jacobian).");
+  m.def("newton_jacobian_name", &newton_jacobian_name, py::arg("newton_jacobian"),
         "The scenario-file name of a NewtonJacobian (simulation.newton_jacobian, e.g. elastic).");
+  m.def("parse_newton_jacobian", &parse_newton_jacobian, py::arg("name"),
+        "The NewtonJacobian of a name of newton_jacobian_names(); ValueError naming the choices otherwise.");
   m.def(
       "run_stem",
       [](const Scenario& s, std::optional<std::string> impact, std::optional<std::string> impact_model,
@@ -221,7 +230,7 @@ void bind_scenario(py::module_& m) {
                     std::optional<std::string> integrator, std::optional<double> step,
                     std::optional<bool> geometric_stiffening) {
     RunOptions o{impact, impact_model, control, t_end, output_rate, std::nullopt, step, geometric_stiffening, {}};
-    if (integrator) o.method = parse_method(*integrator);
+    if (integrator) o.integrator = parse_integrator(*integrator);
     o.interrupted = [] {
       py::gil_scoped_acquire gil;
       if (PyErr_CheckSignals() == 0) return false;

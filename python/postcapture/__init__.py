@@ -3,7 +3,7 @@
 The C++ core (``postcapture._core``) holds the model and the algorithms; this package
 adds convenience constructors, scenarios, control helpers and plotting, and gives
 every simulation's time histories as one result type, an ``xarray.Dataset``
-(``postcapture.results``): what ``simulate`` and ``simulate_controlled`` return,
+(``postcapture.results``): what ``simulate`` and ``simulate_closed_loop`` return,
 and ``run(...).dataset``.
 
 Coordinates: ``q = [base position (3), base quaternion (x, y, z, w), joint angles,
@@ -20,17 +20,17 @@ from ._core import (  # noqa: F401
     IntegrationError,
     IntegratorOptions,
     JointType,
-    Method,
+    Integrator,
     Model,
     Orbit,
     RigidProperties,
     __version__,
     base_pitch_roll_yaw,
     bias_force,
-    body_states,
     configuration_rate,
     energies,
     forward_dynamics,
+    forward_kinematics,
     frame_jacobian,
     frame_state,
     integrate_configuration,
@@ -49,7 +49,7 @@ from ._core import (  # noqa: F401
     solve_impact,
 )
 from . import control, impact, results  # noqa: F401
-from .control import simulate_controlled  # noqa: F401
+from .control import simulate_closed_loop  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import simulate  # noqa: F401
 # A scenario runs through run (a Run holding its Dataset); _core.run_scenario is

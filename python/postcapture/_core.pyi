@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Method', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'body_states', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'load_scenario', 'mass_matrix', 'method_name', 'method_names', 'momentum', 'newton_jacobian_name', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_controlled', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -481,24 +481,24 @@ class Model:
         """
         The circular reference orbit (Orbit).
         """
-class Method:
+class Integrator:
     """
-    Time integrator (method_name gives its command-line name).
+    Time integrator (integrator_name gives its command-line name).
     
     Members:
     
-      ADAMS : SUNDIALS CVODE, variable-order Adams-Moulton, variable step (cvode-adams)
+      CVODE_ADAMS : SUNDIALS CVODE, variable-order Adams-Moulton, variable step (cvode-adams)
     
-      BDF : SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)
+      CVODE_BDF : SUNDIALS CVODE, backward differentiation formulas, variable step (cvode-bdf)
     
       RK4 : classical fourth-order Runge-Kutta, fixed step (rk4)
     """
-    ADAMS: typing.ClassVar[Method]
-    BDF: typing.ClassVar[Method]
-    RK4: typing.ClassVar[Method]
-    __members__: typing.ClassVar[dict[str, Method]]
+    CVODE_ADAMS: typing.ClassVar[Integrator]
+    CVODE_BDF: typing.ClassVar[Integrator]
+    RK4: typing.ClassVar[Integrator]
+    __members__: typing.ClassVar[dict[str, Integrator]]
     @typing.overload
-    def __eq__(self, other: Method) -> bool:
+    def __eq__(self, other: Integrator) -> bool:
         ...
     @typing.overload
     def __eq__(self, other: typing.Any) -> bool:
@@ -514,7 +514,7 @@ class Method:
     def __int__(self) -> int:
         ...
     @typing.overload
-    def __ne__(self, other: Method) -> bool:
+    def __ne__(self, other: Integrator) -> bool:
         ...
     @typing.overload
     def __ne__(self, other: typing.Any) -> bool:
@@ -585,7 +585,7 @@ class IntegratorOptions:
     """
     Integrator and its tolerances or step.
     """
-    def __init__(self, method: Method = Method.ADAMS, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_steps: typing.SupportsInt | typing.SupportsIndex = 500000, jacobian: NewtonJacobian = NewtonJacobian.ELASTIC) -> None:
+    def __init__(self, integrator: Integrator = Integrator.CVODE_ADAMS, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-08, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_steps: typing.SupportsInt | typing.SupportsIndex = 500000, newton_jacobian: NewtonJacobian = NewtonJacobian.ELASTIC) -> None:
         """
         See the attributes.
         """
@@ -598,12 +598,12 @@ class IntegratorOptions:
     def atol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def jacobian(self) -> NewtonJacobian:
+    def integrator(self) -> Integrator:
         """
-        CVODE's Newton Jacobian (NewtonJacobian).
+        The integrator (Integrator).
         """
-    @jacobian.setter
-    def jacobian(self, arg0: NewtonJacobian) -> None:
+    @integrator.setter
+    def integrator(self, arg0: Integrator) -> None:
         ...
     @property
     def max_step(self) -> float:
@@ -622,12 +622,12 @@ class IntegratorOptions:
     def max_steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def method(self) -> Method:
+    def newton_jacobian(self) -> NewtonJacobian:
         """
-        The integrator (Method).
+        CVODE's Newton Jacobian (NewtonJacobian).
         """
-    @method.setter
-    def method(self, arg0: Method) -> None:
+    @newton_jacobian.setter
+    def newton_jacobian(self, arg0: NewtonJacobian) -> None:
         ...
     @property
     def rtol(self) -> float:
@@ -1112,7 +1112,7 @@ class Scenario:
         ...
     def __setstate__(self, arg0: tuple) -> None:
         ...
-    def pre_impact(self, impact: str) -> tuple[ImpactBody, ImpactBody]:
+    def pre_impact(self, impact: str) -> tuple[typing.Any, typing.Any]:
         """
         (chaser, payload) ImpactBody pair just before contact for 'soft' or 'hard'.
         """
@@ -1142,11 +1142,6 @@ class Scenario:
         The file's description ('' if none).
         """
     @property
-    def flexible_impact(self) -> bool:
-        """
-        True: the beams take part in the impact (impact.model = flexible); False: rigid.
-        """
-    @property
     def hard(self) -> Approach:
         """
         Approach before the hard impact (approach.hard).
@@ -1157,12 +1152,17 @@ class Scenario:
         The variant run by default: 'soft' or 'hard'.
         """
     @property
+    def impact_model(self) -> str:
+        """
+        The impact model run by default (impact.model): 'flexible' (the beams take part) or 'rigid'.
+        """
+    @property
     def impact_options(self) -> ImpactOptions:
         """
         ImpactOptions of the capture (a weld).
         """
     @property
-    def integrator(self) -> IntegratorOptions:
+    def integrator_options(self) -> IntegratorOptions:
         """
         IntegratorOptions of the simulation table.
         """
@@ -1542,10 +1542,6 @@ def bias_force(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.floa
     """
     c(q, v) of M v_dot = c + f: Coriolis, centrifugal, elastic, damping, orbital and gravity terms.
     """
-def body_states(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> list:
-    """
-    Kinematics of every body frame (after its joint).
-    """
 def calm_root_moment(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every straight and folded passage of the elbow; NaN if none is left.
@@ -1572,6 +1568,10 @@ def forward_dynamics(model: Model, q: typing.Annotated[numpy.typing.NDArray[nump
     """
     v_dot = M^-1 (c + f); f is the applied generalized force (size nv: N, N m; default zero).
     """
+def forward_kinematics(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> list:
+    """
+    Kinematics of every body frame (after its joint).
+    """
 def frame_jacobian(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], frame: FrameRef) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     6 x nv Jacobian of a frame (paper Eqs. 4-7).
@@ -1589,6 +1589,14 @@ def integrate_configuration(model: Model, q: typing.Annotated[numpy.typing.Array
     """
     q advanced by v dt (s) on the configuration manifold (the quaternion stays unit).
     """
+def integrator_name(integrator: Integrator) -> str:
+    """
+    The name of an Integrator (e.g. cvode-adams).
+    """
+def integrator_names() -> list[str]:
+    """
+    Names of the integrators (simulation.integrator, --integrator).
+    """
 def load_scenario(path: str, overrides: collections.abc.Sequence[tuple[str, str]] = []) -> Scenario:
     """
     Read and validate a scenario file, with (key path, TOML value text) overrides applied to its parsed text; ValueError names the file and line (or the override), the key path, the value and what was expected.
@@ -1597,21 +1605,25 @@ def mass_matrix(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.flo
     """
     Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).
     """
-def method_name(method: Method) -> str:
-    """
-    The name of an integrator Method (e.g. cvode-adams).
-    """
-def method_names() -> list[str]:
-    """
-    Names of the integrators (simulation.integrator, --integrator).
-    """
 def momentum(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     (linear kg m/s, angular about the orbital frame origin kg m^2/s) momentum of the motion relative to the orbital frame.
     """
-def newton_jacobian_name(jacobian: NewtonJacobian) -> str:
+def newton_jacobian_name(newton_jacobian: NewtonJacobian) -> str:
     """
     The scenario-file name of a NewtonJacobian (simulation.newton_jacobian, e.g. elastic).
+    """
+def newton_jacobian_names() -> list[str]:
+    """
+    Names of the Newton Jacobians (simulation.newton_jacobian).
+    """
+def parse_integrator(name: str) -> Integrator:
+    """
+    The Integrator of a name of integrator_names(); ValueError naming the choices otherwise.
+    """
+def parse_newton_jacobian(name: str) -> NewtonJacobian:
+    """
+    The NewtonJacobian of a name of newton_jacobian_names(); ValueError naming the choices otherwise.
     """
 def parse_override(assignment: str) -> tuple[str, str]:
     """
@@ -1660,7 +1672,7 @@ def simulate(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.fl
     the SolverStats of the integration and where the motion left the model's validity envelope.
     force(t, q, v) -> f (size nv) is optional; progress(fraction) is called after each output.
     """
-def simulate_controlled(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions, controller: FeedbackLinearization, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+def simulate_closed_loop(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t_out: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], options: IntegratorOptions, controller: FeedbackLinearization, progress: collections.abc.Callable | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
     """
     simulate() under the built-in controller, evaluated in C++ at every right-hand side
     (continuous feedback, GIL released), whose accelerations come from the M and c the

@@ -34,7 +34,7 @@ def planar_shapes(model, q) -> list[np.ndarray]:
     """Closed or open polylines (k x 2 arrays of orbital x, z in m) of every body at
     configuration ``q``."""
     v = np.zeros(model.nv)
-    states = _core.body_states(model, q, v)
+    states = _core.forward_kinematics(model, q, v)
     shapes = []
     for index, body in enumerate(model.bodies):
         if body.flexible:

@@ -45,7 +45,7 @@ def _parser() -> argparse.ArgumentParser:
                           "(default: the file's, on unless it says otherwise)")
     run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
     run.add_argument("--output-rate", type=_positive, help="output rows per second, Hz (default: the file's)")
-    run.add_argument("--integrator", choices=_core.method_names(), help="integrator (default: the file's)")
+    run.add_argument("--integrator", choices=_core.integrator_names(), help="integrator (default: the file's)")
     run.add_argument("--step", type=_positive, help="fixed step of rk4, s (default: the file's)")
     run.add_argument("--out", default="out", help="output folder (default: out)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

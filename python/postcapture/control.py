@@ -6,7 +6,7 @@ no Python in the loop)::
 
     config = ControllerConfig(joints=[1, 2], frequency=[...], damping=[...])
     ctl = FeedbackLinearization(model, config)
-    ds = simulate_controlled(model, q0, v0, t_out, ctl)   # an xarray.Dataset, as simulate returns
+    ds = simulate_closed_loop(model, q0, v0, t_out, ctl)   # an xarray.Dataset, as simulate returns
     tau = ctl.torques(ds.q.values, ds.v.values)          # applied torques along the trajectory
 
 A controller written in Python is called by :func:`simulate_with_controller` once
@@ -30,11 +30,11 @@ from .simulation import check_joint_angles, history_dataset
 
 def _integrator_attrs(options) -> dict:
     """The integrator options, as a result's ``integrator`` attribute records them."""
-    return {"method": _core.method_name(options.method), "rtol": options.rtol, "atol": options.atol,
+    return {"name": _core.integrator_name(options.integrator), "rtol": options.rtol, "atol": options.atol,
             "step_s": options.step}
 
 
-def simulate_controlled(model, q0, v0, t_out, controller, *, options=None, progress=None):
+def simulate_closed_loop(model, q0, v0, t_out, controller, *, options=None, progress=None):
     """Integrate from (q0, v0) under the built-in :class:`FeedbackLinearization`
     ``controller``, evaluated in C++ at every right-hand side (continuous
     feedback); returns the time histories at the output times ``t_out`` as an
@@ -44,7 +44,7 @@ def simulate_controlled(model, q0, v0, t_out, controller, *, options=None, progr
     are ``controller.torques(ds.q.values, ds.v.values)``."""
     options = _core.IntegratorOptions() if options is None else options
     check_joint_angles(model, np.asarray(q0, dtype=float))
-    t, q, v = _core.simulate_controlled(model, q0, v0, t_out, options, controller, progress)
+    t, q, v = _core.simulate_closed_loop(model, q0, v0, t_out, options, controller, progress)
     applied = np.array([controller(tk, qk, vk) for tk, qk, vk in zip(t, q, v)], dtype=float)
     return history_dataset(model, t, q, v, {"controller": "feedback linearization (continuous)",
                                             "integrator": _integrator_attrs(options)}, applied)

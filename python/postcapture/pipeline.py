@@ -133,7 +133,7 @@ def run(scenario, *, impact=None, impact_model=None, control=None, t_end=None, o
     the file's choice; ``impact`` is "soft"/"hard", ``impact_model``
     "flexible"/"rigid", ``control`` a bool, ``geometric_stiffening`` a bool for
     every beam (False: the paper's linear beams), ``integrator`` one of
-    ``_core.method_names()`` and ``step`` its fixed step (s, rk4). With ``stream_to`` (a CSV path)
+    ``_core.integrator_names()`` and ``step`` its fixed step (s, rk4). With ``stream_to`` (a CSV path)
     the rows go to that file as they are computed and only about FIGURE_ROWS of
     them stay in ``dataset``, so memory does not grow with t_end. ``progress`` (True
     or a label) ticks the elapsed time on stderr. Raises ``Interrupted`` (with
@@ -220,12 +220,12 @@ def provenance_of(run_: Run) -> dict:
     """Where a run came from: package version and commit, the scenario (file name,
     SHA-256 of its text, overrides), the integrator and run options, the date."""
     s = run_.scenario
-    method = run_.options.get("integrator") or _core.method_name(s.integrator.method)
+    integrator = run_.options.get("integrator") or _core.integrator_name(s.integrator_options.integrator)
     return {**provenance(), "scenario": s.name, "scenario_file": Path(s.source).name,
             "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(), "overrides": [list(o) for o in s.overrides],
-            "integrator": {"method": method, "rtol": s.integrator.rtol, "atol": s.integrator.atol,
-                           "newton_jacobian": _core.newton_jacobian_name(s.integrator.jacobian),
-                           "step_s": run_.options.get("step") or s.integrator.step},
+            "integrator": {"name": integrator, "rtol": s.integrator_options.rtol, "atol": s.integrator_options.atol,
+                           "newton_jacobian": _core.newton_jacobian_name(s.integrator_options.newton_jacobian),
+                           "step_s": run_.options.get("step") or s.integrator_options.step},
             "options": {k: v for k, v in run_.options.items() if v is not None}}
 
 
@@ -258,7 +258,7 @@ def _summary(run_: Run) -> dict:
     ir = r.impact_result
     v0 = np.asarray(r.v)[0]
     attitude = {a: d[a].values for a in ("pitch", "roll", "yaw")}
-    atol = run_.scenario.integrator.atol
+    atol = run_.scenario.integrator_options.atol
     jacobi = d["jacobi"].values
     work = control_work(run_)
     e = r.extremes

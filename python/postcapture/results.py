@@ -10,7 +10,7 @@ integrator, date, ...) is in the Dataset's ``attrs``, as strings and numbers
 (nested values as JSON text) so that ``.to_netcdf(path)`` keeps it.
 ``.to_dataframe()`` gives a table indexed by time.
 
-Where they come from: ``postcapture.simulate``, ``simulate_controlled`` and
+Where they come from: ``postcapture.simulate``, ``simulate_closed_loop`` and
 ``simulate_with_controller`` return one (with ``q`` and ``v`` as ``(time,
 q_index)`` and ``(time, v_index)`` variables; the last also the control ticks
 and the force held from each), ``postcapture.run`` gives one as ``Run.dataset``

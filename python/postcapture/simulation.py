@@ -10,9 +10,6 @@ import numpy as np
 from . import _core, results
 from .provenance import provenance
 
-_METHODS = {"adams": _core.Method.ADAMS, "bdf": _core.Method.BDF, "rk4": _core.Method.RK4}
-_JACOBIANS = {"elastic": _core.NewtonJacobian.ELASTIC, "difference-quotient": _core.NewtonJacobian.DIFFERENCE_QUOTIENT,
-              "structured": _core.NewtonJacobian.STRUCTURED}
 
 
 # The q and v variables of a simulation's Dataset: (unit, long name).
@@ -56,9 +53,9 @@ def _progress_bar(fraction: float) -> None:
     sys.stderr.flush()
 
 
-def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float = 0.1,
-             method: str = "adams", rtol: float = 1e-8, atol: float = 1e-10, step: float = 1e-3,
-             max_step: float = 0.0, force=None, progress: bool = False, jacobian: str = "elastic"):
+def simulate(model, q0, v0, t_end: float | None = None, *, t_out=None, output_rate: float = 10.0,
+             integrator: str = "cvode-adams", rtol: float = 1e-8, atol: float = 1e-10, step: float = 1e-3,
+             max_step: float = 0.0, force=None, progress: bool = False, newton_jacobian: str = "elastic"):
     """Integrate ``M v_dot = c + f`` from (q0, v0); returns the time histories as
     an ``xarray.Dataset`` (``postcapture.results``): dimension ``time`` (s), one
     variable per history named as a run's CSV columns (``pitch``, ``roll``,
@@ -74,11 +71,13 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     not depend on the output times within the same span (RK4 shortens its last
     step before each output time).
 
-    Give either ``t_end`` (outputs every ``dt_out`` from 0) or an increasing array
-    ``t`` of output times. ``method`` is "adams" or "bdf" (CVODE, tolerances
-    ``rtol``/``atol``) or "rk4" (fixed ``step``). ``force(t, q, v) -> f`` adds
+    Give either ``t_end`` (``output_rate`` outputs per second, Hz, from 0) or an
+    increasing array ``t_out`` of output times (s). ``integrator`` is one of
+    ``_core.integrator_names()``, as in a scenario's ``simulation.integrator``:
+    "cvode-adams" or "cvode-bdf" (CVODE, tolerances ``rtol``/``atol``) or "rk4"
+    (fixed ``step``). ``force(t, q, v) -> f`` adds
     generalized forces (slower: Python is called at every right-hand side).
-    ``jacobian`` is the Jacobian of CVODE's Newton iterations: "elastic" (the
+    ``newton_jacobian`` is the Jacobian of CVODE's Newton iterations: "elastic" (the
     default: the beams' stiffness and damping and the derivatives of ``force``,
     through the mass matrix), "difference-quotient" (CVODE's own, of the whole
     right-hand side) or "structured".
@@ -91,28 +90,29 @@ def simulate(model, q0, v0, t_end: float | None = None, *, t=None, dt_out: float
     joint angle in ``q0`` beyond ten turns is refused (ValueError), as a
     scenario file refuses it.
     """
-    if method not in _METHODS:
-        raise ValueError(f"method = {method!r} is not one of {sorted(_METHODS)}")
-    if jacobian not in _JACOBIANS:
-        raise ValueError(f"jacobian = {jacobian!r} is not one of {sorted(_JACOBIANS)}")
-    if t is None:
+    if integrator not in _core.integrator_names():
+        raise ValueError(f"integrator = {integrator!r} is not one of {_core.integrator_names()}")
+    if newton_jacobian not in _core.newton_jacobian_names():
+        raise ValueError(f"newton_jacobian = {newton_jacobian!r} is not one of {_core.newton_jacobian_names()}")
+    if t_out is None:
         if t_end is None or not np.isfinite(t_end) or t_end <= 0:
-            raise ValueError(f"t_end = {t_end!r} must be a positive number (or pass t=...)")
-        if not (dt_out > 0):
-            raise ValueError(f"dt_out = {dt_out!r} must be positive")
-        n = int(round(t_end / dt_out))
-        t = np.linspace(0.0, n * dt_out, n + 1)
-    t = np.asarray(t, dtype=float)
-    options = _core.IntegratorOptions(method=_METHODS[method], rtol=rtol, atol=atol, max_step=max_step, step=step,
-                                      jacobian=_JACOBIANS[jacobian])
+            raise ValueError(f"t_end = {t_end!r} must be a positive number (or pass t_out=...)")
+        if not (np.isfinite(output_rate) and output_rate > 0):
+            raise ValueError(f"output_rate = {output_rate!r} must be a positive number of outputs per second (Hz)")
+        n = int(round(t_end * output_rate))
+        t_out = np.arange(n + 1) / output_rate
+    t_out = np.asarray(t_out, dtype=float)
+    options = _core.IntegratorOptions(integrator=_core.parse_integrator(integrator), rtol=rtol, atol=atol,
+                                      max_step=max_step, step=step,
+                                      newton_jacobian=_core.parse_newton_jacobian(newton_jacobian))
     q0 = np.asarray(q0, dtype=float)
     v0 = np.asarray(v0, dtype=float)
     check_joint_angles(model, q0)
-    tt, q, v, stats, envelope = _core.simulate(model, q0, v0, t, options, force, _progress_bar if progress else None)
+    tt, q, v, stats, envelope = _core.simulate(model, q0, v0, t_out, options, force, _progress_bar if progress else None)
     for w in envelope:
         warnings.warn(w, RuntimeWarning, stacklevel=2)
-    integrator = {"method": method, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
-                  "jacobian": jacobian, "applied_force": force is not None}
+    used = {"name": integrator, "rtol": rtol, "atol": atol, "step_s": step, "max_step_s": max_step,
+            "newton_jacobian": newton_jacobian, "applied_force": force is not None}
     applied = None if force is None else np.array([force(tk, qk, vk) for tk, qk, vk in zip(tt, q, v)], dtype=float)
-    return history_dataset(model, tt, q, v, {"integrator": integrator, "solver": results.solver_counts(stats),
+    return history_dataset(model, tt, q, v, {"integrator": used, "solver": results.solver_counts(stats),
                                              "warnings": list(envelope)}, applied)

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   int failures = 0;
   for (int a = 1; a < argc; ++a) {
     pc_sim* sim = nullptr;
-    if (pc_create_from_file(argv[a], &sim) != PC_OK || pc_capture(sim, "hard", -1) != PC_OK) {
+    if (pc_create_from_file(argv[a], &sim) != PC_OK || pc_capture(sim, "hard", nullptr) != PC_OK) {
       std::fprintf(stderr, "%s: set-up failed: %s\n", argv[a], pc_last_error());
       return 2;
     }

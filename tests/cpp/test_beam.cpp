@@ -123,7 +123,7 @@ TEST(Beam, StaticTipDeflectionConverges) {
     VecX f = VecX::Zero(m.nv);
     for (int i = 0; i < modes; ++i) f[m.bodies[beam].idx_modes_v + i] = force * m.beams[beam].tip.wy[i];
     IntegratorOptions o;
-    o.method = Method::BDF;
+    o.integrator = Integrator::CvodeBdf;
     o.rtol = 1e-10;
     o.atol = 1e-12;
     const Trajectory tr = simulate(m, neutral_configuration(m), VecX::Zero(m.nv), VecX::LinSpaced(2, 0.0, 400.0), o,

@@ -45,14 +45,14 @@ TEST(CApi, ZeroTorqueStepsReproduceThePipelinesRk4Run) {
   pc::RunOptions o;
   o.impact = "hard";
   o.control = false;
-  o.method = pc::Method::RK4;
+  o.integrator = pc::Integrator::RK4;
   o.step = 1e-3;
   o.t_end = 0.5;
   o.output_rate = 2.0;
   const pc::RunResult r = pc::run_scenario(s, o);
 
   Sim sim("scenario2");
-  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_capture(sim.p, "hard", nullptr), PC_OK) << pc_last_error();
   const pc_sizes n = sim.sizes();
   ASSERT_EQ(n.nq, r.system.model.nq);
   ASSERT_EQ(n.n_joints, static_cast<int>(r.joints.size()));
@@ -84,7 +84,7 @@ TEST(CApi, ZeroTorqueStepsReproduceThePipelinesRk4Run) {
 // off the beam is an error naming it.
 TEST(CApi, SectionLoadsCarryTheJointTorques) {
   Sim sim("scenario1");
-  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_capture(sim.p, "hard", nullptr), PC_OK) << pc_last_error();
   const pc_sizes n = sim.sizes();
   std::vector<double> tau(n.n_joints);
   for (int j = 0; j < n.n_joints; ++j) tau[j] = 2.0 + j;
@@ -114,8 +114,8 @@ TEST(CApi, BaseTorqueChangesAngularMomentumByItsImpulse) {
   // 0.1 s is tiny next to a 1000 N m torque. Compare the pitch rate response with
   // the torque-free run instead: their difference is the torque's doing only.
   Sim a("scenario1"), b("scenario1");
-  ASSERT_EQ(pc_capture(a.p, "soft", -1), PC_OK);
-  ASSERT_EQ(pc_capture(b.p, "soft", -1), PC_OK);
+  ASSERT_EQ(pc_capture(a.p, "soft", nullptr), PC_OK);
+  ASSERT_EQ(pc_capture(b.p, "soft", nullptr), PC_OK);
   const pc_sizes n = a.sizes();
   std::vector<double> tau(n.n_joints, 0.0);
   const double base[3] = {0.0, 1000.0, 0.0};
@@ -138,7 +138,7 @@ TEST(CApi, BadInputsReturnCodesAndLeaveTheSimulationUsable) {
   EXPECT_EQ(pc_create_from_string("name = 3", &none), PC_ERR_SCENARIO);
   EXPECT_NE(std::string(pc_last_error()).find("name"), std::string::npos) << pc_last_error();
   EXPECT_EQ(pc_step(nullptr, 1e-3, nullptr, 0, nullptr), PC_ERR_NULL);
-  EXPECT_EQ(pc_capture(nullptr, "hard", -1), PC_ERR_NULL);
+  EXPECT_EQ(pc_capture(nullptr, "hard", nullptr), PC_ERR_NULL);
   EXPECT_EQ(pc_reset(nullptr), PC_ERR_NULL);
   pc_destroy(nullptr);
 
@@ -146,11 +146,13 @@ TEST(CApi, BadInputsReturnCodesAndLeaveTheSimulationUsable) {
   pc_sizes n = sim.sizes();
   std::vector<double> tau(n.n_joints, 0.0);
   EXPECT_EQ(pc_step(sim.p, 1e-3, tau.data(), tau.size(), nullptr), PC_ERR_PHASE);
-  EXPECT_EQ(pc_capture(sim.p, "medium", -1), PC_ERR_ARGUMENT);
+  EXPECT_EQ(pc_capture(sim.p, "medium", nullptr), PC_ERR_ARGUMENT);
   EXPECT_NE(std::string(pc_last_error()).find("medium"), std::string::npos) << pc_last_error();
-  EXPECT_EQ(pc_capture(sim.p, "hard", 7), PC_ERR_ARGUMENT);
-  ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK) << pc_last_error();
-  EXPECT_EQ(pc_capture(sim.p, "hard", -1), PC_ERR_PHASE);
+  EXPECT_EQ(pc_capture(sim.p, "hard", "elastic"), PC_ERR_ARGUMENT);
+  EXPECT_NE(std::string(pc_last_error()).find("impact_model = \"elastic\": expected \"flexible\" or \"rigid\""),
+            std::string::npos) << pc_last_error();
+  ASSERT_EQ(pc_capture(sim.p, "hard", nullptr), PC_OK) << pc_last_error();
+  EXPECT_EQ(pc_capture(sim.p, "hard", nullptr), PC_ERR_PHASE);
   n = sim.sizes();
   tau.assign(n.n_joints, 0.0);
   const std::vector<double> before = sim.q();
@@ -174,7 +176,7 @@ TEST(CApi, BadInputsReturnCodesAndLeaveTheSimulationUsable) {
   EXPECT_TRUE(blown == PC_ERR_NUMERIC || blown == PC_OK);
   if (blown == PC_OK) {
     ASSERT_EQ(pc_reset(sim.p), PC_OK);
-    ASSERT_EQ(pc_capture(sim.p, "hard", -1), PC_OK);
+    ASSERT_EQ(pc_capture(sim.p, "hard", nullptr), PC_OK);
   }
   EXPECT_EQ(sim.q(), before);
   double t = -1.0;
@@ -229,7 +231,7 @@ TEST(CApi, FailedCallsChangeNothingAndErrorsNameTheCause) {
   pc_get_sizes(sim, &before);
   std::vector<double> q0(before.nq), v0(before.nv);
   pc_get_state(sim, q0.data(), q0.size(), v0.data(), v0.size());
-  ASSERT_NE(pc_capture(sim, "hard", 1), PC_OK);
+  ASSERT_NE(pc_capture(sim, "hard", "flexible"), PC_OK);
   {
     EXPECT_NE(std::string(pc_last_error()).find("positive definite"), std::string::npos) << pc_last_error();
     int captured = -1;
@@ -246,7 +248,7 @@ TEST(CApi, FailedCallsChangeNothingAndErrorsNameTheCause) {
   pc_destroy(sim);
 
   Sim s("scenario1");
-  ASSERT_EQ(pc_capture(s.p, "hard", -1), PC_OK);
+  ASSERT_EQ(pc_capture(s.p, "hard", nullptr), PC_OK);
   EXPECT_EQ(pc_step(s.p, 0.01, nullptr, 5, nullptr), PC_ERR_ARGUMENT);
   EXPECT_NE(std::string(pc_last_error()).find("expected 3"), std::string::npos) << pc_last_error();
   EXPECT_EQ(pc_step(s.p, 0.01, nullptr, 0, nullptr), PC_OK) << pc_last_error();
@@ -271,7 +273,7 @@ TEST(CApi, FailedCallsChangeNothingAndErrorsNameTheCause) {
 // Const calls on one handle from several threads at once give the single-thread answers.
 TEST(CApi, ConcurrentReadsOfOneHandle) {
   Sim s("scenario1");
-  ASSERT_EQ(pc_capture(s.p, "hard", -1), PC_OK);
+  ASSERT_EQ(pc_capture(s.p, "hard", nullptr), PC_OK);
   for (int k = 0; k < 100; ++k) ASSERT_EQ(pc_step(s.p, 1e-2, nullptr, 0, nullptr), PC_OK);
   double position[3], rotation[9];
   ASSERT_EQ(pc_get_end_effector_pose(s.p, position, rotation), PC_OK);
@@ -330,8 +332,8 @@ TEST(CApi, EveryFailingCallLeavesTheHandleUnchanged) {
     const char* name = nullptr;
     double three[3], nine[9];
     const std::vector<std::pair<const char*, std::function<pc_status()>>> calls = {
-        {"pc_capture bad impact", [&] { return pc_capture(p, "medium", -1); }},
-        {"pc_capture bad flexible", [&] { return pc_capture(p, "hard", 7); }},
+        {"pc_capture bad impact", [&] { return pc_capture(p, "medium", nullptr); }},
+        {"pc_capture bad impact model", [&] { return pc_capture(p, "hard", "elastic"); }},
         {"pc_is_captured NULL", [&] { return pc_is_captured(p, nullptr); }},
         {"pc_get_sizes NULL", [&] { return pc_get_sizes(p, nullptr); }},
         {"pc_joint_name index", [&] { return pc_joint_name(p, 99, &name); }},
@@ -371,11 +373,11 @@ TEST(CApi, EveryFailingCallLeavesTheHandleUnchanged) {
       EXPECT_TRUE(snapshot(p) == before) << what << " changed the handle (phase " << phase << ")";
     }
     if (phase == 0) {
-      ASSERT_EQ(pc_capture(p, "hard", -1), PC_OK);
+      ASSERT_EQ(pc_capture(p, "hard", nullptr), PC_OK);
       ASSERT_EQ(pc_step(p, 0.01, nullptr, 0, nullptr), PC_OK);
       // A second capture is refused and changes nothing.
       const Snapshot before = snapshot(p);
-      EXPECT_EQ(pc_capture(p, "hard", -1), PC_ERR_PHASE);
+      EXPECT_EQ(pc_capture(p, "hard", nullptr), PC_ERR_PHASE);
       EXPECT_TRUE(snapshot(p) == before);
     }
   }

@@ -78,7 +78,7 @@ void expect_csv_matches_in_process_run(const std::string& flags, const pc::RunOp
 
 TEST(Cli, CsvMatchesTheInProcessRk4Run) {
   pc::RunOptions o;
-  o.method = pc::Method::RK4;
+  o.integrator = pc::Integrator::RK4;
   o.step = 1e-3;
   o.t_end = 2.0;
   o.output_rate = 10.0;

@@ -12,20 +12,20 @@ namespace {
 
 // An implicit integrator path: CVODE's method and its Newton Jacobian.
 struct Path {
-  Method method;
+  Integrator integrator;
   NewtonJacobian jacobian;
 };
-const Path kPaths[] = {{Method::Adams, NewtonJacobian::Elastic},
-                       {Method::Adams, NewtonJacobian::DifferenceQuotient},
-                       {Method::Adams, NewtonJacobian::Structured},
-                       {Method::BDF, NewtonJacobian::Structured},
-                       {Method::BDF, NewtonJacobian::Elastic}};
+const Path kPaths[] = {{Integrator::CvodeAdams, NewtonJacobian::Elastic},
+                       {Integrator::CvodeAdams, NewtonJacobian::DifferenceQuotient},
+                       {Integrator::CvodeAdams, NewtonJacobian::Structured},
+                       {Integrator::CvodeBdf, NewtonJacobian::Structured},
+                       {Integrator::CvodeBdf, NewtonJacobian::Elastic}};
 
 Trajectory run(const Model& m, const VecX& q, const VecX& v, double t_end, int n_out, double rtol = 1e-12,
                const Path& path = kPaths[0]) {
   IntegratorOptions o;
-  o.method = path.method;
-  o.jacobian = path.jacobian;
+  o.integrator = path.integrator;
+  o.newton_jacobian = path.jacobian;
   o.rtol = rtol;
   o.atol = 1e-13;
   return simulate(m, q, v, VecX::LinSpaced(n_out, 0.0, t_end), o);
@@ -49,7 +49,7 @@ TEST_P(Conservation, FreeSpaceEnergyAndMomentum) {
   const Momentum h0 = momentum(m, d, q, v);
   // BDF's global error on these lightly coupled oscillations grows faster than
   // Adams': its angular momentum drifts to 2.2e-8 by 100 s (Adams: 1.4e-10).
-  const double bound = path.method == Method::BDF ? 1e-7 : 1e-8;
+  const double bound = path.integrator == Integrator::CvodeBdf ? 1e-7 : 1e-8;
   for (int k = 1; k < tr.t.size(); ++k) {
     const VecX qk = tr.q.row(k).transpose(), vk = tr.v.row(k).transpose();
     const Energies e = energies(m, d, qk, vk);
@@ -84,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(BeamModelAndPath, Conservation,
                          [](const auto& info) {
                            const Path& p = std::get<1>(info.param);
                            return std::string(std::get<0>(info.param) ? "stiffened" : "linear") +
-                                  (p.method == Method::Adams ? "_adams" : "_bdf") +
+                                  (p.integrator == Integrator::CvodeAdams ? "_adams" : "_bdf") +
                                   (p.jacobian == NewtonJacobian::Structured   ? "_structured"
                                    : p.jacobian == NewtonJacobian::Elastic    ? "_elastic"
                                                                               : "_dq");
@@ -109,11 +109,11 @@ TEST_P(Work, IsTheRiseOfTheJacobiIntegral) {
   IntegratorOptions o;
   const int path = GetParam();
   if (path < 0) {
-    o.method = Method::RK4;
+    o.integrator = Integrator::RK4;
     o.step = 1e-3;
   } else {
-    o.method = kPaths[path].method;
-    o.jacobian = kPaths[path].jacobian;
+    o.integrator = kPaths[path].integrator;
+    o.newton_jacobian = kPaths[path].jacobian;
     o.rtol = 1e-11;
     o.atol = 1e-13;
   }
@@ -192,9 +192,9 @@ TEST(Observer, SeesEveryStepAndCanStopTheRun) {
   VecX q, v;
   test::random_state(m, rng, q, v, 0.2);
   const VecX t = VecX::LinSpaced(21, 0.0, 2.0);
-  for (Method method : {Method::Adams, Method::RK4}) {
+  for (Integrator integrator : {Integrator::CvodeAdams, Integrator::RK4}) {
     IntegratorOptions o;
-    o.method = method;
+    o.integrator = integrator;
     o.step = 1e-3;
     std::vector<double> seen;
     const Trajectory plain = simulate(m, q, v, t, o);

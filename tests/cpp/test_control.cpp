@@ -297,14 +297,14 @@ TEST(Control, ClosedLoopAccelerationsAreTheForwardDynamics) {
   pc::FeedbackLinearization ctl(m, c);
   const VecX q0 = pc::neutral_configuration(m), v0 = VecX::Zero(m.nv), t = linspace(10.0, 21);
   pc::IntegratorOptions rk4;
-  rk4.method = pc::Method::RK4;
+  rk4.integrator = pc::Integrator::RK4;
   rk4.step = 5e-3;
   for (const pc::IntegratorOptions& o : {tight(), rk4}) {
     const pc::Trajectory by_dynamics = pc::simulate(m, q0, v0, t, o, std::ref(ctl));
     const pc::Trajectory closed = pc::simulate_closed_loop(
         m, q0, v0, t, o,
         [&](double tt, const VecX& q, const VecX& v, VecX& f, VecX& a) { ctl.closed_loop(tt, q, v, f, a); });
-    const bool is_rk4 = o.method == pc::Method::RK4;
+    const bool is_rk4 = o.integrator == pc::Integrator::RK4;
     EXPECT_LT((closed.q - by_dynamics.q).cwiseAbs().maxCoeff(), 1e-8) << "RK4 " << is_rk4;
     EXPECT_LT((closed.v - by_dynamics.v).cwiseAbs().maxCoeff(), 1e-8) << "RK4 " << is_rk4;
     EXPECT_NEAR(closed.work[20], by_dynamics.work[20], 1e-8 * std::abs(by_dynamics.work[20])) << "RK4 " << is_rk4;
@@ -364,7 +364,7 @@ TEST(Control, TorqueLimitsRespected) {
     for (int i = 0; i < ctl.size(); ++i) EXPECT_LE(std::abs(f[ctl.theta()[i]]), c.torque_limit[i]);
   };
   pc::IntegratorOptions o;
-  o.method = pc::Method::RK4;
+  o.integrator = pc::Integrator::RK4;
   o.step = 2e-3;
   const pc::Trajectory tr = pc::simulate(m, q0, v0, linspace(5.0, 51), o, law);
   EXPECT_GT(calls, 0);

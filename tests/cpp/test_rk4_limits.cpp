@@ -88,7 +88,7 @@ TEST(Rk4StepLimits, RunsDivergeBeyondTheLimitAndAreRefusedThere) {
   EXPECT_GT(amplitude_after(1.02 * limit), 100.0);  // |R| = 1.15 a step there
 
   IntegratorOptions o;
-  o.method = Method::RK4;
+  o.integrator = Integrator::RK4;
   o.step = 1.02 * limit;
   VecX t_out(2);
   t_out << 0.0, 1.02 * limit;

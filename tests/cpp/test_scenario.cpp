@@ -253,7 +253,7 @@ TEST(Scenario, RkFourAndCvodeAgree) {
   const pc::Scenario s = pc::load_scenario(scenario_path("scenario1"));
   pc::RunOptions o = sampled(1.0, 10.0);
   const pc::RunResult adams = pc::run_scenario(s, o);
-  o.method = pc::Method::RK4;
+  o.integrator = pc::Integrator::RK4;
   o.step = 1e-3;
   const pc::RunResult rk4 = pc::run_scenario(s, o);
   EXPECT_LT((adams.trajectory.q - rk4.trajectory.q).cwiseAbs().maxCoeff(), 1e-6);

@@ -147,8 +147,8 @@ TEST(StateJacobian, ElasticFollowsAStiffForceLaw) {
   Trajectory runs[2];
   for (const NewtonJacobian j : {NewtonJacobian::Elastic, NewtonJacobian::DifferenceQuotient}) {
     IntegratorOptions o;
-    o.method = Method::BDF;
-    o.jacobian = j;
+    o.integrator = Integrator::CvodeBdf;
+    o.newton_jacobian = j;
     o.rtol = 1e-8;
     runs[j == NewtonJacobian::Elastic ? 0 : 1] = simulate(m, q, v, t, o, spring);
   }

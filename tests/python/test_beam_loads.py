@@ -24,7 +24,7 @@ def kicked_beam(joint, modes):
     v[m.bodies[1].idx_modes_v] = 0.05           # tip moving at 5 cm/s
     if joint == pc.JointType.REVOLUTE:
         v[m.bodies[1].idx_v] = -0.05 / LENGTH   # the link turning so that its tip starts at rest
-    r = pc.simulate(m, q, v, 10.0, dt_out=0.01, rtol=1e-10, atol=1e-12)
+    r = pc.simulate(m, q, v, 10.0, output_rate=100, rtol=1e-10, atol=1e-12)
     return np.abs(r["moment_z_link"].values).max(), np.abs(r["tip_z_link"].values).max()
 
 

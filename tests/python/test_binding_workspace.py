@@ -63,7 +63,7 @@ def test_threads_and_a_simulation_share_a_model():
     held = {}
 
     def run():
-        r = pc.simulate(m, q0, v0, 0.5, dt_out=0.1, method="rk4", step=0.01,
+        r = pc.simulate(m, q0, v0, 0.5, output_rate=10, integrator="rk4", step=0.01,
                         force=lambda t, q, v: -pc.bias_force(m, q, v))
         held["v"] = r["v"].values
 

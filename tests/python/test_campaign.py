@@ -192,10 +192,10 @@ def test_campaign_tolerances_reach_every_case(tmp_path):
     (tmp_path / "t.toml").write_text(BASE.format(cases=2, seed=1).replace("t_end = 4.0", "t_end = 4.0\nrtol = 1e-6\natol = 1e-8")
                                      + '[parameters."approach.hard.speed"]\ndistribution = "uniform"\nlow = 0.05\nhigh = 0.15\n')
     t = campaign.load_campaign(tmp_path / "t.toml")
-    assert (c.scenario(0).integrator.rtol, c.scenario(0).integrator.atol) == (1e-8, 1e-10)  # the scenario's
+    assert (c.scenario(0).integrator_options.rtol, c.scenario(0).integrator_options.atol) == (1e-8, 1e-10)  # the scenario's
     for case in range(2):
         s = t.scenario(case)
-        assert (s.integrator.rtol, s.integrator.atol) == (1e-6, 1e-8)
+        assert (s.integrator_options.rtol, s.integrator_options.atol) == (1e-6, 1e-8)
         assert s.hard.speed == t.values(case)["approach.hard.speed"]
     # The looser tolerance moves the metrics far less than the envelope's resolution.
     a, b = campaign.run_case(c, 0), campaign.run_case(dataclasses.replace(c, tolerances=t.tolerances), 0)

@@ -58,7 +58,7 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
     # Provenance, and no path of this machine.
     p = s["provenance"]
     assert p["postcapture_version"] and p["scenario_file"] == "scenario1.toml" and len(p["scenario_sha256"]) == 64
-    assert p["integrator"]["method"] == "cvode-adams" and p["options"]["t_end"] == 3.0
+    assert p["integrator"]["name"] == "cvode-adams" and p["options"]["t_end"] == 3.0
     assert str(run_dir) not in text and str(Path.home()) not in text
     undated = [{k: v for k, v in q.items() if k != "date"} for q in (p, meta["provenance"])]
     assert undated[0] == undated[1]

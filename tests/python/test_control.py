@@ -9,7 +9,7 @@ import xarray as xr
 
 import postcapture as pc
 from postcapture import _core
-from postcapture.control import ControllerConfig, FeedbackLinearization, simulate_controlled, simulate_with_controller
+from postcapture.control import ControllerConfig, FeedbackLinearization, simulate_closed_loop, simulate_with_controller
 
 
 def rigid_arm():
@@ -49,7 +49,7 @@ def test_builtin_controller_follows_eq32_on_a_rigid_arm():
     v0 = np.zeros(m.nv)
     v0[6] = 0.1
     t = np.linspace(0.0, 10.0, 41)
-    ds = simulate_controlled(m, q0, v0, t, ctl, options=pc.IntegratorOptions(rtol=1e-11, atol=1e-12))
+    ds = simulate_closed_loop(m, q0, v0, t, ctl, options=pc.IntegratorOptions(rtol=1e-11, atol=1e-12))
     tt, q, v = ds["time"].values, ds["q"].values, ds["v"].values
     for j, (e0, r0) in enumerate([(-0.5, 0.1), (0.6, 0.0)]):
         np.testing.assert_allclose(q[:, 7 + j] - cfg.theta_desired[j], critically_damped(w[3 + j], e0, r0, tt), atol=1e-8)
@@ -65,14 +65,14 @@ def test_controlled_runs_are_datasets_of_the_cores_trajectory():
     cfg = ControllerConfig(joints=[1, 2], frequency=[1.0] * 5, damping=[1.0] * 5, theta_desired=[0.3, -0.2])
     ctl = FeedbackLinearization(m, cfg)
     q0, v0, t = m.neutral_configuration(), np.zeros(m.nv), np.linspace(0.0, 2.0, 5)
-    assert pc.simulate_controlled is simulate_controlled  # the package's, not the extension's tuple
-    ds = simulate_controlled(m, q0, v0, t, ctl)
-    tt, q, v = _core.simulate_controlled(m, q0, v0, t, pc.IntegratorOptions(), ctl)
+    assert pc.simulate_closed_loop is simulate_closed_loop  # the package's, not the extension's tuple
+    ds = simulate_closed_loop(m, q0, v0, t, ctl)
+    tt, q, v = _core.simulate_closed_loop(m, q0, v0, t, pc.IntegratorOptions(), ctl)
     assert isinstance(ds, xr.Dataset) and set(ds.dims) == {"time", "q_index", "v_index"}
     for name, values in (("time", tt), ("q", q), ("v", v)):
         assert ds[name].values.tobytes() == values.tobytes(), name
     assert ds.attrs["controller"].startswith("feedback linearization")
-    assert json.loads(ds.attrs["integrator"])["method"] == "cvode-adams" and "jacobi" in ds
+    assert json.loads(ds.attrs["integrator"])["name"] == "cvode-adams" and "jacobi" in ds
     sampled = simulate_with_controller(m, q0, v0, t, ctl, 10.0)
     assert isinstance(sampled, xr.Dataset) and sampled.attrs["control_rate_hz"] == 10.0
     assert sampled["force"].shape == (20, m.nv) and sampled["force"].attrs["units"].startswith("N")
@@ -127,7 +127,7 @@ def test_sampled_builtin_controller_converges_to_the_continuous_one():
     q0 = m.neutral_configuration()
     v0 = np.zeros(m.nv)
     t = np.linspace(0.0, 4.0, 9)
-    qc = simulate_controlled(m, q0, v0, t, ctl)["q"].values
+    qc = simulate_closed_loop(m, q0, v0, t, ctl)["q"].values
     gaps = []
     for rate in (10.0, 40.0):
         ds = simulate_with_controller(m, q0, v0, t, ctl, rate)
@@ -144,7 +144,7 @@ def test_torque_limits_and_bad_input():
                            torque_limit=[10.0, 10.0, 10.0, 2.0, 1.0])
     ctl = FeedbackLinearization(m, cfg)
     t = np.linspace(0.0, 2.0, 21)
-    ds = simulate_controlled(m, m.neutral_configuration(), np.zeros(m.nv), t, ctl)
+    ds = simulate_closed_loop(m, m.neutral_configuration(), np.zeros(m.nv), t, ctl)
     tau = ctl.torques(ds["q"].values, ds["v"].values)
     assert np.all(np.abs(tau) <= np.array(cfg.torque_limit))
     assert np.isclose(np.max(np.abs(tau[:, 3])), 2.0)
@@ -158,4 +158,4 @@ def test_torque_limits_and_bad_input():
     with pytest.raises(ValueError, match="shape"):
         simulate_with_controller(m, m.neutral_configuration(), np.zeros(m.nv), t, lambda t, q, v: np.zeros(3), 5.0)
     with pytest.raises(ValueError, match="another model"):
-        simulate_controlled(rigid_arm(), m.neutral_configuration(), np.zeros(m.nv), t, ctl)
+        simulate_closed_loop(rigid_arm(), m.neutral_configuration(), np.zeros(m.nv), t, ctl)

@@ -51,10 +51,10 @@ def test_bad_state_is_a_value_error():
         pc.bias_force(m, q_nan, v)
     with pytest.raises(ValueError, match="t_end"):
         pc.simulate(m, q, v, -1.0)
-    with pytest.raises(ValueError, match="method"):
-        pc.simulate(m, q, v, 1.0, method="euler")
-    with pytest.raises(ValueError, match="jacobian = 'exact'"):
-        pc.simulate(m, q, v, 1.0, jacobian="exact")
+    with pytest.raises(ValueError, match="integrator = 'euler'"):
+        pc.simulate(m, q, v, 1.0, integrator="euler")
+    with pytest.raises(ValueError, match="newton_jacobian = 'exact'"):
+        pc.simulate(m, q, v, 1.0, newton_jacobian="exact")
 
 
 def test_simulate_refuses_a_joint_angle_beyond_ten_turns_and_warns_outside_the_envelope():
@@ -81,7 +81,7 @@ def test_simulate_refuses_a_joint_angle_beyond_ten_turns_and_warns_outside_the_e
     fast = v.copy()
     fast[joint.idx_v] = 3.0
     with pytest.warns(RuntimeWarning, match=r"joint 'link' turns at up to 3 rad/s"):
-        r = pc.simulate(m, q, fast, 1.0, dt_out=0.5)
+        r = pc.simulate(m, q, fast, 1.0, output_rate=2)
     assert len(json.loads(r.attrs["warnings"])) == 1
 
 
@@ -98,16 +98,16 @@ def moving_arm():
 def test_newton_jacobians_give_the_same_motion_and_are_recorded():
     # The Newton Jacobian changes how CVODE solves each step, not what it solves.
     m, q, v = moving_arm()
-    runs = {j: pc.simulate(m, q, v, 5.0, dt_out=0.5, rtol=1e-10, atol=1e-12, jacobian=j)
+    runs = {j: pc.simulate(m, q, v, 5.0, output_rate=2, rtol=1e-10, atol=1e-12, newton_jacobian=j)
             for j in ("elastic", "difference-quotient", "structured")}
     for j, r in runs.items():
         assert np.abs(r["q"].values - runs["elastic"]["q"].values).max() < 1e-8, j
-        assert json.loads(r.attrs["integrator"])["jacobian"] == j
+        assert json.loads(r.attrs["integrator"])["newton_jacobian"] == j
 
 
 def test_simulation_dataset_conserves_energy_and_momentum():
     m, q, v = moving_arm()
-    r = pc.simulate(m, q, v, 20.0, dt_out=1.0, rtol=1e-11, atol=1e-13)
+    r = pc.simulate(m, q, v, 20.0, output_rate=1, rtol=1e-11, atol=1e-13)
     assert r["q"].shape == (21, m.nq) and r["jacobi"].shape == (21,) and r.sizes["time"] == 21
     jacobi = r["jacobi"].values
     assert np.ptp(jacobi) < 1e-8 * jacobi[0]
@@ -122,7 +122,7 @@ def test_solver_counts_are_recorded_and_do_not_depend_on_the_output_times():
     # The outputs come from CVODE's dense output between its own steps: writing
     # ten times as often changes neither the steps nor the state at the end.
     m, q, v = moving_arm()
-    sparse, dense = (pc.simulate(m, q, v, 5.0, dt_out=dt, rtol=1e-9, atol=1e-11) for dt in (0.5, 0.05))
+    sparse, dense = (pc.simulate(m, q, v, 5.0, output_rate=rate, rtol=1e-9, atol=1e-11) for rate in (2.0, 20.0))
     counts = json.loads(sparse.attrs["solver"])
     assert counts == json.loads(dense.attrs["solver"])
     assert np.array_equal(sparse["q"].values[-1], dense["q"].values[-1])
@@ -130,7 +130,7 @@ def test_solver_counts_are_recorded_and_do_not_depend_on_the_output_times():
     assert 0 < counts["steps"] <= counts["newton_iterations"] <= counts["rhs"]
     assert counts["jacobians"] > 0
     # RK4: 4 right-hand sides a step, 1 ms steps over 0.5 s.
-    rk4 = json.loads(pc.simulate(m, q, v, 0.5, dt_out=0.1, method="rk4", step=1e-3).attrs["solver"])
+    rk4 = json.loads(pc.simulate(m, q, v, 0.5, output_rate=10, integrator="rk4", step=1e-3).attrs["solver"])
     assert (rk4["steps"], rk4["rhs"], rk4["jacobians"]) == (500, 2000, 0)
 
 
@@ -143,7 +143,7 @@ def test_python_force_law_and_errors_from_it():
         f[6] = 1.0
         return f
 
-    r = pc.simulate(m, q, v, 1.0, dt_out=0.5, force=torque)
+    r = pc.simulate(m, q, v, 1.0, output_rate=2, force=torque)
     assert r["v"].values[-1, 6] > 0.0
     with pytest.raises(RuntimeError, match="size"):
         pc.simulate(m, q, v, 1.0, force=lambda t, q, v: np.zeros(3))
@@ -170,7 +170,7 @@ def test_gil_is_released_while_integrating():
     thread = threading.Thread(target=counter)
     thread.start()
     inside.set()
-    pc.simulate(m, q, v, 200.0, dt_out=50.0, rtol=1e-12, atol=1e-14)
+    pc.simulate(m, q, v, 200.0, output_rate=0.02, rtol=1e-12, atol=1e-14)
     inside.clear()
     stop.set()
     thread.join()

@@ -35,7 +35,7 @@ def test_run_dataset_is_the_cpp_table_bit_for_bit(run):
         assert variable.values.tobytes() == np.ascontiguousarray(table[:, k]).tobytes(), name
         assert variable.attrs["units"] == unit == r.units[k] and variable.attrs["long_name"] == meaning != ""
     assert ds["moment_z_link1"].attrs["units"] == "N m" and ds[results.TIME].attrs["units"] == "s"
-    assert ds.attrs["scenario"] == "scenario1" and json.loads(ds.attrs["integrator"])["method"] == "cvode-adams"
+    assert ds.attrs["scenario"] == "scenario1" and json.loads(ds.attrs["integrator"])["name"] == "cvode-adams"
     assert ds.attrs["label"] == run.label and ds.attrs["provenance"] == r.provenance
     solver = json.loads(ds.attrs["solver"])
     assert solver["steps"] == r.solver.steps > 0 and solver["rhs"] == r.solver.rhs
@@ -70,7 +70,7 @@ def test_columns_and_units_are_views_of_the_dataset(run):
 def test_simulation_dataset_is_the_cpp_history_table(run):
     model = run.model
     q0, v0 = np.asarray(run.result.q)[0], np.asarray(run.result.v)[0]
-    ds = pc.simulate(model, q0, v0, 1.0, dt_out=0.25)
+    ds = pc.simulate(model, q0, v0, 1.0, output_rate=4)
     assert isinstance(ds, xr.Dataset) and set(ds.dims) == {results.TIME, "q_index", "v_index"}
     fields, table = pc._core.history_table(model, ds[results.TIME].values, ds["q"].values, ds["v"].values)
     assert [v.name for v in variables(ds)] == [results.TIME, *[f[0] for f in fields[1:]]]
@@ -85,7 +85,7 @@ def test_simulation_dataset_is_the_cpp_history_table(run):
     assert np.array_equal(ds["jacobi"].values, h["jacobi"])
     assert np.array_equal(ds["tip_z_link1"].values, h["tip_deflection"][0][:, 1])
     assert ds["q"].shape == (5, model.nq) and ds["v"].attrs["units"].startswith("m/s")
-    assert json.loads(ds.attrs["integrator"])["method"] == "adams" and ds.attrs["postcapture_version"] == pc.__version__
+    assert json.loads(ds.attrs["integrator"])["name"] == "cvode-adams" and ds.attrs["postcapture_version"] == pc.__version__
     # The same physics as the scenario run over the same second, to the integrators' accuracy.
     k = np.searchsorted(run.dataset[results.TIME].values, 1.0)
     assert ds["pitch"].values[-1] == pytest.approx(run.dataset["pitch"].values[k], abs=1e-9)

@@ -33,7 +33,7 @@ def run(modes: int):
         f[shoulder] = TORQUE
         return f
 
-    return pc.simulate(m, q, np.zeros(m.nv), 20.0, dt_out=0.5, force=force)
+    return pc.simulate(m, q, np.zeros(m.nv), 20.0, output_rate=2, force=force)
 
 
 @pytest.mark.parametrize("modes", [1, 3])

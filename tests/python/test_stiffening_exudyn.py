@@ -54,7 +54,7 @@ def hub_torque(t, q, v):
 
 def spinup_tip(stiffening, t):
     m = spinup_model(stiffening)
-    r = pc.simulate(m, m.neutral_configuration(), np.zeros(m.nv), t=t, force=hub_torque, rtol=1e-9, atol=1e-11)
+    r = pc.simulate(m, m.neutral_configuration(), np.zeros(m.nv), t_out=t, force=hub_torque, rtol=1e-9, atol=1e-11)
     return r["tip_y_beam"].values
 
 
@@ -113,7 +113,7 @@ def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever", rtol=1e
     v[1] = OMEGA
     if wrist == "pinned":
         v[2] = 0.0  # the payload turns with link 2: no rate relative to it
-    r = pc.simulate(m, q, v, t=t, rtol=rtol, atol=rtol / 100)
+    r = pc.simulate(m, q, v, t_out=t, rtol=rtol, atol=rtol / 100)
     return {"tip1": r["tip_y_link1"].values, "tip2": r["tip_y_link2"].values,
             "theta1": r["q"].values[:, 0], "theta2": r["q"].values[:, 1]}
 

@@ -181,8 +181,9 @@ def test_every_case_has_one_key_and_every_linear_case_a_stiffened_twin():
     specs = cases.all_cases()
     keys = [s.key for s in specs]
     assert len(keys) == len(set(keys))
-    linear = {s.key for s in specs if not s.geometric_stiffening}
-    stiffened = {s.key[:-len(cases.STIFFENED)] for s in specs if s.geometric_stiffening}
+    linear = {s.key[:-len(cases.LINEAR)] for s in specs if not s.geometric_stiffening}
+    assert all(s.key.endswith(cases.LINEAR) for s in specs if not s.geometric_stiffening)
+    stiffened = {s.key for s in specs if s.geometric_stiffening}
     assert linear <= stiffened
     # The main cases, the rigid-impact and undamped runs, and 2..4 modes for each mode-study scenario.
     n_main = sum(len(controls) * len(cases.IMPACTS) for _, controls in cases.MAIN_CASES)
@@ -196,8 +197,8 @@ def test_beam_view_splits_the_runs_by_beam_model():
     runs = {s.key: s for s in cases.all_cases()}
     linear, stiffened = cases.beam_view(runs, False), cases.beam_view(runs, True)
     assert len(linear) + len(stiffened) == len(runs)
-    assert all(not s.geometric_stiffening for s in linear.values())
-    assert all(s.geometric_stiffening and runs[k + cases.STIFFENED] is s for k, s in stiffened.items())
+    assert all(not s.geometric_stiffening and runs[k + cases.LINEAR] is s for k, s in linear.items())
+    assert all(s.geometric_stiffening for s in stiffened.values())
 
 
 def test_mode_study_keys_and_overrides():

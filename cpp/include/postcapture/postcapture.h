@@ -59,8 +59,9 @@ void pc_destroy(pc_sim* sim); /* NULL is ignored */
 pc_status pc_reset(pc_sim* sim);
 
 /* Applies the capture impact. impact: "soft", "hard" or NULL (the file's
- * default); flexible: 1 flexible arm during the impact, 0 rigid, -1 the file's. */
-pc_status pc_capture(pc_sim* sim, const char* impact, int flexible);
+ * default); impact_model: "flexible" (the arm's elastic coordinates take part),
+ * "rigid" (held during the impact) or NULL (the file's). */
+pc_status pc_capture(pc_sim* sim, const char* impact, const char* impact_model);
 pc_status pc_is_captured(const pc_sim* sim, int* captured);
 
 pc_status pc_get_sizes(const pc_sim* sim, pc_sizes* out);

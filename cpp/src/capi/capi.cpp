@@ -179,16 +179,14 @@ pc_status pc_reset(pc_sim* sim) {
   });
 }
 
-pc_status pc_capture(pc_sim* sim, const char* impact, int flexible) {
+pc_status pc_capture(pc_sim* sim, const char* impact, const char* impact_model) {
   if (!sim) return fail(PC_ERR_NULL, "pc_capture: sim is NULL");
   if (sim->system) return fail(PC_ERR_PHASE, "pc_capture: already captured (pc_reset first)");
-  if (flexible < -1 || flexible > 1)
-    return fail(PC_ERR_ARGUMENT, "pc_capture: flexible = " + std::to_string(flexible) + ", expected 1, 0 or -1");
   return guarded("pc_capture", PC_ERR_ARGUMENT, [&] {
     const Scenario& s = sim->scenario;
-    const PreImpact pre = pre_impact_state(s, impact ? std::string(impact) : s.impact);
     ImpactOptions options = s.impact_options;
-    options.flexible_chaser = flexible == -1 ? s.flexible_impact : flexible == 1;
+    options.flexible_chaser = flexible_impact_model(impact_model ? std::string(impact_model) : s.impact_model);
+    const PreImpact pre = pre_impact_state(s, impact ? std::string(impact) : s.impact);
     const ImpactResult r = solve_impact(pre.chaser, pre.payload, options);
     // Everything that can fail happens on locals: the captured system, its
     // workspace, and one evaluation of its dynamics (which also gives every

@@ -100,4 +100,10 @@ ImpactResult solve_impact(const ImpactBody& chaser, const ImpactBody& payload, c
   return r;
 }
 
+bool flexible_impact_model(const std::string& impact_model) {
+  if (impact_model == "flexible") return true;
+  if (impact_model == "rigid") return false;
+  throw std::invalid_argument("impact_model = \"" + impact_model + "\": expected \"flexible\" or \"rigid\"");
+}
+
 }  // namespace postcapture

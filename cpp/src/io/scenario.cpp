@@ -714,19 +714,19 @@ void read_simulation(Reader r, Scenario& s) {
   s.output_rate = r.positive("output_rate", "Hz");
   if (const std::string why = sampling_problem(s.t_end, s.output_rate, 0.0, true); !why.empty())
     r.fail("output_rate", r.find("output_rate"), why);
-  const std::string method = r.choice("integrator", {"cvode-adams", "cvode-bdf", "rk4"}, "cvode-adams");
-  s.integrator.method = parse_method(method);
-  s.integrator.jacobian =
-      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_names(), newton_jacobian_name(s.integrator.jacobian)));
+  s.integrator_options.integrator =
+      parse_integrator(r.choice("integrator", integrator_names(), integrator_name(s.integrator_options.integrator)));
+  s.integrator_options.newton_jacobian =
+      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_names(), newton_jacobian_name(s.integrator_options.newton_jacobian)));
   using lim = IntegratorLimits;
-  s.integrator.rtol = r.within("rtol", s.integrator.rtol, lim::rtol_min, lim::tol_max, "relative tolerance");
-  s.integrator.atol = r.within("atol", s.integrator.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
-  s.integrator.step = r.within("step", s.integrator.step, lim::step_min, lim::step_max, "RK4 step, s");
-  if (s.integrator.method == Method::RK4)
-    if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator.step, true); !why.empty())
+  s.integrator_options.rtol = r.within("rtol", s.integrator_options.rtol, lim::rtol_min, lim::tol_max, "relative tolerance");
+  s.integrator_options.atol = r.within("atol", s.integrator_options.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
+  s.integrator_options.step = r.within("step", s.integrator_options.step, lim::step_min, lim::step_max, "RK4 step, s");
+  if (s.integrator_options.integrator == Integrator::RK4)
+    if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator_options.step, true); !why.empty())
       r.fail("step", r.find("step"), why);
-  s.integrator.max_step = r.within("max_step", 0.0, 0.0, 1e6, "s; 0 for no limit");
-  s.integrator.max_steps = r.count("max_steps", static_cast<int>(s.integrator.max_steps), 1, 100000000,
+  s.integrator_options.max_step = r.within("max_step", 0.0, 0.0, 1e6, "s; 0 for no limit");
+  s.integrator_options.max_steps = r.count("max_steps", static_cast<int>(s.integrator_options.max_steps), 1, 100000000,
                                    "CVODE steps between two outputs");
   r.finish();
 }
@@ -734,8 +734,8 @@ void read_simulation(Reader r, Scenario& s) {
 }  // namespace
 
 namespace {
-const std::pair<Method, const char*> kMethods[] = {
-    {Method::Adams, "cvode-adams"}, {Method::BDF, "cvode-bdf"}, {Method::RK4, "rk4"}};
+const std::pair<Integrator, const char*> kIntegrators[] = {
+    {Integrator::CvodeAdams, "cvode-adams"}, {Integrator::CvodeBdf, "cvode-bdf"}, {Integrator::RK4, "rk4"}};
 const std::pair<NewtonJacobian, const char*> kJacobians[] = {{NewtonJacobian::Elastic, "elastic"},
                                                              {NewtonJacobian::DifferenceQuotient, "difference-quotient"},
                                                              {NewtonJacobian::Structured, "structured"}};
@@ -766,9 +766,9 @@ std::string name_of(const std::pair<E, const char*> (&table)[N], E value) {
 }
 }  // namespace
 
-std::vector<std::string> method_names() { return names(kMethods); }
-Method parse_method(const std::string& name) { return by_name(kMethods, "integrator", name); }
-std::string method_name(Method method) { return name_of(kMethods, method); }
+std::vector<std::string> integrator_names() { return names(kIntegrators); }
+Integrator parse_integrator(const std::string& name) { return by_name(kIntegrators, "integrator", name); }
+std::string integrator_name(Integrator integrator) { return name_of(kIntegrators, integrator); }
 
 std::vector<std::string> newton_jacobian_names() { return names(kJacobians); }
 NewtonJacobian parse_newton_jacobian(const std::string& name) { return by_name(kJacobians, "newton_jacobian", name); }
@@ -871,7 +871,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   {
     Reader r = top.table("impact");
     s.impact = r.choice("default", {"soft", "hard"}, "hard");
-    s.flexible_impact = r.choice("model", {"flexible", "rigid"}, "flexible") == "flexible";
+    s.impact_model = r.choice("model", {"flexible", "rigid"}, "flexible");
     // A scenario ends in a capture, which welds the payload to the end effector: a
     // point contact or a bounce can be solved with solve_impact, not captured.
     const char* capture = "a scenario ends in a capture, a plastic weld of the payload to the end effector";

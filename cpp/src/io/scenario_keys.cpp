@@ -169,9 +169,9 @@ std::vector<ScenarioKey> make_keys() {
        "Duration simulated after the capture (> 0, at most " + number(lim::t_end_max) + ")."},
       {"simulation.output_rate", "number", "Hz", kRequired,
        "Output rows per second (t_end x output_rate at most " + number(lim::rows_max) + " rows held in memory)."},
-      {"simulation.integrator", "string", "", "\"" + method_name(integrator.method) + "\"",
+      {"simulation.integrator", "string", "", "\"" + integrator_name(integrator.integrator) + "\"",
        "\"cvode-adams\", \"cvode-bdf\" (SUNDIALS CVODE, variable step) or \"rk4\" (fixed step)."},
-      {"simulation.newton_jacobian", "string", "", "\"" + newton_jacobian_name(integrator.jacobian) + "\"",
+      {"simulation.newton_jacobian", "string", "", "\"" + newton_jacobian_name(integrator.newton_jacobian) + "\"",
        "Jacobian of CVODE's Newton iterations: \"elastic\" (the beams' stiffness and damping and the applied "
        "torques' derivatives, through the mass matrix: one mass matrix per Jacobian), \"difference-quotient\" "
        "(CVODE's, of the whole right-hand side) or \"structured\"."},

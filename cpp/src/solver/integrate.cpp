@@ -175,7 +175,7 @@ void check_options(const IntegratorOptions& o) {
   in("rtol", o.rtol, L::rtol_min, L::tol_max);
   in("atol", o.atol, L::atol_min, L::tol_max);
   if (!(o.max_step >= 0.0) || !std::isfinite(o.max_step)) bad("max_step", o.max_step, "must be >= 0 and finite");
-  if (o.method == Method::RK4) in("step", o.step, L::step_min, L::step_max);
+  if (o.integrator == Integrator::RK4) in("step", o.step, L::step_min, L::step_max);
   if (o.max_steps <= 0) bad("max_steps", static_cast<double>(o.max_steps), "must be positive");
 }
 
@@ -302,13 +302,13 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
       throw std::invalid_argument("t_out must be strictly increasing (t_out[" + std::to_string(k) + "])");
   }
   const double span = t_out[t_out.size() - 1] - t_out[0];
-  if (o.method == Method::RK4 && span / o.step > IntegratorLimits::rk4_steps_max) {
+  if (o.integrator == Integrator::RK4 && span / o.step > IntegratorLimits::rk4_steps_max) {
     std::ostringstream os;
     os << "simulate: " << span << " s at an RK4 step of " << o.step << " s is " << span / o.step
        << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
     throw std::invalid_argument(os.str());
   }
-  if (o.method == Method::RK4) {
+  if (o.integrator == Integrator::RK4) {
     check_rk4_step(model, q0, t_out, o.step);
     return simulate_rk4(model, q0, v0, t_out, o, force, closed_loop, progress, observer);
   }
@@ -323,7 +323,7 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
   y.head(model.nq) = q0;
   y.segment(model.nq, model.nv) = v0;
   if (force) y[rhs.n_motion] = 0.0;
-  cv.mem = CVodeCreate(o.method == Method::Adams ? CV_ADAMS : CV_BDF, cv.ctx);
+  cv.mem = CVodeCreate(o.integrator == Integrator::CvodeAdams ? CV_ADAMS : CV_BDF, cv.ctx);
   check_flag(CVodeInit(cv.mem, cvode_rhs, t_out[0], cv.y), "CVodeInit");
   check_flag(CVodeSetUserData(cv.mem, &rhs), "CVodeSetUserData");
   check_flag(CVodeSetErrHandlerFn(cv.mem, cvode_error, &rhs), "CVodeSetErrHandlerFn");
@@ -347,8 +347,8 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
   detail::use_compiled_kernels(cv.a);
   cv.ls = detail::dense_lu_solver(n, cv.ctx, model.nq);
   check_flag(CVodeSetLinearSolver(cv.mem, cv.ls, cv.a), "CVodeSetLinearSolver");
-  rhs.elastic = o.jacobian == NewtonJacobian::Elastic;
-  if (o.jacobian != NewtonJacobian::DifferenceQuotient) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
+  rhs.elastic = o.newton_jacobian == NewtonJacobian::Elastic;
+  if (o.newton_jacobian != NewtonJacobian::DifferenceQuotient) check_flag(CVodeSetJacFn(cv.mem, cvode_jacobian), "CVodeSetJacFn");
 
   Trajectory tr{t_out, MatX(t_out.size(), model.nq), MatX(t_out.size(), model.nv)};
   if (force) tr.work = VecX::Zero(t_out.size());

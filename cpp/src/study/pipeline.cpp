@@ -191,9 +191,9 @@ std::string provenance(const Scenario& s, const RunResult& r, const IntegratorOp
       if (b.flexible) ++beams, stiffened += b.beam.geometric_stiffening;
   os << "); " << r.impact << " impact, " << r.impact_model << " impact model, control " << (r.control ? "on" : "off")
      << "; beams " << (beams == 0 ? "none" : stiffened == beams ? "stiffened" : stiffened == 0 ? "linear" : "mixed")
-     << "; integrator " << method_name(io.method);
-  if (io.method == Method::RK4) os << " step " << io.step << " s";
-  else os << " rtol " << io.rtol << " atol " << io.atol << " Newton Jacobian " << newton_jacobian_name(io.jacobian);
+     << "; integrator " << integrator_name(io.integrator);
+  if (io.integrator == Integrator::RK4) os << " step " << io.step << " s";
+  else os << " rtol " << io.rtol << " atol " << io.atol << " Newton Jacobian " << newton_jacobian_name(io.newton_jacobian);
   const std::time_t now = std::time(nullptr);
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -206,20 +206,18 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   RunResult r;
   r.warnings = s.warnings;
   r.impact = o.impact.value_or(s.impact);
-  r.impact_model = o.impact_model.value_or(s.flexible_impact ? "flexible" : "rigid");
-  if (r.impact_model != "flexible" && r.impact_model != "rigid")
-    throw std::invalid_argument("impact model = \"" + r.impact_model + "\": expected \"flexible\" or \"rigid\"");
+  r.impact_model = o.impact_model.value_or(s.impact_model);
   r.control = o.control.value_or(s.control.enabled);
   const double t_end = o.t_end.value_or(s.t_end);
   const double rate = o.output_rate.value_or(s.output_rate);
-  IntegratorOptions io = s.integrator;
-  if (o.method) io.method = *o.method;
+  IntegratorOptions io = s.integrator_options;
+  if (o.integrator) io.integrator = *o.integrator;
   if (o.step) io.step = *o.step;
-  if (io.method == Method::RK4 && rate > 0.0) io.step = rk4_step_used(io.step, 1.0 / rate);
-  r.rk4_step = io.method == Method::RK4 ? io.step : 0.0;
+  if (io.integrator == Integrator::RK4 && rate > 0.0) io.step = rk4_step_used(io.step, 1.0 / rate);
+  r.rk4_step = io.integrator == Integrator::RK4 ? io.step : 0.0;
   r.provenance = provenance(s, r, io);
   const bool streamed = static_cast<bool>(sink);
-  if (const std::string why = sampling_problem(t_end, rate, io.method == Method::RK4 ? io.step : 0.0, streamed);
+  if (const std::string why = sampling_problem(t_end, rate, io.integrator == Integrator::RK4 ? io.step : 0.0, streamed);
       !why.empty())
     throw std::invalid_argument(s.source + ": " + why);
   if (streamed && o.chunk_rows < 2)
@@ -227,7 +225,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
 
   const PreImpact pre = pre_impact_state(s, r.impact);
   ImpactOptions impact_options = s.impact_options;
-  impact_options.flexible_chaser = r.impact_model == "flexible";
+  impact_options.flexible_chaser = flexible_impact_model(r.impact_model);
   r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
   for (const Body& b : s.chaser.bodies)
     if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
@@ -238,7 +236,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
                                   ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
   r.system = capture(pre.chaser, pre.payload, r.impact_result);
   const Model& m = r.system.model;
-  if (io.method == Method::RK4) check_rk4_step(s, r, io.step, r.warnings);
+  if (io.integrator == Integrator::RK4) check_rk4_step(s, r, io.step, r.warnings);
 
   // Output times k / rate, k = 0..n, with t_end as the last one.
   const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
@@ -626,7 +624,7 @@ std::string run_stem(const Scenario& scenario, const RunOptions& options) {
     linear = beams > 0 && stiffened == 0;
   }
   std::string stem = scenario.name + "_" + options.impact.value_or(scenario.impact) + "_" +
-                     options.impact_model.value_or(scenario.flexible_impact ? "flexible" : "rigid") + "_" +
+                     options.impact_model.value_or(scenario.impact_model) + "_" +
                      (control ? "controlled" : "uncontrolled") + (linear ? "_linear" : "");
   if (scenario.overrides.empty()) return stem;
   // Studies of one scenario with different overrides keep their own files in one

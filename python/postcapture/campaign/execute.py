@@ -43,7 +43,7 @@ def run_case(campaign, case: int) -> dict:
         result = _core.run_scenario(scenario, **campaign.run_options(case, values))
         if not result.complete:
             raise KeyboardInterrupt(f"case {case} interrupted")
-        row.update(metrics.evaluate(result, scenario.integrator.atol))
+        row.update(metrics.evaluate(result, scenario.integrator_options.atol))
         row["warnings"] = "; ".join(result.warnings)
     except (ValueError, RuntimeError, ArithmeticError) as error:  # IntegrationError is a RuntimeError
         row.update(status="failed", error=f"{type(error).__name__}: {error}")

@@ -2,9 +2,10 @@
 
 A case is a scenario file with an impact (hard or soft), with or without control,
 and at most a few values changed (mode count, damping, bending shapes, impact
-model). Every case runs twice: with the paper's linear beams (its key as below)
-and with geometric stiffening (its key + ``STIFFENED``); the mode study in the
-tip-load shapes runs with stiffened beams only.
+model). Every case runs twice: with geometric stiffening (its key as below, the
+engine's default beams) and with the paper's linear beams (its key + ``LINEAR``,
+as a run's file stem marks them); the mode study in the tip-load shapes runs
+with stiffened beams only.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ MODES = (1, 2, 3, 4)  # modes per beam of the mode-count study
 # Output rate of the mode-count runs: the 4th bending mode of an SRMS boom is at
 # 5.5 Hz, so the files' 10 Hz would undersample its peaks.
 MODE_OUTPUT_RATE = 50.0
-STIFFENED = "_stiffened"  # key suffix of the runs with geometric stiffening
+LINEAR = "_linear"  # key suffix of the runs with the paper's linear beams (as run_stem's)
 # The paper's cases: each scenario with the controls it is run with (scenario 1
 # is uncontrolled in the paper), each with a hard and a soft impact.
 MAIN_CASES = (("scenario1", (False,)), ("scenario2", (False, True)), ("scenario3", (False, True)))
@@ -78,13 +79,14 @@ def tip_load_key(scenario: str, n: int) -> str:
 def all_cases() -> list[CaseSpec]:
     """Every case the report needs, linear beams first, then the same stiffened,
     then the tip-load mode study."""
-    linear = [CaseSpec(key, scenario, impact, control) for scenario, impact, control, key in main_keys()]
-    linear.append(CaseSpec("scenario1_hard_rigid_impact", "scenario1", "hard", impact_model="rigid"))
-    linear.append(CaseSpec("scenario1_hard_undamped", "scenario1", "hard", damping=0.0))
-    linear += [CaseSpec(mode_key(name, n), name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE)
-               for name in MODE_STUDY_SCENARIOS for n in MODES[1:]]
-    stiffened = [replace(spec, key=spec.key + STIFFENED, geometric_stiffening=True) for spec in linear]
-    tip_load = [CaseSpec(tip_load_key(name, n) + STIFFENED, name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE,
+    cases = [CaseSpec(key, scenario, impact, control) for scenario, impact, control, key in main_keys()]
+    cases.append(CaseSpec("scenario1_hard_rigid_impact", "scenario1", "hard", impact_model="rigid"))
+    cases.append(CaseSpec("scenario1_hard_undamped", "scenario1", "hard", damping=0.0))
+    cases += [CaseSpec(mode_key(name, n), name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE)
+              for name in MODE_STUDY_SCENARIOS for n in MODES[1:]]
+    linear = [replace(spec, key=spec.key + LINEAR) for spec in cases]
+    stiffened = [replace(spec, geometric_stiffening=True) for spec in cases]
+    tip_load = [CaseSpec(tip_load_key(name, n), name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE,
                          geometric_stiffening=True, bending_shapes="tip-load")
                 for name in MODE_STUDY_SCENARIOS for n in MODES]
     return linear + stiffened + tip_load
@@ -92,6 +94,6 @@ def all_cases() -> list[CaseSpec]:
 
 def beam_view(runs: dict, stiffened: bool) -> dict:
     """The runs of one beam model, by the keys of the paper's (linear) cases."""
-    if not stiffened:
-        return {k: r for k, r in runs.items() if not k.endswith(STIFFENED)}
-    return {k[:-len(STIFFENED)]: r for k, r in runs.items() if k.endswith(STIFFENED)}
+    if stiffened:
+        return {k: r for k, r in runs.items() if not k.endswith(LINEAR)}
+    return {k[:-len(LINEAR)]: r for k, r in runs.items() if k.endswith(LINEAR)}

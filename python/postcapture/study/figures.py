@@ -9,7 +9,7 @@ from pathlib import Path
 from .. import animation, plots
 from ..files import save_figure
 from ..plots import HARD, SOFT, Case
-from .cases import MODE_STUDY_SCENARIOS, MODES, STIFFENED, beam_view, mode_key, run_key
+from .cases import MODE_STUDY_SCENARIOS, MODES, beam_view, mode_key, run_key
 from .measures import history
 
 GIF_FRAMES = 120  # animation frames
@@ -21,6 +21,8 @@ PAPER_SYMBOLS = {"pitch": "θ1", "link1": "θ2", "link2": "θ3", "end_effector":
 PAPER_FIGURES = {"fig3_scenario1": ("scenario1", False), "fig4_scenario2": ("scenario2", False),
                  "fig5_scenario2_controlled": ("scenario2", True), "fig6_scenario2_torques": ("scenario2", True),
                  "fig7_scenario3": ("scenario3", False), "fig8_scenario3_controlled": ("scenario3", True)}
+# Name suffix of the paper's figures redrawn with the stiffened beams beside the linear.
+STIFFENED_FIGURE = "_stiffened"
 LINEAR_STYLE = {"color": "tab:red", "linestyle": "--", "linewidth": 1.0}
 # Curves of the mode study that nearly coincide stay apart by line style and
 # width as well as colour (one style per mode count).
@@ -75,9 +77,9 @@ def figures(all_runs: dict, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict
         compare = [Case("linear beams (paper)", d[k], LINEAR_STYLE), Case("geometric stiffening", d_stiff[k], HARD)]
         _, panels, title = specs[key]
         # The case only ("Scenario 1, uncontrolled"): the full title would run under the legend.
-        out[key + STIFFENED] = save_figure(
+        out[key + STIFFENED_FIGURE] = save_figure(
             plots.history_figure(compare, panels, f"{title.split(':')[0]}, hard impact: linear vs stiffened beams"),
-            fig_dir / f"{key}{STIFFENED}.png")
+            fig_dir / f"{key}{STIFFENED_FIGURE}.png")
     for name in MODE_STUDY_SCENARIOS:
         mode_cases = [Case(f"{n} mode{'s' if n > 1 else ''}", d[mode_key(name, n)], MODE_STYLES[n - 1]) for n in MODES]
         panels = (plots.angle_panels(names=["link2"], symbols=PAPER_SYMBOLS) + plots.tip_panels(names=links)

@@ -89,7 +89,7 @@ def arm_tension(run_) -> dict:
     m omega^2 r of everything beyond the elbow (mass m, centre of mass at r from the
     elbow) turning at the elbow rate omega; with link 2's length and EI."""
     model, q, v = run_.model, np.asarray(run_.result.q)[0], np.asarray(run_.result.v)[0]
-    states = _core.body_states(model, q, v)
+    states = _core.forward_kinematics(model, q, v)
     elbow = model.body_index("link2")
     beyond = [i for i, b in enumerate(model.bodies) if i > elbow and not b.flexible]
     masses = np.array([model.bodies[i].rigid.mass for i in beyond])

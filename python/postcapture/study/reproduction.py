@@ -16,9 +16,9 @@ from ..campaign.metrics import PASSAGE_MARGIN
 from ..files import write_atomically
 from ..scenario import load_scenario
 from . import render, tables
-from .cases import MODE_STUDY_SCENARIOS, STIFFENED, all_cases, beam_view, run_key
+from .cases import MODE_STUDY_SCENARIOS, all_cases, beam_view, run_key
 from .comparison import comparison
-from .figures import GIF_FRAMES, figures
+from .figures import GIF_FRAMES, STIFFENED_FIGURE, figures
 from .measures import PERIOD_WINDOW, history
 from .paper import statements
 from .reconstruction import reconstruction_summary, reconstruction_values, run_reconstruction
@@ -53,7 +53,7 @@ def report_context(all_runs: dict, figure_paths: dict, quick: bool, elapsed: flo
         "paper": statements(),
         "counts": {"total": len(all_runs), "linear": len(linear), "stiffened": len(stiffened)},
         "t_end": history(linear[run_key("scenario1", "hard", False)], "time")[-1],
-        "elapsed": elapsed, "quick": quick, "figures": figure_paths, "stiffened_suffix": STIFFENED,
+        "elapsed": elapsed, "quick": quick, "figures": figure_paths, "stiffened_suffix": STIFFENED_FIGURE,
         "passage_margin": PASSAGE_MARGIN, "period_window": PERIOD_WINDOW,
         "linear": comparison(linear, recon.get("linear")), "stiffened": comparison(stiffened, recon.get("stiffened")),
         "rates": tables.rate_rows(linear), "energy": tables.energy_rows(linear), "impact": tables.impact_rows(linear),

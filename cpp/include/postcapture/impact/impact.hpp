@@ -69,6 +69,11 @@ FrameState contact_frame_state(const ImpactBody& side);
 // fixed-base arm at a singular configuration), std::invalid_argument for bad input.
 ImpactResult solve_impact(const ImpactBody& chaser, const ImpactBody& payload, const ImpactOptions& options = {});
 
+// The impact model by its name, as scenarios, runs and the C API give it:
+// "flexible" (the arm's elastic coordinates take part: flexible_chaser) or
+// "rigid" (they are held during the impact); std::invalid_argument otherwise.
+bool flexible_impact_model(const std::string& impact_model);
+
 // The paper's closed forms, for checking the KKT solve: Eqs. 14-17 (weld, needs
 // P = J_p J_p^T and Q = J_p^T J_p invertible; throws std::domain_error otherwise)
 // and Eqs. 21-25 (point contact with a single free rigid payload). Both are

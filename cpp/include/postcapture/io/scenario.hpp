@@ -78,14 +78,14 @@ struct Scenario {
 
   // Impact: the variant run by default and the contact options.
   std::string impact = "hard";        // "soft" or "hard"
-  bool flexible_impact = true;        // false: manipulator rigid during the impact
+  std::string impact_model = "flexible";  // "flexible" or "rigid": the arm during the impact
   ImpactOptions impact_options;
 
   ControlSpec control;
 
   double t_end = 0.0;                 // s
   double output_rate = 0.0;           // Hz
-  IntegratorOptions integrator;
+  IntegratorOptions integrator_options;
 };
 
 // Reads and validates a scenario -- a file, or else a shipped scenario by name
@@ -123,9 +123,9 @@ const std::vector<ScenarioKey>& scenario_keys();
 std::vector<std::string> scenario_keys_read(const std::string& text);
 
 // Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
-Method parse_method(const std::string& name);
-std::string method_name(Method method);
-std::vector<std::string> method_names();  // every name parse_method accepts
+Integrator parse_integrator(const std::string& name);
+std::string integrator_name(Integrator integrator);
+std::vector<std::string> integrator_names();  // every name parse_integrator accepts
 
 // Chooses CVODE's Newton Jacobian (NewtonJacobian) by its scenario-file name:
 // elastic, difference-quotient, structured.

@@ -23,7 +23,7 @@ using ForceLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX
 // dynamics of its own.
 using ClosedLoopLaw = std::function<void(double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot)>;
 
-enum class Method { Adams, BDF, RK4 };
+enum class Integrator { CvodeAdams, CvodeBdf, RK4 };
 
 // The Jacobian of CVODE's Newton iterations: CVODE's difference quotients of the
 // whole right-hand side, StateJacobian's structured differences
@@ -81,13 +81,13 @@ std::string rk4_step_problem(double h, const std::vector<Rk4Mode>& modes, bool& 
 double rk4_step_used(double step, double interval);
 
 struct IntegratorOptions {
-  Method method = Method::Adams;
+  Integrator integrator = Integrator::CvodeAdams;
   double rtol = 1e-8;
   double atol = 1e-10;
   double max_step = 0.0;       // 0: no limit (CVODE)
   double step = 1e-3;          // RK4 step, s
   long max_steps = 500000;     // CVODE steps between two outputs
-  NewtonJacobian jacobian = NewtonJacobian::Elastic;
+  NewtonJacobian newton_jacobian = NewtonJacobian::Elastic;
 };
 
 // What an integration cost: CVODE's counters (zero for RK4 but rhs, its stages).

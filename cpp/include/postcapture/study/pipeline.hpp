@@ -23,7 +23,7 @@ struct RunOptions {
   std::optional<bool> control;
   std::optional<double> t_end;              // s
   std::optional<double> output_rate;        // Hz
-  std::optional<Method> method;
+  std::optional<Integrator> integrator;
   std::optional<double> step;               // RK4 step, s
   std::optional<bool> geometric_stiffening; // every beam of both systems (false: the paper's linear beams)
   // Polled every poll_steps steps of the integrator (a count, not a clock, so
