@@ -88,6 +88,7 @@ void bind_integrate(py::module_& m) {
   });
 
   m.attr("MAX_JOINT_TURNS") = kMaxJointTurns;
+  m.attr("ROWS_MAX") = static_cast<long>(IntegratorLimits::rows_max);
 
   m.def("simulate",
         [](Model& md, const VecX& q0, const VecX& v0, const VecX& t_out, const IntegratorOptions& options,

@@ -83,6 +83,8 @@ void bind_model(py::module_& m) {
       .value("TIP_LOAD", BendingShapes::TipLoad,
              "static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions");
 
+  // pybind11 copies docstrings.
+  const std::string up_to = " (0-" + std::to_string(BeamProperties::kMaxModes) + ").";
   py::class_<BeamProperties>(m, "BeamProperties",
                              "Uniform Euler-Bernoulli beam along local +x, clamped at the body frame origin.")
       .def(py::init<>(), "All fields zero (no modes), geometric stiffening on; postcapture.beam(**fields) sets them by name.")
@@ -92,9 +94,9 @@ void bind_model(py::module_& m) {
       .def_readwrite("ei_z", &BeamProperties::ei_z, "Bending stiffness of deflection along local z, N m^2.")
       .def_readwrite("gj", &BeamProperties::gj, "Torsional stiffness, N m^2.")
       .def_readwrite("polar_inertia", &BeamProperties::polar_inertia, "Polar mass moment of inertia per unit length, kg m.")
-      .def_readwrite("modes_y", &BeamProperties::modes_y, "Bending shape functions of deflection along local y (0-12).")
-      .def_readwrite("modes_z", &BeamProperties::modes_z, "Bending shape functions of deflection along local z (0-12).")
-      .def_readwrite("modes_torsion", &BeamProperties::modes_torsion, "Clamped-free torsion modes about local x (0-12).")
+      .def_readwrite("modes_y", &BeamProperties::modes_y, ("Bending shape functions of deflection along local y" + up_to).c_str())
+      .def_readwrite("modes_z", &BeamProperties::modes_z, ("Bending shape functions of deflection along local z" + up_to).c_str())
+      .def_readwrite("modes_torsion", &BeamProperties::modes_torsion, ("Clamped-free torsion modes about local x" + up_to).c_str())
       .def_readwrite("damping_ratio", &BeamProperties::damping_ratio, "Modal (structural) damping ratio, fraction of critical.")
       .def_readwrite("tip_mass", &BeamProperties::tip_mass, "Rigid point mass at the tip, kg.")
       .def_readwrite("tip_inertia", &BeamProperties::tip_inertia, "Inertia of the tip body about the tip point, tip frame, kg m^2 (3 x 3).")

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -1695,4 +1695,5 @@ def tip_deflection(model: Model, body: typing.SupportsInt | typing.SupportsIndex
     Tip deflection y, z (m) and twist (rad) of a flexible body in its root frame.
     """
 MAX_JOINT_TURNS: float = 10.0
+ROWS_MAX: int = 1000000
 __version__: str = '0.1.0'

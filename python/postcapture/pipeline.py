@@ -29,7 +29,7 @@ from .scenario import load_scenario
 
 # Output rows a run may hold in memory (the core's bound); longer runs are streamed
 # to a CSV, keeping about FIGURE_ROWS of them for figures.
-MEMORY_ROWS = 1_000_000
+MEMORY_ROWS = _core.ROWS_MAX
 FIGURE_ROWS = 100_000
 
 

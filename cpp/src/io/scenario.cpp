@@ -30,12 +30,10 @@ constexpr double kRpm = 2.0 * M_PI / 60.0;
 // overflows and no count or allocation runs away.
 constexpr double kLargest = 1e15;        // magnitude of any number
 constexpr double kMaxTurnsDeg = 360.0 * kMaxJointTurns;  // angles
-constexpr double kMaxRows = 1e6;         // output rows of a run (t_end x output_rate)
 constexpr size_t kMaxText = 1 << 20;     // bytes of a scenario file
 constexpr size_t kMaxLine = 4096;        // characters of a line
 constexpr int kMaxDepth = 16;            // nesting of [ and { in a value
 constexpr int kMaxKeyParts = 32;         // dotted parts of a key
-constexpr int kMaxModes = 12;            // per direction (the beam model's limit)
 
 // A number node's value as a double: NaN if there is none (toml++ declines to
 // convert an integer that a double cannot hold exactly, e.g. 2^63 - 1), which the
@@ -511,9 +509,9 @@ BeamProperties read_beam(Reader r) {
   BeamProperties b;
   b.length = r.positive("length", "m");
   b.mass = r.positive("mass", "kg");
-  b.modes_y = r.count("modes_y", 0, 0, kMaxModes, "modes");
-  b.modes_z = r.count("modes_z", 0, 0, kMaxModes, "modes");
-  b.modes_torsion = r.count("modes_torsion", 0, 0, kMaxModes, "modes");
+  b.modes_y = r.count("modes_y", 0, 0, BeamProperties::kMaxModes, "modes");
+  b.modes_z = r.count("modes_z", 0, 0, BeamProperties::kMaxModes, "modes");
+  b.modes_torsion = r.count("modes_torsion", 0, 0, BeamProperties::kMaxModes, "modes");
   if (b.modes_y + b.modes_z + b.modes_torsion == 0)
     r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
   // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.

@@ -74,11 +74,13 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
     const std::string d = dir;
     out.push_back({beam + ".modes_" + d, "integer", "", "0",
                    "Bending shape functions (bending_shapes) of deflection along local " + d +
-                       " (0 to 12; at least one mode in modes_y, modes_z or modes_torsion)."});
+                       " (0 to " + std::to_string(BeamProperties::kMaxModes) +
+                       "; at least one mode in modes_y, modes_z or modes_torsion)."});
     out.push_back({beam + ".ei_" + d, "number", "N m^2", "required if modes_" + d + " > 0, else 0",
                    "Bending stiffness of deflection along local " + d + "."});
   }
-  out.push_back({beam + ".modes_torsion", "integer", "", "0", "Clamped-free torsion modes about local x (0 to 12)."});
+  out.push_back({beam + ".modes_torsion", "integer", "", "0",
+                 "Clamped-free torsion modes about local x (0 to " + std::to_string(BeamProperties::kMaxModes) + ")."});
   out.push_back({beam + ".gj", "number", "N m^2", "required if modes_torsion > 0, else 0", "Torsional stiffness."});
   out.push_back({beam + ".polar_inertia", "number", "kg m", "required if modes_torsion > 0, else 0",
                  "Polar mass moment of inertia per unit length."});

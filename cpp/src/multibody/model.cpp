@@ -124,8 +124,9 @@ void check_beam(const std::string& where, const BeamProperties& b) {
   } else {
     require_nonnegative(where, "polar_inertia", b.polar_inertia);
   }
-  if (b.modes_y > 12 || b.modes_z > 12 || b.modes_torsion > 12)
-    bad(where, "modes per direction", std::max({b.modes_y, b.modes_z, b.modes_torsion}), "must be <= 12");
+  if (std::max({b.modes_y, b.modes_z, b.modes_torsion}) > BeamProperties::kMaxModes)
+    bad(where, "modes per direction", std::max({b.modes_y, b.modes_z, b.modes_torsion}),
+        "must be <= " + std::to_string(BeamProperties::kMaxModes));
   require_nonnegative(where, "damping_ratio", b.damping_ratio);
   if (b.bending_shapes != BendingShapes::Cantilever && b.bending_shapes != BendingShapes::TipLoad)
     bad(where, "bending_shapes", static_cast<int>(b.bending_shapes), "must be Cantilever or TipLoad");

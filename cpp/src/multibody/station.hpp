@@ -18,7 +18,7 @@ using ModeVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
 // rotation, so the model stays consistent (energy conserving) at any deflection.
 // Position (station + u, w_y, w_z), u the foreshortening (zero for a linear beam).
 struct StationKinematics {
-  static constexpr int kMaxModes = 36;
+  static constexpr int kMaxModes = 3 * BeamProperties::kMaxModes;
   using Cols = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxModes>;
   Vec3 position;
   Mat3 rotation;

@@ -43,6 +43,7 @@ struct RigidProperties {
 // orientation (still Rz(w_y') Ry(-w_z') Rx(twist)), shear and the bending
 // slices' rotary inertia. Off, the beam is the paper's linear modal beam.
 struct BeamProperties {
+  static constexpr int kMaxModes = 12;  // per direction (y, z, torsion)
   double length = 0.0;                  // m
   double mass = 0.0;                    // kg, total (uniform line density mass/length)
   double ei_y = 0.0;                    // N m^2, stiffness of deflection along y
