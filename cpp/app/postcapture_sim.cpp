@@ -5,12 +5,14 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_option_specs.hpp"
 #include "postcapture/io/scenario.hpp"
 
 namespace pc = postcapture;
@@ -46,8 +48,8 @@ int main(int argc, char** argv) {
                "postcapture-sim"};
   app.set_version_flag("--version", std::string("postcapture-sim ") + POSTCAPTURE_VERSION);
   std::string scenario_path, out = "-";
-  std::optional<double> t_end, output_rate, step;
-  std::optional<std::string> integrator, impact, impact_model, control, stiffening, format;
+  std::optional<std::string> format;
+  std::map<std::string, std::optional<std::string>> run_options;  // by name, as given
   std::vector<std::string> assignments;
   std::string shipped;
   for (const std::string& n : pc::shipped_scenarios()) shipped += (shipped.empty() ? "" : ", ") + n;
@@ -59,19 +61,12 @@ int main(int argc, char** argv) {
                  "for standard output (the default; CSV only)");
   app.add_option("--format", format, "Output format (default: npy for an --out ending in .npy, else csv)")
       ->check(CLI::IsMember({"csv", "npy"}));
-  app.add_option("--t-end", t_end, "End time after capture, s (default: the file's)")->check(CLI::PositiveNumber);
-  app.add_option("--output-rate", output_rate, "Output rows per second, Hz (default: the file's)")->check(CLI::PositiveNumber);
-  app.add_option("--integrator", integrator, "Integrator (default: the file's)")
-      ->check(CLI::IsMember(pc::integrator_names()));
-  app.add_option("--step", step, "RK4 step, s (default: the file's)")->check(CLI::PositiveNumber);
-  app.add_option("--impact", impact, "Pre-impact variant (default: the file's)")->check(CLI::IsMember({"soft", "hard"}));
-  app.add_option("--impact-model", impact_model, "Arm model during the impact (default: the file's)")
-      ->check(CLI::IsMember({"flexible", "rigid"}));
-  app.add_option("--control", control, "Feedback-linearization control (default: the file's)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--geometric-stiffening", stiffening,
-                 "Foreshortening beams for every beam (on), or the paper's linear beams (off) (default: the file's)")
-      ->check(CLI::IsMember({"on", "off"}));
+  for (const pc::RunOptionSpec& spec : pc::run_option_specs()) {
+    CLI::Option* option = app.add_option("--" + spec.name, run_options[spec.name],
+                                         spec.help + (spec.unit.empty() ? "" : ", " + spec.unit) + " (default: the file's)");
+    if (spec.choices.empty()) option->check(CLI::PositiveNumber);
+    else option->check(CLI::IsMember(spec.choices));
+  }
   app.add_option("--set", assignments,
                  "key=value: a scenario value changed before the file is read, e.g. approach.hard.speed=0.15 or "
                  "chaser.bodies[*].beam.modes_z=2 (repeatable; validated as the file is)")
@@ -87,14 +82,8 @@ int main(int argc, char** argv) {
     for (const std::string& a : assignments) overrides.push_back(pc::parse_override(a));
     const pc::Scenario s = pc::load_scenario(scenario_path, overrides);
     pc::RunOptions o;
-    o.t_end = t_end;
-    o.output_rate = output_rate;
-    o.step = step;
-    o.impact = impact;
-    o.impact_model = impact_model;
-    if (control) o.control = *control == "on";
-    if (stiffening) o.geometric_stiffening = *stiffening == "on";
-    if (integrator) o.integrator = pc::parse_integrator(*integrator);
+    for (const auto& [name, value] : run_options)
+      if (value) pc::set_run_option(o, name, *value);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     o.interrupted = [] { return g_stop != 0; };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_option_specs.hpp"
 #include "postcapture/io/scenario.hpp"
 
 namespace py = pybind11;
@@ -108,6 +109,17 @@ void bind_scenario(py::module_& m) {
   m.def("integrator_name", &integrator_name, py::arg("integrator"), "The name of an Integrator (e.g. cvode-adams).");
   m.def("parse_integrator", &parse_integrator, py::arg("name"),
         "The Integrator of a name of integrator_names(); ValueError naming the choices otherwise.");
+  m.def("run_option_specs",
+        [] {
+          py::list out;
+          for (const RunOptionSpec& s : run_option_specs())
+            out.append(py::dict(py::arg("name") = s.name, py::arg("choices") = s.choices, py::arg("unit") = s.unit,
+                                py::arg("help") = s.help));
+          return out;
+        },
+        "The choices a run takes beside its scenario (both command lines' options, a campaign's [run] keys): "
+        "dicts of name (--name; '_' for '-' in Python), choices (['on', 'off']: a switch; empty: a positive "
+        "number), unit and help.");
   m.def("newton_jacobian_names", &newton_jacobian_names, "Names of the Newton Jacobians (simulation.newton_jacobian).");
   m.def("newton_jacobian_name", &newton_jacobian_name, py::arg("newton_jacobian"),
         "The scenario-file name of a NewtonJacobian (simulation.newton_jacobian, e.g. elastic).");

@@ -36,17 +36,10 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run one scenario: CSV, NPZ, JSON summary and figures",
                          description="Impact, capture and post-capture simulation of one scenario.")
     run.add_argument("scenario", help="a shipped scenario (scenario1, scenario2, scenario3) or a TOML file")
-    run.add_argument("--impact", choices=["soft", "hard"], help="pre-impact variant (default: the file's)")
-    run.add_argument("--impact-model", choices=["flexible", "rigid"],
-                     help="arm model during the impact (default: the file's)")
-    run.add_argument("--control", choices=["on", "off"], help="feedback-linearization control (default: the file's)")
-    run.add_argument("--geometric-stiffening", choices=["on", "off"],
-                     help="every beam foreshortens as it bends (on) or is the paper's linear beam (off) "
-                          "(default: the file's, on unless it says otherwise)")
-    run.add_argument("--t-end", type=_positive, help="simulated time after capture, s (default: the file's)")
-    run.add_argument("--output-rate", type=_positive, help="output rows per second, Hz (default: the file's)")
-    run.add_argument("--integrator", choices=_core.integrator_names(), help="integrator (default: the file's)")
-    run.add_argument("--step", type=_positive, help="fixed step of rk4, s (default: the file's)")
+    for spec in _core.run_option_specs():  # shared with postcapture-sim
+        unit = f", {spec['unit']}" if spec["unit"] else ""
+        run.add_argument(f"--{spec['name']}", choices=spec["choices"] or None,
+                         type=None if spec["choices"] else _positive, help=f"{spec['help']}{unit} (default: the file's)")
     run.add_argument("--out", default="out", help="output folder (default: out)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="change a scenario value before the file is read, e.g. approach.hard.speed=0.15 or "
@@ -178,17 +171,15 @@ def _run(args) -> int:
     from .scenario import load_with_assignments
 
     scenario = load_with_assignments(args.scenario, args.set)
-    control = None if args.control is None else args.control == "on"
-    stiffening = None if args.geometric_stiffening is None else args.geometric_stiffening == "on"
+    options = pipeline.run_options(vars(args))
     out = pipeline.output_folder(args.out)  # a bad --out fails before the run, not after it
-    stem = pipeline.run_stem(scenario, args.impact, args.impact_model, control, stiffening)
+    stem = pipeline.run_stem(scenario, options.get("impact"), options.get("impact_model"), options.get("control"),
+                             options.get("geometric_stiffening"))
     # A run too long to hold in memory streams its rows to the CSV.
     stream_to = out / f"{stem}.csv" if pipeline.output_rows(scenario, args.t_end, args.output_rate) > pipeline.MEMORY_ROWS else None
     interrupted = None
     try:
-        result = pipeline.run(scenario, impact=args.impact, impact_model=args.impact_model, control=control,
-                              t_end=args.t_end, output_rate=args.output_rate, geometric_stiffening=stiffening,
-                              integrator=args.integrator, step=args.step, stream_to=stream_to, progress=True)
+        result = pipeline.run(scenario, **options, stream_to=stream_to, progress=True)
     except pipeline.Interrupted as stop:  # keep what was reached, marked incomplete
         result, interrupted = stop.run, stop
     r = result.result

@@ -122,6 +122,19 @@ class _Ticker:
         sys.stderr.flush()
 
 
+def run_options(given: dict) -> dict:
+    """The keywords of ``run`` from the run options given by name as a command
+    line spells them (``_core.run_option_specs()``, with '_' for '-'): a switch's
+    "on"/"off" as True/False, None (not given) left out."""
+    out = {}
+    for spec in _core.run_option_specs():
+        key = spec["name"].replace("-", "_")
+        value = given.get(key)
+        if value is not None:
+            out[key] = value == "on" if spec["choices"] == ["on", "off"] else value
+    return out
+
+
 def output_rows(scenario, t_end=None, output_rate=None) -> float:
     """Output rows of a run of ``scenario`` (None keeps the file's t_end and rate)."""
     return (t_end if t_end is not None else scenario.t_end) * (output_rate or scenario.output_rate)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_option_specs.hpp"
 
 namespace pc = postcapture;
 
@@ -189,4 +190,37 @@ TEST(Cli, StreamedRunMatchesTheInMemoryRun) {
   EXPECT_NEAR(streamed.extremes.peak_root_moment.maxCoeff(), whole.extremes.peak_root_moment.maxCoeff(),
               1e-6 * whole.extremes.peak_root_moment.maxCoeff());
   std::remove(path.c_str());
+}
+
+// The run options both command lines build from run_option_specs() set the
+// RunOptions fields they name, and a value outside the spec names the option
+// and what it accepts.
+TEST(RunOptionSpecs, SetTheFieldsTheyNameAndRefuseWhatTheSpecRefuses) {
+  pc::RunOptions o;
+  pc::set_run_option(o, "impact-model", "rigid");
+  pc::set_run_option(o, "geometric_stiffening", "off");
+  pc::set_run_option(o, "control", "on");
+  pc::set_run_option(o, "t-end", "12.5");
+  pc::set_run_option(o, "integrator", "rk4");
+  EXPECT_EQ(o.impact_model, std::optional<std::string>("rigid"));
+  EXPECT_EQ(o.geometric_stiffening, std::optional<bool>(false));
+  EXPECT_EQ(o.control, std::optional<bool>(true));
+  EXPECT_EQ(o.t_end, std::optional<double>(12.5));
+  EXPECT_EQ(o.integrator, std::optional<pc::Integrator>(pc::Integrator::RK4));
+  EXPECT_FALSE(o.impact || o.output_rate || o.step);
+  // Every spec sets something.
+  for (const pc::RunOptionSpec& spec : pc::run_option_specs())
+    EXPECT_NO_THROW(pc::set_run_option(o, spec.name, spec.choices.empty() ? "1" : spec.choices.front())) << spec.name;
+  auto error = [&](const std::string& name, const std::string& value) {
+    try {
+      pc::set_run_option(o, name, value);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("output-rate", "-2"), "output-rate = -2: expected a positive number (Hz)");
+  EXPECT_EQ(error("step", "1ms"), "step = 1ms: expected a positive number (s)");
+  EXPECT_EQ(error("impact", "medium"), "impact = medium: expected one of soft, hard");
+  EXPECT_EQ(error("speed", "1"), "run option 'speed': no such option");
 }

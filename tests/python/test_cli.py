@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from postcapture import campaign, cli, pipeline
+from postcapture import _core, campaign, cli, pipeline
 from postcapture.study import measures
 from postcapture.scenario import every_beam, load_scenario, scenario_path
 
@@ -247,6 +247,25 @@ def test_both_command_lines_print_the_version_of_cmakelists():
     assert sim, "postcapture-sim is not installed beside the Python scripts"
     out = subprocess.run([sim, "--version"], capture_output=True, text=True, timeout=30)
     assert out.stdout == f"postcapture-sim {version}\n"
+
+
+def test_both_command_lines_take_the_same_run_options_with_the_same_help():
+    """postcapture run and postcapture-sim build their run options from the
+    core's one list: each option, with its accepted values and its help, is in
+    both --help texts (compared with the whitespace of their wrapping removed)."""
+    sim = shutil.which("postcapture-sim", path=sysconfig.get_path("scripts"))
+    texts = [" ".join(cli_process("run", "--help").stdout.split()),
+             " ".join(subprocess.run([sim, "--help"], capture_output=True, text=True, timeout=30).stdout.split())]
+    specs = _core.run_option_specs()
+    assert {s["name"] for s in specs} >= {"impact", "impact-model", "control", "geometric-stiffening", "t-end",
+                                          "output-rate", "integrator", "step"}
+    for spec in specs:
+        unit = f", {spec['unit']}" if spec["unit"] else ""
+        for text in texts:
+            assert f"--{spec['name']}" in text
+            assert f"{spec['help']}{unit} (default: the file's)" in text, spec["name"]
+            if spec["choices"]:
+                assert "{" + ",".join(spec["choices"]) + "}" in text, spec["name"]
 
 
 def test_malformed_scenario_file_names_the_key(tmp_path):

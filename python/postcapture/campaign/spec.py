@@ -56,14 +56,9 @@ from ..scenario import override_pairs, scenario_path, toml_value
 from . import metrics, sampling
 
 SHIPPED = Path(__file__).resolve().parent.parent / "campaigns"
-RUN_OPTIONS = {  # [run] (or [campaign]) keys passed to the run, with what they accept
-    "impact": ("soft", "hard"),
-    "impact_model": ("flexible", "rigid"),
-    "control": bool,
-    "geometric_stiffening": bool,
-    "t_end": float,
-    "output_rate": float,
-}
+# [run] (or [campaign]) keys passed to the run: the run options of both command
+# lines (_core.run_option_specs()), by their Python names; a switch is true or false.
+RUN_OPTIONS = {spec["name"].replace("-", "_"): spec for spec in _core.run_option_specs()}
 # [campaign] keys that set a scenario key of every case (a parameter of the same
 # key path still sets its own value).
 TOLERANCES = {"rtol": "simulation.rtol", "atol": "simulation.atol"}
@@ -407,23 +402,23 @@ def _run_options(*readers) -> dict:
     both is refused); output_rate defaults to 1 Hz."""
     run, where = {}, {}
     for r in readers:
-        for key, accepted in RUN_OPTIONS.items():
+        for key, spec in RUN_OPTIONS.items():
             if key not in r.table:
                 continue
             if key in run:
                 first = where[key]
                 r.fail(key, f"an option given once ({'.'.join(first.path)}.{key} is set at line {first.line(key)})",
                        r.table[key])
-            if accepted is bool:
+            if spec["choices"] == ["on", "off"]:
                 value = r.get(key)
                 if not isinstance(value, bool):
                     r.fail(key, "true or false", value)
-            elif accepted is float:
-                value = r.number(key, "a positive number (s)" if key == "t_end" else "a positive number (Hz)")
+            elif not spec["choices"]:
+                value = r.number(key, f"a positive number ({spec['unit']})")
                 if not value > 0:
-                    r.fail(key, "a positive number", value)
+                    r.fail(key, f"a positive number ({spec['unit']})", value)
             else:
-                value = r.choice(key, accepted)
+                value = r.choice(key, tuple(spec["choices"]))
             run[key], where[key] = value, r
     run.setdefault("output_rate", 1.0)  # metrics come from the continuous solution
     return run
