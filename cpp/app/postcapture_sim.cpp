@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 #include "postcapture/study/run_option_specs.hpp"
 #include "postcapture/io/scenario.hpp"
 

@@ -14,7 +14,9 @@
 #include "postcapture/study/extremes.hpp"
 #include "postcapture/study/history.hpp"
 #include "postcapture/solver/integrate.hpp"
+#include "postcapture/study/output_schema.hpp"
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 
 namespace py = pybind11;
 using namespace postcapture;

@@ -9,7 +9,9 @@
 #include <tuple>
 #include <vector>
 
+#include "postcapture/study/output_schema.hpp"
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 #include "postcapture/study/run_option_specs.hpp"
 #include "postcapture/io/scenario.hpp"
 

@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "postcapture/study/output_schema.hpp"
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 #include "postcapture/study/run_option_specs.hpp"
 
 namespace pc = postcapture;

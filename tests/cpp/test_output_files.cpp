@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "postcapture/study/output_schema.hpp"
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 
 namespace pc = postcapture;
 

@@ -14,7 +14,9 @@
 #include "postcapture/algorithm/energy.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
 #include "postcapture/algorithm/outputs.hpp"
+#include "postcapture/study/output_schema.hpp"
 #include "postcapture/study/pipeline.hpp"
+#include "postcapture/study/run_files.hpp"
 #include "postcapture/io/scenario.hpp"
 
 namespace pc = postcapture;

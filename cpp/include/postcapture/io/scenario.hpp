@@ -10,6 +10,7 @@
 #include "postcapture/control/control.hpp"
 #include "postcapture/impact/impact.hpp"
 #include "postcapture/solver/integrate.hpp"
+#include "postcapture/solver/integrator_names.hpp"
 #include "postcapture/multibody/model.hpp"
 
 namespace postcapture {
@@ -121,16 +122,5 @@ const std::vector<ScenarioKey>& scenario_keys();
 // whether present or not; throws as parse_scenario. What scenario_keys() must
 // list (tests/python/test_scenario_keys.py).
 std::vector<std::string> scenario_keys_read(const std::string& text);
-
-// Chooses an integrator by its command-line name: cvode-adams, cvode-bdf, rk4.
-Integrator parse_integrator(const std::string& name);
-std::string integrator_name(Integrator integrator);
-std::vector<std::string> integrator_names();  // every name parse_integrator accepts
-
-// Chooses CVODE's Newton Jacobian (NewtonJacobian) by its scenario-file name:
-// elastic, difference-quotient, structured.
-NewtonJacobian parse_newton_jacobian(const std::string& name);
-std::string newton_jacobian_name(NewtonJacobian jacobian);
-std::vector<std::string> newton_jacobian_names();  // every name parse_newton_jacobian accepts
 
 }  // namespace postcapture

@@ -189,6 +189,9 @@ StationModes station_modes(const Body& body, double station);
 // Total mass of the system (bodies, beams and tip masses).
 double total_mass(const Model& model);
 
+// Indices of the bodies on revolute joints, in model order.
+std::vector<int> revolute_bodies(const Model& model);
+
 // Throws std::invalid_argument if q or v has the wrong size or a non-finite entry.
 void check_state(const Model& model, const VecX& q, const VecX& v);
 
