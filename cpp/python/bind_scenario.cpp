@@ -168,21 +168,23 @@ void bind_scenario(py::module_& m) {
       .def_readonly("joint_excursion", &Extremes::joint_excursion, "Per joint: max |angle - initial|, rad.")
       .def_readonly("peak_base_torque", &Extremes::peak_base_torque, "Max |applied base torque| per body axis, N m.")
       .def_readonly("peak_joint_torque", &Extremes::peak_joint_torque, "Per joint: max |applied torque|, N m.")
-      .def_readonly("elbow", &Extremes::elbow, "Body index of the elbow (-1: none).")
-      .def_readonly("straight_times", &Extremes::straight_times, "Times the elbow passes 0 (straight arm), s.")
-      .def_readonly("folded_times", &Extremes::folded_times, "Times the elbow passes 180 deg (folded arm), s.")
-      .def_readonly("min_abs_sin_elbow", &Extremes::min_abs_sin_elbow,
-                    "Smallest |sin(elbow angle)| observed: how near the arm came to a singular configuration.")
-      .def_readonly("t_min_abs_sin_elbow", &Extremes::t_min_abs_sin_elbow, "Time of min_abs_sin_elbow, s.")
+      .def_readonly("straight_times", &Extremes::straight_times,
+                    "Per joint: the times its angle passes 0 (a planar elbow straightens), s.")
+      .def_readonly("folded_times", &Extremes::folded_times, "Per joint: the times its angle passes 180 deg, s.")
+      .def_readonly("min_abs_sin", &Extremes::min_abs_sin,
+                    "Per joint: the smallest |sin(angle)| observed (for an elbow: how near the arm came to a "
+                    "singular configuration).")
+      .def_readonly("t_min_abs_sin", &Extremes::t_min_abs_sin, "Per joint: the time of min_abs_sin, s.")
       .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J (integrated with the state).")
       .def_readonly("peak_joint_rate", &Extremes::peak_joint_rate, "Per joint: max |rate|, rad/s.")
       .def_readonly("peak_deflection_per_length", &Extremes::peak_deflection_per_length,
                     "Per flexible body: peak tip deflection over length.")
       .def_readonly("jacobi_rise", &Extremes::jacobi_rise, "Largest rise of the Jacobi integral over its initial value, J.")
       .def_readonly("samples", &Extremes::samples, "Points of the continuous solution observed.");
-  m.def("calm_root_moment", &calm_root_moment, py::arg("extremes"), py::arg("t"), py::arg("margin"),
+  m.def("root_moment_away_from", &root_moment_away_from, py::arg("extremes"), py::arg("t"), py::arg("avoid"),
+        py::arg("margin"),
         "The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than "
-        "margin s from every straight and folded passage of the elbow; NaN if none is left.");
+        "margin s from every time of avoid; NaN if none is left.");
 
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
       .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'calm_root_moment', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'root_moment_away_from', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -1272,19 +1272,14 @@ class Extremes:
         Max |pitch, roll, yaw - initial|, rad.
         """
     @property
-    def elbow(self) -> int:
-        """
-        Body index of the elbow (-1: none).
-        """
-    @property
     def flexible_bodies(self) -> list[int]:
         """
         Body indices of the flexible bodies.
         """
     @property
-    def folded_times(self) -> list[float]:
+    def folded_times(self) -> list[list[float]]:
         """
-        Times the elbow passes 180 deg (folded arm), s.
+        Per joint: the times its angle passes 180 deg, s.
         """
     @property
     def jacobi_rise(self) -> float:
@@ -1302,9 +1297,9 @@ class Extremes:
         Body indices of the revolute joints.
         """
     @property
-    def min_abs_sin_elbow(self) -> float:
+    def min_abs_sin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        Smallest |sin(elbow angle)| observed: how near the arm came to a singular configuration.
+        Per joint: the smallest |sin(angle)| observed (for an elbow: how near the arm came to a singular configuration).
         """
     @property
     def peak_base_torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -1347,14 +1342,14 @@ class Extremes:
         Points of the continuous solution observed.
         """
     @property
-    def straight_times(self) -> list[float]:
+    def straight_times(self) -> list[list[float]]:
         """
-        Times the elbow passes 0 (straight arm), s.
+        Per joint: the times its angle passes 0 (a planar elbow straightens), s.
         """
     @property
-    def t_min_abs_sin_elbow(self) -> float:
+    def t_min_abs_sin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        Time of min_abs_sin_elbow, s.
+        Per joint: the time of min_abs_sin, s.
         """
 class RunResult:
     """
@@ -1542,10 +1537,6 @@ def bias_force(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.floa
     """
     c(q, v) of M v_dot = c + f: Coriolis, centrifugal, elastic, damping, orbital and gravity terms.
     """
-def calm_root_moment(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
-    """
-    The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every straight and folded passage of the elbow; NaN if none is left.
-    """
 def capture(chaser: ImpactBody, payload: ImpactBody, impact: ImpactResult) -> CapturedSystem:
     """
     Combined model (payload root welded to the chaser's contact body) and its post-impact q, v.
@@ -1636,6 +1627,10 @@ def parse_scenario(text: str, source: str = '<string>', overrides: collections.a
 def root_moment(model: Model, body: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     Root bending moments EI w''(0) (y, z) and torsion GJ phi'(0), N m.
+    """
+def root_moment_away_from(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], avoid: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every time of avoid; NaN if none is left.
     """
 def run_option_specs() -> list:
     """

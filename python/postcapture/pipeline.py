@@ -191,19 +191,39 @@ def zero_crossings(t, x) -> np.ndarray:
     return t[k] - x[k] * (t[k + 1] - t[k]) / (x[k + 1] - x[k])
 
 
+def elbow_joint(model) -> int | None:
+    """The elbow's place among the revolute joints (``Extremes.joints``): the
+    first revolute flexible body on a flexible parent, where a two-boom arm
+    straightens and folds; None if the arm has none."""
+    joints = [i for i, b in enumerate(model.bodies) if b.joint == _core.JointType.REVOLUTE]
+    for k, i in enumerate(joints):
+        body = model.bodies[i]
+        if body.flexible and body.parent >= 0 and model.bodies[body.parent].flexible:
+            return k
+    return None
+
+
+def elbow_passages(result) -> list[float]:
+    """Times (s) the elbow of a ``_core.RunResult`` passes the straight or the
+    folded arm, from the continuous solution; [] if the arm has no elbow."""
+    k = elbow_joint(result.system.model)
+    e = result.extremes
+    return [] if k is None else sorted([*e.straight_times[k], *e.folded_times[k]])
+
+
 def singular_crossings(run_: Run) -> dict:
     """Passages of the arm through a singular configuration: sign changes of
     sin(elbow angle) (straight arm at 0, folded at 180 deg), and the closest
     approach, from the continuous solution (every internal integrator step), so
-    that they do not depend on the output rate. The elbow is the first revolute
-    flexible body on a flexible parent."""
+    that they do not depend on the output rate (``elbow_joint``: the elbow)."""
     e = run_.result.extremes
-    if e.elbow < 0:
+    k = elbow_joint(run_.model)
+    if k is None:
         return {"elbow": None, "times_s": [], "kinds": [], "min_abs_sin": None, "t_min_abs_sin": None}
-    passages = sorted([(t, "straight") for t in e.straight_times] + [(t, "folded") for t in e.folded_times])
-    return {"elbow": run_.model.bodies[e.elbow].name, "times_s": [float(t) for t, _ in passages],
-            "kinds": [k for _, k in passages], "min_abs_sin": float(e.min_abs_sin_elbow),
-            "t_min_abs_sin": float(e.t_min_abs_sin_elbow)}
+    passages = sorted([(t, "straight") for t in e.straight_times[k]] + [(t, "folded") for t in e.folded_times[k]])
+    return {"elbow": run_.model.bodies[e.joints[k]].name, "times_s": [float(t) for t, _ in passages],
+            "kinds": [kind for _, kind in passages], "min_abs_sin": float(e.min_abs_sin[k]),
+            "t_min_abs_sin": float(e.t_min_abs_sin[k])}
 
 
 def flexible_bodies(run_: Run) -> list[str]:

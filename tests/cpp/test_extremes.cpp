@@ -1,4 +1,4 @@
-// calm_root_moment: which output intervals it keeps, against its definition
+// root_moment_away_from: which output intervals it keeps, against its definition
 // written out interval by interval.
 #include <gtest/gtest.h>
 
@@ -16,19 +16,19 @@ struct Case {
   double margin;
 };
 
-class CalmRootMoment : public ::testing::TestWithParam<Case> {};
+class RootMomentAwayFrom : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
 
 // Each output interval alone carries the envelope's largest value in turn, so the
 // result tells which intervals are kept: exactly those (t_k-1, t_k] (the first:
 // t_0 alone) wholly more than the margin from every passage.
-TEST_P(CalmRootMoment, KeepsTheIntervalsWhollyBeyondTheMargin) {
+TEST_P(RootMomentAwayFrom, KeepsTheIntervalsWhollyBeyondTheMargin) {
   const Case c = GetParam();
   const VecX t = VecX::LinSpaced(11, 0.0, 10.0);
   Extremes e;
-  e.straight_times = c.straight;
-  e.folded_times = c.folded;
+  std::vector<double> avoid = c.straight;
+  avoid.insert(avoid.end(), c.folded.begin(), c.folded.end());
   // The definition: interval k lies wholly more than the margin from every passage.
   auto kept = [&](Eigen::Index k) {
     const double start = t[k > 0 ? k - 1 : 0];
@@ -42,20 +42,20 @@ TEST_P(CalmRootMoment, KeepsTheIntervalsWhollyBeyondTheMargin) {
   for (Eigen::Index k = 0; k < t.size(); ++k) {
     e.root_moment_envelope = MatX::Zero(t.size(), 2);
     e.root_moment_envelope(k, 1) = 1.0;
-    const double value = calm_root_moment(e, t, c.margin);
+    const double value = root_moment_away_from(e, t, avoid, c.margin);
     if (!any) EXPECT_TRUE(std::isnan(value)) << "k = " << k;
     else EXPECT_EQ(value, kept(k) ? 1.0 : 0.0) << "k = " << k;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Passages, CalmRootMoment,
+INSTANTIATE_TEST_SUITE_P(Passages, RootMomentAwayFrom,
                          ::testing::Values(Case{{4.5}, {}, 1.0}, Case{{4.0}, {}, 1.0}, Case{{-3.0}, {}, 1.0},
                                            Case{{0.2}, {9.9}, 0.5}, Case{{}, {12.0}, 1.0}, Case{{}, {}, 1.0},
                                            Case{{5.0}, {}, 20.0}));
 
-TEST(CalmRootMoment, NeedsAnEnvelopeRowPerOutputTime) {
+TEST(RootMomentAwayFrom, NeedsAnEnvelopeRowPerOutputTime) {
   Extremes e;
-  EXPECT_TRUE(std::isnan(calm_root_moment(e, VecX::LinSpaced(3, 0.0, 2.0), 1.0)));  // no envelope
+  EXPECT_TRUE(std::isnan(root_moment_away_from(e, VecX::LinSpaced(3, 0.0, 2.0), {1.0}, 1.0)));  // no envelope
   e.root_moment_envelope = MatX::Ones(4, 1);
-  EXPECT_THROW(calm_root_moment(e, VecX::LinSpaced(3, 0.0, 2.0), 1.0), std::invalid_argument);
+  EXPECT_THROW(root_moment_away_from(e, VecX::LinSpaced(3, 0.0, 2.0), {1.0}, 1.0), std::invalid_argument);
 }

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from postcapture import campaign
+from postcapture import campaign, pipeline
 from postcapture.campaign import sampling
 from postcapture.scenario import scenario_path
 
@@ -158,11 +158,12 @@ def test_envelope_peaks_agree_with_millisecond_samples(case):
     angles = np.asarray(run.joint_angles)
     excursion = np.abs(angles - angles[0]).max(axis=0)
     assert np.asarray(e.joint_excursion) == pytest.approx(excursion, rel=1e-6, abs=1e-9)
-    s = np.sin(angles[:, e.joints.index(e.elbow)])
-    flips = np.flatnonzero(np.signbit(s[1:]) != np.signbit(s[:-1]))
-    crossings = t[flips] + (t[flips + 1] - t[flips]) * s[flips] / (s[flips] - s[flips + 1])
-    passages = sorted([*e.straight_times, *e.folded_times])
-    assert len(passages) == len(crossings) and np.allclose(passages, crossings, rtol=0, atol=1e-6)
+    for k in range(len(e.joints)):  # every joint's passages through 0 and 180 deg
+        s = np.sin(angles[:, k])
+        flips = np.flatnonzero(np.signbit(s[1:]) != np.signbit(s[:-1]))
+        crossings = t[flips] + (t[flips + 1] - t[flips]) * s[flips] / (s[flips] - s[flips + 1])
+        passages = sorted([*e.straight_times[k], *e.folded_times[k]])
+        assert len(passages) == len(crossings) and np.allclose(passages, crossings, rtol=0, atol=1e-6), k
 
 
 def test_calm_root_moment_keeps_the_intervals_away_from_every_passage():
@@ -176,7 +177,7 @@ def test_calm_root_moment_keeps_the_intervals_away_from_every_passage():
     values = c.values(51)
     run = _core.run_scenario(c.scenario(51, values), **c.run_options(51, values))
     e, t = run.extremes, np.asarray(run.t)
-    passages = [*e.straight_times, *e.folded_times]
+    passages = pipeline.elbow_passages(run)
     assert passages, "the case should pass through the straight arm"
     envelope = np.asarray(e.root_moment_envelope)
     for margin in (0.0, 0.5, 2.0, 10.0, 1e4):

@@ -77,8 +77,11 @@ ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out) : model_
     if (b.flexible) e_.flexible_bodies.push_back(static_cast<int>(i));
     if (b.joint != JointType::Revolute) continue;
     e_.joints.push_back(static_cast<int>(i));
-    if (e_.elbow < 0 && b.flexible && b.parent >= 0 && model.bodies[b.parent].flexible) e_.elbow = static_cast<int>(i);
   }
+  e_.straight_times.resize(e_.joints.size());
+  e_.folded_times.resize(e_.joints.size());
+  e_.min_abs_sin = VecX::Ones(static_cast<Eigen::Index>(e_.joints.size()));
+  e_.t_min_abs_sin = VecX::Zero(e_.min_abs_sin.size());
   e_.peak_root_moment = VecX::Zero(static_cast<Eigen::Index>(e_.flexible_bodies.size()));
   e_.peak_tip_deflection = VecX::Zero(e_.peak_root_moment.size());
   e_.joint_excursion = VecX::Zero(static_cast<Eigen::Index>(e_.joints.size()));
@@ -149,8 +152,10 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
       if (e_.root_moment_envelope.rows()) e_.root_moment_envelope(0, k) = moment;
       e_.peak_tip_deflection[k] = std::hypot(now.value[kPerBody * k + 2], now.value[kPerBody * k + 3]);
     }
-    if (e_.elbow >= 0) e_.min_abs_sin_elbow = std::abs(std::sin(q[model_.bodies[e_.elbow].idx_q]));
-    e_.t_min_abs_sin_elbow = t;
+    for (size_t k = 0; k < e_.joints.size(); ++k) {
+      e_.min_abs_sin[static_cast<Eigen::Index>(k)] = std::abs(std::sin(q[model_.bodies[e_.joints[k]].idx_q]));
+      e_.t_min_abs_sin[static_cast<Eigen::Index>(k)] = t;
+    }
   } else {
     track_interval();
   }
@@ -233,17 +238,17 @@ void ExtremesTracker::track_interval() {
       reach = std::max(reach, std::abs(at(nodes, p, tp).value - a0));
     }
     e_.joint_excursion[k] = std::max(e_.joint_excursion[k], reach);
-    if (e_.joints[static_cast<size_t>(k)] != e_.elbow) continue;
-    // The elbow: sign changes of sin(angle) (straight or folded arm), and the
-    // smallest |sin(angle)|, at the ends or where it turns.
+    // Sign changes of sin(angle) (straight or folded), and the smallest
+    // |sin(angle)|, at the ends or where it turns.
     const double sin0 = std::sin(e0.value), sin1 = std::sin(e1.value);
     auto least = [&](double value, double t) {
-      if (value < e_.min_abs_sin_elbow) e_.min_abs_sin_elbow = value, e_.t_min_abs_sin_elbow = t;
+      if (value < e_.min_abs_sin[k]) e_.min_abs_sin[k] = value, e_.t_min_abs_sin[k] = t;
     };
     if (std::signbit(sin0) != std::signbit(sin1)) {
       const double sign = sin0 > 0.0 || (sin0 == 0.0 && !std::signbit(sin0)) ? 1.0 : -1.0;
       const double tc = turning_point([&](double t) { return sign * std::sin(at(nodes, p, t).value); }, t0, t1);
-      (std::cos(at(nodes, p, tc).value) > 0.0 ? e_.straight_times : e_.folded_times).push_back(tc);
+      (std::cos(at(nodes, p, tc).value) > 0.0 ? e_.straight_times : e_.folded_times)[static_cast<size_t>(k)]
+          .push_back(tc);
       least(0.0, tc);
     }
     least(std::abs(sin1), t1);
@@ -278,19 +283,17 @@ void ExtremesTracker::track_sampled() {
   for (int a = 0; a < 3; ++a) e_.peak_base_torque[a] = std::max(e_.peak_base_torque[a], peak(3 + 2 * nj + a));
 }
 
-double calm_root_moment(const Extremes& e, const VecX& t_out, double margin) {
+double root_moment_away_from(const Extremes& e, const VecX& t_out, const std::vector<double>& avoid, double margin) {
   const MatX& envelope = e.root_moment_envelope;
   if (envelope.size() == 0) return std::numeric_limits<double>::quiet_NaN();
   if (envelope.rows() != t_out.size())
-    throw std::invalid_argument("calm_root_moment: " + std::to_string(t_out.size()) + " output times for " +
+    throw std::invalid_argument("root_moment_away_from: " + std::to_string(t_out.size()) + " output times for " +
                                 std::to_string(envelope.rows()) + " envelope rows");
   double peak = -std::numeric_limits<double>::infinity();
   for (Eigen::Index k = 0; k < t_out.size(); ++k) {
     const double start = t_out[k > 0 ? k - 1 : 0];
     auto clear = [&](double tc) { return start > tc + margin || t_out[k] < tc - margin; };
-    if (std::all_of(e.straight_times.begin(), e.straight_times.end(), clear) &&
-        std::all_of(e.folded_times.begin(), e.folded_times.end(), clear))
-      peak = std::max(peak, envelope.row(k).maxCoeff());
+    if (std::all_of(avoid.begin(), avoid.end(), clear)) peak = std::max(peak, envelope.row(k).maxCoeff());
   }
   return std::isinf(peak) ? std::numeric_limits<double>::quiet_NaN() : peak;
 }

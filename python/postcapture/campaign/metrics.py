@@ -75,7 +75,7 @@ def calm_root_moment(result, margin: float = PASSAGE_MARGIN) -> float:
     """The peak root moment of any beam over the output intervals (t_k-1, t_k]
     lying wholly more than ``margin`` s from every straight or folded passage of
     the elbow, from the continuous solution; NaN if there is no such interval."""
-    return _core.calm_root_moment(result.extremes, result.t, margin)
+    return _core.root_moment_away_from(result.extremes, result.t, pipeline.elbow_passages(result), margin)
 
 
 def evaluate(result, atol: float) -> dict:
@@ -108,7 +108,8 @@ def evaluate(result, atol: float) -> dict:
     out["contact_impulse_moment"] = math.hypot(*ir.impulse_moment)
     out["impact_energy_loss"] = float(ir.kinetic_before - ir.kinetic_after)
     out["energy_dissipated"] = float(jacobi[0] - jacobi[-1] + e.applied_work)
-    straight = list(e.straight_times)
+    k = pipeline.elbow_joint(result.system.model)
+    straight = [] if k is None else list(e.straight_times[k])
     out["straight_arm_passages"] = float(len(straight))
     out["first_straight_arm_s"] = float(straight[0]) if straight else math.nan
     return pipeline._zeroed(out)

@@ -27,12 +27,12 @@ struct Extremes {
   VecX joint_excursion;              // per joint: max |angle - initial angle|, rad
   Vec3 peak_base_torque = Vec3::Zero();  // max |applied base torque| per body axis, N m
   VecX peak_joint_torque;            // per joint, N m
-  // The elbow (the first revolute flexible body on a flexible parent): its passages
-  // through a singular arm, where sin(angle) changes sign (straight at 0, folded at
-  // 180 deg), at the times where its interpolated angle passes them.
-  int elbow = -1;
-  std::vector<double> straight_times, folded_times;
-  double min_abs_sin_elbow = 1.0, t_min_abs_sin_elbow = 0.0;
+  // Per joint: the times its interpolated angle passes 0 (straight_times) and
+  // 180 deg (folded_times), where sin(angle) changes sign -- a planar arm's
+  // elbow then straightens or folds, a singular arm --, and the smallest
+  // |sin(angle)| with its time.
+  std::vector<std::vector<double>> straight_times, folded_times;
+  VecX min_abs_sin, t_min_abs_sin;
   double applied_work = 0.0;         // J: the applied torques' work (set by run_scenario from Trajectory::work)
   // The validity envelope: the largest joint rate (rad/s) and tip deflection per
   // length of each flexible body, and the largest rise of the Jacobi integral over
@@ -45,10 +45,10 @@ struct Extremes {
 
 // The largest root moment of any flexible body over the output intervals (the
 // rows of e.root_moment_envelope; t_out their output times, row 0 the time t_out[0]
-// alone) lying wholly more than `margin` s from every straight and folded passage
-// of the elbow: the load away from those singular moments. NaN if no interval is
-// left, or if there is no envelope.
-double calm_root_moment(const Extremes& e, const VecX& t_out, double margin);
+// alone) lying wholly more than `margin` s from every time of `avoid` (a study
+// passes its elbow's passages: the load away from those singular moments). NaN
+// if no interval is left, or if there is no envelope.
+double root_moment_away_from(const Extremes& e, const VecX& t_out, const std::vector<double>& avoid, double margin);
 
 // Accumulates Extremes over observed states (increasing times; a repeated time is
 // skipped); `applied` is the generalized force acting at that state (empty: none).
