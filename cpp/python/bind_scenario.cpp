@@ -191,6 +191,8 @@ void bind_scenario(py::module_& m) {
       .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
       .def_readonly("rows", &RunResult::rows, "Output rows of the whole run (all chunks of a streamed one).")
       .def_readonly("solver", &RunResult::solver, "What the integration took (SolverStats), over all chunks.")
+      .def_readonly("integrator_options", &RunResult::integrator_options,
+                    "IntegratorOptions as the run used them: the run's choices over the file's, RK4's step as taken.")
       .def_readonly("rk4_step", &RunResult::rk4_step,
                     "The RK4 step taken, s: the output interval in whole steps, none longer than asked (0 for CVODE).")
       .def_readonly("warnings", &RunResult::warnings, "Where the run left the model's validity envelope.")

@@ -1430,6 +1430,11 @@ class RunResult:
         The impact (ImpactResult).
         """
     @property
+    def integrator_options(self) -> IntegratorOptions:
+        """
+        IntegratorOptions as the run used them: the run's choices over the file's, RK4's step as taken.
+        """
+    @property
     def jacobi(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         Jacobi integral (kinetic + elastic + gravitational), J (N).

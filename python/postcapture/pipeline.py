@@ -251,14 +251,15 @@ ZERO = 1e-12
 
 def provenance_of(run_: Run) -> dict:
     """Where a run came from: package version and commit, the scenario (file name,
-    SHA-256 of its text, overrides), the integrator and run options, the date."""
+    SHA-256 of its text, overrides), the integrator as the run used it (the
+    core's choice of the options over the file's, RK4's step as taken), the run
+    options, the date."""
     s = run_.scenario
-    integrator = run_.options.get("integrator") or _core.integrator_name(s.integrator_options.integrator)
+    used = run_.result.integrator_options
     return {**provenance(), "scenario": s.name, "scenario_file": Path(s.source).name,
             "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(), "overrides": [list(o) for o in s.overrides],
-            "integrator": {"name": integrator, "rtol": s.integrator_options.rtol, "atol": s.integrator_options.atol,
-                           "newton_jacobian": _core.newton_jacobian_name(s.integrator_options.newton_jacobian),
-                           "step_s": run_.options.get("step") or s.integrator_options.step},
+            "integrator": {"name": _core.integrator_name(used.integrator), "rtol": used.rtol, "atol": used.atol,
+                           "newton_jacobian": _core.newton_jacobian_name(used.newton_jacobian), "step_s": used.step},
             "options": {k: v for k, v in run_.options.items() if v is not None}}
 
 

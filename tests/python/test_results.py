@@ -59,6 +59,18 @@ def test_dataset_round_trips_through_netcdf_with_units_and_provenance(run, tmp_p
     assert np.array_equal(frame["pitch"].to_numpy(), ds["pitch"].values)
 
 
+def test_provenance_records_the_integrator_as_the_run_used_it():
+    """A run's provenance gives the integrator the core ran: the options' choice
+    over the file's, and RK4's step as taken (the 0.1 s output interval in whole
+    steps no longer than the 3 ms asked: 0.1 / 34 s), not as asked."""
+    r = pipeline.run("scenario1", integrator="rk4", step=0.003, output_rate=10.0, t_end=0.5)
+    used = json.loads(r.dataset.attrs["integrator"])
+    assert used["name"] == "rk4" and used["step_s"] == pytest.approx(0.1 / 34, rel=1e-12)
+    assert used["step_s"] == r.result.rk4_step
+    file_default = json.loads(pipeline.run("scenario1", t_end=0.5).dataset.attrs["integrator"])
+    assert file_default["name"] == "cvode-adams"
+
+
 def test_columns_and_units_are_views_of_the_dataset(run):
     data, units = results.columns(run.dataset), results.units(run.dataset)
     assert list(data) == run.result.columns and list(units) == run.result.columns

@@ -130,6 +130,7 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   if (o.step) io.step = *o.step;
   if (io.integrator == Integrator::RK4 && rate > 0.0) io.step = rk4_step_used(io.step, 1.0 / rate);
   r.rk4_step = io.integrator == Integrator::RK4 ? io.step : 0.0;
+  r.integrator_options = io;
   r.provenance = provenance(s, r, io);
   const bool streamed = static_cast<bool>(sink);
   if (const std::string why = sampling_problem(t_end, rate, io.integrator == Integrator::RK4 ? io.step : 0.0, streamed);

@@ -42,6 +42,7 @@ struct RunResult {
   CapturedSystem system;                    // combined model and its post-impact state
   Trajectory trajectory;                    // of system.model, t from 0 at capture
   SolverStats solver;                       // what the integration took, over all chunks
+  IntegratorOptions integrator_options;     // as the run used them: the options' over the file's, RK4's step as taken
   double rk4_step = 0.0;                    // the RK4 step taken (the output interval in whole steps), s; 0: CVODE
   History history;                          // attitude, energies, momenta, tips, root moments
   Extremes extremes;                        // peaks and crossings of the continuous solution
