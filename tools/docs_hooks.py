@@ -17,12 +17,22 @@ def cell(text):
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def accepts(key):
+    """What the reader accepts of a key, from the schema: its bounds or choices."""
+    if key.choices:
+        return ", ".join(f'"{c}"' for c in key.choices)
+    if key.low == key.low:  # not NaN
+        return f"{key.low:g} to {key.high:g}"
+    return ""
+
+
 def scenario_keys():
     from postcapture import _core
 
-    rows = ["| key | type | unit | default | meaning |", "|---|---|---|---|---|"]
+    rows = ["| key | type | unit | default | accepts | meaning | since |", "|---|---|---|---|---|---|---|"]
     for k in _core.scenario_keys():
-        rows.append(f"| `{k.path}` | {cell(k.type)} | {cell(k.unit)} | {cell(k.default)} | {cell(k.meaning)} |")
+        rows.append(f"| `{k.path}` | {cell(k.type)} | {cell(k.unit)} | {cell(k.default)} | {cell(accepts(k))} "
+                    f"| {cell(k.meaning)} | {k.since} |")
     return "\n".join(rows)
 
 

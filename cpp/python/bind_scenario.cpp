@@ -146,6 +146,10 @@ void bind_scenario(py::module_& m) {
       .def_readonly("unit", &ScenarioKey::unit, "Unit of the value ('' if none).")
       .def_readonly("default", &ScenarioKey::default_value, "'required', or the value taken when the key is omitted.")
       .def_readonly("meaning", &ScenarioKey::meaning, "What the key means.")
+      .def_readonly("low", &ScenarioKey::low, "Smallest value the reader accepts (NaN: none beyond the kind's).")
+      .def_readonly("high", &ScenarioKey::high, "Largest value the reader accepts (NaN: none beyond the kind's).")
+      .def_readonly("choices", &ScenarioKey::choices, "The strings the reader accepts ([]: any, or not a string).")
+      .def_readonly("since", &ScenarioKey::since, "The version that introduced the key.")
       .def("__repr__", [](const ScenarioKey& k) { return "<ScenarioKey " + k.path + ">"; });
   m.def("scenario_keys", &scenario_keys,
         "Every key of the scenario-file format, in the order of a scenario file: the reference the docs are made from.");

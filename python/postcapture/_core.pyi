@@ -1233,9 +1233,24 @@ class ScenarioKey:
     def __repr__(self) -> str:
         ...
     @property
+    def choices(self) -> list[str]:
+        """
+        The strings the reader accepts ([]: any, or not a string).
+        """
+    @property
     def default(self) -> str:
         """
         'required', or the value taken when the key is omitted.
+        """
+    @property
+    def high(self) -> float:
+        """
+        Largest value the reader accepts (NaN: none beyond the kind's).
+        """
+    @property
+    def low(self) -> float:
+        """
+        Smallest value the reader accepts (NaN: none beyond the kind's).
         """
     @property
     def meaning(self) -> str:
@@ -1246,6 +1261,11 @@ class ScenarioKey:
     def path(self) -> str:
         """
         Key path, array elements as [*], e.g. chaser.bodies[*].beam.ei_z.
+        """
+    @property
+    def since(self) -> str:
+        """
+        The version that introduced the key.
         """
     @property
     def type(self) -> str:

@@ -5,6 +5,8 @@ key added to the reader but not to the table, or left in the table after the rea
 stopped reading it, fails here.
 """
 
+import re
+
 import pytest
 
 from postcapture import _core
@@ -167,3 +169,41 @@ def test_recording_is_off_outside_scenario_keys_read():
         _core.scenario_keys_read(EVERY_KEY.replace("t_end = 10.0", "t_end = -1.0"))
     _core.parse_scenario(EVERY_KEY.replace('name = "every-key"', 'name = "again"'))
     assert set(_core.scenario_keys_read(EVERY_KEY)) == set(table_paths())
+
+
+BOUNDED = [k for k in _core.scenario_keys() if k.low == k.low and k.type in ("number", "integer")]
+CHOSEN = [k for k in _core.scenario_keys() if k.choices]
+
+
+def test_the_schema_bounds_and_chooses_the_keys_the_reader_validates_so():
+    """The keys whose values the reader bounds or chooses from carry those values
+    in the schema (the reader takes them from there)."""
+    paths = {k.path for k in BOUNDED}
+    assert {"simulation.rtol", "simulation.max_steps", "orbit.altitude_km", "approach.hard.angle_deg",
+            "chaser.bodies[*].beam.modes_z", "payload.initial.spin_rate_rpm"} <= paths
+    assert {"simulation.integrator", "impact.model", "approach.soft.kind"} <= {k.path for k in CHOSEN}
+    assert all(k.low <= k.high for k in BOUNDED)
+
+
+@pytest.mark.parametrize("key", BOUNDED, ids=[k.path for k in BOUNDED])
+def test_the_reader_refuses_a_value_beyond_the_schema_bounds(key):
+    """Each bound of the schema is the reader's: a value just beyond it is
+    refused, naming the key and the schema's range."""
+    path = key.path.replace("[*]", "[1]")  # a body with a joint and a beam, on either side
+    integer = key.type == "integer"
+    low, high = (f"{int(x)}" if integer else f"{x:g}" for x in (key.low, key.high))
+    for beyond in (key.low - max(1.0, abs(key.low)), key.high + max(1.0, abs(key.high))):
+        value = str(int(beyond)) if integer else repr(float(beyond))
+        with pytest.raises(ValueError, match=rf"{re.escape(path)} = \S+: expected an? (number|integer) from "
+                                             rf"{re.escape(low)} to {re.escape(high)}"):
+            _core.parse_scenario(EVERY_KEY, "every.toml", [(path, value)])
+
+
+@pytest.mark.parametrize("key", CHOSEN, ids=[k.path for k in CHOSEN])
+def test_the_reader_refuses_a_string_outside_the_schema_choices(key):
+    """A string outside the schema's choices is refused with the choices that
+    place allows: the schema's (a root's joint: those of them a root may have)."""
+    with pytest.raises(ValueError, match="expected one of") as error:
+        _core.parse_scenario(EVERY_KEY, "every.toml", [(key.path, '"no-such-choice"')])
+    offered = re.findall(r'"([^"]+)"', str(error.value).split("expected one of")[1])
+    assert offered and set(offered) <= set(key.choices), (offered, key.choices)

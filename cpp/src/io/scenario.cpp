@@ -74,9 +74,9 @@ BeamProperties read_beam(Reader r) {
   BeamProperties b;
   b.length = r.positive("length", "m");
   b.mass = r.positive("mass", "kg");
-  b.modes_y = r.count("modes_y", 0, 0, BeamProperties::kMaxModes, "modes");
-  b.modes_z = r.count("modes_z", 0, 0, BeamProperties::kMaxModes, "modes");
-  b.modes_torsion = r.count("modes_torsion", 0, 0, BeamProperties::kMaxModes, "modes");
+  b.modes_y = r.count("modes_y", 0);
+  b.modes_z = r.count("modes_z", 0);
+  b.modes_torsion = r.count("modes_torsion", 0);
   if (b.modes_y + b.modes_z + b.modes_torsion == 0)
     r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
   // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.
@@ -88,7 +88,7 @@ BeamProperties read_beam(Reader r) {
   b.tip_mass = r.nonnegative("tip_mass", 0.0, "kg");
   if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
   b.geometric_stiffening = r.boolean("geometric_stiffening", true);
-  if (r.choice("bending_shapes", {"cantilever", "tip-load"}, "cantilever") == "tip-load")
+  if (r.choice("bending_shapes", "cantilever") == "tip-load")
     b.bending_shapes = BendingShapes::TipLoad;
   r.finish();
   return b;
@@ -128,7 +128,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
       if (root_pose) {
         position = r.vec3("position", Vec3::Zero());
         attitude = r.vec3("attitude_deg", Vec3::Zero());
-        if (attitude.cwiseAbs().maxCoeff() > kMaxTurnsDeg)
+        if (const ScenarioKey& bound = r.spec("attitude_deg"); !(attitude.cwiseAbs().maxCoeff() <= bound.high))
           r.fail("attitude_deg", r.find("attitude_deg"), "3 angles within ten turns (deg)");
         if (const toml::node* n = r.find("attitude_deg"); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
           for (int i = 0; i < 3; ++i) r.warn_unit("attitude_deg[" + std::to_string(i) + "]", *n->as_array()->get(i),
@@ -153,7 +153,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
         frame = read_frame(mount, s.model, "", false, idx);
         mount.finish();
       }
-      const std::string joint = r.choice("joint", {"revolute", "fixed"});
+      const std::string joint = r.choice("joint", {"revolute", "fixed"}, "");
       const Vec3 axis = joint == "revolute" ? r.direction("axis") : Vec3::UnitZ();
       const JointType jt = joint == "revolute" ? JointType::Revolute : JointType::Fixed;
       if (r.has("beam")) {
@@ -190,7 +190,7 @@ Orbit read_orbit(Reader r) {
     if (r.has("altitude_km")) r.fail("altitude_km", r.find("altitude_km"), "no altitude in free space");
   } else {
     if (!r.has("altitude_km")) r.fail("altitude_km", nullptr, "a positive number (km), or free_space = true");
-    o.radius = kEarthRadius + r.within("altitude_km", 0.0, 1e-3, 1e6, "km above the equatorial radius") * 1e3;
+    o.radius = kEarthRadius + r.within("altitude_km", 0.0) * 1e3;
     o.rate = std::sqrt(kEarthMu / (o.radius * o.radius * o.radius));
   }
   r.finish();
@@ -199,11 +199,11 @@ Orbit read_orbit(Reader r) {
 
 Approach read_approach(Reader r) {
   Approach a;
-  const std::string kind = r.choice("kind", {"matched", "absolute", "relative"});
+  const std::string kind = r.choice("kind");
   a.kind = kind == "matched" ? ApproachKind::Matched : kind == "absolute" ? ApproachKind::Absolute : ApproachKind::Relative;
   if (a.kind != ApproachKind::Matched) {
     if (!r.has("speed")) r.fail("speed", nullptr, "a number >= 0 (m/s)");
-    a.speed = r.within("speed", 0.0, 0.0, 1e4, "m/s");
+    a.speed = r.within("speed", 0.0);
     a.angle = r.angle("angle_deg");
   }
   r.finish();
@@ -278,19 +278,17 @@ void read_simulation(Reader r, Scenario& s) {
   if (const std::string why = sampling_problem(s.t_end, s.output_rate, 0.0, true); !why.empty())
     r.fail("output_rate", r.find("output_rate"), why);
   s.integrator_options.integrator =
-      parse_integrator(r.choice("integrator", integrator_names(), integrator_name(s.integrator_options.integrator)));
+      parse_integrator(r.choice("integrator", integrator_name(s.integrator_options.integrator)));
   s.integrator_options.newton_jacobian =
-      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_names(), newton_jacobian_name(s.integrator_options.newton_jacobian)));
-  using lim = IntegratorLimits;
-  s.integrator_options.rtol = r.within("rtol", s.integrator_options.rtol, lim::rtol_min, lim::tol_max, "relative tolerance");
-  s.integrator_options.atol = r.within("atol", s.integrator_options.atol, lim::atol_min, lim::tol_max, "absolute tolerance");
-  s.integrator_options.step = r.within("step", s.integrator_options.step, lim::step_min, lim::step_max, "RK4 step, s");
+      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_name(s.integrator_options.newton_jacobian)));
+  s.integrator_options.rtol = r.within("rtol", s.integrator_options.rtol);
+  s.integrator_options.atol = r.within("atol", s.integrator_options.atol);
+  s.integrator_options.step = r.within("step", s.integrator_options.step);
   if (s.integrator_options.integrator == Integrator::RK4)
     if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator_options.step, true); !why.empty())
       r.fail("step", r.find("step"), why);
-  s.integrator_options.max_step = r.within("max_step", 0.0, 0.0, 1e6, "s; 0 for no limit");
-  s.integrator_options.max_steps = r.count("max_steps", static_cast<int>(s.integrator_options.max_steps), 1, 100000000,
-                                   "CVODE steps between two outputs");
+  s.integrator_options.max_step = r.within("max_step", 0.0);
+  s.integrator_options.max_steps = r.count("max_steps", static_cast<int>(s.integrator_options.max_steps));
   r.finish();
 }
 
@@ -366,7 +364,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
       init.fail("velocity", init.find("velocity"), "3 numbers of magnitude at most 1e4 (m/s)");
     if (!init.has("spin_rate_rpm")) init.fail("spin_rate_rpm", nullptr, "a number (rpm)");
     spin_line = init.find("spin_rate_rpm")->source().begin.line;
-    const double rpm = init.within("spin_rate_rpm", 0.0, -1e4, 1e4, "rpm");
+    const double rpm = init.within("spin_rate_rpm", 0.0);
     init.warn_unit("spin_rate_rpm", *init.find("spin_rate_rpm"), rpm, 1.0 / kRpm, "rad/s", "rpm");
     const double spin = rpm * kRpm;
     s.payload_spin = spin * init.direction("spin_axis", Vec3::UnitY());
@@ -377,7 +375,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
 
   {
     Reader a = top.table("approach");
-    const std::string base = a.choice("chaser_base", {"zero-momentum", "at-rest", "inertially-fixed"}, "zero-momentum");
+    const std::string base = a.choice("chaser_base", "zero-momentum");
     s.chaser_base = base == "zero-momentum" ? ChaserBase::ZeroMomentum
                     : base == "at-rest"     ? ChaserBase::AtRest
                                             : ChaserBase::InertiallyFixed;
@@ -392,19 +390,19 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   }
   {
     Reader r = top.table("impact");
-    s.impact = r.choice("default", {"soft", "hard"}, "hard");
-    s.impact_model = r.choice("model", {"flexible", "rigid"}, "flexible");
+    s.impact = r.choice("default", "hard");
+    s.impact_model = r.choice("model", "flexible");
     // A scenario ends in a capture, which welds the payload to the end effector: a
     // point contact or a bounce can be solved with solve_impact, not captured.
     const char* capture = "a scenario ends in a capture, a plastic weld of the payload to the end effector";
     s.impact_options.contact = ContactModel::Weld;
-    if (r.choice("contact", {"weld", "point"}, "weld") == "point")
+    if (r.choice("contact", "weld") == "point")
       r.fail("contact", r.find("contact"), std::string("\"weld\": ") + capture);
     if (r.has("restitution"))
       r.fail("restitution", r.find("restitution"), std::string("no restitution: ") + capture);
     if (r.has("normal")) r.fail("normal", r.find("normal"), std::string("no normal (it is a point contact's): ") + capture);
     s.impact_options.rank_tolerance =
-        r.within("rank_tolerance", s.impact_options.rank_tolerance, 1e-15, 0.1, "relative to the largest singular value");
+        r.within("rank_tolerance", s.impact_options.rank_tolerance);
     r.finish();
   }
   s.control = top.has("control") ? read_control(top.table("control"), s) : ControlSpec{};

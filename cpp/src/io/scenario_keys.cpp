@@ -2,7 +2,9 @@
 // its type, unit, default and meaning. tests/python/test_scenario_keys.py checks
 // that this table and the reader agree; the docs site's reference is generated
 // from it.
+#include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "postcapture/io/scenario.hpp"
 
@@ -30,7 +32,7 @@ void frame_keys(std::vector<ScenarioKey>& out, const std::string& at, const std:
   out.push_back({at + ".rotation.axis", "array of 3 numbers", "", kRequired,
                  "Axis of the rotation, in the frame before it (any nonzero length; normalized)."});
   out.push_back({at + ".rotation.angle_deg", "number", "deg", kRequired,
-                 "Angle of the rotation about its axis (right-handed), within ten turns."});
+                 "Angle of the rotation about its axis (right-handed)."});
 }
 
 // The keys of one system, chaser or payload (`side`); only the chaser's root has a pose.
@@ -74,13 +76,12 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
     const std::string d = dir;
     out.push_back({beam + ".modes_" + d, "integer", "", "0",
                    "Bending shape functions (bending_shapes) of deflection along local " + d +
-                       " (0 to " + std::to_string(BeamProperties::kMaxModes) +
-                       "; at least one mode in modes_y, modes_z or modes_torsion)."});
+                       " (at least one mode in modes_y, modes_z or modes_torsion)."});
     out.push_back({beam + ".ei_" + d, "number", "N m^2", "required if modes_" + d + " > 0, else 0",
                    "Bending stiffness of deflection along local " + d + "."});
   }
   out.push_back({beam + ".modes_torsion", "integer", "", "0",
-                 "Clamped-free torsion modes about local x (0 to " + std::to_string(BeamProperties::kMaxModes) + ")."});
+                 "Clamped-free torsion modes about local x."});
   out.push_back({beam + ".gj", "number", "N m^2", "required if modes_torsion > 0, else 0", "Torsional stiffness."});
   out.push_back({beam + ".polar_inertia", "number", "kg m", "required if modes_torsion > 0, else 0",
                  "Polar mass moment of inertia per unit length."});
@@ -112,7 +113,7 @@ std::vector<ScenarioKey> make_keys() {
       {"orbit.free_space", "boolean", "", "false",
        "true: no orbit and no gravity (orbital rate 0); altitude_km must then be absent."},
       {"orbit.altitude_km", "number", "km", "required unless free_space",
-       "Altitude of the circular orbit above the equatorial radius 6378.137 km (1e-3 to 1e6); the orbital rate is "
+       "Altitude of the circular orbit above the equatorial radius 6378.137 km; the orbital rate is "
        "sqrt(mu / r^3)."},
   };
   system_keys(k, "chaser");
@@ -121,7 +122,7 @@ std::vector<ScenarioKey> make_keys() {
       {"payload.initial", "table", "", kRequired, "The payload's motion before the capture."},
       {"payload.initial.velocity", "array of 3 numbers", "m/s", "[0, 0, 0]",
        "Velocity of the payload's base origin, orbital axes (components at most 1e4)."},
-      {"payload.initial.spin_rate_rpm", "number", "rpm", kRequired, "Spin rate of the payload (-1e4 to 1e4)."},
+      {"payload.initial.spin_rate_rpm", "number", "rpm", kRequired, "Spin rate of the payload."},
       {"payload.initial.spin_axis", "array of 3 numbers", "", "[0, 1, 0]",
        "Spin axis, orbital axes (any nonzero length; normalized); [0, 1, 0] is the orbit normal."},
       {"approach", "table", "", kRequired, "How the chaser moves just before contact."},
@@ -139,7 +140,7 @@ std::vector<ScenarioKey> make_keys() {
                  "at speed and angle_deg; \"relative\": the grapple point's velocity plus speed at angle_deg. Not "
                  "\"matched\" needs a spinning payload."});
     k.push_back({a + ".speed", "number", "m/s", "required unless kind = \"matched\"",
-                 "End-effector speed (absolute) or speed relative to the grapple point (relative), 0 to 1e4."});
+                 "End-effector speed (absolute) or speed relative to the grapple point (relative)."});
     k.push_back({a + ".angle_deg", "number", "deg", "required unless kind = \"matched\"",
                  "Direction of that velocity: the grapple point's tangential velocity turned by this angle about "
                  "the payload's spin axis."});
@@ -153,7 +154,7 @@ std::vector<ScenarioKey> make_keys() {
       {"impact.contact", "string", "", "\"weld\"",
        "\"weld\" (6 rows: equal linear and angular velocity); \"point\" is refused, a capture being a weld."},
       {"impact.rank_tolerance", "number", "", number(impact.rank_tolerance),
-       "Rank tolerance on the singular values of the contact Jacobian, relative to the largest (1e-15 to 0.1)."},
+       "Rank tolerance on the singular values of the contact Jacobian, relative to the largest."},
       {"control", "table", "", "no controller", "The feedback-linearization controller (paper Eqs. 26-32)."},
       {"control.enabled", "boolean", "", "false", "Whether runs are controlled by default (--control on|off)."},
       {"control.attitude", "boolean", "", "true", "Control the base attitude (the first three controlled coordinates)."},
@@ -178,17 +179,53 @@ std::vector<ScenarioKey> make_keys() {
        "torques' derivatives, through the mass matrix: one mass matrix per Jacobian), \"difference-quotient\" "
        "(CVODE's, of the whole right-hand side) or \"structured\"."},
       {"simulation.rtol", "number", "", number(integrator.rtol),
-       "CVODE relative tolerance (" + number(lim::rtol_min) + " to " + number(lim::tol_max) + ")."},
+       "CVODE relative tolerance."},
       {"simulation.atol", "number", "", number(integrator.atol),
-       "CVODE absolute tolerance (" + number(lim::atol_min) + " to " + number(lim::tol_max) + ")."},
+       "CVODE absolute tolerance."},
       {"simulation.step", "number", "s", number(integrator.step),
-       "RK4 step (" + number(lim::step_min) + " to " + number(lim::step_max) + ")."},
+       "RK4 step."},
       {"simulation.max_step", "number", "s", number(integrator.max_step),
-       "Largest CVODE step (0 to 1e6); 0: no limit."},
+       "Largest CVODE step; 0: no limit."},
       {"simulation.max_steps", "integer", "", number(static_cast<double>(integrator.max_steps)),
-       "Most CVODE steps between two outputs (1 to 1e8)."},
+       "Most CVODE steps between two outputs."},
   };
   k.insert(k.end(), tail.begin(), tail.end());
+
+  // The values the reader accepts: it validates with these bounds and choices.
+  auto key = [&](const std::string& path) -> ScenarioKey& {
+    for (ScenarioKey& e : k)
+      if (e.path == path) return e;
+    throw std::logic_error("scenario_keys: no key " + path);
+  };
+  auto bounds = [&](const std::string& path, double low, double high) { key(path).low = low, key(path).high = high; };
+  const double turns = 360.0 * kMaxJointTurns;
+  for (ScenarioKey& e : k)
+    if (e.unit == "deg") e.low = -turns, e.high = turns;  // ten turns at most
+  bounds("orbit.altitude_km", 1e-3, 1e6);
+  for (const char* side : {"chaser", "payload"}) {
+    const std::string beam = std::string(side) + ".bodies[*].beam.";
+    for (const char* modes : {"modes_y", "modes_z", "modes_torsion"}) bounds(beam + modes, 0, BeamProperties::kMaxModes);
+    key(beam + "bending_shapes").choices = {"cantilever", "tip-load"};
+    key(std::string(side) + ".bodies[*].joint").choices = {"free", "fixed", "revolute"};
+  }
+  bounds("payload.initial.spin_rate_rpm", -1e4, 1e4);
+  key("approach.chaser_base").choices = {"zero-momentum", "at-rest", "inertially-fixed"};
+  for (const char* variant : {"soft", "hard"}) {
+    const std::string a = std::string("approach.") + variant;
+    key(a + ".kind").choices = {"matched", "absolute", "relative"};
+    bounds(a + ".speed", 0.0, 1e4);
+  }
+  key("impact.default").choices = {"soft", "hard"};
+  key("impact.model").choices = {"flexible", "rigid"};
+  key("impact.contact").choices = {"weld", "point"};
+  bounds("impact.rank_tolerance", 1e-15, 0.1);
+  key("simulation.integrator").choices = integrator_names();
+  key("simulation.newton_jacobian").choices = newton_jacobian_names();
+  bounds("simulation.rtol", lim::rtol_min, lim::tol_max);
+  bounds("simulation.atol", lim::atol_min, lim::tol_max);
+  bounds("simulation.step", lim::step_min, lim::step_max);
+  bounds("simulation.max_step", 0.0, 1e6);
+  bounds("simulation.max_steps", 1, 1e8);
   return k;
 }
 
@@ -197,6 +234,17 @@ std::vector<ScenarioKey> make_keys() {
 const std::vector<ScenarioKey>& scenario_keys() {
   static const std::vector<ScenarioKey> keys = make_keys();
   return keys;
+}
+
+const ScenarioKey& scenario_key(const std::string& pattern) {
+  static const std::map<std::string, const ScenarioKey*> by_path = [] {
+    std::map<std::string, const ScenarioKey*> out;
+    for (const ScenarioKey& k : scenario_keys()) out[k.path] = &k;
+    return out;
+  }();
+  const auto found = by_path.find(pattern);
+  if (found == by_path.end()) throw std::logic_error("the scenario reader asks for " + pattern + ", which the schema lacks");
+  return *found->second;
 }
 
 }  // namespace postcapture

@@ -5,6 +5,7 @@
 // it in scenario.cpp.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "postcapture/io/scenario.hpp"
 #include "postcapture/multibody/model.hpp"
 
 namespace postcapture {
@@ -25,7 +27,6 @@ constexpr double kRpm = 2.0 * M_PI / 60.0;
 // Bounds every scenario value must meet, so that no product or norm of them
 // overflows and no count or allocation runs away.
 constexpr double kLargest = 1e15;        // magnitude of any number
-constexpr double kMaxTurnsDeg = 360.0 * kMaxJointTurns;  // angles
 constexpr size_t kMaxText = 1 << 20;     // bytes of a scenario file
 constexpr size_t kMaxLine = 4096;        // characters of a line
 constexpr int kMaxDepth = 16;            // nesting of [ and { in a value
@@ -117,26 +118,32 @@ class Reader {
     if (!(x >= 0.0)) fail(key, n, "a number >= 0 (" + unit + ")");
     return x;
   }
-  int count(const std::string& key, int fallback, int low, int high, const std::string& what) {
+  // The schema's entry for `key` of this table (scenario_keys.cpp).
+  const ScenarioKey& spec(const std::string& key) const { return scenario_key(key_pattern(key_path(key))); }
+  // An integer within the schema's bounds for `key`.
+  int count(const std::string& key, int fallback) {
+    const ScenarioKey& s = spec(key);
     const toml::node* n = find(key);
     if (!n) return fallback;
-    if (!n->is_integer() || *n->value<int64_t>() < low || *n->value<int64_t>() > high)
-      fail(key, n, "an integer from " + std::to_string(low) + " to " + std::to_string(high) + " (" + what + ")");
+    if (!n->is_integer() || *n->value<int64_t>() < s.low || *n->value<int64_t>() > s.high)
+      fail(key, n, "an integer from " + std::to_string(static_cast<long long>(s.low)) + " to " +
+                       std::to_string(static_cast<long long>(s.high)) + (s.unit.empty() ? "" : " (" + s.unit + ")"));
     return static_cast<int>(*n->value<int64_t>());
   }
-  // A number in [low, high] (both finite).
-  double within(const std::string& key, double fallback, double low, double high, const std::string& what) {
+  // A number within the schema's bounds for `key`.
+  double within(const std::string& key, double fallback) {
+    const ScenarioKey& s = spec(key);
     const toml::node* n = find(key);
     if (!n) return fallback;
     std::ostringstream expected;
-    expected << "a number from " << low << " to " << high << " (" << what << ")";
+    expected << "a number from " << s.low << " to " << s.high << (s.unit.empty() ? "" : " (" + s.unit + ")");
     const double x = to_number(key, *n, expected.str());
-    if (!(x >= low && x <= high)) fail(key, n, expected.str());
+    if (!(x >= s.low && x <= s.high)) fail(key, n, expected.str());
     return x;
   }
-  // An angle given in degrees, returned in radians.
+  // An angle given in degrees (within the schema's bounds), returned in radians.
   double angle(const std::string& key, double fallback_deg) {
-    const double deg = within(key, fallback_deg, -kMaxTurnsDeg, kMaxTurnsDeg, "deg, within ten turns");
+    const double deg = within(key, fallback_deg);
     if (const toml::node* n = find(key); n && std::abs(deg) <= 360.0 * kDeg) warn_unit(key, *n, deg, 1.0 / kDeg, "rad", "deg");
     return deg * kDeg;
   }
@@ -186,7 +193,16 @@ class Reader {
     return has(key) ? string(key) : (mark(key), fallback);
   }
   // One of `options`; `fallback` empty means the key is required.
-  std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& fallback = "") {
+  // One of the schema's choices for `key` ("" fallback: the key is required).
+  std::string choice(const std::string& key, const std::string& fallback = "") {
+    return choice(key, spec(key).choices, fallback);
+  }
+  // One of `options`, those of the schema's choices for `key` that this place
+  // allows (a root's joint is free or fixed, another body's revolute or fixed).
+  std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& fallback) {
+    for (const std::string& o : options)
+      if (std::find(spec(key).choices.begin(), spec(key).choices.end(), o) == spec(key).choices.end())
+        throw std::logic_error("the schema's " + spec(key).path + " lacks the choice " + o);
     std::string expected = "one of";
     for (const auto& o : options) expected += " \"" + o + "\"";
     const toml::node* n = find(key);

@@ -4,7 +4,9 @@
 // scenario files (python/postcapture/scenarios/*.toml), which use every key.
 #pragma once
 
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "postcapture/control/control.hpp"
@@ -109,14 +111,26 @@ Scenario parse_scenario(const std::string& text, const std::string& source = "<s
 // One key of the scenario-file format: its path as the reader's messages spell it
 // (array elements as [*], e.g. chaser.bodies[*].beam.ei_z), the kind of TOML value,
 // its unit ("" if none), its default ("required", or the value taken when it is
-// omitted) and what it means.
+// omitted), what it means, and the values the reader accepts: a number's or an
+// integer's bounds (NaN: none beyond the kind's) or a string's choices.
 struct ScenarioKey {
+  ScenarioKey(std::string path, std::string type, std::string unit, std::string default_value, std::string meaning)
+      : path(std::move(path)), type(std::move(type)), unit(std::move(unit)), default_value(std::move(default_value)),
+        meaning(std::move(meaning)) {}
   std::string path, type, unit, default_value, meaning;
+  double low = std::numeric_limits<double>::quiet_NaN(), high = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> choices;
+  std::string since = "0.1.0";  // the version that introduced the key
 };
 
 // Every key the reader asks for, in the order of a scenario file: the scenario-file
-// reference (the docs site's is generated from it).
+// reference (the docs site's is generated from it), and the bounds and choices
+// the reader validates with.
 const std::vector<ScenarioKey>& scenario_keys();
+
+// The key of `pattern` (a path with array indices as [*]); std::logic_error if
+// the schema has none, so that nothing is read that the schema does not describe.
+const ScenarioKey& scenario_key(const std::string& pattern);
 
 // The key paths (array indices as [*]) the reader asks for while it reads `text`,
 // whether present or not; throws as parse_scenario. What scenario_keys() must
