@@ -21,6 +21,8 @@ def accepts(key):
     """What the reader accepts of a key, from the schema: its bounds or choices."""
     if key.choices:
         return ", ".join(f'"{c}"' for c in key.choices)
+    if key.low == key.low and key.high != key.high:  # bounded below only
+        return f"{'>' if key.low_open else '>='} {key.low:g}"
     if key.low == key.low:  # not NaN
         return f"{key.low:g} to {key.high:g}"
     return ""

@@ -148,6 +148,7 @@ void bind_scenario(py::module_& m) {
       .def_readonly("meaning", &ScenarioKey::meaning, "What the key means.")
       .def_readonly("low", &ScenarioKey::low, "Smallest value the reader accepts (NaN: none beyond the kind's).")
       .def_readonly("high", &ScenarioKey::high, "Largest value the reader accepts (NaN: none beyond the kind's).")
+      .def_readonly("low_open", &ScenarioKey::low_open, "True: low itself is refused (a positive number).")
       .def_readonly("choices", &ScenarioKey::choices, "The strings the reader accepts ([]: any, or not a string).")
       .def_readonly("since", &ScenarioKey::since, "The version that introduced the key.")
       .def("__repr__", [](const ScenarioKey& k) { return "<ScenarioKey " + k.path + ">"; });

@@ -1253,6 +1253,11 @@ class ScenarioKey:
         Smallest value the reader accepts (NaN: none beyond the kind's).
         """
     @property
+    def low_open(self) -> bool:
+        """
+        True: low itself is refused (a positive number).
+        """
+    @property
     def meaning(self) -> str:
         """
         What the key means.

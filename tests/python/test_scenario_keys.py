@@ -171,7 +171,8 @@ def test_recording_is_off_outside_scenario_keys_read():
     assert set(_core.scenario_keys_read(EVERY_KEY)) == set(table_paths())
 
 
-BOUNDED = [k for k in _core.scenario_keys() if k.low == k.low and k.type in ("number", "integer")]
+BOUNDED = [k for k in _core.scenario_keys() if k.high == k.high and k.type in ("number", "integer")]
+BELOW = [k for k in _core.scenario_keys() if k.low == k.low and k.high != k.high]
 CHOSEN = [k for k in _core.scenario_keys() if k.choices]
 
 
@@ -196,6 +197,20 @@ def test_the_reader_refuses_a_value_beyond_the_schema_bounds(key):
         value = str(int(beyond)) if integer else repr(float(beyond))
         with pytest.raises(ValueError, match=rf"{re.escape(path)} = \S+: expected an? (number|integer) from "
                                              rf"{re.escape(low)} to {re.escape(high)}"):
+            _core.parse_scenario(EVERY_KEY, "every.toml", [(path, value)])
+
+
+@pytest.mark.parametrize("key", BELOW, ids=[k.path for k in BELOW])
+def test_the_reader_refuses_a_value_below_the_schema_bound(key):
+    """A key bounded below by the schema refuses -1 (and 0 where the bound is
+    open), naming the key, the bound and the schema's unit; where the reader
+    asks for more (ei_y > 0 on a beam with modes_y), the stricter bound."""
+    rigid = "bodies[*]." in key.path and not key.path.split("bodies[*].")[1].startswith(("beam.", "mount."))
+    path = key.path.replace("[*]", "[0]" if rigid else "[1]")  # the root is rigid, body 1 a jointed beam
+    expected = "a positive number" if key.low_open else "(a positive number|a number >= 0)"
+    for value in ("-1.0", "0.0") if key.low_open else ("-1.0",):
+        with pytest.raises(ValueError, match=rf"{re.escape(path)} = {value}: expected {expected} "
+                                             rf"\({re.escape(key.unit)}\)"):
             _core.parse_scenario(EVERY_KEY, "every.toml", [(path, value)])
 
 

@@ -54,7 +54,7 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
       r.fail(body_key, r.find(body_key), "the name of an earlier body (one of: " + known + ")");
     }
   }
-  f.station = r.nonnegative("station", 0.0, "m");
+  f.station = r.nonnegative("station", 0.0);
   // On a beam parent, a station within its length (checked here, so that the message names this key).
   if (f.body >= 0 && model.bodies[static_cast<size_t>(f.body)].flexible) {
     const Body& parent = model.bodies[static_cast<size_t>(f.body)];
@@ -72,20 +72,20 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
 
 BeamProperties read_beam(Reader r) {
   BeamProperties b;
-  b.length = r.positive("length", "m");
-  b.mass = r.positive("mass", "kg");
+  b.length = r.positive("length");
+  b.mass = r.positive("mass");
   b.modes_y = r.count("modes_y", 0);
   b.modes_z = r.count("modes_z", 0);
   b.modes_torsion = r.count("modes_torsion", 0);
   if (b.modes_y + b.modes_z + b.modes_torsion == 0)
     r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
   // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.
-  b.ei_y = b.modes_y > 0 ? r.positive("ei_y", "N m^2") : r.nonnegative("ei_y", 0.0, "N m^2");
-  b.ei_z = b.modes_z > 0 ? r.positive("ei_z", "N m^2") : r.nonnegative("ei_z", 0.0, "N m^2");
-  b.gj = b.modes_torsion > 0 ? r.positive("gj", "N m^2") : r.nonnegative("gj", 0.0, "N m^2");
-  b.polar_inertia = b.modes_torsion > 0 ? r.positive("polar_inertia", "kg m") : r.nonnegative("polar_inertia", 0.0, "kg m");
-  b.damping_ratio = r.nonnegative("damping_ratio", 0.0, "fraction of critical");
-  b.tip_mass = r.nonnegative("tip_mass", 0.0, "kg");
+  b.ei_y = b.modes_y > 0 ? r.positive("ei_y") : r.nonnegative("ei_y", 0.0);
+  b.ei_z = b.modes_z > 0 ? r.positive("ei_z") : r.nonnegative("ei_z", 0.0);
+  b.gj = b.modes_torsion > 0 ? r.positive("gj") : r.nonnegative("gj", 0.0);
+  b.polar_inertia = b.modes_torsion > 0 ? r.positive("polar_inertia") : r.nonnegative("polar_inertia", 0.0);
+  b.damping_ratio = r.nonnegative("damping_ratio", 0.0);
+  b.tip_mass = r.nonnegative("tip_mass", 0.0);
   if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
   b.geometric_stiffening = r.boolean("geometric_stiffening", true);
   if (r.choice("bending_shapes", "cantilever") == "tip-load")
@@ -96,7 +96,7 @@ BeamProperties read_beam(Reader r) {
 
 RigidProperties read_rigid(Reader& r) {
   RigidProperties p;
-  p.mass = r.positive("mass", "kg");
+  p.mass = r.positive("mass");
   p.com = r.vec3("com", Vec3::Zero());
   p.inertia = r.inertia("inertia");
   return p;
@@ -271,10 +271,10 @@ ControlSpec read_control(Reader r, const Scenario& s) {
 }
 
 void read_simulation(Reader r, Scenario& s) {
-  s.t_end = r.positive("t_end", "s");
+  s.t_end = r.positive("t_end");
   if (s.t_end > IntegratorLimits::t_end_max)
     r.fail("t_end", r.find("t_end"), "a positive number of seconds, at most 1e7 (116 days)");
-  s.output_rate = r.positive("output_rate", "Hz");
+  s.output_rate = r.positive("output_rate");
   if (const std::string why = sampling_problem(s.t_end, s.output_rate, 0.0, true); !why.empty())
     r.fail("output_rate", r.find("output_rate"), why);
   s.integrator_options.integrator =

@@ -198,6 +198,8 @@ std::vector<ScenarioKey> make_keys() {
     throw std::logic_error("scenario_keys: no key " + path);
   };
   auto bounds = [&](const std::string& path, double low, double high) { key(path).low = low, key(path).high = high; };
+  // Bounded below by 0 only: > 0 (open) or >= 0.
+  auto at_least_zero = [&](const std::string& path, bool open) { key(path).low = 0.0, key(path).low_open = open; };
   const double turns = 360.0 * kMaxJointTurns;
   for (ScenarioKey& e : k)
     if (e.unit == "deg") e.low = -turns, e.high = turns;  // ten turns at most
@@ -206,6 +208,13 @@ std::vector<ScenarioKey> make_keys() {
     const std::string beam = std::string(side) + ".bodies[*].beam.";
     for (const char* modes : {"modes_y", "modes_z", "modes_torsion"}) bounds(beam + modes, 0, BeamProperties::kMaxModes);
     key(beam + "bending_shapes").choices = {"cantilever", "tip-load"};
+    for (const char* positive : {"length", "mass"}) at_least_zero(beam + positive, true);
+    // ei_y ... polar_inertia: > 0 where the beam has modes of theirs (the reader's rule).
+    for (const char* nonnegative : {"ei_y", "ei_z", "gj", "polar_inertia", "damping_ratio", "tip_mass"})
+      at_least_zero(beam + nonnegative, false);
+    at_least_zero(std::string(side) + ".bodies[*].mass", true);
+    at_least_zero(std::string(side) + ".bodies[*].mount.station", false);
+    at_least_zero(std::string(side) + ".contact.station", false);
     key(std::string(side) + ".bodies[*].joint").choices = {"free", "fixed", "revolute"};
   }
   bounds("payload.initial.spin_rate_rpm", -1e4, 1e4);
@@ -221,6 +230,8 @@ std::vector<ScenarioKey> make_keys() {
   bounds("impact.rank_tolerance", 1e-15, 0.1);
   key("simulation.integrator").choices = integrator_names();
   key("simulation.newton_jacobian").choices = newton_jacobian_names();
+  at_least_zero("simulation.t_end", true);
+  at_least_zero("simulation.output_rate", true);
   bounds("simulation.rtol", lim::rtol_min, lim::tol_max);
   bounds("simulation.atol", lim::atol_min, lim::tol_max);
   bounds("simulation.step", lim::step_min, lim::step_max);

@@ -105,17 +105,24 @@ class Reader {
     const toml::node* n = find(key);
     return n ? to_number(key, *n, expected) : fallback;
   }
-  double positive(const std::string& key, const std::string& unit) {
-    const toml::node& n = need(key, "a positive number (" + unit + ")");
-    const double x = to_number(key, n, "a positive number (" + unit + ")");
-    if (!(x > 0.0)) fail(key, &n, "a positive number (" + unit + ")");
+  // A required number > 0, in the schema's unit (the schema's bound for keys
+  // always positive; for others a rule of where it is read, e.g. ei_y with modes).
+  double positive(const std::string& key) {
+    if (!(spec(key).low == 0.0)) throw std::logic_error("the schema's " + spec(key).path + " is not bounded below by 0");
+    const std::string expected = "a positive number (" + spec(key).unit + ")";
+    const toml::node& n = need(key, expected);
+    const double x = to_number(key, n, expected);
+    if (!(x > 0.0)) fail(key, &n, expected);
     return x;
   }
-  double nonnegative(const std::string& key, double fallback, const std::string& unit) {
+  // A number >= 0, the schema's bound for `key`, in its unit.
+  double nonnegative(const std::string& key, double fallback) {
+    const ScenarioKey& s = spec(key);
+    if (!(s.low == 0.0 && !s.low_open)) throw std::logic_error("the schema's " + s.path + " is not bounded below by 0");
     const toml::node* n = find(key);
     if (!n) return fallback;
-    const double x = to_number(key, *n, "a number >= 0 (" + unit + ")");
-    if (!(x >= 0.0)) fail(key, n, "a number >= 0 (" + unit + ")");
+    const double x = to_number(key, *n, "a number >= 0 (" + s.unit + ")");
+    if (!(x >= 0.0)) fail(key, n, "a number >= 0 (" + s.unit + ")");
     return x;
   }
   // The schema's entry for `key` of this table (scenario_keys.cpp).

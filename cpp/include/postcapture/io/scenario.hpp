@@ -112,13 +112,15 @@ Scenario parse_scenario(const std::string& text, const std::string& source = "<s
 // (array elements as [*], e.g. chaser.bodies[*].beam.ei_z), the kind of TOML value,
 // its unit ("" if none), its default ("required", or the value taken when it is
 // omitted), what it means, and the values the reader accepts: a number's or an
-// integer's bounds (NaN: none beyond the kind's) or a string's choices.
+// integer's bounds (NaN: none beyond the kind's; low_open: low itself excluded)
+// or a string's choices.
 struct ScenarioKey {
   ScenarioKey(std::string path, std::string type, std::string unit, std::string default_value, std::string meaning)
       : path(std::move(path)), type(std::move(type)), unit(std::move(unit)), default_value(std::move(default_value)),
         meaning(std::move(meaning)) {}
   std::string path, type, unit, default_value, meaning;
   double low = std::numeric_limits<double>::quiet_NaN(), high = std::numeric_limits<double>::quiet_NaN();
+  bool low_open = false;
   std::vector<std::string> choices;
   std::string since = "0.1.0";  // the version that introduced the key
 };
