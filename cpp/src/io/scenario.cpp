@@ -22,6 +22,10 @@ namespace postcapture {
 
 namespace {
 
+constexpr double kEarthMu = 3.986004418e14;  // m^3/s^2
+constexpr double kEarthRadius = 6378137.0;   // m, equatorial
+constexpr double kRpm = 2.0 * M_PI / 60.0;
+
 // Runs a builder call and prefixes its message with the key path of the body.
 template <class F>
 auto with_path(const Reader& r, F&& f) {

@@ -19,10 +19,7 @@
 
 namespace postcapture {
 
-constexpr double kEarthMu = 3.986004418e14;      // m^3/s^2
-constexpr double kEarthRadius = 6378137.0;       // m, equatorial
 constexpr double kDeg = M_PI / 180.0;
-constexpr double kRpm = 2.0 * M_PI / 60.0;
 
 // Bounds every scenario value must meet, so that no product or norm of them
 // overflows and no count or allocation runs away.
