@@ -18,7 +18,7 @@ WHEELHOUSE := build/wheelhouse
 # developer configuration where a target sets CMAKE_SETTINGS).
 INSTALL = CMAKE_BUILD_PARALLEL_LEVEL=2 $(PIP) install -q --no-build-isolation --no-deps $(CMAKE_SETTINGS) .
 
-.PHONY: deps build wheel test check demo campaigns bench sanitize fuzz libfuzz stubs docs clean
+.PHONY: deps build wheel test check demo campaigns bench benches sanitize fuzz libfuzz stubs docs clean
 
 # Redone when this file (and so a package list) changes.
 deps: build/.deps
@@ -45,16 +45,16 @@ wheel: deps
 
 # The fast tier: the build, ctest and pytest without the slow tier's tests, both
 # on two workers (pytest-xdist's -n 2: most of the tier is subprocesses' start-up).
-test check bench: CMAKE_SETTINGS := $(DEVELOPER)
+test check bench benches: CMAKE_SETTINGS := $(DEVELOPER)
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j2
 	cd tests/python && $(PYTHON) -m pytest -q -n 2 -m "not slow"
 
-# The slow tier: the wheel repaired by auditwheel and its test in a fresh virtual
-# environment (the system's copies of the bundled libraries hidden), the browser
+# The slow tier: the C++ benchmarks built, the wheel repaired by auditwheel and its
+# test in a fresh virtual environment (the system's copies of the bundled libraries hidden), the browser
 # test, the bench scripts and the peer comparisons (pytest -m slow), the docs site
 # with --strict, and the C++ suite and a fuzz sample under the sanitizers.
-check: build wheel docs sanitize
+check: build benches wheel docs sanitize
 	cd tests/python && POSTCAPTURE_WHEEL=$$(ls $(CURDIR)/$(WHEELHOUSE)/postcapture-*.whl) $(PYTHON) -m pytest -q -m slow
 
 # The type stubs of postcapture._core (committed, shipped with py.typed) from the
@@ -118,8 +118,12 @@ libfuzz: deps
 	build/libfuzz/scenario_fuzzer -max_total_time=$(LIBFUZZ_SECONDS) -max_len=65536 -timeout=10 \
 	  -artifact_prefix=build/libfuzz/ build/libfuzz/corpus
 
-bench: build
+# The C++ benchmarks (outside the default build, so make test skips them; make
+# check builds them so that a change cannot break them unseen).
+benches: build
 	cmake --build $(BUILD) -j2 --target bench_capi bench_solver bench_arkode
+
+bench: benches
 	$(PYTHON) bench/bench_dynamics.py
 	$(PYTHON) bench/bench_campaign.py
 	$(BUILD)/bench_capi

@@ -33,7 +33,7 @@ namespace {
 constexpr double kJointTolerance = 1e-6;
 constexpr double kQuaternionPull = 1.0;  // as the package's CVODE right-hand side
 
-struct Integrator {
+struct Candidate {  // an integrator compared, and its tolerances
   std::string name;
   int order;  // explicit methods; 0: IMEX (ARKStep's default, order 4)
   std::vector<double> tolerances;
@@ -121,7 +121,7 @@ Result run_cvode(const Arm& arm, double rtol) {
   return r;
 }
 
-Result run_arkode(const Arm& arm, const Integrator& m, double rtol) {
+Result run_arkode(const Arm& arm, const Candidate& m, double rtol) {
   const Model& model = arm.system.model;
   const VecX& t = output_times();
   const int n = model.nq + model.nv;
@@ -180,32 +180,32 @@ int main(int argc, char** argv) {
   // ARKODE's error estimates are the more cautious: the same joint-angle error
   // comes at looser tolerances than CVODE's.
   const std::vector<double> ladder{1e-4, 1e-5, 1e-6, 1e-7};
-  const std::vector<Integrator> methods{{"cvode-adams", -1, {1e-6, 1e-7, 1e-8}},
+  const std::vector<Candidate> candidates{{"cvode-adams", -1, {1e-6, 1e-7, 1e-8}},
                                         {"arkode-erk4", 4, ladder},
                                         {"arkode-erk5", 5, ladder},
                                         {"arkode-erk8", 8, ladder},
                                         {"arkode-imex", 0, ladder}};
   // results[m][k][a]: best CPU time of the repetitions, interleaved over everything.
   std::vector<std::vector<std::vector<Result>>> results;
-  for (const Integrator& m : methods)
+  for (const Candidate& m : candidates)
     results.emplace_back(m.tolerances.size(), std::vector<Result>(arms.size()));
   for (int rep = 0; rep < args.repetitions; ++rep)
-    for (size_t m = 0; m < methods.size(); ++m)
-      for (size_t k = 0; k < methods[m].tolerances.size(); ++k)
+    for (size_t m = 0; m < candidates.size(); ++m)
+      for (size_t k = 0; k < candidates[m].tolerances.size(); ++k)
         for (size_t a = 0; a < arms.size(); ++a) {
-          const double rtol = methods[m].tolerances[k];
-          const Result r = methods[m].order < 0 ? run_cvode(arms[a], rtol) : run_arkode(arms[a], methods[m], rtol);
+          const double rtol = candidates[m].tolerances[k];
+          const Result r = candidates[m].order < 0 ? run_cvode(arms[a], rtol) : run_arkode(arms[a], candidates[m], rtol);
           if (r.cpu < results[m][k][a].cpu) results[m][k][a] = r;
         }
   std::printf("60 s of the scenario-1 arm after the hard capture; joint-angle error against rtol 1e-12 (BDF),\n"
               "atol = rtol/100, CPU time best of %d interleaved runs; imex: elastic and damping forces implicit\n\n",
               args.repetitions);
   std::printf("%-12s %6s %5s %9s %7s %7s %9s\n", "integrator", "rtol", "modes", "cpu ms", "steps", "rhs", "error rad");
-  for (size_t m = 0; m < methods.size(); ++m)
-    for (size_t k = 0; k < methods[m].tolerances.size(); ++k)
+  for (size_t m = 0; m < candidates.size(); ++m)
+    for (size_t k = 0; k < candidates[m].tolerances.size(); ++k)
       for (size_t a = 0; a < arms.size(); ++a) {
         const Result& r = results[m][k][a];
-        std::printf("%-12s %6.0e %5d %9.2f %7ld %7ld %9.1e%s\n", methods[m].name.c_str(), methods[m].tolerances[k],
+        std::printf("%-12s %6.0e %5d %9.2f %7ld %7ld %9.1e%s\n", candidates[m].name.c_str(), candidates[m].tolerances[k],
                     arms[a].modes, 1e3 * r.cpu, r.steps, r.rhs, r.error, r.error > kJointTolerance ? "  *" : "");
       }
   std::printf("\n* joint-angle error above %.0e rad\n\n", kJointTolerance);
@@ -216,17 +216,17 @@ int main(int argc, char** argv) {
       if (k[1].error <= kJointTolerance) best = std::min(best, k[1].cpu);
     return best;
   }();
-  for (size_t m = 0; m < methods.size(); ++m) {
+  for (size_t m = 0; m < candidates.size(); ++m) {
     Result best[2];
     for (const auto& k : results[m])
       for (size_t a = 0; a < arms.size(); ++a)
         if (k[a].error <= kJointTolerance && k[a].cpu < best[a].cpu) best[a] = k[a];
     if (best[0].cpu == 1e300 || best[1].cpu == 1e300) {
-      std::printf("%-12s no tolerance of the ladder within %.0e rad\n", methods[m].name.c_str(), kJointTolerance);
+      std::printf("%-12s no tolerance of the ladder within %.0e rad\n", candidates[m].name.c_str(), kJointTolerance);
       continue;
     }
     std::printf("%-12s 1 mode %8.2f ms, 4 modes %8.2f ms: x%.2f; 4 modes against cvode-adams x%.2f\n",
-                methods[m].name.c_str(), 1e3 * best[0].cpu, 1e3 * best[1].cpu, best[1].cpu / best[0].cpu,
+                candidates[m].name.c_str(), 1e3 * best[0].cpu, 1e3 * best[1].cpu, best[1].cpu / best[0].cpu,
                 best[1].cpu / adams_4);
   }
   return 0;
