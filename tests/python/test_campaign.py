@@ -286,8 +286,8 @@ def test_ctrl_c_keeps_the_finished_cases(tmp_path):
     with children_get_default_sigint():
         p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 120
-        while p.poll() is None and time.monotonic() < deadline and len(list(out.glob("partial/*.parquet"))) < 2:
+        # Until two journal files exist (polled; no deadline, so a slow machine only waits longer).
+        while p.poll() is None and len(list(out.glob("partial/*.parquet"))) < 2:
             time.sleep(0.1)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=60)

@@ -281,15 +281,14 @@ def test_malformed_scenario_file_names_the_key(tmp_path):
 def test_ctrl_c_stops_the_run_and_keeps_what_it_reached(tmp_path):
     """SIGINT during the C++ run: it stops within a poll, the files hold the rows
     reached and say so (summary complete = false), exit status 130. The signal
-    follows the progress ticker's first tick (a second into the C++ run) and a
-    second more; the run, 1 000 000 s at 1 Hz (held in memory, as its NPZ needs),
-    lasts far longer on any machine."""
+    follows the progress ticker's first tick, which comes while the C++ run is
+    under way, however fast or slow the machine; the run, 1 000 000 s at 1 Hz
+    (held in memory, as its NPZ needs), lasts far longer on any machine."""
     with children_get_default_sigint():
         proc = subprocess.Popen([sys.executable, "-m", "postcapture", "run", "scenario1", "--t-end", "1000000",
                                  "--output-rate", "1", "--out", str(tmp_path)],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    proc.stderr.read(1)  # the run's progress ticker has started: the C++ run is under way
-    time.sleep(1.0)
+    proc.stderr.read(1)  # the progress ticker's first tick: the C++ run is under way
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err[-1000:]

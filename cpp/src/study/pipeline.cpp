@@ -145,10 +145,10 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
   for (const Body& b : s.chaser.bodies)
     if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
-      r.warnings.push_back(describe("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
+      r.warnings.push_back(envelope_warning("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
                                     "rad/s before the impact: the arm is near a singular configuration"));
   if (r.impact_result.condition_number > Envelope::impact_condition)
-    r.warnings.push_back(describe("the impact problem's condition number is", r.impact_result.condition_number,
+    r.warnings.push_back(envelope_warning("the impact problem's condition number is", r.impact_result.condition_number,
                                   ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
   r.system = capture(pre.chaser, pre.payload, r.impact_result);
   const Model& m = r.system.model;

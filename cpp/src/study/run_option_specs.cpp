@@ -10,15 +10,22 @@ namespace postcapture {
 
 const std::vector<RunOptionSpec>& run_option_specs() {
   static const std::vector<RunOptionSpec> specs = {
-      {"impact", {"soft", "hard"}, "", "pre-impact variant"},
-      {"impact-model", {"flexible", "rigid"}, "", "arm model during the impact"},
-      {"control", {"on", "off"}, "", "feedback-linearization control"},
+      {"impact", {"soft", "hard"}, "", "pre-impact variant",
+       [](RunOptions& o, const std::string& text, double) { o.impact = text; }},
+      {"impact-model", {"flexible", "rigid"}, "", "arm model during the impact",
+       [](RunOptions& o, const std::string& text, double) { o.impact_model = text; }},
+      {"control", {"on", "off"}, "", "feedback-linearization control",
+       [](RunOptions& o, const std::string& text, double) { o.control = text == "on"; }},
       {"geometric-stiffening", {"on", "off"}, "",
-       "every beam foreshortens as it bends (on) or is the paper's linear beam (off)"},
-      {"t-end", {}, "s", "simulated time after capture"},
-      {"output-rate", {}, "Hz", "output rows per second"},
-      {"integrator", integrator_names(), "", "time integrator"},
-      {"step", {}, "s", "fixed step of rk4"},
+       "every beam foreshortens as it bends (on) or is the paper's linear beam (off)",
+       [](RunOptions& o, const std::string& text, double) { o.geometric_stiffening = text == "on"; }},
+      {"t-end", {}, "s", "simulated time after capture",
+       [](RunOptions& o, const std::string&, double number) { o.t_end = number; }},
+      {"output-rate", {}, "Hz", "output rows per second",
+       [](RunOptions& o, const std::string&, double number) { o.output_rate = number; }},
+      {"integrator", integrator_names(), "", "time integrator",
+       [](RunOptions& o, const std::string& text, double) { o.integrator = parse_integrator(text); }},
+      {"step", {}, "s", "fixed step of rk4", [](RunOptions& o, const std::string&, double number) { o.step = number; }},
   };
   return specs;
 }
@@ -44,15 +51,7 @@ void set_run_option(RunOptions& o, const std::string& name, const std::string& v
     for (const std::string& c : spec->choices) accepted += (accepted.empty() ? "" : ", ") + c;
     throw std::invalid_argument(key + " = " + value + ": expected one of " + accepted);
   }
-  if (key == "impact") o.impact = value;
-  else if (key == "impact-model") o.impact_model = value;
-  else if (key == "control") o.control = value == "on";
-  else if (key == "geometric-stiffening") o.geometric_stiffening = value == "on";
-  else if (key == "t-end") o.t_end = number;
-  else if (key == "output-rate") o.output_rate = number;
-  else if (key == "integrator") o.integrator = parse_integrator(value);
-  else if (key == "step") o.step = number;
-  else throw std::logic_error("set_run_option: the spec '" + key + "' sets nothing");
+  spec->set(o, value, number);
 }
 
 }  // namespace postcapture

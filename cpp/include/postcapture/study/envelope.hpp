@@ -20,7 +20,7 @@ struct Envelope {
 };
 
 // A warning's text: "what value unit_and_why", the value to 4 significant digits.
-std::string describe(const std::string& what, double value, const std::string& unit_and_why);
+std::string envelope_warning(const std::string& what, double value, const std::string& unit_and_why);
 
 // The warnings for a motion of `model` whose continuous-solution extremes are
 // `e`: tip deflections and joint rates beyond the envelope and, when nothing

@@ -16,6 +16,8 @@ struct RunOptionSpec {
   std::vector<std::string> choices;  // the values accepted ({"on", "off"}: a switch); empty: a positive number
   std::string unit;                  // of a number
   std::string help;                  // what it sets; the file's value is the default
+  // Sets the RunOptions field from a value the spec accepts (its text; a number's value).
+  void (*set)(RunOptions& o, const std::string& text, double number);
 };
 
 const std::vector<RunOptionSpec>& run_option_specs();
