@@ -81,7 +81,15 @@ void bind_model(py::module_& m) {
   py::enum_<BendingShapes>(m, "BendingShapes", "Shape functions of a beam's bending (both planes).")
       .value("CANTILEVER", BendingShapes::Cantilever, "clamped-free eigenfunctions, unit tip value (the paper's)")
       .value("TIP_LOAD", BendingShapes::TipLoad,
-             "static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions");
+             "static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions")
+      .value("PINNED", BendingShapes::Pinned,
+             "eigenfunctions of the beam pinned at its root, carrying its tip body (unit mean square)")
+      .value("CLAMPED", BendingShapes::Clamped,
+             "eigenfunctions of the beam clamped at its root, carrying its tip body (unit mean square)");
+  m.def("parse_bending_shapes", &parse_bending_shapes, py::arg("name"),
+        "The BendingShapes of a name: cantilever, tip-load, pinned or clamped.");
+  m.def("bending_shapes_name", &bending_shapes_name, py::arg("shapes"), "The name of a BendingShapes.");
+  m.def("bending_shapes_names", &bending_shapes_names, "Every name parse_bending_shapes accepts.");
 
   // pybind11 copies docstrings.
   const std::string up_to = " (0-" + std::to_string(BeamProperties::kMaxModes) + ").";
@@ -103,7 +111,7 @@ void bind_model(py::module_& m) {
       .def_readwrite("geometric_stiffening", &BeamProperties::geometric_stiffening,
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
       .def_readwrite("bending_shapes", &BeamProperties::bending_shapes,
-                     "BendingShapes of both planes: CANTILEVER (default, the paper's) or TIP_LOAD.")
+                     "BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.")
       .def(py::pickle(&beam_state, &beam_from));
 
   py::class_<FrameRef>(m, "FrameRef", "A frame on a body: at `station` along a beam (deformed), then offset/rotation.")

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'root_moment_away_from', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'root_moment_away_from', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -103,8 +103,14 @@ class BendingShapes:
       CANTILEVER : clamped-free eigenfunctions, unit tip value (the paper's)
     
       TIP_LOAD : static tip-force (unit tip) and tip-moment (unit peak) deflections, then clamped-clamped eigenfunctions
+    
+      PINNED : eigenfunctions of the beam pinned at its root, carrying its tip body (unit mean square)
+    
+      CLAMPED : eigenfunctions of the beam clamped at its root, carrying its tip body (unit mean square)
     """
     CANTILEVER: typing.ClassVar[BendingShapes]
+    CLAMPED: typing.ClassVar[BendingShapes]
+    PINNED: typing.ClassVar[BendingShapes]
     TIP_LOAD: typing.ClassVar[BendingShapes]
     __members__: typing.ClassVar[dict[str, BendingShapes]]
     @typing.overload
@@ -156,7 +162,7 @@ class BeamProperties:
     @property
     def bending_shapes(self) -> BendingShapes:
         """
-        BendingShapes of both planes: CANTILEVER (default, the paper's) or TIP_LOAD.
+        BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.
         """
     @bending_shapes.setter
     def bending_shapes(self, arg0: BendingShapes) -> None:
@@ -1563,6 +1569,14 @@ def base_pitch_roll_yaw(model: Model, q: typing.Annotated[numpy.typing.ArrayLike
     """
     Base attitude relative to the orbital frame, R = Ry(pitch) Rx(roll) Rz(yaw), rad.
     """
+def bending_shapes_name(shapes: BendingShapes) -> str:
+    """
+    The name of a BendingShapes.
+    """
+def bending_shapes_names() -> list[str]:
+    """
+    Every name parse_bending_shapes accepts.
+    """
 def bias_force(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
     """
     c(q, v) of M v_dot = c + f: Coriolis, centrifugal, elastic, damping, orbital and gravity terms.
@@ -1637,6 +1651,10 @@ def newton_jacobian_name(newton_jacobian: NewtonJacobian) -> str:
 def newton_jacobian_names() -> list[str]:
     """
     Names of the Newton Jacobians (simulation.newton_jacobian).
+    """
+def parse_bending_shapes(name: str) -> BendingShapes:
+    """
+    The BendingShapes of a name: cantilever, tip-load, pinned or clamped.
     """
 def parse_integrator(name: str) -> Integrator:
     """

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._core import BeamProperties, BendingShapes, FrameRef, RigidProperties
+from ._core import BeamProperties, FrameRef, RigidProperties, bending_shapes_names, parse_bending_shapes
 
 _BEAM_FIELDS = (
     "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
     "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia", "geometric_stiffening",
     "bending_shapes",
 )
-_BENDING_SHAPES = {"cantilever": BendingShapes.CANTILEVER, "tip-load": BendingShapes.TIP_LOAD}
 
 
 def rigid(mass: float, inertia, com=(0.0, 0.0, 0.0)) -> RigidProperties:
@@ -35,7 +34,9 @@ def beam(**fields) -> BeamProperties:
     tension and spin stiffen it; False: the paper's linear modal beam),
     bending_shapes ("cantilever", the default and the paper's: clamped-free modes;
     "tip-load": the static deflections under a tip force and a tip moment, then
-    clamped-clamped modes, for links loaded at their tips; or a BendingShapes).
+    clamped-clamped modes, for links loaded at their tips; "pinned" / "clamped":
+    the eigenfunctions of the beam pinned (a free joint) or clamped at its root,
+    carrying its tip_mass and tip_inertia; or a BendingShapes).
     Values are validated when the beam is added to a model.
     """
     unknown = sorted(set(fields) - set(_BEAM_FIELDS))
@@ -47,9 +48,9 @@ def beam(**fields) -> BeamProperties:
             value = np.asarray(value, dtype=float)
             value = np.diag(value) if value.shape == (3,) else value
         elif key == "bending_shapes" and isinstance(value, str):
-            if value not in _BENDING_SHAPES:
-                raise ValueError(f"bending_shapes = {value!r}; expected one of {list(_BENDING_SHAPES)}")
-            value = _BENDING_SHAPES[value]
+            if value not in bending_shapes_names():
+                raise ValueError(f"bending_shapes = {value!r}; expected one of {bending_shapes_names()}")
+            value = parse_bending_shapes(value)
         setattr(b, key, value)
     return b
 

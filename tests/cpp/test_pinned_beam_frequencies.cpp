@@ -4,9 +4,10 @@
 // times the beam's; published frequencies 5.28, 20.9, 46.7 and 83.4 rad/s. The
 // exact ones solve the pinned-free characteristic equation with the tip mass;
 // the linearized system's modes (elastic_modes) approach them from above
-// (Rayleigh-Ritz) in both bases.
+// (Rayleigh-Ritz) in the clamped bases, and equal them in the pinned one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -71,9 +72,25 @@ TEST(PinnedBeamWithTipMass, ModesConvergeFromAboveInBothBases) {
       EXPECT_NEAR(eight[i].frequency / exact[i], 1.0, 5e-3) << static_cast<int>(shapes) << " " << i;
     }
   }
-  // With 4 clamped-free modes the first three are within 1.5 %; neither shipped
-  // basis gives them within 0.5 % (a basis with the pin's boundary condition would).
+  // With 4 clamped-free modes the first three are within 1.5 %, the third no
+  // better than 0.5 %; the fourth is far off.
   const std::vector<ElasticMode> four = modes(BendingShapes::Cantilever, 4);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(four[i].frequency / exact[i], 1.0, 1.5e-2) << i;
   EXPECT_GT(four[2].frequency / exact[2] - 1.0, 5e-3);
+  EXPECT_GT(four[3].frequency / exact[3] - 1.0, 0.5);
+}
+
+// The pinned shapes carrying the tip mass are the system's own modes: each
+// shape adds one exact frequency (to the quadrature's round-off), so 4 shapes
+// give the first three published frequencies within 0.5 % (the target)
+// and the fourth too, and 6 shapes the same four.
+TEST(PinnedBeamWithTipMass, PinnedShapesGiveTheExactFrequenciesShapeForShape) {
+  const std::vector<double> exact = exact_frequencies(6), published{5.28, 20.9, 46.7, 83.4};
+  for (int count : {1, 4, 6}) {
+    const std::vector<ElasticMode> pinned = modes(BendingShapes::Pinned, count);
+    ASSERT_EQ(static_cast<int>(pinned.size()), count);
+    for (int i = 0; i < count; ++i) EXPECT_NEAR(pinned[i].frequency / exact[i], 1.0, 1e-9) << count << " " << i;
+    for (int i = 0; i < std::min(count, 4); ++i)
+      EXPECT_NEAR(pinned[i].frequency / published[i], 1.0, 5e-3) << count << " " << i;
+  }
 }

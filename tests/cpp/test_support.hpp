@@ -55,15 +55,18 @@ inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, do
   Model m;
   add_root(m, "base", root, RigidProperties{500.0, random_vec(rng, 0.3), random_inertia(rng, 300.0)});
   auto axis = [&] { return random_vec(rng, 1.0).normalized(); };
+  // The first link bends in the pinned shapes carrying its tip body, the second
+  // in the tip-load shapes; the clamped-free modes are the shipped scenarios'.
+  BeamProperties beam1 = random_beam(rng, 2, 2, torsion ? 1 : 0, damping, stiffening);
+  beam1.bending_shapes = BendingShapes::Pinned;
   const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, random_vec(rng, 1.0), random_rotation(rng)},
-                          JointType::Revolute, axis(), random_beam(rng, 2, 2, torsion ? 1 : 0, damping, stiffening));
+                          JointType::Revolute, axis(), beam1);
   const int side = add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)},
                                   JointType::Revolute, axis(),
                                   RigidProperties{5.0, random_vec(rng, 0.3), random_inertia(rng, 1.0)});
   // Welded to a rigid body: lumped into its composite.
   add_rigid_body(m, "side_weight", FrameRef{side, 0.0, random_vec(rng, 0.5), random_rotation(rng)}, JointType::Fixed,
                  Vec3::UnitZ(), RigidProperties{3.0, random_vec(rng, 0.2), random_inertia(rng, 0.5)});
-  // The second link bends in the tip-load shapes, the first in cantilever modes.
   BeamProperties beam2 = random_beam(rng, 1, 2, torsion ? 2 : 0, damping, stiffening);
   beam2.bending_shapes = BendingShapes::TipLoad;
   const int l2 = add_beam(m, "link2", FrameRef{l1, m.bodies[l1].beam.length, random_vec(rng, 0.1), random_rotation(rng)},

@@ -92,8 +92,7 @@ BeamProperties read_beam(Reader r) {
   b.tip_mass = r.nonnegative("tip_mass", 0.0);
   if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
   b.geometric_stiffening = r.boolean("geometric_stiffening", true);
-  if (r.choice("bending_shapes", "cantilever") == "tip-load")
-    b.bending_shapes = BendingShapes::TipLoad;
+  b.bending_shapes = parse_bending_shapes(r.choice("bending_shapes", bending_shapes_name(BendingShapes::Cantilever)));
   r.finish();
   return b;
 }

@@ -92,11 +92,13 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   out.push_back({beam + ".geometric_stiffening", "boolean", "", "true",
                  "Foreshortening in the kinematics (tension and spin stiffen the beam, compression softens it); "
                  "false: the paper's linear modal beam."});
-  out.push_back({beam + ".bending_shapes", "\"cantilever\" or \"tip-load\"", "", "\"cantilever\"",
+  out.push_back({beam + ".bending_shapes", "string", "", "\"cantilever\"",
                  "Shape functions of both bending planes. cantilever: the clamped-free eigenfunctions (the paper's; "
                  "unit tip value). tip-load: the static deflections under a tip force (unit tip value) and under a tip "
                  "moment with the tip held (unit peak), then clamped-clamped eigenfunctions; a link loaded at its tip "
-                 "by a joint or a payload needs far fewer of them."});
+                 "by a joint or a payload needs far fewer of them. pinned, clamped: the eigenfunctions of the beam "
+                 "pinned (a free joint: no root moment) or clamped at its root and carrying its tip_mass and "
+                 "tip_inertia (unit mean square; tip body up to 1e4 times the beam's mass, and mass x length^2)."});
   out.push_back({side + ".contact", "table", "", kRequired, "The frame where the " + side + " is touched at capture."});
   out.push_back({side + ".contact.body", "string", "", kRequired, "Name of the body that carries the contact frame."});
   frame_keys(out, side + ".contact", "body");
@@ -207,7 +209,7 @@ std::vector<ScenarioKey> make_keys() {
   for (const char* side : {"chaser", "payload"}) {
     const std::string beam = std::string(side) + ".bodies[*].beam.";
     for (const char* modes : {"modes_y", "modes_z", "modes_torsion"}) bounds(beam + modes, 0, BeamProperties::kMaxModes);
-    key(beam + "bending_shapes").choices = {"cantilever", "tip-load"};
+    key(beam + "bending_shapes").choices = bending_shapes_names();
     for (const char* positive : {"length", "mass"}) at_least_zero(beam + positive, true);
     // ei_y ... polar_inertia: > 0 where the beam has modes of theirs (the reader's rule).
     for (const char* nonnegative : {"ei_y", "ei_z", "gj", "polar_inertia", "damping_ratio", "tip_mass"})

@@ -20,10 +20,11 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
   Eigen::VectorXd x, w;
   gauss_legendre(n, 0.0, b.length, x, w);
   const int kb = std::max({b.modes_y, b.modes_z, 1}), kt = std::max(b.modes_torsion, 1);
+  const TipBody tip = bending_tip_body(b, b.modes_y >= b.modes_z ? 0 : 1);  // of the plane with more modes
   const double l2 = b.length * b.length;
   Eigen::Matrix<double, 5, 1> out = Eigen::Matrix<double, 5, 1>::Zero();
   for (int k = 0; k < n; ++k) {
-    const ModeValue m = bending_shape(b.bending_shapes, kb, x[k], b.length), t = torsion_mode(kt, x[k], b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, kb, x[k], b.length, tip), t = torsion_mode(kt, x[k], b.length);
     out += w[k] * Eigen::Matrix<double, 5, 1>(m.w * m.w, l2 * l2 * m.d2w * m.d2w, x[k] * m.w, t.w * t.w,
                                               l2 * t.dw * t.dw);
   }
@@ -33,14 +34,16 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
 // Fewest Gauss points that integrate the products of the highest modes to 1e-12
 // relative (the change when four more points are added; below that, rounding in
 // the mode shapes takes over): 8 points for one mode, 34 for twelve.
-// The search depends on the mode counts and the length only, and is remembered
-// for them: a campaign finalizes the same beams once per case, and the search was
+// The search depends on the mode counts, the length and the shapes only, and is
+// remembered for them: a campaign finalizes the same beams once per case, and the search was
 // a tenth of reading a scenario.
 int gauss_points(const BeamProperties& b) {
-  using Key = std::tuple<int, int, int, double, BendingShapes>;
+  using Key = std::tuple<int, int, int, double, BendingShapes, double, double, double, double>;
   static std::map<Key, int> known;
   static std::mutex lock;
-  const Key key{b.modes_y, b.modes_z, b.modes_torsion, b.length, b.bending_shapes};
+  const TipBody y = bending_tip_body(b, 0), z = bending_tip_body(b, 1);
+  const Key key{b.modes_y,     b.modes_z,       b.modes_torsion, b.length,       b.bending_shapes,
+                y.mass_ratio, y.inertia_ratio, z.mass_ratio,    z.inertia_ratio};
   {
     const std::lock_guard<std::mutex> hold(lock);
     if (const auto it = known.find(key); it != known.end()) return it->second;
@@ -60,16 +63,18 @@ int gauss_points(const BeamProperties& b) {
   return points;
 }
 
-// int_0^s phi_i' phi_j' dx of the first `count` bending modes, by an n-point Gauss
-// rule on [0, s] (as accurate as the beam's own rule on [0, L], or more).
-MatX slope_products(const BeamProperties& b, int count, double s, int n) {
+// int_0^s phi_i' phi_j' dx of the first `count` bending modes of `plane` (0: y,
+// 1: z), by an n-point Gauss rule on [0, s] (as accurate as the beam's own rule on
+// [0, L], or more).
+MatX slope_products(const BeamProperties& b, int plane, int count, double s, int n) {
   MatX h = MatX::Zero(count, count);
   if (count == 0 || s <= 0.0) return h;
   Eigen::VectorXd x, w;
   gauss_legendre(n, 0.0, s, x, w);
   VecX slope(count);
+  const TipBody tip = bending_tip_body(b, plane);
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < count; ++i) slope[i] = bending_shape(b.bending_shapes, i + 1, x[k], b.length).dw;
+    for (int i = 0; i < count; ++i) slope[i] = bending_shape(b.bending_shapes, i + 1, x[k], b.length, tip).dw;
     h.noalias() += w[k] * slope * slope.transpose();
   }
   return h;
@@ -145,22 +150,23 @@ void discretize(const Body& body, BeamDiscretization& d) {
   d.root_curvature_z.resize(b.modes_z);
   d.root_twist_rate.resize(b.modes_torsion);
   // Bending block for one plane: K_ij = EI int phi_i'' phi_j'', modal mass for damping.
-  auto bending = [&](int count, double ei, int offset, MatX& shape, VecX& curv) {
+  auto bending = [&](int plane, int count, double ei, int offset, MatX& shape, VecX& curv) {
+    const TipBody tip = bending_tip_body(b, plane);
     MatX d2(nk, count);
     for (int k = 0; k < nk; ++k)
       for (int i = 0; i < count; ++i) {
-        const ModeValue m = bending_shape(b.bending_shapes, i + 1, d.station[k], b.length);
+        const ModeValue m = bending_shape(b.bending_shapes, i + 1, d.station[k], b.length, tip);
         shape(k, i) = m.w;
         d2(k, i) = m.d2w;
       }
-    for (int i = 0; i < count; ++i) curv[i] = bending_shape(b.bending_shapes, i + 1, 0.0, b.length).d2w;
+    for (int i = 0; i < count; ++i) curv[i] = bending_shape(b.bending_shapes, i + 1, 0.0, b.length, tip).d2w;
     d.stiffness.block(offset, offset, count, count) = ei * d2.transpose() * w.asDiagonal() * d2;
     d.damping.block(offset, offset, count, count) = modal_damping(
         d.stiffness.block(offset, offset, count, count), shape.transpose() * d.mass.asDiagonal() * shape,
         b.damping_ratio);
   };
-  bending(b.modes_y, b.ei_y, 0, d.shape_y, d.root_curvature_y);
-  bending(b.modes_z, b.ei_z, b.modes_y, d.shape_z, d.root_curvature_z);
+  bending(0, b.modes_y, b.ei_y, 0, d.shape_y, d.root_curvature_y);
+  bending(1, b.modes_z, b.ei_z, b.modes_y, d.shape_z, d.root_curvature_z);
   const int ot = b.modes_y + b.modes_z;
   MatX d1(nk, b.modes_torsion);
   for (int k = 0; k < nk; ++k)
@@ -177,14 +183,14 @@ void discretize(const Body& body, BeamDiscretization& d) {
                       b.polar_inertia * d.shape_t.transpose() * w.asDiagonal() * d.shape_t, b.damping_ratio);
   }
   if (b.geometric_stiffening) {
-    auto flatten = [&](int count, MatX& out) {
+    auto flatten = [&](int plane, int count, MatX& out) {
       out.resize(nk, count * count);
       if (count == 0) return;  // no rows to address in an empty matrix
       for (int k = 0; k < nk; ++k)
-        out.row(k) = slope_products(b, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
+        out.row(k) = slope_products(b, plane, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
     };
-    flatten(b.modes_y, d.slope_products_y);
-    flatten(b.modes_z, d.slope_products_z);
+    flatten(0, b.modes_y, d.slope_products_y);
+    flatten(1, b.modes_z, d.slope_products_z);
     foreshortening_integrals(b, d);
   }
   BeamIntegrals& in = d.integrals;
@@ -213,19 +219,20 @@ StationModes station_modes(const Body& body, double station) {
   s.wy.resize(b.modes_y); s.dwy.resize(b.modes_y);
   s.wz.resize(b.modes_z); s.dwz.resize(b.modes_z);
   s.twist.resize(b.modes_torsion);
+  const TipBody tip_y = bending_tip_body(b, 0), tip_z = bending_tip_body(b, 1);
   for (int i = 0; i < b.modes_y; ++i) {
-    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length, tip_y);
     s.wy[i] = m.w; s.dwy[i] = m.dw;
   }
   for (int i = 0; i < b.modes_z; ++i) {
-    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length);
+    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length, tip_z);
     s.wz[i] = m.w; s.dwz[i] = m.dw;
   }
   for (int i = 0; i < b.modes_torsion; ++i) s.twist[i] = torsion_mode(i + 1, station, b.length).w;
   if (b.geometric_stiffening) {
     const int n = gauss_points(b);
-    s.hy = slope_products(b, b.modes_y, station, n);
-    s.hz = slope_products(b, b.modes_z, station, n);
+    s.hy = slope_products(b, 0, b.modes_y, station, n);
+    s.hz = slope_products(b, 1, b.modes_z, station, n);
   }
   return s;
 }

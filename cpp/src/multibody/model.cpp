@@ -126,10 +126,21 @@ void check_beam(const std::string& where, const BeamProperties& b) {
     bad(where, "modes per direction", std::max({b.modes_y, b.modes_z, b.modes_torsion}),
         "must be <= " + std::to_string(BeamProperties::kMaxModes));
   require_nonnegative(where, "damping_ratio", b.damping_ratio);
-  if (b.bending_shapes != BendingShapes::Cantilever && b.bending_shapes != BendingShapes::TipLoad)
-    bad(where, "bending_shapes", static_cast<int>(b.bending_shapes), "must be Cantilever or TipLoad");
+  const BendingShapes shapes = b.bending_shapes;
+  if (shapes != BendingShapes::Cantilever && shapes != BendingShapes::TipLoad && shapes != BendingShapes::Pinned &&
+      shapes != BendingShapes::Clamped)
+    bad(where, "bending_shapes", static_cast<int>(shapes), "must be Cantilever, TipLoad, Pinned or Clamped");
   require_nonnegative(where, "tip_mass", b.tip_mass);
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
+  if (shapes == BendingShapes::Pinned || shapes == BendingShapes::Clamped)
+    for (int plane = 0; plane < 2; ++plane) {
+      const TipBody tip = bending_tip_body(b, plane);
+      const std::string limit = "the shapes are computed for tip bodies up to " +
+                                std::to_string(static_cast<int>(kMaxTipBodyRatio)) + " times the beam's";
+      if (tip.mass_ratio > kMaxTipBodyRatio) bad(where, "tip_mass / mass", tip.mass_ratio, "must be <= " + limit);
+      if (tip.inertia_ratio > kMaxTipBodyRatio)
+        bad(where, "tip_inertia / (mass length^2)", tip.inertia_ratio, "must be <= " + limit);
+    }
 }
 
 // Children first (they follow their parents), so welded chains lump into their top.
@@ -158,6 +169,11 @@ void lump_welded_bodies(Model& model) {
 }
 
 }  // namespace
+
+TipBody bending_tip_body(const BeamProperties& beam, int plane) {
+  const double about = beam.tip_inertia(plane == 0 ? 2 : 1, plane == 0 ? 2 : 1);
+  return {beam.tip_mass / beam.mass, about / (beam.mass * beam.length * beam.length)};
+}
 
 int Model::body_index(const std::string& name) const {
   for (size_t i = 0; i < bodies.size(); ++i)

@@ -57,8 +57,13 @@ struct BeamProperties {
   double tip_mass = 0.0;                // optional rigid tip body, kg
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
   bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
-  BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), or TipLoad
+  BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), TipLoad, Pinned or Clamped
 };
+
+// The tip body (tip_mass and tip_inertia) that the beam's Pinned or Clamped
+// bending shapes carry in the plane of deflection along y (plane 0: turning about
+// z) or along z (plane 1: turning about y).
+TipBody bending_tip_body(const BeamProperties& beam, int plane);
 
 // A frame fixed to a material point of a body: for a flexible body it follows the
 // deformed beam at `station` (position with deflection, orientation with slopes
