@@ -14,6 +14,7 @@
 
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
+#include "io/scenario_key_names.hpp"
 #include "io/scenario_overrides.hpp"
 #include "io/toml_reader.hpp"
 #include "spatial/spatial.hpp"
@@ -37,8 +38,8 @@ auto with_path(const Reader& r, F&& f) {
 }
 
 Mat3 read_rotation(Reader r) {
-  const Vec3 axis = r.direction("axis");
-  const double angle = r.angle("angle_deg");
+  const Vec3 axis = r.direction(key::axis);
+  const double angle = r.angle(key::angle_deg);
   r.finish();
   return detail::axis_rotation(axis, angle);
 }
@@ -58,7 +59,7 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
       r.fail(body_key, r.find(body_key), "the name of an earlier body (one of: " + known + ")");
     }
   }
-  f.station = r.nonnegative("station", 0.0);
+  f.station = r.nonnegative(key::station, 0.0);
   // On a beam parent, a station within its length (checked here, so that the message names this key).
   if (f.body >= 0 && model.bodies[static_cast<size_t>(f.body)].flexible) {
     const Body& parent = model.bodies[static_cast<size_t>(f.body)];
@@ -66,42 +67,42 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
       std::ostringstream expected;
       expected << "a station on the beam of '" << parent.name << "', from 0 to its beam.length = " << parent.beam.length
                << " m";
-      r.fail("station", r.find("station"), expected.str());
+      r.fail(key::station, r.find(key::station), expected.str());
     }
   }
-  f.offset = r.vec3("offset", Vec3::Zero());
-  if (r.has("rotation")) f.rotation = read_rotation(r.table("rotation"));
+  f.offset = r.vec3(key::offset, Vec3::Zero());
+  if (r.has(key::rotation)) f.rotation = read_rotation(r.table(key::rotation));
   return f;
 }
 
 BeamProperties read_beam(Reader r) {
   BeamProperties b;
-  b.length = r.positive("length");
-  b.mass = r.positive("mass");
-  b.modes_y = r.count("modes_y", 0);
-  b.modes_z = r.count("modes_z", 0);
-  b.modes_torsion = r.count("modes_torsion", 0);
+  b.length = r.positive(key::length);
+  b.mass = r.positive(key::mass);
+  b.modes_y = r.count(key::modes_y, 0);
+  b.modes_z = r.count(key::modes_z, 0);
+  b.modes_torsion = r.count(key::modes_torsion, 0);
   if (b.modes_y + b.modes_z + b.modes_torsion == 0)
-    r.fail("modes_z", r.find("modes_z"), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
+    r.fail(key::modes_z, r.find(key::modes_z), "at least one mode in modes_y, modes_z or modes_torsion (else make the body rigid)");
   // Stiffnesses are required where a mode uses them, optional (documentary) elsewhere.
-  b.ei_y = b.modes_y > 0 ? r.positive("ei_y") : r.nonnegative("ei_y", 0.0);
-  b.ei_z = b.modes_z > 0 ? r.positive("ei_z") : r.nonnegative("ei_z", 0.0);
-  b.gj = b.modes_torsion > 0 ? r.positive("gj") : r.nonnegative("gj", 0.0);
-  b.polar_inertia = b.modes_torsion > 0 ? r.positive("polar_inertia") : r.nonnegative("polar_inertia", 0.0);
-  b.damping_ratio = r.nonnegative("damping_ratio", 0.0);
-  b.tip_mass = r.nonnegative("tip_mass", 0.0);
-  if (r.has("tip_inertia")) b.tip_inertia = r.inertia("tip_inertia");
-  b.geometric_stiffening = r.boolean("geometric_stiffening", true);
-  b.bending_shapes = parse_bending_shapes(r.choice("bending_shapes", bending_shapes_name(BendingShapes::Cantilever)));
+  b.ei_y = b.modes_y > 0 ? r.positive(key::ei_y) : r.nonnegative(key::ei_y, 0.0);
+  b.ei_z = b.modes_z > 0 ? r.positive(key::ei_z) : r.nonnegative(key::ei_z, 0.0);
+  b.gj = b.modes_torsion > 0 ? r.positive(key::gj) : r.nonnegative(key::gj, 0.0);
+  b.polar_inertia = b.modes_torsion > 0 ? r.positive(key::polar_inertia) : r.nonnegative(key::polar_inertia, 0.0);
+  b.damping_ratio = r.nonnegative(key::damping_ratio, 0.0);
+  b.tip_mass = r.nonnegative(key::tip_mass, 0.0);
+  if (r.has(key::tip_inertia)) b.tip_inertia = r.inertia(key::tip_inertia);
+  b.geometric_stiffening = r.boolean(key::geometric_stiffening, true);
+  b.bending_shapes = parse_bending_shapes(r.choice(key::bending_shapes, bending_shapes_name(BendingShapes::Cantilever)));
   r.finish();
   return b;
 }
 
 RigidProperties read_rigid(Reader& r) {
   RigidProperties p;
-  p.mass = r.positive("mass");
-  p.com = r.vec3("com", Vec3::Zero());
-  p.inertia = r.inertia("inertia");
+  p.mass = r.positive(key::mass);
+  p.com = r.vec3(key::com, Vec3::Zero());
+  p.inertia = r.inertia(key::inertia);
   return p;
 }
 
@@ -114,59 +115,59 @@ struct System {
 
 System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
   System s;
-  std::vector<Reader> bodies = sys.tables("bodies");
+  std::vector<Reader> bodies = sys.tables(key::bodies);
   std::vector<double> angles;
   Vec3 position = Vec3::Zero(), attitude = Vec3::Zero();
   for (size_t i = 0; i < bodies.size(); ++i) {
     Reader& r = bodies[i];
-    const std::string name = r.string("name");
+    const std::string name = r.string(key::name);
     for (const Body& b : s.model.bodies)
-      if (b.name == name) r.fail("name", r.find("name"), "a name not used by an earlier body");
+      if (b.name == name) r.fail(key::name, r.find(key::name), "a name not used by an earlier body");
     if (i == 0) {
-      if (r.has("parent")) r.fail("parent", r.find("parent"), "no parent: the first body is the root");
-      const std::string joint = r.choice("joint", {"free", "fixed"}, "free");
-      if (r.has("beam")) r.fail("beam", r.find("beam"), "a rigid root (no beam table)");
+      if (r.has(key::parent)) r.fail(key::parent, r.find(key::parent), "no parent: the first body is the root");
+      const std::string joint = r.choice(key::joint, {"free", "fixed"}, "free");
+      if (r.has(key::beam)) r.fail(key::beam, r.find(key::beam), "a rigid root (no beam table)");
       const RigidProperties p = read_rigid(r);
       with_path(r, [&] { return add_root(s.model, name, joint == "free" ? JointType::Free : JointType::Fixed, p); });
       if (root_pose) {
-        position = r.vec3("position", Vec3::Zero());
-        attitude = r.vec3("attitude_deg", Vec3::Zero());
-        if (const ScenarioKey& bound = r.spec("attitude_deg"); !(attitude.cwiseAbs().maxCoeff() <= bound.high))
-          r.fail("attitude_deg", r.find("attitude_deg"), "3 angles within ten turns (deg)");
-        if (const toml::node* n = r.find("attitude_deg"); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
-          for (int i = 0; i < 3; ++i) r.warn_unit("attitude_deg[" + std::to_string(i) + "]", *n->as_array()->get(i),
+        position = r.vec3(key::position, Vec3::Zero());
+        attitude = r.vec3(key::attitude_deg, Vec3::Zero());
+        if (const ScenarioKey& bound = r.spec(key::attitude_deg); !(attitude.cwiseAbs().maxCoeff() <= bound.high))
+          r.fail(key::attitude_deg, r.find(key::attitude_deg), "3 angles within ten turns (deg)");
+        if (const toml::node* n = r.find(key::attitude_deg); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
+          for (int i = 0; i < 3; ++i) r.warn_unit(std::string(key::attitude_deg) + "[" + std::to_string(i) + "]", *n->as_array()->get(i),
                                                   attitude[i], 1.0 / kDeg, "rad", "deg");
         attitude *= kDeg;
       }
     } else {
       static const toml::table kEmpty;
-      Reader mount = r.has("mount") ? r.table("mount") : r.empty("mount");
+      Reader mount = r.has(key::mount) ? r.table(key::mount) : r.empty(key::mount);
       // The parent is named in the body itself; the mount holds where on it.
       FrameRef frame;
       {
-        const std::string parent = r.string("parent");
+        const std::string parent = r.string(key::parent);
         int idx = -1;
         for (size_t k = 0; k < s.model.bodies.size(); ++k)
           if (s.model.bodies[k].name == parent) idx = static_cast<int>(k);
         if (idx < 0) {
           std::string known;
           for (const Body& b : s.model.bodies) known += (known.empty() ? "" : ", ") + b.name;
-          r.fail("parent", r.find("parent"), "the name of an earlier body (one of: " + known + ")");
+          r.fail(key::parent, r.find(key::parent), "the name of an earlier body (one of: " + known + ")");
         }
         frame = read_frame(mount, s.model, "", false, idx);
         mount.finish();
       }
-      const std::string joint = r.choice("joint", {"revolute", "fixed"}, "");
-      const Vec3 axis = joint == "revolute" ? r.direction("axis") : Vec3::UnitZ();
+      const std::string joint = r.choice(key::joint, {"revolute", "fixed"}, "");
+      const Vec3 axis = joint == "revolute" ? r.direction(key::axis) : Vec3::UnitZ();
       const JointType jt = joint == "revolute" ? JointType::Revolute : JointType::Fixed;
-      if (r.has("beam")) {
-        const BeamProperties beam = read_beam(r.table("beam"));
+      if (r.has(key::beam)) {
+        const BeamProperties beam = read_beam(r.table(key::beam));
         with_path(r, [&] { return add_beam(s.model, name, frame, jt, axis, beam); });
       } else {
         const RigidProperties p = read_rigid(r);
         with_path(r, [&] { return add_rigid_body(s.model, name, frame, jt, axis, p); });
       }
-      angles.push_back(jt == JointType::Revolute ? r.angle("angle_deg", 0.0) : 0.0);
+      angles.push_back(jt == JointType::Revolute ? r.angle(key::angle_deg, 0.0) : 0.0);
     }
     r.finish();
   }
@@ -188,12 +189,12 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
 
 Orbit read_orbit(Reader r) {
   Orbit o;
-  if (r.boolean("free_space", false)) {
+  if (r.boolean(key::free_space, false)) {
     o.rate = 0.0;
-    if (r.has("altitude_km")) r.fail("altitude_km", r.find("altitude_km"), "no altitude in free space");
+    if (r.has(key::altitude_km)) r.fail(key::altitude_km, r.find(key::altitude_km), "no altitude in free space");
   } else {
-    if (!r.has("altitude_km")) r.fail("altitude_km", nullptr, "a positive number (km), or free_space = true");
-    o.radius = kEarthRadius + r.within("altitude_km", 0.0) * 1e3;
+    if (!r.has(key::altitude_km)) r.fail(key::altitude_km, nullptr, "a positive number (km), or free_space = true");
+    o.radius = kEarthRadius + r.within(key::altitude_km, 0.0) * 1e3;
     o.rate = std::sqrt(kEarthMu / (o.radius * o.radius * o.radius));
   }
   r.finish();
@@ -202,12 +203,12 @@ Orbit read_orbit(Reader r) {
 
 Approach read_approach(Reader r) {
   Approach a;
-  const std::string kind = r.choice("kind");
+  const std::string kind = r.choice(key::kind);
   a.kind = kind == "matched" ? ApproachKind::Matched : kind == "absolute" ? ApproachKind::Absolute : ApproachKind::Relative;
   if (a.kind != ApproachKind::Matched) {
-    if (!r.has("speed")) r.fail("speed", nullptr, "a number >= 0 (m/s)");
-    a.speed = r.within("speed", 0.0);
-    a.angle = r.angle("angle_deg");
+    if (!r.has(key::speed)) r.fail(key::speed, nullptr, "a number >= 0 (m/s)");
+    a.speed = r.within(key::speed, 0.0);
+    a.angle = r.angle(key::angle_deg);
   }
   r.finish();
   return a;
@@ -234,18 +235,18 @@ void place_payload(Scenario& s) {
 
 ControlSpec read_control(Reader r, const Scenario& s) {
   ControlSpec c;
-  c.enabled = r.boolean("enabled", false);
-  c.attitude = r.boolean("attitude", true);
-  c.joints = r.strings("joints");
+  c.enabled = r.boolean(key::enabled, false);
+  c.attitude = r.boolean(key::attitude, true);
+  c.joints = r.strings(key::joints);
   for (size_t i = 0; i < c.joints.size(); ++i) {
     for (size_t k = 0; k < i; ++k)
       if (c.joints[k] == c.joints[i])
-        r.fail("joints", r.find("joints"), "each joint once; \"" + c.joints[i] + "\" is listed twice");
+        r.fail(key::joints, r.find(key::joints), "each joint once; \"" + c.joints[i] + "\" is listed twice");
     const Model* m = nullptr;
     for (const Model* cand : {&s.chaser, &s.payload})
       for (const Body& b : cand->bodies)
         if (b.name == c.joints[i]) m = cand;
-    const std::string where = "joints";
+    const std::string where = key::joints;
     if (!m) r.fail(where, r.find(where), "names of revolute joints' bodies; \"" + c.joints[i] + "\" is not a body");
     if (m->bodies[m->body_index(c.joints[i])].joint != JointType::Revolute)
       r.fail(where, r.find(where), "names of revolute joints' bodies; \"" + c.joints[i] + "\" is not revolute");
@@ -262,36 +263,36 @@ ControlSpec read_control(Reader r, const Scenario& s) {
       if (!(x >= 0.0) || !std::isfinite(x)) r.fail(key, r.find(key), "numbers >= 0");
     return v;
   };
-  c.frequency = per_theta("frequency", r.numbers("frequency"), 0.0, true);
-  c.damping = per_theta("damping", r.numbers("damping"), 0.0, true);
-  if (r.has("torque_limit")) {
-    c.torque_limit = per_theta("torque_limit", r.numbers("torque_limit"), 0.0, false);
+  c.frequency = per_theta(key::frequency, r.numbers(key::frequency), 0.0, true);
+  c.damping = per_theta(key::damping, r.numbers(key::damping), 0.0, true);
+  if (r.has(key::torque_limit)) {
+    c.torque_limit = per_theta(key::torque_limit, r.numbers(key::torque_limit), 0.0, false);
     for (double x : c.torque_limit)
-      if (!(x > 0.0)) r.fail("torque_limit", r.find("torque_limit"), "numbers > 0 (N m; omit the key for no limit)");
+      if (!(x > 0.0)) r.fail(key::torque_limit, r.find(key::torque_limit), "numbers > 0 (N m; omit the key for no limit)");
   }
   r.finish();
   return c;
 }
 
 void read_simulation(Reader r, Scenario& s) {
-  s.t_end = r.positive("t_end");
+  s.t_end = r.positive(key::t_end);
   if (s.t_end > IntegratorLimits::t_end_max)
-    r.fail("t_end", r.find("t_end"), "a positive number of seconds, at most 1e7 (116 days)");
-  s.output_rate = r.positive("output_rate");
+    r.fail(key::t_end, r.find(key::t_end), "a positive number of seconds, at most 1e7 (116 days)");
+  s.output_rate = r.positive(key::output_rate);
   if (const std::string why = sampling_problem(s.t_end, s.output_rate, 0.0, true); !why.empty())
-    r.fail("output_rate", r.find("output_rate"), why);
+    r.fail(key::output_rate, r.find(key::output_rate), why);
   s.integrator_options.integrator =
-      parse_integrator(r.choice("integrator", integrator_name(s.integrator_options.integrator)));
+      parse_integrator(r.choice(key::integrator, integrator_name(s.integrator_options.integrator)));
   s.integrator_options.newton_jacobian =
-      parse_newton_jacobian(r.choice("newton_jacobian", newton_jacobian_name(s.integrator_options.newton_jacobian)));
-  s.integrator_options.rtol = r.within("rtol", s.integrator_options.rtol);
-  s.integrator_options.atol = r.within("atol", s.integrator_options.atol);
-  s.integrator_options.step = r.within("step", s.integrator_options.step);
+      parse_newton_jacobian(r.choice(key::newton_jacobian, newton_jacobian_name(s.integrator_options.newton_jacobian)));
+  s.integrator_options.rtol = r.within(key::rtol, s.integrator_options.rtol);
+  s.integrator_options.atol = r.within(key::atol, s.integrator_options.atol);
+  s.integrator_options.step = r.within(key::step, s.integrator_options.step);
   if (s.integrator_options.integrator == Integrator::RK4)
     if (const std::string why = sampling_problem(s.t_end, s.output_rate, s.integrator_options.step, true); !why.empty())
-      r.fail("step", r.find("step"), why);
-  s.integrator_options.max_step = r.within("max_step", 0.0);
-  s.integrator_options.max_steps = r.count("max_steps", static_cast<int>(s.integrator_options.max_steps));
+      r.fail(key::step, r.find(key::step), why);
+  s.integrator_options.max_step = r.within(key::max_step, 0.0);
+  s.integrator_options.max_steps = r.count(key::max_steps, static_cast<int>(s.integrator_options.max_steps));
   r.finish();
 }
 
@@ -339,77 +340,78 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   s.text = text;
   s.overrides = overrides;
   Reader top(root, "", source, &s.warnings);
-  s.name = top.string("name");
-  s.description = top.string("description", "");
-  const Orbit orbit = read_orbit(top.table("orbit"));
+  s.name = top.string(key::name);
+  s.description = top.string(key::description, "");
+  const Orbit orbit = read_orbit(top.table(key::orbit));
 
   // One side of the capture: its system and the frame where it is touched.
   auto read_side = [&](Reader& side, bool root_pose, Model& model, VecX& q0, FrameRef& contact_frame) {
     System sys = read_system(side, orbit, root_pose);
     model = std::move(sys.model);
     q0 = std::move(sys.q0);
-    Reader contact = side.table("contact");
-    contact_frame = read_frame(contact, model, "body", true);
+    Reader contact = side.table(key::contact);
+    contact_frame = read_frame(contact, model, key::body, true);
     contact.finish();
   };
 
-  Reader chaser = top.table("chaser");
+  Reader chaser = top.table(key::chaser);
   read_side(chaser, true, s.chaser, s.chaser_q0, s.chaser_contact);
   chaser.finish();
 
-  Reader payload = top.table("payload");
+  Reader payload = top.table(key::payload);
   read_side(payload, false, s.payload, s.payload_q0, s.payload_contact);
   unsigned spin_line = 0;
   {
-    Reader init = payload.table("initial");
-    s.payload_velocity = init.vec3("velocity", Vec3::Zero());
+    Reader init = payload.table(key::initial);
+    s.payload_velocity = init.vec3(key::velocity, Vec3::Zero());
     if (s.payload_velocity.cwiseAbs().maxCoeff() > 1e4)
-      init.fail("velocity", init.find("velocity"), "3 numbers of magnitude at most 1e4 (m/s)");
-    if (!init.has("spin_rate_rpm")) init.fail("spin_rate_rpm", nullptr, "a number (rpm)");
-    spin_line = init.find("spin_rate_rpm")->source().begin.line;
-    const double rpm = init.within("spin_rate_rpm", 0.0);
-    init.warn_unit("spin_rate_rpm", *init.find("spin_rate_rpm"), rpm, 1.0 / kRpm, "rad/s", "rpm");
+      init.fail(key::velocity, init.find(key::velocity), "3 numbers of magnitude at most 1e4 (m/s)");
+    if (!init.has(key::spin_rate_rpm)) init.fail(key::spin_rate_rpm, nullptr, "a number (rpm)");
+    spin_line = init.find(key::spin_rate_rpm)->source().begin.line;
+    const double rpm = init.within(key::spin_rate_rpm, 0.0);
+    init.warn_unit(key::spin_rate_rpm, *init.find(key::spin_rate_rpm), rpm, 1.0 / kRpm, "rad/s", "rpm");
     const double spin = rpm * kRpm;
-    s.payload_spin = spin * init.direction("spin_axis", Vec3::UnitY());
+    s.payload_spin = spin * init.direction(key::spin_axis, Vec3::UnitY());
     init.finish();
   }
   payload.finish();
   place_payload(s);
 
   {
-    Reader a = top.table("approach");
-    const std::string base = a.choice("chaser_base", "zero-momentum");
+    Reader a = top.table(key::approach);
+    const std::string base = a.choice(key::chaser_base, "zero-momentum");
     s.chaser_base = base == "zero-momentum" ? ChaserBase::ZeroMomentum
                     : base == "at-rest"     ? ChaserBase::AtRest
                                             : ChaserBase::InertiallyFixed;
-    s.soft = read_approach(a.table("soft"));
-    s.hard = read_approach(a.table("hard"));
+    s.soft = read_approach(a.table(key::soft));
+    s.hard = read_approach(a.table(key::hard));
     for (const Approach* ap : {&s.soft, &s.hard})
       if (ap->kind != ApproachKind::Matched && s.payload_spin.norm() == 0.0)
-        a.fail(ap == &s.soft ? "soft.kind" : "hard.kind", nullptr,
-               "\"matched\" when the payload does not spin (payload.initial.spin_rate_rpm = 0 at line " +
+        a.fail(std::string(ap == &s.soft ? key::soft : key::hard) + "." + key::kind, nullptr,
+               "\"matched\" when the payload does not spin (" + std::string(key::payload) + "." + key::initial + "." +
+                   key::spin_rate_rpm + " = 0 at line " +
                    std::to_string(spin_line) + "; the angle is measured from the grapple point's tangential velocity)");
     a.finish();
   }
   {
-    Reader r = top.table("impact");
-    s.impact = r.choice("default", "hard");
-    s.impact_model = r.choice("model", "flexible");
+    Reader r = top.table(key::impact);
+    s.impact = r.choice(key::default_, key::hard);
+    s.impact_model = r.choice(key::model, "flexible");
     // A scenario ends in a capture, which welds the payload to the end effector: a
     // point contact or a bounce can be solved with solve_impact, not captured.
     const char* capture = "a scenario ends in a capture, a plastic weld of the payload to the end effector";
     s.impact_options.contact = ContactModel::Weld;
-    if (r.choice("contact", "weld") == "point")
-      r.fail("contact", r.find("contact"), std::string("\"weld\": ") + capture);
-    if (r.has("restitution"))
-      r.fail("restitution", r.find("restitution"), std::string("no restitution: ") + capture);
-    if (r.has("normal")) r.fail("normal", r.find("normal"), std::string("no normal (it is a point contact's): ") + capture);
+    if (r.choice(key::contact, "weld") == "point")
+      r.fail(key::contact, r.find(key::contact), std::string("\"weld\": ") + capture);
+    if (r.has(key::restitution))
+      r.fail(key::restitution, r.find(key::restitution), std::string("no restitution: ") + capture);
+    if (r.has(key::normal)) r.fail(key::normal, r.find(key::normal), std::string("no normal (it is a point contact's): ") + capture);
     s.impact_options.rank_tolerance =
-        r.within("rank_tolerance", s.impact_options.rank_tolerance);
+        r.within(key::rank_tolerance, s.impact_options.rank_tolerance);
     r.finish();
   }
-  s.control = top.has("control") ? read_control(top.table("control"), s) : ControlSpec{};
-  read_simulation(top.table("simulation"), s);
+  s.control = top.has(key::control) ? read_control(top.table(key::control), s) : ControlSpec{};
+  read_simulation(top.table(key::simulation), s);
   top.finish();
   return s;
 }

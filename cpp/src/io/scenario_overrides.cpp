@@ -1,5 +1,7 @@
 #include "io/scenario_overrides.hpp"
 
+#include "io/scenario_key_names.hpp"
+
 #include <cctype>
 #include <cmath>
 #include <regex>
@@ -138,9 +140,16 @@ void apply_overrides(toml::table& root, const std::vector<Override>& overrides, 
   }
 }
 
+namespace {
+// side.bodies[i].leaf, with the side and the index (a number or *) as groups 1 and 2.
+std::regex body_key(const char* leaf) {
+  return std::regex(std::string("^(") + key::chaser + "|" + key::payload + ")\\." + key::bodies + R"(\[(\d+|\*)\]\.)" +
+                    leaf + "$");
+}
+}  // namespace
+
 std::vector<std::string> mass_override_warnings(const toml::table& file, const std::vector<Override>& overrides) {
-  static const std::regex mass(R"(^(chaser|payload)\.bodies\[(\d+|\*)\]\.mass$)");
-  static const std::regex inertia(R"(^(chaser|payload)\.bodies\[(\d+|\*)\]\.inertia$)");
+  static const std::regex mass = body_key(key::mass), inertia = body_key(key::inertia);
   std::vector<std::string> warnings;
   for (const Override& o : overrides) {
     std::smatch m;
@@ -157,22 +166,23 @@ std::vector<std::string> mass_override_warnings(const toml::table& file, const s
     } catch (const toml::parse_error&) {
       continue;  // apply_overrides names the bad value
     }
-    const toml::array* bodies = file[side]["bodies"].as_array();
+    const toml::array* bodies = file[side][key::bodies].as_array();
     if (inertia_set || !bodies || !(value > 0.0)) continue;
     for (size_t i = 0; i < bodies->size(); ++i) {
       if (index != "*" && std::to_string(i) != index) continue;
       const toml::table* body = bodies->get(i)->as_table();
-      const double before = body ? (*body)["mass"].value<double>().value_or(NAN) : NAN;
-      if (!(before > 0.0) || !body->contains("inertia") || std::abs(value / before - 1.0) <= 0.1) continue;
+      const double before = body ? (*body)[key::mass].value<double>().value_or(NAN) : NAN;
+      if (!(before > 0.0) || !body->contains(key::inertia) || std::abs(value / before - 1.0) <= 0.1) continue;
       std::ostringstream os, ratio, gyration;
       ratio.precision(3);
       gyration.precision(3);
       ratio << value / before;
       gyration << std::sqrt(before / value);
-      os << side << ".bodies[" << i << "].mass = " << o.value << " kg is " << ratio.str() << " times the file's "
-         << before << " kg while its inertia is the file's: its radii of gyration change by " << gyration.str()
-         << ", as if the body were another size; scale " << side << ".bodies[" << i
-         << "].inertia with the mass for the same body, or set it";
+      const std::string body_path = side + "." + key::bodies + "[" + std::to_string(i) + "].";
+      os << body_path << key::mass << " = " << o.value << " kg is " << ratio.str() << " times the file's " << before
+         << " kg while its inertia is the file's: its radii of gyration change by " << gyration.str()
+         << ", as if the body were another size; scale " << body_path << key::inertia
+         << " with the mass for the same body, or set it";
       warnings.push_back(os.str());
     }
   }

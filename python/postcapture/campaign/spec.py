@@ -60,8 +60,10 @@ SHIPPED = Path(__file__).resolve().parent.parent / "campaigns"
 # lines (_core.run_option_specs()), by their Python names; a switch is true or false.
 RUN_OPTIONS = {spec["name"].replace("-", "_"): spec for spec in _core.run_option_specs()}
 # [campaign] keys that set a scenario key of every case (a parameter of the same
-# key path still sets its own value).
-TOLERANCES = {"rtol": "simulation.rtol", "atol": "simulation.atol"}
+# key path still sets its own value): the integrator's tolerances, rtol and atol,
+# named as in the scenario's [simulation] table.
+TOLERANCES = {k.path.rsplit(".", 1)[1]: k.path for k in _core.scenario_keys()
+              if k.path.startswith("simulation.") and k.path.endswith("tol")}
 RETAIN = ("none", "failures", "worst", "all")
 MAX_CASES = 10_000_000
 MAX_SEED = 2**63 - 1

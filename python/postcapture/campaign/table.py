@@ -11,27 +11,32 @@ parameter named by its key path (the value applied), then one per metric.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
+import re
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from .. import _core
 from ..files import write_atomically
 from ..provenance import provenance
 
-_UNITS = (("_deg", "deg"), ("_rpm", "rpm"), ("_km", "km"), ("speed", "m/s"), ("velocity", "m/s"),
-          ("mass", "kg"), ("inertia", "kg m^2"), ("ei_y", "N m^2"), ("ei_z", "N m^2"), ("gj", "N m^2"),
-          ("length", "m"), ("damping_ratio", "1"), ("axis", "1 (direction)"), ("t_end", "s"))
-
-
 def parameter_unit(key: str) -> str:
-    """The unit of a scenario key, from its name (as documented in the scenario files)."""
-    leaf = key.rsplit(".", 1)[-1]
-    for suffix, unit in _UNITS:
-        if leaf.endswith(suffix):
-            return unit
-    return "" if key.startswith("run.") else "as in the scenario file"
+    """The unit of a scenario key as the scenario schema gives it ("" for run
+    options and unitless keys); array indices may be numbers or [*], and an
+    element of an array value has the array's unit."""
+    if key.startswith("run."):
+        return ""
+    pattern = re.sub(r"\[\d+\]", "[*]", key)
+    units = _schema_units()
+    return units.get(pattern, units.get(re.sub(r"\[\*\]$", "", pattern), ""))
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_units() -> dict:
+    return {k.path: k.unit for k in _core.scenario_keys()}
 
 
 def _parameter_type(p):

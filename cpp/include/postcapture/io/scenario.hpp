@@ -123,6 +123,12 @@ struct ScenarioKey {
   bool low_open = false;
   std::vector<std::string> choices;
   std::string since = "0.1.0";  // the version that introduced the key
+
+  // What the reader accepts, set where the key is described.
+  ScenarioKey& within(double lo, double hi) { return low = lo, high = hi, *this; }
+  ScenarioKey& positive() { return low = 0.0, low_open = true, *this; }
+  ScenarioKey& nonnegative() { return low = 0.0, low_open = false, *this; }
+  ScenarioKey& one_of(std::vector<std::string> names) { return choices = std::move(names), *this; }
 };
 
 // Every key the reader asks for, in the order of a scenario file: the scenario-file
