@@ -164,10 +164,17 @@ void bind_scenario(py::module_& m) {
                        "Peaks and crossings of a run from the continuous solution (every internal integrator step), "
                        "independent of the output rate. SI units, rad.")
       .def_readonly("flexible_bodies", &Extremes::flexible_bodies, "Body indices of the flexible bodies.")
-      .def_readonly("peak_root_moment", &Extremes::peak_root_moment, "Per flexible body: max hypot of the bending moments, N m.")
+      .def_readonly("peak_root_moment", &Extremes::peak_root_moment,
+                    "Per flexible body: max bending moment at the root section by force summation (hypot of the two; "
+                    "zero at a free joint), N m.")
+      .def_readonly("peak_span_moment", &Extremes::peak_span_moment,
+                    "Per flexible body: max bending moment over the span's stations by force summation, N m.")
+      .def_readonly("peak_span_station", &Extremes::peak_span_station, "Per flexible body: the station of that peak, m.")
+      .def_readonly("peak_modal_root_moment", &Extremes::peak_modal_root_moment,
+                    "Per flexible body: max hypot of the modal root moments EI w''(0), N m (for comparison).")
       .def_readonly("peak_tip_deflection", &Extremes::peak_tip_deflection, "Per flexible body: max hypot of the tip deflections, m.")
-      .def_readonly("root_moment_envelope", &Extremes::root_moment_envelope,
-                    "Rows: output times; columns: flexible bodies; the max bending moment since the previous output, N m.")
+      .def_readonly("span_moment_envelope", &Extremes::span_moment_envelope,
+                    "Rows: output times; columns: flexible bodies; the max span moment since the previous output, N m.")
       .def_readonly("attitude_excursion", &Extremes::attitude_excursion, "Max |pitch, roll, yaw - initial|, rad.")
       .def_readonly("joints", &Extremes::joints, "Body indices of the revolute joints.")
       .def_readonly("joint_excursion", &Extremes::joint_excursion, "Per joint: max |angle - initial|, rad.")
@@ -186,9 +193,9 @@ void bind_scenario(py::module_& m) {
                     "Per flexible body: peak tip deflection over length.")
       .def_readonly("jacobi_rise", &Extremes::jacobi_rise, "Largest rise of the Jacobi integral over its initial value, J.")
       .def_readonly("samples", &Extremes::samples, "Points of the continuous solution observed.");
-  m.def("root_moment_away_from", &root_moment_away_from, py::arg("extremes"), py::arg("t"), py::arg("avoid"),
+  m.def("span_moment_away_from", &span_moment_away_from, py::arg("extremes"), py::arg("t"), py::arg("avoid"),
         py::arg("margin"),
-        "The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than "
+        "The largest span moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than "
         "margin s from every time of avoid; NaN if none is left.");
 
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'root_moment_away_from', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -1353,9 +1353,24 @@ class Extremes:
         Per joint: max |applied torque|, N m.
         """
     @property
+    def peak_modal_root_moment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Per flexible body: max hypot of the modal root moments EI w''(0), N m (for comparison).
+        """
+    @property
     def peak_root_moment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        Per flexible body: max hypot of the bending moments, N m.
+        Per flexible body: max bending moment at the root section by force summation (hypot of the two; zero at a free joint), N m.
+        """
+    @property
+    def peak_span_moment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Per flexible body: max bending moment over the span's stations by force summation, N m.
+        """
+    @property
+    def peak_span_station(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Per flexible body: the station of that peak, m.
         """
     @property
     def peak_tip_deflection(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1363,14 +1378,14 @@ class Extremes:
         Per flexible body: max hypot of the tip deflections, m.
         """
     @property
-    def root_moment_envelope(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-        """
-        Rows: output times; columns: flexible bodies; the max bending moment since the previous output, N m.
-        """
-    @property
     def samples(self) -> int:
         """
         Points of the continuous solution observed.
+        """
+    @property
+    def span_moment_envelope(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Rows: output times; columns: flexible bodies; the max span moment since the previous output, N m.
         """
     @property
     def straight_times(self) -> list[list[float]]:
@@ -1676,10 +1691,6 @@ def root_moment(model: Model, body: typing.SupportsInt | typing.SupportsIndex, q
     """
     Root bending moments EI w''(0) (y, z) and torsion GJ phi'(0), N m.
     """
-def root_moment_away_from(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], avoid: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
-    """
-    The largest root moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every time of avoid; NaN if none is left.
-    """
 def run_option_specs() -> list:
     """
     The choices a run takes beside its scenario (both command lines' options, a campaign's [run] keys): dicts of name (--name; '_' for '-' in Python), choices (['on', 'off']: a switch; empty: a positive number), unit and help.
@@ -1736,6 +1747,10 @@ def solve_impact_paper_eq16(chaser: ImpactBody, payload: ImpactBody) -> ImpactRe
 def solve_impact_paper_eq21(chaser: ImpactBody, payload: ImpactBody) -> ImpactResult:
     """
     The paper's Eqs. 21-25 (point contact, single free rigid payload).
+    """
+def span_moment_away_from(extremes: Extremes, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], avoid: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The largest span moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than margin s from every time of avoid; NaN if none is left.
     """
 def tip_deflection(model: Model, body: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """

@@ -189,7 +189,8 @@ def _run(args) -> int:
         print(f"postcapture run: {r.rows} rows streamed to {result.streamed}; no NPZ (it would hold them all); "
               f"figures show every {result.keep_every}th output", file=sys.stderr)
     s = pipeline.summary(result)
-    print(json.dumps({"peak_root_moment_Nm": s["peak_root_moment_Nm"],
+    print(json.dumps({"peak_span_moment_Nm": s["peak_span_moment_Nm"], "peak_span_station_m": s["peak_span_station_m"],
+                      "peak_root_moment_Nm": s["peak_root_moment_Nm"],
                       "attitude_drift_deg": s["attitude_drift_deg"],
                       "singular_crossings": {"times_s": s["singular_crossings"]["times_s"]}}, indent=1))
     for p in paths.values():

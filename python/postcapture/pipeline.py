@@ -247,6 +247,10 @@ def control_work(run_: Run) -> float:
 # rtol 1e-8 and atol 1e-10 on the state), e.g. roll and yaw of a planar motion;
 # the summary writes them as 0.
 ZERO = 1e-12
+# A root moment this small relative to its beam's span moment is round-off (a
+# free joint's: force summation gives it to 1e-12 of the load, and its peak
+# between the integrator's steps to about 1e-9).
+ROOT_ROUNDOFF = 1e-8
 
 
 def provenance_of(run_: Run) -> dict:
@@ -276,7 +280,8 @@ def _zeroed(value):
 
 def summary(run_: Run) -> dict:
     """The run's engineering numbers (SI units, angles in degrees; values within
-    ZERO of zero written as 0), with its provenance, JSON-ready."""
+    ZERO of zero, and root moments within ROOT_ROUNDOFF of their span's, written
+    as 0), with its provenance, JSON-ready."""
     return _zeroed(_summary(run_))
 
 
@@ -319,8 +324,14 @@ def _summary(run_: Run) -> dict:
             "condition_number": float(ir.condition_number),
         },
         "initial_base_rate_deg_s": [float(x) for x in np.degrees(v0[3:6])],
-        # Peaks from the continuous solution (RunResult.extremes), not the samples.
-        "peak_root_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_root_moment)},
+        # Peaks from the continuous solution (RunResult.extremes), not the samples;
+        # moments by force summation (the span's largest, where it acts, and the
+        # root's: zero at a free joint), and the modal EI w''(0) for comparison.
+        "peak_span_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_span_moment)},
+        "peak_span_station_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_span_station)},
+        "peak_root_moment_Nm": {names[b]: float(x) if x > ROOT_ROUNDOFF * span else 0.0
+                                for b, x, span in zip(e.flexible_bodies, e.peak_root_moment, e.peak_span_moment)},
+        "peak_modal_root_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_modal_root_moment)},
         "peak_tip_deflection_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_tip_deflection)},
         "attitude_drift_deg": _angles_deg({a: x[-1] - x[0] for a, x in attitude.items()}, atol),
         "max_attitude_excursion_deg": _angles_deg(dict(zip(("pitch", "roll", "yaw"), e.attitude_excursion)), atol),

@@ -189,8 +189,8 @@ TEST(Cli, StreamedRunMatchesTheInMemoryRun) {
       // rtol 1e-8 and atol 1e-10 on the state; momenta carry the 1.1e4 kg of the system.
       EXPECT_NEAR(x, y, 1e-5 + 1e-6 * table.col(static_cast<int>(j)).cwiseAbs().maxCoeff()) << cols[j] << " row " << k;
     }
-  EXPECT_NEAR(streamed.extremes.peak_root_moment.maxCoeff(), whole.extremes.peak_root_moment.maxCoeff(),
-              1e-6 * whole.extremes.peak_root_moment.maxCoeff());
+  EXPECT_NEAR(streamed.extremes.peak_span_moment.maxCoeff(), whole.extremes.peak_span_moment.maxCoeff(),
+              1e-6 * whole.extremes.peak_span_moment.maxCoeff());
   std::remove(path.c_str());
 }
 

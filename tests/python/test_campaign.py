@@ -98,7 +98,7 @@ def test_dispersed_values_reach_the_simulation(tmp_path):
     rows = [campaign.run_case(c, i) for i in range(3)]
     assert all(r["status"] == "ok" for r in rows), rows
     # The cases differ in their values, and so in their results.
-    assert len({r["peak_root_moment_link1"] for r in rows}) == 3
+    assert len({r["peak_span_moment_link1"] for r in rows}) == 3
     assert len({r["contact_impulse"] for r in rows}) >= 2
 
 
@@ -121,7 +121,7 @@ def test_metrics_do_not_depend_on_the_output_rate(tmp_path):
     rows = [campaign.run_case(dataclasses.replace(c, run={**c.run, "output_rate": rate}), 0) for rate in (0.5, 20.0)]
     # Peaks are interpolated between the ends of the internal steps: the outputs
     # change the steps only slightly (the first output time sets the first step).
-    for key in ("peak_root_moment_link1", "peak_tip_deflection_link2", "attitude_excursion_pitch", "contact_impulse"):
+    for key in ("peak_span_moment_link1", "peak_tip_deflection_link2", "attitude_excursion_pitch", "contact_impulse"):
         assert rows[0][key] == pytest.approx(rows[1][key], rel=1e-4), key
 
 
@@ -141,20 +141,30 @@ def test_envelope_peaks_agree_with_millisecond_samples(case):
     e, t = run.extremes, np.asarray(run.t)
     assert e.samples < 0.02 * t.size  # a point per internal step, not per output
     moment, tip = np.asarray(run.root_moment), np.asarray(run.tip_deflection)
+    columns, table = list(run.columns), np.asarray(run.table)
+    names = run.system.model.body_names
     second = np.searchsorted(t, np.arange(0.0, t[-1] + 0.5))  # t[second[k]] = k s
-    for k in range(len(e.flexible_bodies)):
-        for peak, history in ((e.peak_root_moment[k], moment[k]), (e.peak_tip_deflection[k], tip[k])):
+    for k, body in enumerate(e.flexible_bodies):
+        for peak, history in ((e.peak_modal_root_moment[k], moment[k]), (e.peak_tip_deflection[k], tip[k])):
             sampled = np.hypot(history[:, 0], history[:, 1])
             assert peak == pytest.approx(sampled.max(), rel=1e-5)
             assert peak >= sampled.max() * (1 - 1e-7)
+        # The span moment by force summation, recovered at the integrator's steps
+        # only (its rate is not in the state) and interpolated between them by
+        # parabolas: its peak within 1e-4 of the samples', and never below them by
+        # more than that; its station the samples' peak's.
+        span = table[:, columns.index(f"span_moment_{names[body]}")]
+        station = table[:, columns.index(f"span_station_{names[body]}")]
+        assert e.peak_span_moment[k] == pytest.approx(span.max(), rel=1e-4)
+        assert e.peak_span_station[k] == station[span.argmax()]
         # The envelope's rows (t_j-1, t_j] (their suprema: the ends count), gathered
-        # into seconds, against the samples of each second, its ends included.
-        sampled = np.hypot(moment[k][:, 0], moment[k][:, 1])
-        rows = np.asarray(e.root_moment_envelope)[:, k]
+        # into seconds, against the samples of each second, its ends included:
+        # within 1e-3 of the peak (where the moment turns fastest between steps).
+        rows = np.asarray(e.span_moment_envelope)[:, k]
         per_second = [rows[a + 1:b + 1].max() for a, b in zip(second[:-1], second[1:])]
-        samples = [sampled[a:b + 1].max() for a, b in zip(second[:-1], second[1:])]
-        assert np.abs(np.subtract(per_second, samples)).max() <= 1e-5 * sampled.max()
-        assert np.all(rows[1:] >= np.maximum(sampled[1:], sampled[:-1]) - 1e-6 * sampled.max())
+        samples = [span[a:b + 1].max() for a, b in zip(second[:-1], second[1:])]
+        assert np.abs(np.subtract(per_second, samples)).max() <= 1e-3 * span.max()
+        assert np.all(rows[1:] >= np.maximum(span[1:], span[:-1]) - 1e-3 * span.max())
     angles = np.asarray(run.joint_angles)
     excursion = np.abs(angles - angles[0]).max(axis=0)
     assert np.asarray(e.joint_excursion) == pytest.approx(excursion, rel=1e-6, abs=1e-9)
@@ -166,8 +176,8 @@ def test_envelope_peaks_agree_with_millisecond_samples(case):
         assert len(passages) == len(crossings) and np.allclose(passages, crossings, rtol=0, atol=1e-6), k
 
 
-def test_calm_root_moment_keeps_the_intervals_away_from_every_passage():
-    """calm_root_moment against its definition written out interval by interval:
+def test_calm_span_moment_keeps_the_intervals_away_from_every_passage():
+    """calm_span_moment against its definition written out interval by interval:
     the largest envelope row (t_k-1, t_k] lying wholly more than the margin from
     every straight or folded passage; NaN when no interval is left."""
     from postcapture import _core
@@ -179,13 +189,13 @@ def test_calm_root_moment_keeps_the_intervals_away_from_every_passage():
     e, t = run.extremes, np.asarray(run.t)
     passages = pipeline.elbow_passages(run)
     assert passages, "the case should pass through the straight arm"
-    envelope = np.asarray(e.root_moment_envelope)
+    envelope = np.asarray(e.span_moment_envelope)
     for margin in (0.0, 0.5, 2.0, 10.0, 1e4):
         starts = [t[0], *t[:-1]]
         calm = [k for k in range(t.size)
                 if all(starts[k] > tc + margin or t[k] < tc - margin for tc in passages)]
         expected = envelope[calm].max() if calm else math.nan
-        assert metrics.calm_root_moment(run, margin) == pytest.approx(expected, nan_ok=True, rel=0, abs=0), margin
+        assert metrics.calm_span_moment(run, margin) == pytest.approx(expected, nan_ok=True, rel=0, abs=0), margin
 
 
 def test_campaign_tolerances_reach_every_case(tmp_path):
@@ -200,7 +210,7 @@ def test_campaign_tolerances_reach_every_case(tmp_path):
         assert s.hard.speed == t.values(case)["approach.hard.speed"]
     # The looser tolerance moves the metrics far less than the envelope's resolution.
     a, b = campaign.run_case(c, 0), campaign.run_case(dataclasses.replace(c, tolerances=t.tolerances), 0)
-    for key in ("peak_root_moment_link1", "attitude_excursion_pitch", "contact_impulse"):
+    for key in ("peak_span_moment_link1", "attitude_excursion_pitch", "contact_impulse"):
         assert a[key] == pytest.approx(b[key], rel=1e-3), key
     (tmp_path / "bad.toml").write_text(BASE.format(cases=1, seed=1).replace("t_end = 4.0", "t_end = 4.0\nrtol = 0.5"))
     with pytest.raises(campaign.CampaignError, match=r"bad.toml:6: campaign.rtol = 0.5: expected a tolerance the scenario"):
@@ -232,7 +242,7 @@ def test_table_is_the_same_serially_on_a_pool_and_on_dask(tmp_path, dask_cluster
     assert not identical(campaign.read_results(other.results), tables[0])
     meta = tables[0].schema.metadata
     assert meta[b"seed"] == b"11" and b"[campaign]" in meta[b"campaign_text"] and meta[b"postcapture_version"]
-    assert tables[0].schema.field("peak_root_moment_link1").metadata[b"unit"] == b"N m"
+    assert tables[0].schema.field("peak_span_moment_link1").metadata[b"unit"] == b"N m"
     assert tables[0].schema.field("payload.bodies[0].mass").metadata[b"unit"] == b"kg"
 
 
@@ -254,9 +264,9 @@ std = 0.1
         if speed < 0:
             assert r["status"] == "failed" and not r["passed"]
             assert "approach.hard.speed" in r["error"] and "expected a number from 0" in r["error"]
-            assert math.isnan(r["peak_root_moment_link1"])
+            assert math.isnan(r["peak_span_moment_link1"])
         else:
-            assert r["status"] == "ok" and r["peak_root_moment_link1"] > 0
+            assert r["status"] == "ok" and r["peak_span_moment_link1"] > 0
     assert outcome.failed == sum(s < 0 for s in speeds)
 
 
@@ -343,8 +353,8 @@ def test_grid_is_a_full_factorial(tmp_path):
      r'c.toml:8: parameters."approach.hard.sped": the scenario reader refuses .* no such key here'),
     ('[parameters."payload.bodies[*].mass"]\ndistribution = "normal"\nrelative = true\nmean = 1.0\nstd = 0.1\n',
      r"c.toml:10: parameters.\"payload.bodies\[\*\].mass\".relative = True: expected a key whose scenario value is a number"),
-    ('[allowables]\npeak_root_moment_link9 = { max = 1.0 }\n',
-     r"c.toml:9: allowables.peak_root_moment_link9 = .*: expected a kept metric column or family"),
+    ('[allowables]\npeak_span_moment_link9 = { max = 1.0 }\n',
+     r"c.toml:9: allowables.peak_span_moment_link9 = .*: expected a kept metric column or family"),
     ('[retain]\nhistories = "best"\n', r'c.toml:9: retain.histories = .best.: expected one of "none"'),
     ('[metrics]\nkeep = ["peak_moment"]\n', r"c.toml:9: metrics.keep = \['peak_moment'\]: expected a non-empty list"),
     ('[bogus]\nx = 1\n', r"c.toml:8: bogus = .*: expected no such key here"),
@@ -372,7 +382,7 @@ def test_shipped_campaigns_load():
 def test_cli_reruns_one_case_and_writes_a_self_contained_report(tmp_path):
     path = tmp_path / "c.toml"
     path.write_text(BASE.format(cases=4, seed=2) + DISPERSED + '[retain]\nhistories = "worst"\ncount = 1\n'
-                    'by = "peak_root_moment_link1"\n[allowables]\npeak_root_moment = { max = 2.0 }\n')
+                    'by = "peak_span_moment_link1"\n[allowables]\npeak_span_moment = { max = 2.0 }\n')
     out = tmp_path / "out"
     p = subprocess.run([sys.executable, "-m", "postcapture", "campaign", str(path), "--out", str(out), "--workers", "1"],
                        capture_output=True, text=True)
@@ -380,12 +390,12 @@ def test_cli_reruns_one_case_and_writes_a_self_contained_report(tmp_path):
     html = (out / "report.html").read_text()
     assert "data:image/png;base64," in html and 'src="http' not in html and "--case" in html
     rows = campaign.read_results(out / "results.parquet").to_pylist()
-    worst = max(rows, key=lambda r: r["peak_root_moment_link1"])["case"]
+    worst = max(rows, key=lambda r: r["peak_span_moment_link1"])["case"]
     assert list((out / "cases").iterdir()) == [out / "cases" / f"case{worst}"]
     p = subprocess.run([sys.executable, "-m", "postcapture", "campaign", str(path), "--case", str(worst),
                         "--out", str(tmp_path / "one")], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     data = np.load(tmp_path / "one" / f"case{worst}.npz")
     # The re-run's continuous peak is the campaign's; its samples cannot exceed it.
-    assert np.max(np.hypot(data["moment_y_link1"], data["moment_z_link1"])) <= rows[worst]["peak_root_moment_link1"] * (1 + 1e-6)
+    assert np.max(data["span_moment_link1"]) <= rows[worst]["peak_span_moment_link1"] * (1 + 1e-4)
     assert scenario_path("scenario1").exists()

@@ -91,11 +91,11 @@ def test_a_limited_grid_map_puts_each_case_at_its_point(tmp_path):
     outcome = campaign.run_campaign(c, tmp_path, workers=1, limit=25, progress=False)
     table = campaign.read_results(outcome.results)
     speed, angle = (p for p in c.parameters)
-    z = report.grid_map(c, table, "peak_root_moment_link1")
+    z = report.grid_map(c, table, "peak_span_moment_link1")
     assert z.shape == (len(speed.values), len(angle.values))
     for row in table.to_pylist():
         i, j = speed.values.index(row[speed.key]), angle.values.index(row[angle.key])
-        assert z[i, j] == row["peak_root_moment_link1"]
+        assert z[i, j] == row["peak_span_moment_link1"]
     assert np.isfinite(z).sum() == 25 and np.isnan(z).sum() == 399 - 25
 
 
@@ -103,7 +103,7 @@ def test_a_limited_grid_map_puts_each_case_at_its_point(tmp_path):
 @pytest.mark.parametrize("limit", [1, 3])
 def test_limit_works_for_every_distribution(tmp_path, kind, limit):
     path = write(tmp_path, BASE + "cases = 5\nseed = 4\n" + DISTRIBUTIONS[kind]
-                 + '[allowables]\npeak_root_moment = { max = 2.0 }\n[retain]\nhistories = "worst"\n')
+                 + '[allowables]\npeak_span_moment = { max = 2.0 }\n[retain]\nhistories = "worst"\n')
     c = campaign.load_campaign(path)
     outcome = campaign.run_campaign(c, tmp_path / "out", workers=1, limit=limit, progress=False)
     assert outcome.cases == limit and not outcome.complete
@@ -155,7 +155,7 @@ def test_command_line_set_holds_a_value_and_wins_over_the_file(tmp_path):
 
 
 def test_command_line_set_reaches_the_case_rerun_and_the_report(tmp_path):
-    path = write(tmp_path, BASE + "cases = 2\nseed = 2\n" + SPEED + "[allowables]\npeak_root_moment = { max = 2.0 }\n")
+    path = write(tmp_path, BASE + "cases = 2\nseed = 2\n" + SPEED + "[allowables]\npeak_span_moment = { max = 2.0 }\n")
     p = cli(path, "--set", "payload.bodies[0].mass=2000", "--workers", 1, "--out", tmp_path / "out")
     assert p.returncode == 0, p.stderr
     page = html.unescape((tmp_path / "out" / "report.html").read_text())
@@ -322,7 +322,7 @@ def test_rerun_commands_name_a_shipped_campaign_by_name(tmp_path):
 def test_rerun_commands_give_a_file_relative_to_the_working_folder(tmp_path):
     (tmp_path / "study").mkdir()
     path = write(tmp_path / "study", BASE + "cases = 2\nseed = 2\n" + SPEED
-                 + "[allowables]\npeak_root_moment = { max = 2.0 }\n")
+                 + "[allowables]\npeak_span_moment = { max = 2.0 }\n")
     p = cli(path, "--workers", 1, "--out", tmp_path / "out", cwd=tmp_path)  # both given as absolute paths
     assert p.returncode == 0, p.stderr
     commands = rerun_commands((tmp_path / "out" / "report.html").read_text())

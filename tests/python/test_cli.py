@@ -66,9 +66,14 @@ def test_run_writes_consistent_csv_npz_json_png(run_dir):
     # The summary's peaks come from the continuous solution: at least the sampled
     # peaks (to the dense output's accuracy), and near them at this output rate.
     for link in ("link1", "link2"):
-        for key, kind in (("peak_root_moment_Nm", "moment"), ("peak_tip_deflection_m", "tip")):
+        for key, kind in (("peak_modal_root_moment_Nm", "moment"), ("peak_tip_deflection_m", "tip")):
             sampled = np.max(np.hypot(col[f"{kind}_y_{link}"], col[f"{kind}_z_{link}"]))
             assert sampled * (1 - 1e-6) <= s[key][link] <= 1.5 * sampled
+        # By force summation (between the integrator's steps by parabolas: 1e-4).
+        sampled = np.max(col[f"span_moment_{link}"])
+        assert sampled * (1 - 1e-4) <= s["peak_span_moment_Nm"][link] <= 1.5 * sampled
+        # Both joints are free: their root sections carry no bending moment.
+        assert s["peak_root_moment_Nm"][link] == 0.0
     assert s["attitude_drift_deg"]["pitch"] == pytest.approx(np.degrees(col["pitch"][-1] - col["pitch"][0]), abs=1e-12)
     # Uncontrolled with 2 % damping: no work done on the system, the energy can only drop.
     assert s["energy_J"]["control_work"] == 0.0
@@ -97,7 +102,8 @@ def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
     100 rad/s: 10 Hz samples miss most of its peaks, the summary must not."""
     runs = [pipeline.run("scenario3", impact="hard", t_end=30.0, output_rate=rate) for rate in (10.0, 1000.0)]
     slow, fast = (pipeline.summary(r) for r in runs)
-    for key in ("peak_root_moment_Nm", "peak_tip_deflection_m", "joint_excursion_deg", "max_attitude_excursion_deg"):
+    for key in ("peak_span_moment_Nm", "peak_span_station_m", "peak_root_moment_Nm", "peak_modal_root_moment_Nm",
+                "peak_tip_deflection_m", "joint_excursion_deg", "max_attitude_excursion_deg"):
         for name, value in fast[key].items():
             assert slow[key][name] == pytest.approx(value, rel=5e-3, abs=1e-12), (key, name)
     # The report's peak moment away from the straight-arm passages (output intervals
@@ -107,10 +113,12 @@ def test_peaks_and_crossings_do_not_depend_on_the_output_rate():
     s_slow, s_fast = slow["singular_crossings"], fast["singular_crossings"]
     assert s_slow["kinds"] == s_fast["kinds"] and len(s_fast["kinds"]) >= 1
     assert s_slow["times_s"] == pytest.approx(s_fast["times_s"], abs=1e-3)
-    # The 10 Hz samples alone miss the peak moment.
+    # The 10 Hz samples alone miss the peak moments, modal and by force summation.
     d = runs[0].dataset
     sampled = max(np.max(np.hypot(d[f"moment_y_{b}"].values, d[f"moment_z_{b}"].values)) for b in ("link1", "link2"))
-    assert sampled < 0.95 * max(slow["peak_root_moment_Nm"].values())
+    assert sampled < 0.95 * max(slow["peak_modal_root_moment_Nm"].values())
+    sampled = max(np.max(d[f"span_moment_{b}"].values) for b in ("link1", "link2"))
+    assert sampled < 0.95 * max(slow["peak_span_moment_Nm"].values())
 
 
 def test_controlled_run_logs_torques(tmp_path):
@@ -351,8 +359,8 @@ def test_a_run_too_long_for_memory_streams_its_rows(tmp_path, monkeypatch, run_d
     assert streamed["samples"] == held["samples"] == 31
     # Its 31 rows are one chunk of the core's: the same integration, the same counts.
     assert streamed["solver"] == held["solver"] and held["solver"]["steps"] > 0
-    for link, value in held["peak_root_moment_Nm"].items():
-        assert streamed["peak_root_moment_Nm"][link] == pytest.approx(value, rel=1e-6)
+    for link, value in held["peak_span_moment_Nm"].items():
+        assert streamed["peak_span_moment_Nm"][link] == pytest.approx(value, rel=1e-6)
     in_memory = np.loadtxt(run_dir / f"{stem}.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(table[:, 0], in_memory[:, 0])
 

@@ -28,7 +28,7 @@ CASES = [(s, impact, control, stiffening) for s in ("scenario1", "scenario2", "s
 # adaptive integrator then takes other steps, and the straight-arm passages of
 # scenario 3 amplify it); any change of the modelled physics moves them far more.
 REL_TOL = 1e-3
-KEYS = ("peak_root_moment_Nm", "peak_tip_deflection_m", "attitude_drift_deg", "joint_excursion_deg",
+KEYS = ("peak_span_moment_Nm", "peak_root_moment_Nm", "peak_modal_root_moment_Nm", "peak_tip_deflection_m", "attitude_drift_deg", "joint_excursion_deg",
         "peak_torque_Nm", "energy_J")
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import postcapture as pc
+from postcapture import pipeline
 
 TORQUE = 3.0  # N m at the shoulder, about its axis y
 
@@ -55,3 +56,21 @@ def test_the_span_peak_lies_on_the_span_and_bounds_the_root_moment():
         assert np.all(peak >= root - 1e-12) and np.all((station >= 0.0) & (station <= 8.13))
     # At the free elbow the root carries nothing about the axis: the peak is out on the span.
     assert np.all(ds.span_station_link2.values[1:] > 0.0)
+
+
+def test_run_peaks_of_a_controlled_arm_are_its_joint_torques():
+    """Scenario 1 under control, hard capture: the peaks the summary takes from
+    the continuous solution by force summation meet the controller's torques,
+    peaked independently. A joint's torque is the bending moment its link's root
+    section carries (the arm is planar, so the other bending moment is zero), and
+    each link's largest moment sits at its tip, where the next joint's torque
+    acts on it. Both peaks are interpolated between the integrator's steps, by
+    different rules: they agree to 1e-4."""
+    run = pipeline.run("scenario1", impact="hard", control=True, t_end=10.0)
+    s = pipeline.summary(run)
+    torque, root, span = s["peak_torque_Nm"], s["peak_root_moment_Nm"], s["peak_span_moment_Nm"]
+    model = run.result.system.model
+    for link, next_joint in (("link1", "link2"), ("link2", "end_effector")):
+        assert root[link] == pytest.approx(torque[link], rel=1e-4), link
+        assert s["peak_span_station_m"][link] == pytest.approx(model.bodies[model.body_index(link)].beam.length)
+        assert span[link] == pytest.approx(torque[next_joint], rel=1e-4), link

@@ -69,33 +69,43 @@ double parabola_peak(const double* t, const double* y) {
   return std::max(y[1], y[0] + (tv - t[0]) * (d1 + a * (tv - t[1])));
 }
 
+std::vector<int> flexible_bodies_of(const Model& model) {
+  std::vector<int> out;
+  for (size_t i = 0; i < model.bodies.size(); ++i)
+    if (model.bodies[i].flexible) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 }  // namespace
 
-ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out) : model_(model), t_out_(t_out), data_(model) {
-  for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& b = model.bodies[i];
-    if (b.flexible) e_.flexible_bodies.push_back(static_cast<int>(i));
-    if (b.joint != JointType::Revolute) continue;
-    e_.joints.push_back(static_cast<int>(i));
-  }
+ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out)
+    : model_(model), t_out_(t_out), data_(model), recovery_(model, flexible_bodies_of(model)) {
+  e_.flexible_bodies = flexible_bodies_of(model);
+  for (size_t i = 0; i < model.bodies.size(); ++i)
+    if (model.bodies[i].joint == JointType::Revolute) e_.joints.push_back(static_cast<int>(i));
   e_.straight_times.resize(e_.joints.size());
   e_.folded_times.resize(e_.joints.size());
   e_.min_abs_sin = VecX::Ones(static_cast<Eigen::Index>(e_.joints.size()));
   e_.t_min_abs_sin = VecX::Zero(e_.min_abs_sin.size());
   e_.peak_root_moment = VecX::Zero(static_cast<Eigen::Index>(e_.flexible_bodies.size()));
+  e_.peak_span_moment = VecX::Zero(e_.peak_root_moment.size());
+  e_.peak_span_station = VecX::Zero(e_.peak_root_moment.size());
+  e_.peak_modal_root_moment = VecX::Zero(e_.peak_root_moment.size());
   e_.peak_tip_deflection = VecX::Zero(e_.peak_root_moment.size());
   e_.joint_excursion = VecX::Zero(static_cast<Eigen::Index>(e_.joints.size()));
   e_.peak_joint_torque = VecX::Zero(e_.joint_excursion.size());
   e_.peak_joint_rate = VecX::Zero(e_.joint_excursion.size());
   e_.peak_deflection_per_length = VecX::Zero(e_.peak_root_moment.size());
-  e_.root_moment_envelope = MatX::Zero(t_out.size(), e_.peak_root_moment.size());
+  e_.span_moment_envelope = MatX::Zero(t_out.size(), e_.peak_root_moment.size());
   rates_q_ = VecX::Zero(model.nq);
   const Eigen::Index nb = e_.peak_root_moment.size(), nj = e_.joint_excursion.size();
   for (Point& p : points_) {
     p.value.resize(kPerBody * nb + nj);
     p.rate.resize(kPerBody * nb + nj);
     p.sampled.resize(3 + 2 * nj + 3);
+    p.loads.resize(2 * (kInteriorStations + 2) * nb);
   }
+  for (Eigen::Index k = 0; k < nb; ++k) load_offset_.push_back(2 * (kInteriorStations + 2) * k);
 }
 
 void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX& applied) {
@@ -137,6 +147,13 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
   }
   now.sampled.tail<3>() = applied.size() && model_.bodies[0].joint == JointType::Free ? Vec3(applied.segment<3>(3))
                                                                                        : Vec3::Zero();
+  const std::vector<BeamLoads>& loads = recovery_.at(data_, q, v, applied);
+  for (Eigen::Index k = 0; k < nb; ++k) {
+    const BeamLoads& l = loads[static_cast<size_t>(k)];
+    if (e_.samples == 0) stations_.push_back(l.station);
+    for (size_t i = 0; i < l.bending.size(); ++i)
+      now.loads.segment<2>(load_offset_[k] + 2 * static_cast<Eigen::Index>(i)) = l.bending[i];
+  }
 
   const double jacobi = energies(model_, data_, q, v).jacobi;
   if (e_.samples == 0) e_.jacobi_initial = jacobi;
@@ -147,9 +164,7 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
   if (e_.samples == 0) {
     // The initial point alone: its values are the first peaks (envelope row 0).
     for (Eigen::Index k = 0; k < nb; ++k) {
-      const double moment = std::hypot(now.value[kPerBody * k], now.value[kPerBody * k + 1]);
-      e_.peak_root_moment[k] = moment;
-      if (e_.root_moment_envelope.rows()) e_.root_moment_envelope(0, k) = moment;
+      e_.peak_modal_root_moment[k] = std::hypot(now.value[kPerBody * k], now.value[kPerBody * k + 1]);
       e_.peak_tip_deflection[k] = std::hypot(now.value[kPerBody * k + 2], now.value[kPerBody * k + 3]);
     }
     for (size_t k = 0; k < e_.joints.size(); ++k) {
@@ -159,7 +174,9 @@ void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX
   } else {
     track_interval();
   }
+  now.row = row_;
   track_sampled();
+  track_loads();
   for (Eigen::Index k = 0; k < nb; ++k)
     e_.peak_deflection_per_length[k] =
         e_.peak_tip_deflection[k] / model_.bodies[e_.flexible_bodies[static_cast<size_t>(k)]].beam.length;
@@ -180,17 +197,12 @@ void ExtremesTracker::track_interval() {
     return hermite(nodes, value, rate);
   };
 
-  // (t0, t1] split at the output times within it: each piece's end and envelope row.
-  pieces_.clear();
-  while (row_ + 1 < t_out_.size() && t1 > t_out_[row_]) {
-    if (t_out_[row_] > t0) pieces_.emplace_back(t_out_[row_], row_);
-    ++row_;
-  }
-  if (row_ < t_out_.size()) pieces_.emplace_back(t1, row_);
+  // The envelope row of t1: the output interval (t_out[row - 1], t_out[row]] holding it.
+  while (row_ + 1 < t_out_.size() && t1 > t_out_[row_]) ++row_;
 
   const Eigen::Index nb = e_.peak_root_moment.size(), nj = e_.joint_excursion.size();
   for (Eigen::Index k = 0; k < nb; ++k) {
-    // |(y, z)| of the moment and of the tip deflection: ends, and where its
+    // |(y, z)| of the modal moment and of the tip deflection: ends, and where its
     // square turns from rising to falling within the interval.
     for (int which = 0; which < 2; ++which) {
       const Newton py = interpolant(kPerBody * k + 2 * which), pz = interpolant(kPerBody * k + 2 * which + 1);
@@ -199,28 +211,10 @@ void ExtremesTracker::track_interval() {
         const Eval y = at(nodes, py, t), z = at(nodes, pz, t);
         return y.value * y.rate + z.value * z.rate;
       };
-      const double s0 = slope(t0), s1 = slope(t1);
-      const bool turns = s0 > 0.0 && s1 < 0.0;
-      const double tp = turns ? turning_point(slope, t0, t1) : t1;
-      const double top = turns ? norm_at(tp) : 0.0;
-      auto peak_over = [&](double a, double b) {
-        double best = std::max(norm_at(a), norm_at(b));
-        if (turns && tp > a && tp < b) best = std::max(best, top);
-        return best;
-      };
-      if (which == 1) {
-        e_.peak_tip_deflection[k] = std::max(e_.peak_tip_deflection[k], peak_over(t0, t1));
-        continue;
-      }
-      // The moment's envelope, over the pieces of (t0, t1] between output times.
-      double a = t0;
-      for (const auto& [b, row] : pieces_) {
-        const double piece = peak_over(a, b);
-        e_.root_moment_envelope(row, k) = std::max(e_.root_moment_envelope(row, k), piece);
-        e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], piece);
-        a = b;
-      }
-      e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], peak_over(a, t1));
+      double peak = std::max(norm_at(t0), norm_at(t1));
+      if (slope(t0) > 0.0 && slope(t1) < 0.0) peak = std::max(peak, norm_at(turning_point(slope, t0, t1)));
+      double& out = which == 0 ? e_.peak_modal_root_moment[k] : e_.peak_tip_deflection[k];
+      out = std::max(out, peak);
     }
   }
   for (Eigen::Index k = 0; k < nj; ++k) {
@@ -283,11 +277,72 @@ void ExtremesTracker::track_sampled() {
   for (int a = 0; a < 3; ++a) e_.peak_base_torque[a] = std::max(e_.peak_base_torque[a], peak(3 + 2 * nj + a));
 }
 
-double root_moment_away_from(const Extremes& e, const VecX& t_out, const std::vector<double>& avoid, double margin) {
-  const MatX& envelope = e.root_moment_envelope;
+// The root and span moments between the two latest points (t0, t1]: each
+// station's two signed bending moments on the parabola through the three latest
+// points (the line through two at first), their hypot's largest over each output
+// interval at the interval's ends and the components' vertices within it.
+void ExtremesTracker::track_loads() {
+  const Point& now = points_[2];
+  const Point* first = points_ + 3 - held_;
+  const double t0 = held_ > 1 ? points_[1].t : now.t, t1 = now.t;
+  std::vector<double> vertices;
+  for (Eigen::Index k = 0; k < e_.peak_root_moment.size(); ++k) {
+    const std::vector<double>& station = stations_[static_cast<size_t>(k)];
+    const Eigen::Index ns = static_cast<Eigen::Index>(station.size()), offset = load_offset_[k];
+    // Component c of the held points' Lagrange interpolant at t.
+    auto value = [&](Eigen::Index c, double t) {
+      double sum = 0.0;
+      for (const Point* i = first; i != points_ + 3; ++i) {
+        double w = i->loads[c];
+        for (const Point* j = first; j != points_ + 3; ++j)
+          if (j != i) w *= (t - j->t) / (i->t - j->t);
+        sum += w;
+      }
+      return sum;
+    };
+    vertices.clear();
+    if (held_ == 3)
+      for (Eigen::Index c = offset; c < offset + 2 * ns; ++c) {
+        const double ta = points_[0].t, tb = points_[1].t, tc = now.t;
+        const double d1 = (points_[1].loads[c] - points_[0].loads[c]) / (tb - ta);
+        const double d2 = (now.loads[c] - points_[1].loads[c]) / (tc - tb);
+        const double curvature = (d2 - d1) / (tc - ta);
+        if (curvature != 0.0) {
+          const double tv = 0.5 * (ta + tb) - 0.5 * d1 / curvature;
+          if (tv > t0 && tv < t1) vertices.push_back(tv);
+        }
+      }
+    // The largest hypot over [lo, hi] of the stations from..to (exclusive), and the station.
+    auto peak_over = [&](double lo, double hi, Eigen::Index from, Eigen::Index to, Eigen::Index& where) {
+      double best = -1.0;
+      auto consider = [&](double t) {
+        for (Eigen::Index i = from; i < to; ++i)
+          if (const double m = std::hypot(value(offset + 2 * i, t), value(offset + 2 * i + 1, t)); m > best)
+            best = m, where = i;
+      };
+      consider(lo);
+      consider(hi);
+      for (double tv : vertices)
+        if (tv > lo && tv < hi) consider(tv);
+      return best;
+    };
+    Eigen::Index where = 0;
+    e_.peak_root_moment[k] = std::max(e_.peak_root_moment[k], peak_over(t0, t1, 0, 1, where));
+    const double span = peak_over(t0, t1, 0, ns, where);
+    if (span > e_.peak_span_moment[k]) e_.peak_span_moment[k] = span, e_.peak_span_station[k] = station[where];
+    MatX& envelope = e_.span_moment_envelope;
+    for (Eigen::Index row = held_ > 1 ? points_[1].row : 0; row <= now.row && row < envelope.rows(); ++row) {
+      const double lo = row > 0 ? std::max(t0, t_out_[row - 1]) : t0, hi = std::min(t1, t_out_[row]);
+      if (hi >= lo) envelope(row, k) = std::max(envelope(row, k), peak_over(lo, hi, 0, ns, where));
+    }
+  }
+}
+
+double span_moment_away_from(const Extremes& e, const VecX& t_out, const std::vector<double>& avoid, double margin) {
+  const MatX& envelope = e.span_moment_envelope;
   if (envelope.size() == 0) return std::numeric_limits<double>::quiet_NaN();
   if (envelope.rows() != t_out.size())
-    throw std::invalid_argument("root_moment_away_from: " + std::to_string(t_out.size()) + " output times for " +
+    throw std::invalid_argument("span_moment_away_from: " + std::to_string(t_out.size()) + " output times for " +
                                 std::to_string(envelope.rows()) + " envelope rows");
   double peak = -std::numeric_limits<double>::infinity();
   for (Eigen::Index k = 0; k < t_out.size(); ++k) {

@@ -4,10 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/energy.hpp"
 #include "postcapture/algorithm/outputs.hpp"
-#include "postcapture/algorithm/section_loads.hpp"
 
 namespace postcapture {
 
@@ -31,9 +29,7 @@ History derive_history(const Model& model, const Trajectory& tr, const MatX& app
   h.root_moment.assign(h.flexible_bodies.size(), MatX(n, 3));
   h.section_root.assign(h.flexible_bodies.size(), MatX(n, 6));
   h.span_peak.assign(h.flexible_bodies.size(), MatX(n, 2));
-  std::vector<SectionStations> stations;
-  for (int b : h.flexible_bodies)
-    stations.push_back(section_stations(model, b, even_stations(model.bodies[b].beam.length, kInteriorStations)));
+  BeamLoadRecovery recovery(model, h.flexible_bodies);
   Data data(model);
   VecX f;
   for (int k = 0; k < n; ++k) {
@@ -54,17 +50,10 @@ History derive_history(const Model& model, const Trajectory& tr, const MatX& app
     }
     if (h.flexible_bodies.empty()) continue;
     if (applied.size() != 0) f = applied.row(k).transpose();
-    const VecX v_dot = forward_dynamics(model, data, q, v, f);
-    const std::vector<SectionLoad> roots = root_section_loads(model, data, q, v, v_dot);
+    const std::vector<BeamLoads>& loads = recovery.at(data, q, v, f);
     for (size_t j = 0; j < h.flexible_bodies.size(); ++j) {
-      const std::vector<SectionLoad> loads = beam_section_loads(model, data, q, v, v_dot, roots, stations[j]);
-      const std::array<double, 6> root = section_resultants(loads[0]);
-      h.section_root[j].row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 6>>(root.data());
-      double peak = -1.0, where = 0.0;
-      for (size_t i = 0; i < loads.size(); ++i)
-        if (const double bending = loads[i].moment.tail<2>().norm(); bending > peak)
-          peak = bending, where = stations[j].station[i];
-      h.span_peak[j].row(k) << peak, where;
+      h.section_root[j].row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 6>>(loads[j].root.data());
+      h.span_peak[j].row(k) << loads[j].span_moment, loads[j].span_station;
     }
   }
   return h;

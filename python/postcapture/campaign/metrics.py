@@ -8,8 +8,10 @@ revolute joint of the captured system):
 ====================  =================================================  ========
 family                columns                                            unit
 ====================  =================================================  ========
+peak_span_moment      peak_span_moment_<body>, peak_span_station_<body>  N m, m
 peak_root_moment      peak_root_moment_<body>                            N m
-calm_root_moment      calm_root_moment (every body, 2 s from passages)   N m
+calm_span_moment      calm_span_moment (every body, 2 s from passages)   N m
+peak_modal_moment     peak_modal_root_moment_<body>                      N m
 peak_tip_deflection   peak_tip_deflection_<body>                         m
 attitude_excursion    attitude_excursion_{pitch,roll,yaw} (max |change|) deg
 attitude_drift        attitude_drift_{pitch,roll,yaw} (end - start)      deg
@@ -20,7 +22,13 @@ energy_dissipated     impact_energy_loss, energy_dissipated (after)      J
 straight_arm          straight_arm_passages, first_straight_arm_s        1, s
 ====================  =================================================  ========
 
-``calm_root_moment`` is the largest root moment of any beam over the output
+The moments are bending moments by force summation (the D'Alembert forces of
+everything outboard of a section): ``peak_span_moment`` the largest over each
+beam's stations, where it acts (``peak_span_station``, m from the root), and
+``peak_root_moment`` that at the root section, which is zero at a free joint.
+``peak_modal_moment`` is the modal ``EI w''(0)`` for comparison: it changes with
+the mode count and is not a load at a free joint.
+``calm_span_moment`` is the largest span moment of any beam over the output
 intervals lying wholly more than ``PASSAGE_MARGIN`` s from every passage of the
 elbow through the straight or folded arm (NaN if there is no such interval): the
 load away from those singular moments. ``energy_dissipated`` is the fall of the
@@ -37,8 +45,9 @@ import numpy as np
 
 from .. import _core, pipeline
 
-FAMILIES = ("peak_root_moment", "calm_root_moment", "peak_tip_deflection", "attitude_excursion", "attitude_drift",
-            "peak_joint_torque", "peak_base_torque", "contact_impulse", "energy_dissipated", "straight_arm")
+FAMILIES = ("peak_span_moment", "peak_root_moment", "calm_span_moment", "peak_modal_moment", "peak_tip_deflection",
+            "attitude_excursion", "attitude_drift", "peak_joint_torque", "peak_base_torque", "contact_impulse",
+            "energy_dissipated", "straight_arm")
 ANGLES = ("pitch", "roll", "yaw")
 PASSAGE_MARGIN = 2.0  # s, around a passage through the straight or folded arm
 
@@ -58,8 +67,11 @@ def columns(result) -> tuple:
     e = result.extremes
     flexible = [names[b] for b in e.flexible_bodies]
     joints = [names[j] for j in e.joints]
-    out = [Column(f"peak_root_moment_{b}", "peak_root_moment", "N m") for b in flexible]
-    out += [Column("calm_root_moment", "calm_root_moment", "N m")] if flexible else []
+    out = [Column(f"peak_span_moment_{b}", "peak_span_moment", "N m") for b in flexible]
+    out += [Column(f"peak_span_station_{b}", "peak_span_moment", "m") for b in flexible]
+    out += [Column(f"peak_root_moment_{b}", "peak_root_moment", "N m") for b in flexible]
+    out += [Column("calm_span_moment", "calm_span_moment", "N m")] if flexible else []
+    out += [Column(f"peak_modal_root_moment_{b}", "peak_modal_moment", "N m") for b in flexible]
     out += [Column(f"peak_tip_deflection_{b}", "peak_tip_deflection", "m") for b in flexible]
     out += [Column(f"attitude_excursion_{a}", "attitude_excursion", "deg") for a in ANGLES]
     out += [Column(f"attitude_drift_{a}", "attitude_drift", "deg") for a in ANGLES]
@@ -71,11 +83,11 @@ def columns(result) -> tuple:
     return tuple(out)
 
 
-def calm_root_moment(result, margin: float = PASSAGE_MARGIN) -> float:
-    """The peak root moment of any beam over the output intervals (t_k-1, t_k]
+def calm_span_moment(result, margin: float = PASSAGE_MARGIN) -> float:
+    """The peak span moment of any beam over the output intervals (t_k-1, t_k]
     lying wholly more than ``margin`` s from every straight or folded passage of
     the elbow, from the continuous solution; NaN if there is no such interval."""
-    return _core.root_moment_away_from(result.extremes, result.t, pipeline.elbow_passages(result), margin)
+    return _core.span_moment_away_from(result.extremes, result.t, pipeline.elbow_passages(result), margin)
 
 
 def evaluate(result, atol: float) -> dict:
@@ -90,11 +102,14 @@ def evaluate(result, atol: float) -> dict:
     attitude = np.asarray(result.attitude)
     jacobi = np.asarray(result.jacobi)
     out = {}
-    for b, m, d in zip(e.flexible_bodies, e.peak_root_moment, e.peak_tip_deflection):
-        out[f"peak_root_moment_{names[b]}"] = float(m)
-        out[f"peak_tip_deflection_{names[b]}"] = float(d)
+    for k, b in enumerate(e.flexible_bodies):
+        out[f"peak_span_moment_{names[b]}"] = float(e.peak_span_moment[k])
+        out[f"peak_span_station_{names[b]}"] = float(e.peak_span_station[k])
+        out[f"peak_root_moment_{names[b]}"] = float(e.peak_root_moment[k])
+        out[f"peak_modal_root_moment_{names[b]}"] = float(e.peak_modal_root_moment[k])
+        out[f"peak_tip_deflection_{names[b]}"] = float(e.peak_tip_deflection[k])
     if e.flexible_bodies:
-        out["calm_root_moment"] = calm_root_moment(result)
+        out["calm_span_moment"] = calm_span_moment(result)
     excursion = pipeline._angles_deg(dict(zip(ANGLES, e.attitude_excursion)), atol)
     drift = pipeline._angles_deg(dict(zip(ANGLES, attitude[-1] - attitude[0])), atol)
     for a in ANGLES:

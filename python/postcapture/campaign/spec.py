@@ -24,16 +24,16 @@ A campaign file is TOML::
     high = 0.15
 
     [metrics]
-    keep = ["peak_root_moment", "attitude_excursion"]   # metric families (default: all)
+    keep = ["peak_span_moment", "attitude_excursion"]   # metric families (default: all)
 
     [allowables]
-    peak_root_moment_link1 = { max = 250.0 }            # a metric column, or a family
+    peak_span_moment_link1 = { max = 250.0 }            # a metric column, or a family
     attitude_excursion = { max = 5.0 }                  # (then every column of it)
 
     [retain]
     histories = "worst"        # none | failures | worst | all: full histories kept
     count = 5                  # for worst: how many
-    by = "peak_root_moment_link1"
+    by = "peak_span_moment_link1"
 
 A key is either held ([set], --set) or varied ([parameters]), never both.
 

@@ -51,21 +51,26 @@ def comparison(runs: dict, reconstruction: dict | None = None) -> dict:
 
 
 def scenario1_root_moment(runs: dict, link: str, paper_moment: float) -> dict:
-    """Scenario 1's peak root moment of ``link`` against the most the captured
-    system's energy allows a one-mode beam (``beam_theory.moment_bound``)."""
+    """Scenario 1's peak bending moment of ``link`` by force summation (over its
+    span, where it acts, and at its root), and its modal root moment EI w''(0)
+    against the most the captured system's energy allows a one-mode beam
+    (``beam_theory.moment_bound``)."""
     hard, soft = runs[run_key("scenario1", "hard", False)], runs[run_key("scenario1", "soft", False)]
     b = measures.body(hard.model, link).beam
     budget = signals.energy_budget(history(hard, "jacobi"), history(hard, "gravitational"))
-    ours = pipeline.summary(hard)["peak_root_moment_Nm"][link]
+    s_hard, s_soft = pipeline.summary(hard), pipeline.summary(soft)
+    ours = s_hard["peak_modal_root_moment_Nm"][link]
     bound = beam_theory.moment_bound(budget, b.length, b.ei_z)
     most_modes = MODES[-1]
-    with_most_modes = pipeline.summary(runs[mode_key("scenario1", most_modes)])["peak_root_moment_Nm"][link]
-    return {"link": link, "length": b.length, "ei": b.ei_z, "hard": ours,
-            "soft": pipeline.summary(soft)["peak_root_moment_Nm"][link], "budget": budget, "bound": bound,
+    most = pipeline.summary(runs[mode_key("scenario1", most_modes)])
+    return {"link": link, "length": b.length, "ei": b.ei_z, "hard": s_hard["peak_span_moment_Nm"][link],
+            "soft": s_soft["peak_span_moment_Nm"][link], "station": s_hard["peak_span_station_m"][link],
+            "root": s_hard["peak_root_moment_Nm"][link], "modal_hard": ours,
+            "modal_soft": s_soft["peak_modal_root_moment_Nm"][link], "budget": budget, "bound": bound,
             "paper_energy": beam_theory.elastic_energy_of_moment(paper_moment, b.length, b.ei_z),
             "kinetic_before": hard.result.impact_result.kinetic_before, "share_of_bound": ours / bound,
-            "most_modes": most_modes,
-            "fall_with_modes": ours / with_most_modes}
+            "most_modes": most_modes, "fall_with_modes": ours / most["peak_modal_root_moment_Nm"][link],
+            "span_with_most_modes": most["peak_span_moment_Nm"][link]}
 
 
 def singular_jump(run_) -> dict | None:
@@ -157,7 +162,8 @@ def scenario3_root_moment(runs: dict, paper_moment: float) -> dict:
     boom = measures.body(hard.model, "link1").beam
     srms = measures.body(runs[run_key("scenario1", "hard", False)].model, "link1").beam
     p = payload_of(hard)
-    return {"hard": measures.peak_root_moment(hard), "soft": measures.peak_root_moment(soft),
+    return {"hard": measures.peak_span_moment(hard), "soft": measures.peak_span_moment(soft),
+            "modal_hard": measures.peak_modal_root_moment(hard),
             "calm": measures.peak_moment_away_from_singular(hard), "payload_t": p["payload_t"],
             "stiffness_ratio": boom.ei_z / srms.ei_z, "ei": boom.ei_z,
             "paper_energy": beam_theory.elastic_energy_of_moment(paper_moment, boom.length, boom.ei_z),

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from .. import _core, pipeline
-from ..campaign.metrics import PASSAGE_MARGIN, calm_root_moment
+from ..campaign.metrics import PASSAGE_MARGIN, calm_span_moment
 from . import signals
 
 PERIOD_WINDOW = 20.0  # s, where the impact-excited vibration is measured
@@ -42,9 +42,14 @@ def first_straight(run_) -> float | None:
     return times[0] if times else None
 
 
-def peak_root_moment(run_) -> float:
-    """Largest root bending moment (N m) of any beam over the run."""
-    return max(pipeline.summary(run_)["peak_root_moment_Nm"].values())
+def peak_span_moment(run_) -> float:
+    """Largest bending moment (N m) along any beam over the run, by force summation."""
+    return max(pipeline.summary(run_)["peak_span_moment_Nm"].values())
+
+
+def peak_modal_root_moment(run_) -> float:
+    """Largest modal root moment EI w''(0) (N m) of any beam over the run."""
+    return max(pipeline.summary(run_)["peak_modal_root_moment_Nm"].values())
 
 
 def peak_torque(summary: dict, joints=ARM_JOINTS) -> float:
@@ -53,10 +58,10 @@ def peak_torque(summary: dict, joints=ARM_JOINTS) -> float:
 
 
 def peak_moment_away_from_singular(run_, margin: float | None = None) -> float | None:
-    """Peak root bending moment of the continuous solution over the output
+    """Peak span bending moment of the continuous solution over the output
     intervals lying wholly more than ``margin`` s from any passage of the elbow
     through 0 or 180 deg (None if there is none)."""
-    value = calm_root_moment(run_.result, PASSAGE_MARGIN if margin is None else margin)
+    value = calm_span_moment(run_.result, PASSAGE_MARGIN if margin is None else margin)
     return None if math.isnan(value) else value
 
 

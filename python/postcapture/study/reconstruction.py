@@ -38,12 +38,12 @@ def run_reconstruction(out: Path, t_end=None, progress=True) -> dict:
 
 
 def reconstruction_values(table) -> dict:
-    """Per case that ran: station pitch after the run (deg), peak and calm root
-    moments (N m, every link), straight-arm passages."""
+    """Per case that ran: station pitch after the run (deg), peak and calm span
+    moments (N m, every link, by force summation), straight-arm passages."""
     rows = [r for r in table.to_pylist() if r["status"] == "ok"]
-    peak = [max(v for k, v in r.items() if k.startswith("peak_root_moment_")) for r in rows]
+    peak = [max(v for k, v in r.items() if k.startswith("peak_span_moment_")) for r in rows]
     return {"rows": rows, "pitch": np.array([r["attitude_drift_pitch"] for r in rows]),
-            "peak": np.array(peak), "calm": np.array([r["calm_root_moment"] for r in rows]),
+            "peak": np.array(peak), "calm": np.array([r["calm_span_moment"] for r in rows]),
             "passages": np.array([r["straight_arm_passages"] for r in rows])}
 
 
@@ -70,6 +70,6 @@ def reconstruction_summary(tables: dict) -> dict:
         models[name] = {"spread": {k: spread(values[k]) for k in ("pitch", "peak", "calm", "passages")},
                         "agreeing": {k: int(mask.sum()) for k, mask in ok.items()},
                         "both": [{"case": r["case"], "swept": [r[k] for k in keys], "pitch": r["attitude_drift_pitch"],
-                                  "calm": r["calm_root_moment"]} for r in both]}
+                                  "calm": r["calm_span_moment"]} for r in both]}
     return {"parameters": variant.parameters, "swept_keys": keys, "cases": variant.cases, "models": models,
             "pitch_factor": PITCH_FACTOR, "moment_factor": MOMENT_FACTOR}

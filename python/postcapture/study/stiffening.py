@@ -30,8 +30,8 @@ def tension_note(linear_run, stiffened_run) -> dict:
            "crossing": measures.first_straight(linear_run),
            "crossing_stiffened": measures.first_straight(stiffened_run),
            "window": QUASI_STATIC_WINDOW,
-           "peak_moment": measures.peak_root_moment(linear_run),
-           "peak_moment_stiffened": measures.peak_root_moment(stiffened_run),
+           "peak_moment": measures.peak_span_moment(linear_run),
+           "peak_moment_stiffened": measures.peak_span_moment(stiffened_run),
            "passages": len(measures.straight_passages(linear_run)),
            "passages_stiffened": len(measures.straight_passages(stiffened_run))}
     tc = out["crossing"]
@@ -58,8 +58,8 @@ def stiffening_rows(linear: dict, stiffened: dict) -> list[dict]:
     rows = []
     for _, _, control, key in main_keys():
         lin, stf = pipeline.summary(linear[key]), pipeline.summary(stiffened[key])
-        items = [(f"peak root moment {b} (N m)", lin["peak_root_moment_Nm"][b], stf["peak_root_moment_Nm"][b])
-                 for b in lin["peak_root_moment_Nm"]]
+        items = [(f"peak span moment {b} (N m)", lin["peak_span_moment_Nm"][b], stf["peak_span_moment_Nm"][b])
+                 for b in lin["peak_span_moment_Nm"]]
         items += [(f"peak tip deflection {b} (m)", lin["peak_tip_deflection_m"][b], stf["peak_tip_deflection_m"][b])
                   for b in lin["peak_tip_deflection_m"]]
         items.append(("first straight arm (s)", measures.first_straight(linear[key]),

@@ -64,13 +64,15 @@ def impact_rows(runs: dict) -> list[dict]:
 
 
 def mode_rows(runs: dict, scenario: str) -> list[dict]:
-    """Per mode count: peak moments and tip deflections, link 1's tip period, the
+    """Per mode count: peak moments (by force summation over the span, and the
+    modal EI w''(0) at the root) and tip deflections, link 1's tip period, the
     first straight-arm passage, the pitch drift, the energy dissipated, the run time."""
     rows = []
     for n in MODES:
         r = runs[mode_key(scenario, n)]
         s = pipeline.summary(r)
-        rows.append({"modes": n, "moment": s["peak_root_moment_Nm"], "tip": s["peak_tip_deflection_m"],
+        rows.append({"modes": n, "moment": s["peak_span_moment_Nm"], "modal": s["peak_modal_root_moment_Nm"],
+                     "tip": s["peak_tip_deflection_m"],
                      "period": measures.tip_period(r), "crossing": measures.first_straight(r),
                      "pitch": s["attitude_drift_deg"]["pitch"], "dissipated": s["energy_J"]["dissipated"],
                      "elapsed": r.elapsed})
@@ -79,12 +81,13 @@ def mode_rows(runs: dict, scenario: str) -> list[dict]:
 
 def shape_rows(runs: dict, scenario: str) -> list[dict]:
     """Per function count, the clamped-free modes (cf) beside the tip-load shapes
-    (tl): peak tip deflections and root moments of each link, and run times."""
+    (tl): peak tip deflections and span moments (force summation) of each link,
+    and run times."""
     rows = []
     for n in MODES:
         pair = {"cf": runs[mode_key(scenario, n)], "tl": runs[tip_load_key(scenario, n)]}
         s = {family: pipeline.summary(r) for family, r in pair.items()}
         rows.append({"functions": n, "tip": {f: s[f]["peak_tip_deflection_m"] for f in s},
-                     "moment": {f: s[f]["peak_root_moment_Nm"] for f in s},
+                     "moment": {f: s[f]["peak_span_moment_Nm"] for f in s},
                      "elapsed": {f: r.elapsed for f, r in pair.items()}})
     return rows

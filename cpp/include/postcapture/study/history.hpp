@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "postcapture/solver/integrate.hpp"
+#include "postcapture/study/beam_loads.hpp"
 #include "postcapture/multibody/model.hpp"
 
 namespace postcapture {
@@ -22,9 +23,6 @@ struct History {
   // bending moment, hypot of the two, N m, and its station, m, N x 2.
   std::vector<MatX> section_root, span_peak;
 };
-
-// The stations of every beam's span loads: both ends and this many between.
-constexpr int kInteriorStations = 9;
 
 // The histories of a trajectory; `applied` (N x nv, or empty for none) holds the
 // generalized forces applied at the output times, which the accelerations of the
