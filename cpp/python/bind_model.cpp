@@ -20,7 +20,7 @@ RigidProperties rigid_from(const py::tuple& t) {
 py::tuple beam_state(const BeamProperties& b) {
   return py::make_tuple(b.length, b.mass, b.ei_y, b.ei_z, b.gj, b.polar_inertia, b.modes_y, b.modes_z,
                         b.modes_torsion, b.damping_ratio, b.tip_mass, b.tip_inertia, b.geometric_stiffening,
-                        b.bending_shapes);
+                        b.bending_shapes, b.load_stations);
 }
 BeamProperties beam_from(const py::tuple& t) {
   BeamProperties b;
@@ -30,6 +30,7 @@ BeamProperties beam_from(const py::tuple& t) {
   b.damping_ratio = t[9].cast<double>(), b.tip_mass = t[10].cast<double>(), b.tip_inertia = t[11].cast<Mat3>();
   b.geometric_stiffening = t[12].cast<bool>();
   b.bending_shapes = t[13].cast<BendingShapes>();
+  b.load_stations = t[14].cast<int>();
   return b;
 }
 py::tuple frame_state(const FrameRef& f) { return py::make_tuple(f.body, f.station, f.offset, f.rotation); }
@@ -112,6 +113,10 @@ void bind_model(py::module_& m) {
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
       .def_readwrite("bending_shapes", &BeamProperties::bending_shapes,
                      "BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.")
+      .def_readwrite("load_stations", &BeamProperties::load_stations,
+                     ("Stations evenly between root and tip where section loads are recovered, besides both ends (0-" +
+                      std::to_string(BeamProperties::kMaxLoadStations) + ").")
+                         .c_str())
       .def(py::pickle(&beam_state, &beam_from));
 
   py::class_<FrameRef>(m, "FrameRef", "A frame on a body: at `station` along a beam (deformed), then offset/rotation.")

@@ -216,6 +216,14 @@ class BeamProperties:
     def length(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def load_stations(self) -> int:
+        """
+        Stations evenly between root and tip where section loads are recovered, besides both ends (0-100).
+        """
+    @load_stations.setter
+    def load_stations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def mass(self) -> float:
         """
         Total mass, kg (uniform line density mass / length).

@@ -9,7 +9,7 @@ from ._core import BeamProperties, FrameRef, RigidProperties, bending_shapes_nam
 _BEAM_FIELDS = (
     "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
     "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia", "geometric_stiffening",
-    "bending_shapes",
+    "bending_shapes", "load_stations",
 )
 
 
@@ -36,7 +36,9 @@ def beam(**fields) -> BeamProperties:
     "tip-load": the static deflections under a tip force and a tip moment, then
     clamped-clamped modes, for links loaded at their tips; "pinned" / "clamped":
     the eigenfunctions of the beam pinned (a free joint) or clamped at its root,
-    carrying its tip_mass and tip_inertia; or a BendingShapes).
+    carrying its tip_mass and tip_inertia; or a BendingShapes), load_stations (the
+    stations evenly between root and tip, besides both ends, where the section
+    loads and the span's peak moment are recovered; default 9).
     Values are validated when the beam is added to a model.
     """
     unknown = sorted(set(fields) - set(_BEAM_FIELDS))

@@ -253,6 +253,11 @@ ZERO = 1e-12
 ROOT_ROUNDOFF = 1e-8
 
 
+def resolved_root_moment(root: float, span: float) -> float:
+    """A beam's peak root moment, 0.0 if within ROOT_ROUNDOFF of its span's."""
+    return float(root) if root > ROOT_ROUNDOFF * span else 0.0
+
+
 def provenance_of(run_: Run) -> dict:
     """Where a run came from: package version and commit, the scenario (file name,
     SHA-256 of its text, overrides), the integrator as the run used it (the
@@ -329,7 +334,7 @@ def _summary(run_: Run) -> dict:
         # root's: zero at a free joint), and the modal EI w''(0) for comparison.
         "peak_span_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_span_moment)},
         "peak_span_station_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_span_station)},
-        "peak_root_moment_Nm": {names[b]: float(x) if x > ROOT_ROUNDOFF * span else 0.0
+        "peak_root_moment_Nm": {names[b]: resolved_root_moment(x, span)
                                 for b, x, span in zip(e.flexible_bodies, e.peak_root_moment, e.peak_span_moment)},
         "peak_modal_root_moment_Nm": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_modal_root_moment)},
         "peak_tip_deflection_m": {names[b]: float(x) for b, x in zip(e.flexible_bodies, e.peak_tip_deflection)},

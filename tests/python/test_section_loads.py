@@ -74,3 +74,21 @@ def test_run_peaks_of_a_controlled_arm_are_its_joint_torques():
         assert root[link] == pytest.approx(torque[link], rel=1e-4), link
         assert s["peak_span_station_m"][link] == pytest.approx(model.bodies[model.body_index(link)].beam.length)
         assert span[link] == pytest.approx(torque[next_joint], rel=1e-4), link
+
+
+def test_more_load_stations_find_the_span_peak_between_the_coarser_ones():
+    """beam.load_stations sets the stations between root and tip. Doubling 9 to 19
+    keeps every station of the coarser grid (L/10 steps within L/20 steps), so the
+    span's peak can only rise, and with these smooth first-mode shapes it rises
+    little; with none the peak is the larger of root and tip."""
+    peaks = {}
+    for n in (0, 9, 19):
+        key = "chaser.bodies[*].beam.load_stations"
+        run = pipeline.run(pc.load_scenario("scenario1", {key: n}), impact="hard", t_end=20.0)
+        peaks[n] = pipeline.summary(run)["peak_span_moment_Nm"]
+        if n == 0:
+            stations = pipeline.summary(run)["peak_span_station_m"]
+            assert all(s in (0.0, 8.13) for s in stations.values()), stations
+    for link in ("link1", "link2"):
+        assert peaks[0][link] < 0.5 * peaks[9][link], (link, peaks)
+        assert peaks[9][link] <= peaks[19][link] * (1 + 1e-9) < peaks[9][link] * 1.05, (link, peaks)

@@ -94,6 +94,7 @@ BeamProperties read_beam(Reader r) {
   if (r.has(key::tip_inertia)) b.tip_inertia = r.inertia(key::tip_inertia);
   b.geometric_stiffening = r.boolean(key::geometric_stiffening, true);
   b.bending_shapes = parse_bending_shapes(r.choice(key::bending_shapes, bending_shapes_name(BendingShapes::Cantilever)));
+  b.load_stations = r.count(key::load_stations, b.load_stations);
   r.finish();
   return b;
 }

@@ -39,6 +39,7 @@ inline constexpr char tip_mass[] = "tip_mass";
 inline constexpr char tip_inertia[] = "tip_inertia";
 inline constexpr char geometric_stiffening[] = "geometric_stiffening";
 inline constexpr char bending_shapes[] = "bending_shapes";
+inline constexpr char load_stations[] = "load_stations";
 inline constexpr char contact[] = "contact";
 inline constexpr char body[] = "body";
 inline constexpr char payload[] = "payload";

@@ -95,6 +95,10 @@ void beam_keys(std::vector<ScenarioKey>& out, const std::string& beam) {
                   "beam pinned (a free joint: no root moment) or clamped at its root and carrying its tip_mass and "
                   "tip_inertia (unit mean square; tip body up to 1e4 times the beam's mass, and mass x length^2)."}
           .one_of(bending_shapes_names()));
+  out.push_back(ScenarioKey{path(beam, key::load_stations), "integer", "", std::to_string(BeamProperties().load_stations),
+                            "Stations evenly between the root and the tip where the section loads are recovered by "
+                            "force summation (besides both ends); the span's peak moment is the largest at them."}
+                    .within(0, BeamProperties::kMaxLoadStations));
 }
 
 // The keys of one system, chaser or payload (`side`); only the chaser's root has a pose.

@@ -132,6 +132,8 @@ void check_beam(const std::string& where, const BeamProperties& b) {
     bad(where, "bending_shapes", static_cast<int>(shapes), "must be Cantilever, TipLoad, Pinned or Clamped");
   require_nonnegative(where, "tip_mass", b.tip_mass);
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
+  if (b.load_stations < 0 || b.load_stations > BeamProperties::kMaxLoadStations)
+    bad(where, "load_stations", b.load_stations, "must be from 0 to " + std::to_string(BeamProperties::kMaxLoadStations));
   if (shapes == BendingShapes::Pinned || shapes == BendingShapes::Clamped)
     for (int plane = 0; plane < 2; ++plane) {
       const TipBody tip = bending_tip_body(b, plane);

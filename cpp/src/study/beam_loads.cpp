@@ -9,7 +9,7 @@ namespace postcapture {
 BeamLoadRecovery::BeamLoadRecovery(const Model& model, const std::vector<int>& flexible_bodies)
     : model_(model), loads_(flexible_bodies.size()), none_(VecX::Zero(model.nv)) {
   for (int b : flexible_bodies)
-    stations_.push_back(section_stations(model, b, even_stations(model.bodies[b].beam.length, kInteriorStations)));
+    stations_.push_back(section_stations(model, b, even_stations(model.bodies[b].beam.length, model.bodies[b].beam.load_stations)));
 }
 
 const std::vector<BeamLoads>& BeamLoadRecovery::at(Data& data, const VecX& q, const VecX& v, const VecX& f) {
@@ -23,7 +23,7 @@ const std::vector<BeamLoads>& BeamLoadRecovery::at(Data& data, const VecX& q, co
     out.root = section_resultants(loads[0]);
     out.root_bending = std::hypot(out.root[4], out.root[5]);
     out.span_moment = -1.0;
-    out.station = stations_[j].station;
+    if (out.station.empty()) out.station = stations_[j].station;
     out.bending.resize(loads.size());
     for (size_t i = 0; i < loads.size(); ++i) {
       out.bending[i] = loads[i].moment.tail<2>();

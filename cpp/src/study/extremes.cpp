@@ -103,9 +103,14 @@ ExtremesTracker::ExtremesTracker(const Model& model, const VecX& t_out)
     p.value.resize(kPerBody * nb + nj);
     p.rate.resize(kPerBody * nb + nj);
     p.sampled.resize(3 + 2 * nj + 3);
-    p.loads.resize(2 * (kInteriorStations + 2) * nb);
   }
-  for (Eigen::Index k = 0; k < nb; ++k) load_offset_.push_back(2 * (kInteriorStations + 2) * k);
+  // Each beam's stations' two bending moments, one beam after another.
+  Eigen::Index loads = 0;
+  for (int b : e_.flexible_bodies) {
+    load_offset_.push_back(loads);
+    loads += 2 * (model.bodies[static_cast<size_t>(b)].beam.load_stations + 2);
+  }
+  for (Point& p : points_) p.loads.resize(loads);
 }
 
 void ExtremesTracker::observe(double t, const VecX& q, const VecX& v, const VecX& applied) {
@@ -280,50 +285,42 @@ void ExtremesTracker::track_sampled() {
 // The root and span moments between the two latest points (t0, t1]: each
 // station's two signed bending moments on the parabola through the three latest
 // points (the line through two at first), their hypot's largest over each output
-// interval at the interval's ends and the components' vertices within it.
+// interval at the interval's ends and the two components' vertices within it.
 void ExtremesTracker::track_loads() {
   const Point& now = points_[2];
-  const Point* first = points_ + 3 - held_;
   const double t0 = held_ > 1 ? points_[1].t : now.t, t1 = now.t;
-  std::vector<double> vertices;
+  // Newton form through the held points, oldest first: c0 + c1 (t - ta) + c2 (t - ta) (t - tb).
+  const Point* first = points_ + 3 - held_;
+  const double ta = first[0].t, tb = held_ > 1 ? first[1].t : ta;
   for (Eigen::Index k = 0; k < e_.peak_root_moment.size(); ++k) {
     const std::vector<double>& station = stations_[static_cast<size_t>(k)];
     const Eigen::Index ns = static_cast<Eigen::Index>(station.size()), offset = load_offset_[k];
-    // Component c of the held points' Lagrange interpolant at t.
-    auto value = [&](Eigen::Index c, double t) {
-      double sum = 0.0;
-      for (const Point* i = first; i != points_ + 3; ++i) {
-        double w = i->loads[c];
-        for (const Point* j = first; j != points_ + 3; ++j)
-          if (j != i) w *= (t - j->t) / (i->t - j->t);
-        sum += w;
-      }
-      return sum;
-    };
-    vertices.clear();
-    if (held_ == 3)
-      for (Eigen::Index c = offset; c < offset + 2 * ns; ++c) {
-        const double ta = points_[0].t, tb = points_[1].t, tc = now.t;
-        const double d1 = (points_[1].loads[c] - points_[0].loads[c]) / (tb - ta);
-        const double d2 = (now.loads[c] - points_[1].loads[c]) / (tc - tb);
-        const double curvature = (d2 - d1) / (tc - ta);
-        if (curvature != 0.0) {
-          const double tv = 0.5 * (ta + tb) - 0.5 * d1 / curvature;
-          if (tv > t0 && tv < t1) vertices.push_back(tv);
-        }
-      }
-    // The largest hypot over [lo, hi] of the stations from..to (exclusive), and the station.
+    parabolas_.resize(static_cast<size_t>(2 * ns));
+    for (Eigen::Index c = 0; c < 2 * ns; ++c) {
+      Parabola& p = parabolas_[static_cast<size_t>(c)];
+      const double ya = first[0].loads[offset + c];
+      p = {ya, 0.0, 0.0, std::numeric_limits<double>::quiet_NaN()};
+      if (held_ < 2) continue;
+      const double d1 = (first[1].loads[offset + c] - ya) / (tb - ta);
+      p.c1 = d1;
+      if (held_ < 3) continue;
+      const double d2 = (now.loads[offset + c] - first[1].loads[offset + c]) / (now.t - tb);
+      p.c2 = (d2 - d1) / (now.t - ta);
+      if (p.c2 != 0.0) p.vertex = 0.5 * (ta + tb) - 0.5 * p.c1 / p.c2;
+    }
+    // The largest hypot over [lo, hi] of stations [from, to), and its station.
     auto peak_over = [&](double lo, double hi, Eigen::Index from, Eigen::Index to, Eigen::Index& where) {
       double best = -1.0;
-      auto consider = [&](double t) {
-        for (Eigen::Index i = from; i < to; ++i)
-          if (const double m = std::hypot(value(offset + 2 * i, t), value(offset + 2 * i + 1, t)); m > best)
-            best = m, where = i;
-      };
-      consider(lo);
-      consider(hi);
-      for (double tv : vertices)
-        if (tv > lo && tv < hi) consider(tv);
+      for (Eigen::Index i = from; i < to; ++i) {
+        const Parabola &y = parabolas_[static_cast<size_t>(2 * i)], &z = parabolas_[static_cast<size_t>(2 * i + 1)];
+        auto consider = [&](double t) {
+          if (const double m = std::hypot(y.at(t, ta, tb), z.at(t, ta, tb)); m > best) best = m, where = i;
+        };
+        consider(lo);
+        consider(hi);
+        for (double tv : {y.vertex, z.vertex})
+          if (tv > lo && tv < hi) consider(tv);
+      }
       return best;
     };
     Eigen::Index where = 0;

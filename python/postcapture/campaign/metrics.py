@@ -93,9 +93,10 @@ def calm_span_moment(result, margin: float = PASSAGE_MARGIN) -> float:
 def evaluate(result, atol: float) -> dict:
     """Every metric of a finished run, by column name (floats), with round-off
     written as 0 by the run summary's rule (``postcapture.pipeline``): angles
-    within ten times the integrator's absolute tolerance ``atol`` of zero, and
-    any value within ``pipeline.ZERO``; so a planar capture's roll and yaw are 0,
-    as in its run's JSON."""
+    within ten times the integrator's absolute tolerance ``atol`` of zero, root
+    moments within ``pipeline.ROOT_ROUNDOFF`` of their span's, and any value
+    within ``pipeline.ZERO``; so a planar capture's roll and yaw are 0, and a free
+    joint's root moment, as in its run's JSON."""
     names = result.system.model.body_names
     e = result.extremes
     ir = result.impact_result
@@ -105,7 +106,7 @@ def evaluate(result, atol: float) -> dict:
     for k, b in enumerate(e.flexible_bodies):
         out[f"peak_span_moment_{names[b]}"] = float(e.peak_span_moment[k])
         out[f"peak_span_station_{names[b]}"] = float(e.peak_span_station[k])
-        out[f"peak_root_moment_{names[b]}"] = float(e.peak_root_moment[k])
+        out[f"peak_root_moment_{names[b]}"] = pipeline.resolved_root_moment(e.peak_root_moment[k], e.peak_span_moment[k])
         out[f"peak_modal_root_moment_{names[b]}"] = float(e.peak_modal_root_moment[k])
         out[f"peak_tip_deflection_{names[b]}"] = float(e.peak_tip_deflection[k])
     if e.flexible_bodies:

@@ -58,6 +58,8 @@ struct BeamProperties {
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
   bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
   BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), TipLoad, Pinned or Clamped
+  static constexpr int kMaxLoadStations = 100;
+  int load_stations = 9;  // evenly spaced between root and tip, where loads are recovered (and at both ends)
 };
 
 // The tip body (tip_mass and tip_inertia) that the beam's Pinned or Clamped

@@ -1,7 +1,7 @@
 // The loads a study reads from each beam at a state, by force summation
 // (algorithm/section_loads.hpp): its root section's resultants, and the largest
-// bending moment over its stations (both ends and kInteriorStations between)
-// with the station where it acts.
+// bending moment over its stations (both ends and its beam's load_stations
+// between) with the station where it acts.
 #pragma once
 
 #include <array>
@@ -12,9 +12,6 @@
 #include "postcapture/multibody/model.hpp"
 
 namespace postcapture {
-
-// The stations of every beam's span loads: both ends and this many between.
-constexpr int kInteriorStations = 9;
 
 struct BeamLoads {
   // Axial force (positive in tension), shear along y and along z, N; torsion,

@@ -93,6 +93,12 @@ class ExtremesTracker {
   BeamLoadRecovery recovery_;
   std::vector<std::vector<double>> stations_;  // per flexible body, m from the root
   std::vector<Eigen::Index> load_offset_;      // per flexible body, into Point::loads
+  // A load component between points: c0 + c1 (t - ta) + c2 (t - ta) (t - tb), and its vertex (NaN: none).
+  struct Parabola {
+    double c0, c1, c2, vertex;
+    double at(double t, double ta, double tb) const { return c0 + (t - ta) * (c1 + c2 * (t - tb)); }
+  };
+  std::vector<Parabola> parabolas_;  // track_loads' scratch: per station and component
   Extremes e_;
   Vec3 attitude0_ = Vec3::Zero();
   VecX angle0_;
