@@ -20,7 +20,7 @@ RigidProperties rigid_from(const py::tuple& t) {
 py::tuple beam_state(const BeamProperties& b) {
   return py::make_tuple(b.length, b.mass, b.ei_y, b.ei_z, b.gj, b.polar_inertia, b.modes_y, b.modes_z,
                         b.modes_torsion, b.damping_ratio, b.tip_mass, b.tip_inertia, b.geometric_stiffening,
-                        b.bending_shapes, b.load_stations);
+                        b.bending_shapes, b.load_stations, b.shape_tip_mass, b.shape_tip_inertia);
 }
 BeamProperties beam_from(const py::tuple& t) {
   BeamProperties b;
@@ -31,6 +31,8 @@ BeamProperties beam_from(const py::tuple& t) {
   b.geometric_stiffening = t[12].cast<bool>();
   b.bending_shapes = t[13].cast<BendingShapes>();
   b.load_stations = t[14].cast<int>();
+  b.shape_tip_mass = t[15].cast<std::optional<double>>();
+  b.shape_tip_inertia = t[16].cast<std::optional<Mat3>>();
   return b;
 }
 py::tuple frame_state(const FrameRef& f) { return py::make_tuple(f.body, f.station, f.offset, f.rotation); }
@@ -113,6 +115,11 @@ void bind_model(py::module_& m) {
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
       .def_readwrite("bending_shapes", &BeamProperties::bending_shapes,
                      "BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.")
+      .def_readwrite("shape_tip_mass", &BeamProperties::shape_tip_mass,
+                     "Mass of the tip body the PINNED and CLAMPED shapes carry, kg (None: tip_mass); shapes the "
+                     "basis only.")
+      .def_readwrite("shape_tip_inertia", &BeamProperties::shape_tip_inertia,
+                     "Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: tip_inertia).")
       .def_readwrite("load_stations", &BeamProperties::load_stations,
                      ("Stations evenly between root and tip where section loads are recovered, besides both ends (0-" +
                       std::to_string(BeamProperties::kMaxLoadStations) + ").")

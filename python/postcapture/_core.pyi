@@ -264,6 +264,22 @@ class BeamProperties:
     def polar_inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def shape_tip_inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"] | None:
+        """
+        Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: tip_inertia).
+        """
+    @shape_tip_inertia.setter
+    def shape_tip_inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"] | None) -> None:
+        ...
+    @property
+    def shape_tip_mass(self) -> float | None:
+        """
+        Mass of the tip body the PINNED and CLAMPED shapes carry, kg (None: tip_mass); shapes the basis only.
+        """
+    @shape_tip_mass.setter
+    def shape_tip_mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
     def tip_inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         """
         Inertia of the tip body about the tip point, tip frame, kg m^2 (3 x 3).

@@ -9,7 +9,7 @@ from ._core import BeamProperties, FrameRef, RigidProperties, bending_shapes_nam
 _BEAM_FIELDS = (
     "length", "mass", "ei_y", "ei_z", "gj", "polar_inertia", "modes_y", "modes_z",
     "modes_torsion", "damping_ratio", "tip_mass", "tip_inertia", "geometric_stiffening",
-    "bending_shapes", "load_stations",
+    "bending_shapes", "load_stations", "shape_tip_mass", "shape_tip_inertia",
 )
 
 
@@ -36,7 +36,10 @@ def beam(**fields) -> BeamProperties:
     "tip-load": the static deflections under a tip force and a tip moment, then
     clamped-clamped modes, for links loaded at their tips; "pinned" / "clamped":
     the eigenfunctions of the beam pinned (a free joint) or clamped at its root,
-    carrying its tip_mass and tip_inertia; or a BendingShapes), load_stations (the
+    carrying its tip_mass and tip_inertia, or shape_tip_mass (kg) and
+    shape_tip_inertia (3 or 3x3, kg m^2, about the tip) where given: a body
+    outboard of the beam, such as a payload to be welded there, that shapes the
+    basis but not the dynamics; or a BendingShapes), load_stations (the
     stations evenly between root and tip, besides both ends, where the section
     loads and the span's peak moment are recovered; default 9).
     Values are validated when the beam is added to a model.
@@ -46,7 +49,7 @@ def beam(**fields) -> BeamProperties:
         raise ValueError(f"unknown beam field(s) {unknown}; expected some of {list(_BEAM_FIELDS)}")
     b = BeamProperties()
     for key, value in fields.items():
-        if key == "tip_inertia":
+        if key in ("tip_inertia", "shape_tip_inertia") and value is not None:
             value = np.asarray(value, dtype=float)
             value = np.diag(value) if value.shape == (3,) else value
         elif key == "bending_shapes" and isinstance(value, str):

@@ -45,6 +45,26 @@ double third_derivative(BendingShapes f, int k, double x, double l, const TipBod
   return (bending_shape(f, k, x + h, l, t).d2w - bending_shape(f, k, x - h, l, t).d2w) / (2.0 * h);
 }
 
+// The linear beam of these tests (3 m, 6 kg, EI 250 N m^2) in `f`'s shapes, and a
+// model holding only its fixed ground.
+constexpr double kL = 3.0, kMass = 6.0, kEI = 250.0;
+BeamProperties test_beam(BendingShapes f, int modes) {
+  BeamProperties b;
+  b.length = kL;
+  b.mass = kMass;
+  b.ei_y = b.ei_z = kEI;
+  b.modes_y = modes;
+  b.bending_shapes = f;
+  b.geometric_stiffening = false;
+  return b;
+}
+Model grounded() {
+  Model m;
+  add_root(m, "ground", JointType::Fixed, RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()});
+  return m;
+}
+double frequency(double beta_l) { return beta_l * beta_l * std::sqrt(kEI / (kMass * kL * kL * kL)); }
+
 }  // namespace
 
 TEST(FittedShapes, ClampedEigenvaluesSolveTheClosedFormWithTipMassAndInertia) {
@@ -108,20 +128,12 @@ TEST(FittedShapes, MeetTheirBoundaryConditionsAndAreNormalized) {
 // a pinned beam's shapes carry no root curvature (the modal root moment of a
 // free joint is zero, as the true one is).
 TEST(FittedShapes, ClampedBeamModesAreExactAndPinnedRootsCarryNoMoment) {
-  const double l = 3.0, mass = 6.0, ei = 250.0;
   for (const TipBody& t : kTips) {
     for (BendingShapes f : {BendingShapes::Clamped, BendingShapes::Pinned}) {
-      Model m;
-      add_root(m, "ground", JointType::Fixed, RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()});
-      BeamProperties b;
-      b.length = l;
-      b.mass = mass;
-      b.ei_y = b.ei_z = ei;
-      b.modes_y = 5;
-      b.tip_mass = t.mass_ratio * mass;
-      b.tip_inertia = Vec3(1.0, 1.0, 1.0).asDiagonal() * (t.inertia_ratio * mass * l * l);
-      b.bending_shapes = f;
-      b.geometric_stiffening = false;
+      Model m = grounded();
+      BeamProperties b = test_beam(f, 5);
+      b.tip_mass = t.mass_ratio * kMass;
+      b.tip_inertia = Mat3::Identity() * (t.inertia_ratio * kMass * kL * kL);
       add_beam(m, "beam", FrameRef{0}, f == BendingShapes::Clamped ? JointType::Fixed : JointType::Revolute,
                Vec3::UnitZ(), b);
       finalize(m);
@@ -132,10 +144,8 @@ TEST(FittedShapes, ClampedBeamModesAreExactAndPinnedRootsCarryNoMoment) {
       const std::vector<double> roots = clamped_roots(t, 5);
       const std::vector<ElasticMode> modes = elastic_modes(m, neutral_configuration(m));
       ASSERT_EQ(modes.size(), 5u);
-      for (int k = 0; k < 5; ++k) {
-        const double exact = roots[k] * roots[k] * std::sqrt(ei / (mass * l * l * l));
-        EXPECT_NEAR(modes[k].frequency / exact, 1.0, 1e-9) << t.mass_ratio << " " << t.inertia_ratio << " " << k;
-      }
+      for (int k = 0; k < 5; ++k)
+        EXPECT_NEAR(modes[k].frequency / frequency(roots[k]), 1.0, 1e-9) << t.mass_ratio << " " << t.inertia_ratio << " " << k;
     }
   }
 }
@@ -166,4 +176,26 @@ TEST(FittedShapes, RefuseATipBodyBeyondTheirRangeNamingTheField) {
 TEST(FittedShapes, NamesRoundTrip) {
   for (const std::string& name : bending_shapes_names()) EXPECT_EQ(bending_shapes_name(parse_bending_shapes(name)), name);
   EXPECT_THROW(parse_bending_shapes("free-free"), std::invalid_argument);
+}
+
+// A body welded to the beam's tip (a payload) is not the beam's tip body, but the
+// shapes can be fitted to it (shape_tip_mass, shape_tip_inertia): they then
+// carry it exactly, shape for shape, as if it were.
+TEST(FittedShapes, FitABodyWeldedAtTheTipThroughTheShapeTipBody) {
+  const TipBody t{4.0, 0.3};
+  const double m_tip = t.mass_ratio * kMass, j_tip = t.inertia_ratio * kMass * kL * kL;
+  Model m = grounded();
+  BeamProperties b = test_beam(BendingShapes::Clamped, 4);
+  b.shape_tip_mass = m_tip;
+  b.shape_tip_inertia = Mat3::Identity() * j_tip;
+  const int beam = add_beam(m, "beam", FrameRef{0}, JointType::Fixed, Vec3::UnitZ(), b);
+  add_rigid_body(m, "payload", FrameRef{beam, kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{m_tip, Vec3::Zero(), Mat3::Identity() * j_tip});
+  finalize(m);
+  const std::vector<double> roots = clamped_roots(t, 4);
+  const std::vector<ElasticMode> modes = elastic_modes(m, neutral_configuration(m));
+  ASSERT_EQ(modes.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(modes[k].frequency / frequency(roots[k]), 1.0, 1e-9) << k;
+  // The beam's own tip body is untouched: the dynamics carry the payload once.
+  EXPECT_EQ(m.bodies[beam].beam.tip_mass, 0.0);
 }

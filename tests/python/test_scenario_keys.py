@@ -52,6 +52,10 @@ damping_ratio = 0.02
 tip_mass = 1.0
 tip_inertia = [0.1, 0.1, 0.1]
 geometric_stiffening = true
+bending_shapes = "pinned"
+shape_tip_mass = 20.0
+shape_tip_inertia = [0.1, 110.0, 110.0]
+load_stations = 5
 
 [[chaser.bodies]]
 name = "link2"
@@ -88,6 +92,9 @@ mass = 5.0
 modes_z = 1
 ei_z = 100.0
 tip_inertia = [0.01, 0.01, 0.01]
+bending_shapes = "clamped"
+shape_tip_mass = 0.5
+shape_tip_inertia = [0.01, 0.02, 0.02]
 
 [payload.contact]
 body = "satellite"

@@ -91,12 +91,23 @@ BOOM = dict(length=8.13, mass=20.0, ei_y=881.0)
 OMEGA = 0.0524
 
 
+# The pinned shapes fitted to what each link carries at its tip (shape_tip_mass,
+# shape_tip_inertia): link 1 the mass of link 2 and the payload beyond its free
+# elbow; link 2 the payload, with its inertia about the tip (500 + 1000 x 1^2
+# kg m^2) where it is welded.
+FITTED = {"link1": dict(shape_tip_mass=1020.0), "link2": {"pinned": dict(shape_tip_mass=1000.0),
+                                                          "clamped": dict(shape_tip_mass=1000.0,
+                                                                          shape_tip_inertia=[1500.0] * 3)}}
+
+
 def arm_model(stiffening, modes, wrist, shapes="cantilever"):
     m = pc.Model()
     m.add_root("ground", pc.JointType.FIXED, pc.rigid(1.0, [1.0, 1.0, 1.0]))
-    boom = pc.beam(modes_y=modes, geometric_stiffening=stiffening, bending_shapes=shapes, **BOOM)
-    m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], boom)
-    m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1], boom)
+    boom = dict(modes_y=modes, geometric_stiffening=stiffening, bending_shapes=shapes, **BOOM)
+    fitted = [FITTED["link1"], FITTED["link2"][wrist]] if shapes == "pinned" else [{}, {}]
+    m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(**boom, **fitted[0]))
+    m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1],
+               pc.beam(**boom, **fitted[1]))
     joint = pc.JointType.REVOLUTE if wrist == "pinned" else pc.JointType.FIXED
     m.add_rigid_body("payload", pc.frame(2, station=BOOM["length"]), joint, [0, 0, 1],
                      pc.rigid(1000.0, [500.0, 500.0, 500.0], com=[1.0, 0.0, 0.0]))
@@ -172,3 +183,17 @@ def test_tip_load_shapes_are_more_accurate_per_function(pinned_reference, clampe
     tip_load = peak_errors(arm_run(True, T_ARM, 3, "clamped", "tip-load"), clamped_reference)
     cantilever = peak_errors(arm_run(True, T_ARM, 8, "clamped"), clamped_reference)
     assert tip_load["tip2"] < 0.1 * cantilever["tip2"], (tip_load, cantilever)
+
+
+def test_shapes_fitted_to_the_tip_bodies_meet_the_reference_with_four_per_link(pinned_reference, clamped_reference):
+    """The pinned shapes carrying what each link holds at its tip (FITTED): with 4
+    per link both tips within 1 % of the reference's peak, in the welded-payload
+    arm (measured 0.19 % and 0.11 %, where 4 clamped-free modes are 4.9 % and 24 %
+    off) and in the free-wrist arm (measured 0.19 % and 0.34 %), and the joint
+    angles within 1e-4 of their excursions."""
+    for wrist, reference in (("clamped", clamped_reference), ("pinned", pinned_reference)):
+        fitted = peak_errors(arm_run(True, T_ARM, 4, wrist, "pinned"), reference)
+        cantilever = peak_errors(arm_run(True, T_ARM, 4, wrist), reference)
+        assert fitted["tip1"] < 0.01 and fitted["tip2"] < 0.01, (wrist, fitted)
+        assert fitted["theta1"] < 1e-4 and fitted["theta2"] < 1e-4, (wrist, fitted)
+        assert fitted["tip1"] < 0.1 * cantilever["tip1"], (wrist, fitted, cantilever)

@@ -95,6 +95,8 @@ BeamProperties read_beam(Reader r) {
   b.geometric_stiffening = r.boolean(key::geometric_stiffening, true);
   b.bending_shapes = parse_bending_shapes(r.choice(key::bending_shapes, bending_shapes_name(BendingShapes::Cantilever)));
   b.load_stations = r.count(key::load_stations, b.load_stations);
+  if (r.has(key::shape_tip_mass)) b.shape_tip_mass = r.nonnegative(key::shape_tip_mass, 0.0);
+  if (r.has(key::shape_tip_inertia)) b.shape_tip_inertia = r.inertia(key::shape_tip_inertia);
   r.finish();
   return b;
 }

@@ -95,6 +95,12 @@ void beam_keys(std::vector<ScenarioKey>& out, const std::string& beam) {
                   "beam pinned (a free joint: no root moment) or clamped at its root and carrying its tip_mass and "
                   "tip_inertia (unit mean square; tip body up to 1e4 times the beam's mass, and mass x length^2)."}
           .one_of(bending_shapes_names()));
+  out.push_back(ScenarioKey{path(beam, key::shape_tip_mass), "number", "kg", "tip_mass",
+                            "Mass of the tip body the pinned and clamped shapes carry, if not the beam's own: a body "
+                            "outboard of the beam (a payload to be welded at its tip) that shapes the basis only."}
+                    .nonnegative());
+  out.push_back({path(beam, key::shape_tip_inertia), "array of 3 numbers or 3 x 3 array", "kg m^2", "tip_inertia",
+                 "Its inertia about the tip point, tip frame."});
   out.push_back(ScenarioKey{path(beam, key::load_stations), "integer", "", std::to_string(BeamProperties().load_stations),
                             "Stations evenly between the root and the tip where the section loads are recovered by "
                             "force summation (besides both ends); the span's peak moment is the largest at them."}

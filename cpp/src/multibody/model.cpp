@@ -132,6 +132,8 @@ void check_beam(const std::string& where, const BeamProperties& b) {
     bad(where, "bending_shapes", static_cast<int>(shapes), "must be Cantilever, TipLoad, Pinned or Clamped");
   require_nonnegative(where, "tip_mass", b.tip_mass);
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
+  if (b.shape_tip_mass) require_nonnegative(where, "shape_tip_mass", *b.shape_tip_mass);
+  if (b.shape_tip_inertia) require_inertia(where, "shape_tip_inertia", *b.shape_tip_inertia, true);
   if (b.load_stations < 0 || b.load_stations > BeamProperties::kMaxLoadStations)
     bad(where, "load_stations", b.load_stations, "must be from 0 to " + std::to_string(BeamProperties::kMaxLoadStations));
   if (shapes == BendingShapes::Pinned || shapes == BendingShapes::Clamped)
@@ -173,8 +175,9 @@ void lump_welded_bodies(Model& model) {
 }  // namespace
 
 TipBody bending_tip_body(const BeamProperties& beam, int plane) {
-  const double about = beam.tip_inertia(plane == 0 ? 2 : 1, plane == 0 ? 2 : 1);
-  return {beam.tip_mass / beam.mass, about / (beam.mass * beam.length * beam.length)};
+  const Mat3& inertia = beam.shape_tip_inertia.value_or(beam.tip_inertia);
+  const double about = inertia(plane == 0 ? 2 : 1, plane == 0 ? 2 : 1);
+  return {beam.shape_tip_mass.value_or(beam.tip_mass) / beam.mass, about / (beam.mass * beam.length * beam.length)};
 }
 
 int Model::body_index(const std::string& name) const {

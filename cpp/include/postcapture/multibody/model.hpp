@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,13 +59,19 @@ struct BeamProperties {
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
   bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
   BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), TipLoad, Pinned or Clamped
+  // The tip body the Pinned and Clamped shapes carry, if not the beam's own (a
+  // body outboard of the beam, e.g. a payload to be welded at its tip): it shapes
+  // the basis only; the dynamics take tip_mass and tip_inertia.
+  std::optional<double> shape_tip_mass;
+  std::optional<Mat3> shape_tip_inertia;
   static constexpr int kMaxLoadStations = 100;
   int load_stations = 9;  // evenly spaced between root and tip, where loads are recovered (and at both ends)
 };
 
-// The tip body (tip_mass and tip_inertia) that the beam's Pinned or Clamped
-// bending shapes carry in the plane of deflection along y (plane 0: turning about
-// z) or along z (plane 1: turning about y).
+// The tip body (shape_tip_mass and shape_tip_inertia where set, else tip_mass
+// and tip_inertia) that the beam's Pinned or Clamped bending shapes carry in the
+// plane of deflection along y (plane 0: turning about z) or along z (plane 1:
+// turning about y).
 TipBody bending_tip_body(const BeamProperties& beam, int plane);
 
 // A frame fixed to a material point of a body: for a flexible body it follows the
