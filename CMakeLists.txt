@@ -19,6 +19,7 @@ option(POSTCAPTURE_PYTHON "Build the Python extension" OFF)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode)
 find_package(tomlplusplus REQUIRED)
+find_package(urdfdom REQUIRED)
 
 # The shipped scenario files, built into the core so that every front end loads
 # them by name (configure reruns when one changes).
@@ -53,7 +54,7 @@ target_sources(pc_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_scena
 target_link_libraries(pc_spatial INTERFACE Eigen3::Eigen)
 target_compile_definitions(pc_spatial INTERFACE POSTCAPTURE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pc_solver PUBLIC SUNDIALS::cvode)
-target_link_libraries(pc_io PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(pc_io PRIVATE tomlplusplus::tomlplusplus urdfdom::urdfdom_model)
 # The C API's header, postcapture/postcapture.h, beside the layers' folders.
 target_include_directories(pc_capi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 

@@ -6,9 +6,9 @@
 PYTHON ?= python3
 PIP := $(PYTHON) -m pip
 BUILD := build/py
-APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev ninja-build \
+APT_PACKAGES := libeigen3-dev libsundials-dev libgtest-dev libtomlplusplus-dev libcli11-dev liburdfdom-dev ninja-build \
   chromium-headless-shell
-PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pytest-xdist pin exudyn \
+PY_PACKAGES := numpy matplotlib scipy xarray pyarrow tqdm jinja2 "dask[distributed]" pytest pytest-xdist pin example-robot-data exudyn \
   scikit-build-core pybind11 cmake ninja pybind11-stubgen==3.0.0 auditwheel patchelf
 # The docs site's builders (make docs installs them).
 DOCS_PACKAGES := mkdocs-material "mkdocstrings[python]"

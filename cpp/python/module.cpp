@@ -9,6 +9,7 @@ void bind_integrate(py::module_& m);
 void bind_impact(py::module_& m);
 void bind_control(py::module_& m);
 void bind_scenario(py::module_& m);
+void bind_urdf(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "postcapture C++ core: flexible multibody dynamics of spacecraft-manipulator-payload systems";
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_core, m) {
   bind_impact(m);
   bind_control(m);
   bind_scenario(m);
+  bind_urdf(m);
 }

@@ -52,6 +52,7 @@ from . import control, impact, results  # noqa: F401
 from .control import simulate_closed_loop  # noqa: F401
 from .model import beam, frame, rigid  # noqa: F401
 from .simulation import simulate  # noqa: F401
+from .urdf import load_urdf  # noqa: F401
 # A scenario runs through run (a Run holding its Dataset); _core.run_scenario is
 # the bare C++ run beneath it.
 from ._core import Scenario, parse_scenario  # noqa: F401,E402

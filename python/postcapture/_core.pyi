@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'UrdfRobot', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'load_urdf', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'parse_urdf', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -1604,6 +1604,20 @@ class RunResult:
         """
         Where the run left the model's validity envelope.
         """
+class UrdfRobot:
+    """
+    A URDF robot read into a Model, and what of the file the model does not carry.
+    """
+    @property
+    def model(self) -> Model:
+        """
+        The finalized Model: one rigid body per link with mass.
+        """
+    @property
+    def warnings(self) -> list[str]:
+        """
+        Per joint with limits, damping or friction: that they are read but not yet modelled.
+        """
 def base_pitch_roll_yaw(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     Base attitude relative to the orbital frame, R = Ry(pitch) Rx(roll) Rz(yaw), rad.
@@ -1675,6 +1689,10 @@ def load_scenario(path: str, overrides: collections.abc.Sequence[tuple[str, str]
     """
     Read and validate a scenario file, with (key path, TOML value text) overrides applied to its parsed text; ValueError names the file and line (or the override), the key path, the value and what was expected.
     """
+def load_urdf(path: str, base: str = '', floating: bool = True) -> UrdfRobot:
+    """
+    Reads a URDF file with urdfdom: links become rigid bodies with their inertials, revolute, continuous and fixed joints keep their origins and axes; base (default: the root link) on a free joint if floating, else fixed. ValueError naming the file, the element and the parser's message.
+    """
 def mass_matrix(model: Model, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Generalized mass matrix M(q) (nv x nv; SI units of each coordinate pair: kg, kg m, kg m^2).
@@ -1710,6 +1728,10 @@ def parse_override(assignment: str) -> tuple[str, str]:
 def parse_scenario(text: str, source: str = '<string>', overrides: collections.abc.Sequence[tuple[str, str]] = []) -> Scenario:
     """
     Parse and validate scenario TOML text, with (key path, TOML value text) overrides.
+    """
+def parse_urdf(xml: str, source: str = '<string>', base: str = '', floating: bool = True) -> UrdfRobot:
+    """
+    load_urdf of a URDF text; source names it in messages.
     """
 def root_moment(model: Model, body: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """

@@ -1,6 +1,10 @@
 """M and the bias forces of a rigid free-flyer with a 6-joint revolute chain and a
 welded tool against Pinocchio (an independent rigid-body implementation)."""
 
+import site
+import warnings
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -75,3 +79,68 @@ def test_mass_matrix_and_bias_match_pinocchio(seed):
     expected = -t.T @ (m_pin @ tdot_v + nle)
     c_ours = pc.bias_force(ours, q, v_ours)
     assert np.abs(c_ours - expected).max() <= 1e-9 * max(1.0, np.abs(expected).max())
+
+
+# URDFs this project did not write (example-robot-data: three arms and a
+# quadruped's branched tree), read by our URDF import and by Pinocchio's
+# buildModelFromUrdf: the same M and bias forces at random states.
+ERD_ROBOTS = ("ur_description/urdf/ur10_robot.urdf", "kinova_description/robots/kinova.urdf",
+              "xarm_description/urdf/xarm7.urdf", "solo_description/robots/solo12.urdf")
+
+
+def erd_path(robot):
+    """The file of example-robot-data's wheel (make deps installs it), which
+    installs its robots under site-packages/cmeel.prefix/share."""
+    for folder in site.getsitepackages():
+        path = Path(folder) / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / robot
+        if path.is_file():
+            return str(path)
+    pytest.skip("example-robot-data is not installed")
+
+
+def joint_angles_to_pin(theirs, angles_by_joint):
+    """Pinocchio's q from one angle per joint (cos and sin for its unbounded
+    revolute joints, which have nq = 2)."""
+    q = pin.neutral(theirs)
+    for j in range(1, theirs.njoints):
+        joint, angle = theirs.joints[j], angles_by_joint[theirs.names[j]]
+        if joint.nq == 1:
+            q[joint.idx_q] = angle
+        else:
+            q[joint.idx_q:joint.idx_q + 2] = np.cos(angle), np.sin(angle)
+    return q
+
+
+@pytest.mark.parametrize("robot", ERD_ROBOTS)
+def test_urdf_arms_match_pinocchio(robot):
+    import xml.etree.ElementTree as ET
+
+    path = erd_path(robot)
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        ours = pc.load_urdf(path, floating=False)
+    # What the model does not carry is said per joint (these files give limits).
+    assert said and all("joint '" in str(w.message) and "not yet modelled" in str(w.message) for w in said)
+    theirs = pin.buildModelFromUrdf(path)
+    theirs.gravity.linear[:] = 0.0
+    data = theirs.createData()
+    # Each of our revolute bodies is a URDF link; Pinocchio names the joint above it.
+    joint_of = {j.find("child").get("link"): j.get("name") for j in ET.parse(path).getroot().iter("joint")
+                if j.get("type") in ("revolute", "continuous")}
+    bodies = [b for b in ours.bodies if b.joint == pc.JointType.REVOLUTE]
+    assert len(bodies) == theirs.nv, (len(bodies), theirs.nv)
+    order = [theirs.joints[theirs.getJointId(joint_of[b.name])].idx_v for b in bodies]
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        angles, rates = rng.uniform(-1.5, 1.5, len(bodies)), rng.uniform(-1, 1, len(bodies))
+        q_ours = np.array(angles)
+        q_pin = joint_angles_to_pin(theirs, {joint_of[b.name]: a for b, a in zip(bodies, angles)})
+        v_pin = np.zeros(theirs.nv)
+        v_pin[order] = rates
+        m_pin = pin.crba(theirs, data, q_pin)
+        m_pin = (np.triu(m_pin) + np.triu(m_pin, 1).T)[np.ix_(order, order)]
+        m_ours = pc.mass_matrix(ours, q_ours)
+        assert np.abs(m_ours - m_pin).max() <= 1e-10 * np.abs(m_pin).max()
+        c_pin = -pin.nonLinearEffects(theirs, data, q_pin, v_pin)[order]
+        c_ours = pc.bias_force(ours, q_ours, rates)
+        assert np.abs(c_ours - c_pin).max() <= 1e-10 * max(1.0, np.abs(c_pin).max())

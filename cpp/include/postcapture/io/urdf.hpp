@@ -1,0 +1,32 @@
+// A robot described in URDF, read with urdfdom (the ROS parser) into a Model:
+// its links become rigid bodies with their inertials, its revolute, continuous
+// and fixed joints keep their origins and axes. A link without mass on a fixed
+// joint is a frame: its children hang from its parent at the composed pose.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "postcapture/multibody/model.hpp"
+
+namespace postcapture {
+
+struct UrdfOptions {
+  std::string base;       // the link that becomes the root ("": the URDF's root link)
+  bool floating = true;   // the root on a free joint (6 DoF), else fixed
+};
+
+// The model (finalized) and what of the file it does not carry: each joint's
+// position, effort and velocity limits and its damping and friction, which the
+// model does not yet model, one line per joint.
+struct UrdfRobot {
+  Model model;
+  std::vector<std::string> warnings;
+};
+
+// std::invalid_argument naming the file (or `source`), the element and the
+// parser's message.
+UrdfRobot load_urdf(const std::string& path, const UrdfOptions& options = {});
+UrdfRobot parse_urdf(const std::string& xml, const std::string& source = "<string>", const UrdfOptions& options = {});
+
+}  // namespace postcapture

@@ -1,0 +1,144 @@
+#include "postcapture/io/urdf.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+namespace postcapture {
+
+namespace {
+
+// urdfdom reports through console_bridge; its messages are kept for the error.
+class Collect : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) text_ += (text_.empty() ? "" : "; ") + text;
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+Mat3 rotation(const urdf::Rotation& r) {
+  double x, y, z, w;
+  r.getQuaternion(x, y, z, w);
+  return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+}
+
+Vec3 vector(const urdf::Vector3& v) { return Vec3(v.x, v.y, v.z); }
+
+// A pose on a body: the body and the frame's offset and rotation in it.
+struct Placement {
+  int body = 0;
+  Vec3 offset = Vec3::Zero();
+  Mat3 rotation = Mat3::Identity();
+  Placement then(const urdf::Pose& p) const {
+    return {body, offset + rotation * vector(p.position), rotation * postcapture::rotation(p.rotation)};
+  }
+};
+
+bool has_mass(const urdf::Link& link) { return link.inertial && link.inertial->mass > 0.0; }
+
+RigidProperties rigid(const urdf::Link& link) {
+  const urdf::Inertial& i = *link.inertial;
+  Mat3 inertia;
+  inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+  const Mat3 r = rotation(i.origin.rotation);
+  return {i.mass, vector(i.origin.position), r * inertia * r.transpose()};
+}
+
+std::string joint_type(int type) {
+  switch (type) {
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options) {
+  urdf::ModelInterfaceSharedPtr robot;
+  Collect messages;
+  {
+    static std::mutex lock;  // console_bridge's handler is global
+    const std::lock_guard<std::mutex> hold(lock);
+    console_bridge::useOutputHandler(&messages);
+    robot = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+  }
+  if (!robot) throw std::invalid_argument(source + ": not a URDF robot urdfdom can read: " + messages.text());
+  auto fail = [&](const std::string& element, const std::string& why) -> void {
+    throw std::invalid_argument(source + ": " + element + ": " + why);
+  };
+  const urdf::LinkConstSharedPtr root = robot->getRoot();
+  const std::string base = options.base.empty() ? root->name : options.base;
+  if (!robot->getLink(base)) fail("base '" + base + "'", "no link of that name");
+  if (base != root->name)
+    fail("base '" + base + "'", "the base must be the URDF's root link '" + root->name + "' (re-rooting is not supported)");
+  // A fixed base never moves, so its mass does not enter the dynamics: without an
+  // <inertial> it is the ground (given a unit mass, which no output reads).
+  if (!has_mass(*root) && options.floating)
+    fail("link '" + root->name + "'", "a floating base link needs an <inertial> with a positive mass");
+  const RigidProperties base_rigid = has_mass(*root) ? rigid(*root) : RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()};
+  UrdfRobot out;
+  add_root(out.model, root->name, options.floating ? JointType::Free : JointType::Fixed, base_rigid);
+  // Parents before children: depth first from the root, massless fixed links folded into their parents.
+  std::function<void(const urdf::Link&, const Placement&)> hang = [&](const urdf::Link& link, const Placement& at) {
+    for (const urdf::JointSharedPtr& j : link.child_joints) {
+      const urdf::Link& child = *robot->getLink(j->child_link_name);
+      const Placement mount = at.then(j->parent_to_joint_origin_transform);
+      const std::string where = "joint '" + j->name + "'";
+      if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::FIXED)
+        fail(where, joint_type(j->type) + " joints are not supported (revolute, continuous and fixed are)");
+      if (j->type == urdf::Joint::FIXED && !has_mass(child)) {
+        hang(child, mount);  // a frame, not a body
+        continue;
+      }
+      if (!has_mass(child)) fail("link '" + child.name + "'", "a link on a moving joint needs an <inertial> with a positive mass");
+      const FrameRef frame{mount.body, 0.0, mount.offset, mount.rotation};
+      const bool fixed = j->type == urdf::Joint::FIXED;
+      int index = -1;
+      try {
+        index = add_rigid_body(out.model, child.name, frame, fixed ? JointType::Fixed : JointType::Revolute,
+                               fixed ? Vec3::UnitZ() : Vec3(vector(j->axis)), rigid(child));
+      } catch (const std::invalid_argument& e) {
+        fail(where + " (link '" + child.name + "')", e.what());
+      }
+      std::ostringstream unread;
+      if (j->limits && j->type == urdf::Joint::REVOLUTE)
+        unread << " position limits [" << j->limits->lower << ", " << j->limits->upper << "] rad,";
+      if (j->limits && (j->limits->effort > 0.0 || j->limits->velocity > 0.0))
+        unread << " effort limit " << j->limits->effort << " N m, velocity limit " << j->limits->velocity << " rad/s,";
+      if (j->dynamics && (j->dynamics->damping != 0.0 || j->dynamics->friction != 0.0))
+        unread << " damping " << j->dynamics->damping << " N m s, friction " << j->dynamics->friction << " N m,";
+      if (!unread.str().empty()) {
+        std::string text = unread.str();
+        text.pop_back();
+        out.warnings.push_back(source + ": " + where + ":" + text + ": read, not yet modelled (the joint is ideal)");
+      }
+      hang(child, Placement{index});
+    }
+  };
+  hang(*root, Placement{0});
+  finalize(out.model);
+  return out;
+}
+
+UrdfRobot load_urdf(const std::string& path, const UrdfOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_urdf(text.str(), path, options);
+}
+
+}  // namespace postcapture

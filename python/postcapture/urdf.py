@@ -1,0 +1,21 @@
+"""Arms described in URDF, read by the C++ core with urdfdom (``_core.load_urdf``)."""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+from . import _core
+
+
+def load_urdf(path: str | os.PathLike, base: str = "", floating: bool = True) -> _core.Model:
+    """The finalized Model of a URDF file: one rigid body per link with mass (a
+    link without mass on a fixed joint is a frame), revolute, continuous and fixed
+    joints with their origins and axes; ``base`` (default: the root link) on a
+    free joint if ``floating``, else fixed. What the model does not yet carry (joint
+    limits, damping, friction) is said per joint as a ``UserWarning``. ValueError
+    names the file, the element and the parser's message."""
+    robot = _core.load_urdf(os.fspath(path), base, floating)
+    for message in robot.warnings:
+        warnings.warn(message, UserWarning, stacklevel=2)
+    return robot.model

@@ -1,0 +1,130 @@
+// URDF import (io/urdf.hpp): a file read with urdfdom gives the model the builder
+// gives for the same arm written by hand, joint origins (xyz, rpy), axes and
+// inertial frames included; unsupported elements are refused by name.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+#include <string>
+
+#include "postcapture/algorithm/dynamics.hpp"
+#include "postcapture/io/urdf.hpp"
+
+using namespace postcapture;
+
+namespace {
+
+// A base, a shoulder link on a revolute joint (rpy-turned origin, oblique axis,
+// inertial frame offset and turned), a massless tool frame on a fixed joint, and
+// a wrist on a continuous joint hung from that frame.
+const char* kArm = R"(<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base">
+    <inertial><origin xyz="0.1 0 0.2" rpy="0 0 0"/><mass value="50"/>
+      <inertia ixx="4" ixy="0.1" ixz="0" iyy="5" iyz="0" izz="6"/></inertial>
+  </link>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.5" rpy="0.3 -0.2 0.7"/><axis xyz="0 0.6 0.8"/>
+    <limit lower="-2" upper="2" effort="100" velocity="0.5"/><dynamics damping="0.7" friction="0.1"/>
+  </joint>
+  <link name="upper">
+    <inertial><origin xyz="0.4 0 0" rpy="0 0.5 0"/><mass value="8"/>
+      <inertia ixx="0.3" ixy="0" ixz="0" iyy="1.2" iyz="0.05" izz="1.1"/></inertial>
+  </link>
+  <joint name="tool_mount" type="fixed">
+    <parent link="upper"/><child link="tool"/><origin xyz="0.8 0 0" rpy="0 0 1.5707963267948966"/>
+  </joint>
+  <link name="tool"/>
+  <joint name="wrist" type="continuous">
+    <parent link="tool"/><child link="hand"/><origin xyz="0 0.1 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
+  </joint>
+  <link name="hand">
+    <inertial><origin xyz="0 0 0.05"/><mass value="2"/>
+      <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.01"/></inertial>
+  </link>
+</robot>)";
+
+Mat3 rpy(double r, double p, double y) {
+  return (Eigen::AngleAxisd(y, Vec3::UnitZ()) * Eigen::AngleAxisd(p, Vec3::UnitY()) * Eigen::AngleAxisd(r, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+Model by_hand() {
+  Model m;
+  Mat3 base_inertia;
+  base_inertia << 4, 0.1, 0, 0.1, 5, 0, 0, 0, 6;
+  add_root(m, "base", JointType::Free, RigidProperties{50.0, Vec3(0.1, 0, 0.2), base_inertia});
+  Mat3 upper_inertia;
+  upper_inertia << 0.3, 0, 0, 0, 1.2, 0.05, 0, 0.05, 1.1;
+  const Mat3 turn = rpy(0, 0.5, 0);
+  const int upper = add_rigid_body(m, "upper", FrameRef{0, 0.0, Vec3(0, 0, 0.5), rpy(0.3, -0.2, 0.7)}, JointType::Revolute,
+                                   Vec3(0, 0.6, 0.8), RigidProperties{8.0, Vec3(0.4, 0, 0), turn * upper_inertia * turn.transpose()});
+  // The tool frame folded into the wrist's mount: (0.8, 0, 0), turned 90 deg about z, then (0, 0.1, 0).
+  const Mat3 tool = rpy(0, 0, M_PI / 2);
+  add_rigid_body(m, "hand", FrameRef{upper, 0.0, Vec3(0.8, 0, 0) + tool * Vec3(0, 0.1, 0), tool}, JointType::Revolute,
+                 Vec3::UnitX(), RigidProperties{2.0, Vec3(0, 0, 0.05), Vec3(0.02, 0.03, 0.01).asDiagonal()});
+  finalize(m);
+  return m;
+}
+
+}  // namespace
+
+TEST(Urdf, ArmIsTheModelBuiltByHand) {
+  const UrdfRobot robot = parse_urdf(kArm, "arm.urdf");
+  const Model hand = by_hand();
+  ASSERT_EQ(robot.model.bodies.size(), hand.bodies.size());
+  for (size_t i = 0; i < hand.bodies.size(); ++i) EXPECT_EQ(robot.model.bodies[i].name, hand.bodies[i].name);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Data a(robot.model), b(hand);
+  for (int trial = 0; trial < 5; ++trial) {
+    VecX q = neutral_configuration(hand), v(hand.nv);
+    for (int i = 0; i < hand.nq; ++i) q[i] += u(rng);
+    q.segment<4>(3).normalize();
+    for (int i = 0; i < hand.nv; ++i) v[i] = u(rng);
+    mass_matrix_and_bias(robot.model, a, q, v);
+    mass_matrix_and_bias(hand, b, q, v);
+    EXPECT_LT((a.mass_matrix - b.mass_matrix).norm(), 1e-12 * b.mass_matrix.norm());
+    EXPECT_LT((a.bias_force - b.bias_force).norm(), 1e-12 * (1.0 + b.bias_force.norm()));
+  }
+  // What the model does not carry is said, per joint.
+  ASSERT_EQ(robot.warnings.size(), 1u);
+  EXPECT_NE(robot.warnings[0].find("arm.urdf: joint 'shoulder': position limits [-2, 2] rad"), std::string::npos)
+      << robot.warnings[0];
+  EXPECT_NE(robot.warnings[0].find("damping 0.7"), std::string::npos) << robot.warnings[0];
+  // A fixed root.
+  EXPECT_EQ(parse_urdf(kArm, "arm.urdf", UrdfOptions{"", false}).model.bodies[0].joint, JointType::Fixed);
+}
+
+TEST(Urdf, RefusesWhatItCannotModelNamingTheElement) {
+  auto error = [](const std::string& xml, const UrdfOptions& o = {}) {
+    try {
+      parse_urdf(xml, "arm.urdf", o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string prismatic = kArm;
+  prismatic.replace(prismatic.find("type=\"continuous\""), 17, "type=\"prismatic\"");
+  prismatic.replace(prismatic.find("<axis xyz=\"1 0 0\"/>"), 19,
+                    "<axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/>");
+  EXPECT_NE(error(prismatic).find("arm.urdf: joint 'wrist': prismatic joints are not supported"), std::string::npos)
+      << error(prismatic);
+  std::string massless = kArm;
+  massless.replace(massless.find("<mass value=\"2\"/>"), 17, "<mass value=\"0\"/>");
+  EXPECT_NE(error(massless).find("link 'hand': a link on a moving joint needs an <inertial>"), std::string::npos)
+      << error(massless);
+  EXPECT_NE(error("<robot name=\"x\"><link name=\"a\"/><joint name=\"j\" type=\"fixed\"></joint></robot>")
+                .find("arm.urdf: not a URDF robot urdfdom can read"),
+            std::string::npos);
+  // urdfdom's own reason is relayed.
+  std::string unlimited = kArm;
+  unlimited.replace(unlimited.find("type=\"continuous\""), 17, "type=\"prismatic\"");
+  EXPECT_NE(error(unlimited).find("Joint [wrist] is of type PRISMATIC without limits"), std::string::npos)
+      << error(unlimited);
+  EXPECT_NE(error(kArm, UrdfOptions{"hand", true}).find("the base must be the URDF's root link 'base'"), std::string::npos);
+  EXPECT_NE(error(kArm, UrdfOptions{"nowhere", true}).find("base 'nowhere': no link of that name"), std::string::npos);
+  EXPECT_THROW(load_urdf("/nonexistent/arm.urdf"), std::invalid_argument);
+}
