@@ -140,10 +140,10 @@ def tip_panels(dataset=None, names=None) -> list[Panel]:
 
 
 def moment_panels(dataset=None, names=None, clip=None) -> list[Panel]:
-    """In-plane root bending moment (N m) of the flexible bodies ``names`` (default:
-    all in ``dataset``); ``clip`` as in Panel."""
-    names = bodies_with(dataset, "moment_z_") if names is None else names
-    return [Panel(f"moment_z_{n}", f"root moment {n} (N m)", clip=clip) for n in names]
+    """The largest bending moment along each flexible body of ``names`` (default:
+    all in ``dataset``), by force summation (N m); ``clip`` as in Panel."""
+    names = bodies_with(dataset, "span_moment_") if names is None else names
+    return [Panel(f"span_moment_{n}", f"bending moment {n} (N m)", clip=clip) for n in names]
 
 
 def torque_panels(dataset=None, names=None) -> list[Panel]:
@@ -165,7 +165,7 @@ def energy_panels(envelope=None) -> list[Panel]:
 
 def run_figures(dataset, label: str = "") -> dict:
     """The figures of one run by kind: "angles" (attitude and joint angles),
-    "tips" (tip deflections), "moments" (root moments), "energy" and, if any
+    "tips" (tip deflections), "moments" (bending moments), "energy" and, if any
     torque was applied, "torques"; from its Dataset (``Run.dataset``; or a
     mapping of CSV columns). ``postcapture run`` writes them as
     ``<stem>_<kind>.png`` (``pipeline.save``)."""
@@ -174,7 +174,7 @@ def run_figures(dataset, label: str = "") -> dict:
     figures = {
         "angles": history_figure(case, angle_panels(ds), f"{label}: attitude and joint angles"),
         "tips": history_figure(case, tip_panels(ds), f"{label}: tip deflections"),
-        "moments": history_figure(case, moment_panels(ds), f"{label}: root bending moments"),
+        "moments": history_figure(case, moment_panels(ds), f"{label}: bending moments"),
         "energy": history_figure(case, energy_panels(), f"{label}: energies"),
     }
     torques = [c for c in ds.data_vars if c.startswith("tau_")]

@@ -58,7 +58,7 @@ def figures(all_runs: dict, fig_dir: Path, gif_frames: int = GIF_FRAMES) -> dict
                                       "Scenario 2, controlled: joint rotations"),
         "fig6_scenario2_torques": (pair("scenario2", True), torques, "Scenario 2, controlled: control torques"),
         "fig7_scenario3": (pair("scenario3", False), angles + moments,
-                           "Scenario 3, uncontrolled: station pitch, joints, root moments"),
+                           "Scenario 3, uncontrolled: station pitch, joints, bending moments"),
         "fig8_scenario3_controlled": (pair("scenario3", True), angles + torques,
                                       "Scenario 3, controlled: joints and torques"),
         "energy_scenario1": ([Case("2 % damping", d["scenario1_hard_uncontrolled"], HARD),

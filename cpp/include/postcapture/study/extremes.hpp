@@ -8,7 +8,6 @@
 // recovered at every point and peak at the vertex of the parabola through three.
 #pragma once
 
-#include <utility>
 #include <vector>
 
 #include "postcapture/multibody/data.hpp"
