@@ -88,9 +88,11 @@ void bind_model(py::module_& m) {
       .value("PINNED", BendingShapes::Pinned,
              "eigenfunctions of the beam pinned at its root, carrying its tip body (unit mean square)")
       .value("CLAMPED", BendingShapes::Clamped,
-             "eigenfunctions of the beam clamped at its root, carrying its tip body (unit mean square)");
+             "eigenfunctions of the beam clamped at its root, carrying its tip body (unit mean square)")
+      .value("FITTED", BendingShapes::Fitted,
+             "PINNED on a revolute joint, CLAMPED on a fixed one, carrying what the model mounts at the tip (default)");
   m.def("parse_bending_shapes", &parse_bending_shapes, py::arg("name"),
-        "The BendingShapes of a name: cantilever, tip-load, pinned or clamped.");
+        "The BendingShapes of a name: cantilever, tip-load, pinned, clamped or fitted.");
   m.def("bending_shapes_name", &bending_shapes_name, py::arg("shapes"), "The name of a BendingShapes.");
   m.def("bending_shapes_names", &bending_shapes_names, "Every name parse_bending_shapes accepts.");
 
@@ -114,12 +116,13 @@ void bind_model(py::module_& m) {
       .def_readwrite("geometric_stiffening", &BeamProperties::geometric_stiffening,
                      "Foreshortening in the kinematics (tension and spin stiffen the beam); False: the paper's linear beam.")
       .def_readwrite("bending_shapes", &BeamProperties::bending_shapes,
-                     "BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.")
+                     "BendingShapes of both planes: FITTED (default; Body.shapes is what it resolved to), CANTILEVER (the "
+                     "paper's), TIP_LOAD, PINNED or CLAMPED.")
       .def_readwrite("shape_tip_mass", &BeamProperties::shape_tip_mass,
-                     "Mass of the tip body the PINNED and CLAMPED shapes carry, kg (None: tip_mass); shapes the "
-                     "basis only.")
+                     "Mass of the tip body the PINNED, CLAMPED and FITTED shapes carry, kg (None: tip_mass, or "
+                     "what FITTED finds); shapes the basis only.")
       .def_readwrite("shape_tip_inertia", &BeamProperties::shape_tip_inertia,
-                     "Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: tip_inertia).")
+                     "Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: as shape_tip_mass).")
       .def_readwrite("load_stations", &BeamProperties::load_stations,
                      ("Stations evenly between root and tip where section loads are recovered, besides both ends (0-" +
                       std::to_string(BeamProperties::kMaxLoadStations) + ").")
@@ -161,7 +164,10 @@ void bind_model(py::module_& m) {
       .def_readonly("idx_v", &Body::idx_v, "First index of the joint's rates in v (free: 6, revolute: 1; -1 if none).")
       .def_readonly("idx_modes_q", &Body::idx_modes_q, "First modal amplitude in q (m or rad at the tip; -1 if rigid).")
       .def_readonly("idx_modes_v", &Body::idx_modes_v, "First modal rate in v (-1 if rigid).")
-      .def_readonly("n_modes", &Body::n_modes, "Number of modal coordinates (modes_y + modes_z + modes_torsion).");
+      .def_readonly("n_modes", &Body::n_modes, "Number of modal coordinates (modes_y + modes_z + modes_torsion).")
+      .def_readonly("shapes", &Body::shapes, "The BendingShapes a beam is described by (FITTED resolved; finalized).")
+      .def_readonly("shape_tip_mass", &Body::shape_tip_mass, "Mass of the tip body its PINNED or CLAMPED shapes carry, kg.")
+      .def_readonly("shape_tip_inertia", &Body::shape_tip_inertia, "Its inertia about the tip point, tip frame, kg m^2.");
 
   py::class_<Model>(m, "Model", "Constant description of the multibody system. Pickles as its orbit and bodies.")
       .def(py::init<>(), "An empty model in free space; add the root first, then bodies parents first.")

@@ -107,9 +107,12 @@ class BendingShapes:
       PINNED : eigenfunctions of the beam pinned at its root, carrying its tip body (unit mean square)
     
       CLAMPED : eigenfunctions of the beam clamped at its root, carrying its tip body (unit mean square)
+    
+      FITTED : PINNED on a revolute joint, CLAMPED on a fixed one, carrying what the model mounts at the tip (default)
     """
     CANTILEVER: typing.ClassVar[BendingShapes]
     CLAMPED: typing.ClassVar[BendingShapes]
+    FITTED: typing.ClassVar[BendingShapes]
     PINNED: typing.ClassVar[BendingShapes]
     TIP_LOAD: typing.ClassVar[BendingShapes]
     __members__: typing.ClassVar[dict[str, BendingShapes]]
@@ -162,7 +165,7 @@ class BeamProperties:
     @property
     def bending_shapes(self) -> BendingShapes:
         """
-        BendingShapes of both planes: CANTILEVER (default, the paper's), TIP_LOAD, PINNED or CLAMPED.
+        BendingShapes of both planes: FITTED (default; Body.shapes is what it resolved to), CANTILEVER (the paper's), TIP_LOAD, PINNED or CLAMPED.
         """
     @bending_shapes.setter
     def bending_shapes(self, arg0: BendingShapes) -> None:
@@ -266,7 +269,7 @@ class BeamProperties:
     @property
     def shape_tip_inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"] | None:
         """
-        Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: tip_inertia).
+        Its inertia about the tip point, tip frame, kg m^2 (3 x 3; None: as shape_tip_mass).
         """
     @shape_tip_inertia.setter
     def shape_tip_inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"] | None) -> None:
@@ -274,7 +277,7 @@ class BeamProperties:
     @property
     def shape_tip_mass(self) -> float | None:
         """
-        Mass of the tip body the PINNED and CLAMPED shapes carry, kg (None: tip_mass); shapes the basis only.
+        Mass of the tip body the PINNED, CLAMPED and FITTED shapes carry, kg (None: tip_mass, or what FITTED finds); shapes the basis only.
         """
     @shape_tip_mass.setter
     def shape_tip_mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
@@ -440,6 +443,21 @@ class Body:
     def rigid(self) -> RigidProperties:
         """
         Mass properties of a rigid body (RigidProperties).
+        """
+    @property
+    def shape_tip_inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        Its inertia about the tip point, tip frame, kg m^2.
+        """
+    @property
+    def shape_tip_mass(self) -> float:
+        """
+        Mass of the tip body its PINNED or CLAMPED shapes carry, kg.
+        """
+    @property
+    def shapes(self) -> BendingShapes:
+        """
+        The BendingShapes a beam is described by (FITTED resolved; finalized).
         """
 class Model:
     """
@@ -1711,7 +1729,7 @@ def newton_jacobian_names() -> list[str]:
     """
 def parse_bending_shapes(name: str) -> BendingShapes:
     """
-    The BendingShapes of a name: cantilever, tip-load, pinned or clamped.
+    The BendingShapes of a name: cantilever, tip-load, pinned, clamped or fitted.
     """
 def parse_integrator(name: str) -> Integrator:
     """

@@ -32,12 +32,15 @@ def beam(**fields) -> BeamProperties:
     (number of shape functions), damping_ratio, tip_mass (kg), tip_inertia (3x3),
     geometric_stiffening (default True: the beam foreshortens as it bends, so axial
     tension and spin stiffen it; False: the paper's linear modal beam),
-    bending_shapes ("cantilever", the default and the paper's: clamped-free modes;
-    "tip-load": the static deflections under a tip force and a tip moment, then
-    clamped-clamped modes, for links loaded at their tips; "pinned" / "clamped":
-    the eigenfunctions of the beam pinned (a free joint) or clamped at its root,
-    carrying its tip_mass and tip_inertia, or shape_tip_mass (kg) and
-    shape_tip_inertia (3 or 3x3, kg m^2, about the tip) where given: a body
+    bending_shapes ("fitted", the default: "pinned" on a revolute joint,
+    "clamped" on a fixed one, carrying its tip body and what the model mounts at
+    its tip, resolved when the model is finalized (Body.shapes);
+    "cantilever", the paper's: clamped-free modes; "tip-load": the static
+    deflections under a tip force and a tip moment, then clamped-clamped modes,
+    for links loaded at their tips; "pinned" / "clamped": the eigenfunctions of
+    the beam pinned (a free joint) or clamped at its root, carrying its tip_mass
+    and tip_inertia; shape_tip_mass (kg) and shape_tip_inertia (3 or 3x3, kg m^2,
+    about the tip), where given, replace the tip body the shapes carry: a body
     outboard of the beam, such as a payload to be welded there, that shapes the
     basis but not the dynamics; or a BendingShapes), load_stations (the
     stations evenly between root and tip, besides both ends, where the section

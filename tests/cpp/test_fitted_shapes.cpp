@@ -199,3 +199,83 @@ TEST(FittedShapes, FitABodyWeldedAtTheTipThroughTheShapeTipBody) {
   // The beam's own tip body is untouched: the dynamics carry the payload once.
   EXPECT_EQ(m.bodies[beam].beam.tip_mass, 0.0);
 }
+
+// The default shapes find the body welded at the tip themselves: the beam is
+// clamped (a fixed joint) and carries the payload, so its shapes are the
+// system's modes, shape for shape, against the closed form.
+TEST(FittedShapes, TheDefaultFindsTheBodyWeldedAtTheTip) {
+  const TipBody t{4.0, 0.3};
+  const double m_tip = t.mass_ratio * kMass, j_tip = t.inertia_ratio * kMass * kL * kL;
+  Model m = grounded();
+  const int beam = add_beam(m, "beam", FrameRef{0}, JointType::Fixed, Vec3::UnitZ(), test_beam(BendingShapes::Fitted, 4));
+  add_rigid_body(m, "payload", FrameRef{beam, kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{m_tip, Vec3::Zero(), Mat3::Identity() * j_tip});
+  finalize(m);
+  EXPECT_EQ(m.bodies[beam].shapes, BendingShapes::Clamped);
+  const std::vector<double> roots = clamped_roots(t, 4);
+  const std::vector<ElasticMode> modes = elastic_modes(m, neutral_configuration(m));
+  ASSERT_EQ(modes.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(modes[k].frequency / frequency(roots[k]), 1.0, 1e-9) << k;
+}
+
+// What a fitted beam carries: its own tip body; a body welded at its tip with
+// its mass and its inertia about the tip point (parallel axes); everything
+// beyond a joint, or beyond the welded body, as mass at the tip; nothing of a
+// body along the span. Pinned on a revolute joint, clamped on a fixed one.
+TEST(FittedShapes, CarryWhatIsMountedAtTheTip) {
+  Model m = grounded();
+  BeamProperties first = test_beam(BendingShapes::Fitted, 2);
+  first.tip_mass = 0.5;
+  const int a = add_beam(m, "a", FrameRef{0}, JointType::Revolute, Vec3::UnitZ(), first);
+  add_rigid_body(m, "mid", FrameRef{a, 0.5 * kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{7.0, Vec3::Zero(), Mat3::Identity()});
+  FrameRef at_tip{a, kL, Vec3(0.0, 0.2, 0.0), Mat3::Identity()};
+  const Vec3 com(0.4, 0.0, 0.0);
+  const int welded = add_rigid_body(m, "welded", at_tip, JointType::Fixed, Vec3::UnitZ(),
+                                    RigidProperties{3.0, com, Vec3(1.0, 2.0, 2.5).asDiagonal()});
+  const int b = add_beam(m, "b", FrameRef{welded, 0.0, Vec3(1.0, 0.0, 0.0)}, JointType::Fixed, Vec3::UnitZ(),
+                         test_beam(BendingShapes::Fitted, 2));
+  add_rigid_body(m, "hand", FrameRef{b, kL}, JointType::Revolute, Vec3::UnitZ(),
+                 RigidProperties{2.0, Vec3(0.5, 0.0, 0.0), Mat3::Identity()});
+  finalize(m);
+  const Body& ba = m.bodies[a];
+  EXPECT_EQ(ba.shapes, BendingShapes::Pinned);
+  // 0.5 (own) + 3 (welded) + 6 (beam b) + 2 (hand, beyond b's joint... and b beyond the welded body).
+  EXPECT_DOUBLE_EQ(ba.shape_tip_mass, 0.5 + 3.0 + kMass + 2.0);
+  // About z through the tip: 2.5 + 3 (0.4^2 + 0.2^2); about y: 2 + 3 x 0.4^2; about x: 1 + 3 x 0.2^2.
+  EXPECT_NEAR(ba.shape_tip_inertia(2, 2), 2.5 + 3.0 * (0.16 + 0.04), 1e-12);
+  EXPECT_NEAR(ba.shape_tip_inertia(1, 1), 2.0 + 3.0 * 0.16, 1e-12);
+  EXPECT_NEAR(ba.shape_tip_inertia(0, 0), 1.0 + 3.0 * 0.04, 1e-12);
+  EXPECT_NEAR(ba.shape_tip_inertia(0, 1), -3.0 * 0.4 * 0.2, 1e-12);
+  // Beam b, clamped to the welded body, carries the hand beyond its joint as a mass.
+  EXPECT_EQ(m.bodies[b].shapes, BendingShapes::Clamped);
+  EXPECT_DOUBLE_EQ(m.bodies[b].shape_tip_mass, 2.0);
+  EXPECT_TRUE(m.bodies[b].shape_tip_inertia.isZero(0.0));
+  // A given shape tip body replaces what the model holds there; other families carry none of it.
+  BeamProperties given = test_beam(BendingShapes::Fitted, 2);
+  given.shape_tip_mass = 1.5;
+  const int c = add_beam(m, "c", FrameRef{b, kL}, JointType::Fixed, Vec3::UnitZ(), given);
+  add_rigid_body(m, "c_tip", FrameRef{c, kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{9.0, Vec3::Zero(), Mat3::Identity()});
+  const int d = add_beam(m, "d", FrameRef{b, kL}, JointType::Fixed, Vec3::UnitZ(), test_beam(BendingShapes::Clamped, 2));
+  add_rigid_body(m, "d_tip", FrameRef{d, kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{9.0, Vec3::Zero(), Mat3::Identity()});
+  finalize(m);
+  EXPECT_DOUBLE_EQ(m.bodies[c].shape_tip_mass, 1.5);
+  EXPECT_TRUE(m.bodies[c].shape_tip_inertia.isApprox(Mat3::Identity()));
+  EXPECT_DOUBLE_EQ(m.bodies[d].shape_tip_mass, 0.0);
+}
+
+// A tip body beyond the shapes' range (a light boom holding a station-sized
+// payload) is capped there: the shapes have long stopped changing, and the
+// dynamics still carry the whole payload.
+TEST(FittedShapes, CapAHeavyTipBody) {
+  Model m = grounded();
+  const int a = add_beam(m, "a", FrameRef{0}, JointType::Revolute, Vec3::UnitZ(), test_beam(BendingShapes::Fitted, 2));
+  add_rigid_body(m, "station", FrameRef{a, kL}, JointType::Fixed, Vec3::UnitZ(),
+                 RigidProperties{1e9, Vec3::Zero(), Mat3::Identity() * 1e12});
+  finalize(m);
+  EXPECT_DOUBLE_EQ(m.bodies[a].shape_tip_mass, kMaxTipBodyRatio * kMass);
+  EXPECT_NEAR(m.bodies[a].shape_tip_inertia.maxCoeff(), kMaxTipBodyRatio * kMass * kL * kL, 1e-6);
+  EXPECT_NO_THROW(elastic_modes(m, neutral_configuration(m)));
+}

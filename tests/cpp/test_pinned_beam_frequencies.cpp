@@ -83,14 +83,16 @@ TEST(PinnedBeamWithTipMass, ModesConvergeFromAboveInBothBases) {
 // The pinned shapes carrying the tip mass are the system's own modes: each
 // shape adds one exact frequency (to the quadrature's round-off), so 4 shapes
 // give the first three published frequencies within 0.5 % (the target)
-// and the fourth too, and 6 shapes the same four.
+// and the fourth too, and 6 shapes the same four. The default shapes are these
+// (fitted to the revolute joint and the tip mass).
 TEST(PinnedBeamWithTipMass, PinnedShapesGiveTheExactFrequenciesShapeForShape) {
   const std::vector<double> exact = exact_frequencies(6), published{5.28, 20.9, 46.7, 83.4};
-  for (int count : {1, 4, 6}) {
-    const std::vector<ElasticMode> pinned = modes(BendingShapes::Pinned, count);
+  for (int count : {1, 4, 6})
+    for (BendingShapes shapes : {BendingShapes::Pinned, BendingShapes::Fitted}) {
+    const std::vector<ElasticMode> pinned = modes(shapes, count);
     ASSERT_EQ(static_cast<int>(pinned.size()), count);
     for (int i = 0; i < count; ++i) EXPECT_NEAR(pinned[i].frequency / exact[i], 1.0, 1e-9) << count << " " << i;
     for (int i = 0; i < std::min(count, 4); ++i)
       EXPECT_NEAR(pinned[i].frequency / published[i], 1.0, 5e-3) << count << " " << i;
-  }
+    }
 }

@@ -367,14 +367,19 @@ TEST(GeometricStiffening, FileKeyAndRunOptionReachTheDynamics) {
 }
 
 TEST(BendingShapes, ReadAndBadValueNamesTheKey) {
-  const std::string key = "modes_z = 1\ndamping_ratio = 0.02\nei_y";  // one beam of scenario 1
+  // Link 1 of scenario 1, in the paper's modes.
+  const std::string key = "angle_deg = -60.0\n[chaser.bodies.beam]\nbending_shapes = \"cantilever\"";
+  const std::string head = "angle_deg = -60.0\n[chaser.bodies.beam]\nbending_shapes = ";
   std::string text = read_text(scenario_path("scenario1"));
-  text.replace(text.find(key), key.size(), "bending_shapes = \"tip-load\"\n" + key);
-  int tip_load = 0;
+  text.replace(text.find(key), key.size(), head + "\"tip-load\"");
+  const std::string beam2 = "bending_shapes = \"cantilever\"   # the paper's clamped-free modes\n";
+  text.erase(text.find(beam2), beam2.size());
+  std::vector<pc::BendingShapes> read;
   for (const pc::Body& b : pc::parse_scenario(text, "edited.toml").chaser.bodies)
-    tip_load += b.flexible && b.beam.bending_shapes == pc::BendingShapes::TipLoad;
-  EXPECT_EQ(tip_load, 1);  // only the edited beam: the default is the paper's
-  const std::string e = error_of_edit(key, "bending_shapes = \"free-free\"\n" + key);
+    if (b.flexible) read.push_back(b.beam.bending_shapes);
+  // The edited beam as edited, the other by default, fitted (to its free joint: pinned).
+  EXPECT_EQ(read, (std::vector<pc::BendingShapes>{pc::BendingShapes::TipLoad, pc::BendingShapes::Fitted}));
+  const std::string e = error_of_edit(key, head + "\"free-free\"");
   EXPECT_NE(e.find("beam.bending_shapes"), std::string::npos) << e;
   EXPECT_NE(e.find("\"cantilever\" \"tip-load\""), std::string::npos) << e;
 }
@@ -408,7 +413,7 @@ TEST(ScenarioErrors, HostileValuesAreBoundedWhereTheyAreRead) {
     std::initializer_list<const char*> expect;
   };
   const Edit edits[] = {
-      {"t_end = 100.0", "t_end = 1e300", {"edited.toml:181:", "simulation.t_end", "at most"}},
+      {"t_end = 100.0", "t_end = 1e300", {"edited.toml:183:", "simulation.t_end", "at most"}},
       {"t_end = 100.0", "t_end = 1e12", {"simulation.t_end", "at most 1e7"}},
       {"output_rate = 10.0", "output_rate = 1e9", {"simulation.output_rate", "output rows"}},
       {"rtol = 1e-8", "rtol = 2.0", {"simulation.rtol = 2.0", "from 1e-14 to 0.1"}},
@@ -572,7 +577,7 @@ TEST(Overrides, RadiansInDegreeKeysAndRadPerSecondInRpmKeysWarn) {
   text.replace(text.find(from), from.size(), to);
   const pc::Scenario edited = pc::parse_scenario(text, "edited.toml");
   ASSERT_EQ(edited.warnings.size(), 1u);
-  EXPECT_NE(edited.warnings[0].find("edited.toml:81: chaser.bodies[2].angle_deg = 1.2915 deg: if rad were meant, "
+  EXPECT_NE(edited.warnings[0].find("edited.toml:82: chaser.bodies[2].angle_deg = 1.2915 deg: if rad were meant, "
                                     "that is 74 deg"), std::string::npos) << edited.warnings[0];
   EXPECT_EQ(pc::load_scenario(path, {{"chaser.bodies[1].angle_deg", "0.5236"}}).warnings.size(), 1u);  // 30 deg
   for (const char* deg : {"-60.0", "1.25", "2.5", "12.5", "-3.75", "1.234"})

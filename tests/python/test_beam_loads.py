@@ -17,7 +17,8 @@ LENGTH, MASS, EI = 8.13, 20.0, 881.0
 def kicked_beam(joint, modes):
     m = pc.Model()
     m.add_root("base", pc.JointType.FREE, pc.rigid(1e9, [1e9, 1e9, 1e9]))
-    m.add_beam("link", pc.frame(0), joint, [0, 1, 0], pc.beam(length=LENGTH, mass=MASS, ei_z=EI, modes_z=modes))
+    m.add_beam("link", pc.frame(0), joint, [0, 1, 0], pc.beam(length=LENGTH, mass=MASS, ei_z=EI, modes_z=modes,
+                                                                 bending_shapes="cantilever"))
     m.add_rigid_body("tip", pc.frame(1, station=LENGTH), pc.JointType.FIXED, [0, 1, 0], pc.rigid(100.0, [10.0] * 3))
     m.finalize()
     q, v = m.neutral_configuration(), np.zeros(m.nv)

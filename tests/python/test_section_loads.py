@@ -11,10 +11,11 @@ from postcapture import pipeline
 TORQUE = 3.0  # N m at the shoulder, about its axis y
 
 
-def arm(modes: int) -> pc.Model:
+def arm(modes: int, shapes: str = "fitted") -> pc.Model:
     m = pc.Model()
     m.add_root("spacecraft", pc.JointType.FREE, pc.rigid(10000.0, [40000.0, 40000.0, 40000.0]))
-    link = dict(length=8.13, mass=20.0, ei_y=881.0, ei_z=881.0, modes_z=modes, damping_ratio=0.02)
+    link = dict(length=8.13, mass=20.0, ei_y=881.0, ei_z=881.0, modes_z=modes, damping_ratio=0.02,
+                bending_shapes=shapes)
     m.add_beam("link1", pc.frame(0, offset=[2.0, 0, 0]), pc.JointType.REVOLUTE, [0, 1, 0], pc.beam(**link))
     m.add_beam("link2", pc.frame(1, station=8.13), pc.JointType.REVOLUTE, [0, 1, 0], pc.beam(**link))
     m.add_rigid_body("payload", pc.frame(2, station=8.13, offset=[1.0, 0, 0]), pc.JointType.FIXED, [0, 1, 0],
@@ -23,8 +24,8 @@ def arm(modes: int) -> pc.Model:
     return m
 
 
-def run(modes: int):
-    m = arm(modes)
+def run(modes: int, shapes: str = "fitted"):
+    m = arm(modes, shapes)
     q = m.neutral_configuration()
     q[m.bodies[2].idx_q] = 1.2
     shoulder = m.bodies[1].idx_v
@@ -38,13 +39,17 @@ def run(modes: int):
 
 
 @pytest.mark.parametrize("modes", [1, 3])
-def test_root_moment_about_a_joint_axis_is_the_joint_torque(modes):
-    ds = run(modes)
+@pytest.mark.parametrize("shapes", ["fitted", "cantilever"])
+def test_root_moment_about_a_joint_axis_is_the_joint_torque(modes, shapes):
+    ds = run(modes, shapes)
     # Bending toward z is about the root frame's y, the joints' axis.
     np.testing.assert_allclose(ds.section_moment_z_link1.values, TORQUE, rtol=1e-9)
     np.testing.assert_allclose(ds.section_moment_z_link2.values, 0.0, atol=1e-9 * TORQUE)
-    # The modal moment at the free elbow reports a load that is not there.
-    assert np.abs(ds.moment_z_link2.values[1:]).max() > 1e-3 * TORQUE
+    modal = np.abs(ds.moment_z_link2.values[1:]).max()
+    if shapes == "cantilever":  # the modal moment at the free elbow reports a load that is not there
+        assert modal > 1e-3 * TORQUE
+    else:  # pinned at the elbow (fitted to its revolute joint): no root curvature, and no modal moment
+        assert modal < 1e-12 * TORQUE
     assert ds.section_moment_z_link1.attrs["units"] == "N m"
 
 

@@ -25,13 +25,19 @@ void copy_coordinates(const Body& from, const VecX& q, const VecX& v, const Body
   }
 }
 
+// A beam as its own system resolved its shapes: the modal coordinates copied
+// over keep their meaning, whatever the combined system would fit.
+BeamProperties kept_shapes(const Body& body) {
+  BeamProperties b = body.beam;
+  b.bending_shapes = body.shapes;
+  b.shape_tip_mass = body.shape_tip_mass;
+  b.shape_tip_inertia = body.shape_tip_inertia;
+  return b;
+}
+
 }  // namespace
 
-CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, const ImpactResult& impact) {
-  ImpactBody after_c = chaser, after_p = payload;
-  after_c.v = impact.v_chaser;
-  after_p.v = impact.v_payload;
-  const detail::ContactKinematics k = detail::contact_kinematics(after_c, after_p);
+Model welded_model(const ImpactBody& chaser, const ImpactBody& payload, int& first_payload_body) {
   const Model& cm = *chaser.model;
   const Model& pm = *payload.model;
   if (pm.bodies[0].joint != JointType::Free)
@@ -40,16 +46,6 @@ CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, cons
   if (payload.contact.body != 0)
     throw std::invalid_argument("capture: payload.contact.body = " + std::to_string(payload.contact.body) +
                                 " must be the payload root (0): the weld attaches the root to the chaser");
-  // After a weld impact the two contact frames move as one rigid body.
-  const Vec6 relative = k.jc * after_c.v - k.jp * after_p.v;
-  const double scale = std::max(1.0, (k.jp * after_p.v).norm());
-  if (relative.norm() > 1e-9 * scale) {
-    std::ostringstream os;
-    os << "capture: the contact frames still move relative to each other after the impact (|dv, dw| = "
-       << relative.norm() << "); capture needs the result of a plastic weld impact";
-    throw std::domain_error(os.str());
-  }
-
   // Mount of the payload root in the (deformed) station frame of the contact body.
   const Body& contact_body = cm.bodies[chaser.contact.body];
   FrameRef station{chaser.contact.body, contact_body.flexible ? chaser.contact.station : 0.0, Vec3::Zero(),
@@ -63,9 +59,7 @@ CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, cons
   mount.offset = sf.rotation.transpose() * (payload.q.head<3>() - sf.position);
   mount.rotation = sf.rotation.transpose() * root_rotation;
 
-  CapturedSystem out;
-  Model& m = out.model;
-  m = cm;
+  Model m = cm;
   m.finalized = false;
   const int n0 = static_cast<int>(cm.bodies.size());
   auto unique_name = [&](const std::string& name) {
@@ -73,7 +67,7 @@ CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, cons
       if (b.name == name) return "payload." + name;
     return name;
   };
-  out.first_payload_body =
+  first_payload_body =
       add_rigid_body(m, unique_name(pm.bodies[0].name), mount, JointType::Fixed, Vec3::UnitZ(), pm.bodies[0].rigid);
   for (int i = 1; i < static_cast<int>(pm.bodies.size()); ++i) {
     const Body& b = pm.bodies[i];
@@ -85,6 +79,33 @@ CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, cons
       add_rigid_body(m, unique_name(b.name), f, b.joint, b.axis, b.rigid);
   }
   set_orbit(m, cm.orbit);
+  return m;
+}
+
+CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, const ImpactResult& impact) {
+  ImpactBody after_c = chaser, after_p = payload;
+  after_c.v = impact.v_chaser;
+  after_p.v = impact.v_payload;
+  const detail::ContactKinematics k = detail::contact_kinematics(after_c, after_p);
+  // After a weld impact the two contact frames move as one rigid body.
+  const Vec6 relative = k.jc * after_c.v - k.jp * after_p.v;
+  const double scale = std::max(1.0, (k.jp * after_p.v).norm());
+  if (relative.norm() > 1e-9 * scale) {
+    std::ostringstream os;
+    os << "capture: the contact frames still move relative to each other after the impact (|dv, dw| = "
+       << relative.norm() << "); capture needs the result of a plastic weld impact";
+    throw std::domain_error(os.str());
+  }
+  CapturedSystem out;
+  Model& m = out.model;
+  m = welded_model(after_c, after_p, out.first_payload_body);
+  const Model& cm = *chaser.model;
+  const Model& pm = *payload.model;
+  const int n0 = static_cast<int>(cm.bodies.size());
+  for (int i = 0; i < n0; ++i)
+    if (m.bodies[i].flexible) m.bodies[i].beam = kept_shapes(cm.bodies[i]);
+  for (int i = 0; i < static_cast<int>(pm.bodies.size()); ++i)
+    if (m.bodies[n0 + i].flexible) m.bodies[n0 + i].beam = kept_shapes(pm.bodies[i]);
   finalize(m);
 
   out.q = VecX::Zero(m.nq);

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "postcapture/impact/impact.hpp"
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
 #include "io/scenario_key_names.hpp"
@@ -93,7 +94,7 @@ BeamProperties read_beam(Reader r) {
   b.tip_mass = r.nonnegative(key::tip_mass, 0.0);
   if (r.has(key::tip_inertia)) b.tip_inertia = r.inertia(key::tip_inertia);
   b.geometric_stiffening = r.boolean(key::geometric_stiffening, true);
-  b.bending_shapes = parse_bending_shapes(r.choice(key::bending_shapes, bending_shapes_name(BendingShapes::Cantilever)));
+  b.bending_shapes = parse_bending_shapes(r.choice(key::bending_shapes, bending_shapes_name(BeamProperties().bending_shapes)));
   b.load_stations = r.count(key::load_stations, b.load_stations);
   if (r.has(key::shape_tip_mass)) b.shape_tip_mass = r.nonnegative(key::shape_tip_mass, 0.0);
   if (r.has(key::shape_tip_inertia)) b.shape_tip_inertia = r.inertia(key::shape_tip_inertia);
@@ -234,6 +235,32 @@ void place_payload(Scenario& s) {
   const Eigen::Quaterniond quat(r_base);
   s.payload_q0.head<3>() = c.position - r_base * p.position;
   s.payload_q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
+}
+
+// A scenario ends in a capture: the chaser's fitted beams are fitted to the system
+// it makes, the payload welded at the contact frame joining what their tips carry.
+// Fitted before the impact, the basis is the one the captured system keeps.
+void fit_shapes_to_the_capture(Scenario& s) {
+  int first_payload_body = 0;
+  const VecX cv = VecX::Zero(s.chaser.nv), pv = VecX::Zero(s.payload.nv);
+  Model welded = welded_model({&s.chaser, s.chaser_q0, cv, s.chaser_contact},
+                              {&s.payload, s.payload_q0, pv, s.payload_contact}, first_payload_body);
+  finalize(welded);
+  bool changed = false;
+  for (size_t i = 0; i < s.chaser.bodies.size(); ++i) {
+    Body& b = s.chaser.bodies[i];
+    const Body& w = welded.bodies[i];
+    if (!b.flexible || b.beam.bending_shapes != BendingShapes::Fitted ||
+        (w.shape_tip_mass == b.shape_tip_mass && w.shape_tip_inertia == b.shape_tip_inertia))
+      continue;
+    b.beam.shape_tip_mass = w.shape_tip_mass;
+    b.beam.shape_tip_inertia = w.shape_tip_inertia;
+    changed = true;
+  }
+  if (changed) {
+    s.chaser.finalized = false;
+    finalize(s.chaser);
+  }
 }
 
 ControlSpec read_control(Reader r, const Scenario& s) {
@@ -379,6 +406,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   }
   payload.finish();
   place_payload(s);
+  fit_shapes_to_the_capture(s);
 
   {
     Reader a = top.table(key::approach);

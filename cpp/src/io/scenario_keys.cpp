@@ -87,19 +87,23 @@ void beam_keys(std::vector<ScenarioKey>& out, const std::string& beam) {
                  "Foreshortening in the kinematics (tension and spin stiffen the beam, compression softens it); "
                  "false: the paper's linear modal beam."});
   out.push_back(
-      ScenarioKey{path(beam, key::bending_shapes), "string", "", "\"cantilever\"",
-                  "Shape functions of both bending planes. cantilever: the clamped-free eigenfunctions (the paper's; "
+      ScenarioKey{path(beam, key::bending_shapes), "string", "", "\"" + bending_shapes_name(BeamProperties().bending_shapes) + "\"",
+                  "Shape functions of both bending planes. fitted: pinned on a revolute joint, clamped on a fixed one, "
+                  "carrying the beam's tip body and what is mounted at its tip (a welded body with its mass and "
+                  "rotary inertia, all beyond a joint as its mass), and in a scenario the payload the capture welds "
+                  "on; unless shape_tip_mass or shape_tip_inertia say otherwise. cantilever: the clamped-free eigenfunctions (the paper's; "
                   "unit tip value). tip-load: the static deflections under a tip force (unit tip value) and under a "
                   "tip moment with the tip held (unit peak), then clamped-clamped eigenfunctions; a link loaded at its "
                   "tip by a joint or a payload needs far fewer of them. pinned, clamped: the eigenfunctions of the "
                   "beam pinned (a free joint: no root moment) or clamped at its root and carrying its tip_mass and "
                   "tip_inertia (unit mean square; tip body up to 1e4 times the beam's mass, and mass x length^2)."}
           .one_of(bending_shapes_names()));
-  out.push_back(ScenarioKey{path(beam, key::shape_tip_mass), "number", "kg", "tip_mass",
-                            "Mass of the tip body the pinned and clamped shapes carry, if not the beam's own: a body "
-                            "outboard of the beam (a payload to be welded at its tip) that shapes the basis only."}
+  out.push_back(ScenarioKey{path(beam, key::shape_tip_mass), "number", "kg", "by bending_shapes",
+                            "Mass of the tip body the pinned, clamped and fitted shapes carry, if not the beam's own "
+                            "(pinned, clamped) or the one fitted finds: a body outboard of the beam that shapes the "
+                            "basis only."}
                     .nonnegative());
-  out.push_back({path(beam, key::shape_tip_inertia), "array of 3 numbers or 3 x 3 array", "kg m^2", "tip_inertia",
+  out.push_back({path(beam, key::shape_tip_inertia), "array of 3 numbers or 3 x 3 array", "kg m^2", "by bending_shapes",
                  "Its inertia about the tip point, tip frame."});
   out.push_back(ScenarioKey{path(beam, key::load_stations), "integer", "", std::to_string(BeamProperties().load_stations),
                             "Stations evenly between the root and the tip where the section loads are recovered by "

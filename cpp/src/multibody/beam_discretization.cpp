@@ -16,15 +16,16 @@ namespace {
 
 // Integrals of the highest bending and torsion modes that the mass and stiffness
 // matrices need: int phi^2, int (L^2 phi'')^2, int x phi, int t^2, int (L t')^2.
-Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int n) {
+Eigen::Matrix<double, 5, 1> highest_mode_integrals(const Body& body, int n) {
+  const BeamProperties& b = body.beam;
   Eigen::VectorXd x, w;
   gauss_legendre(n, 0.0, b.length, x, w);
   const int kb = std::max({b.modes_y, b.modes_z, 1}), kt = std::max(b.modes_torsion, 1);
-  const TipBody tip = bending_tip_body(b, b.modes_y >= b.modes_z ? 0 : 1);  // of the plane with more modes
+  const TipBody tip = bending_tip_body(body, b.modes_y >= b.modes_z ? 0 : 1);  // of the plane with more modes
   const double l2 = b.length * b.length;
   Eigen::Matrix<double, 5, 1> out = Eigen::Matrix<double, 5, 1>::Zero();
   for (int k = 0; k < n; ++k) {
-    const ModeValue m = bending_shape(b.bending_shapes, kb, x[k], b.length, tip), t = torsion_mode(kt, x[k], b.length);
+    const ModeValue m = bending_shape(body.shapes, kb, x[k], b.length, tip), t = torsion_mode(kt, x[k], b.length);
     out += w[k] * Eigen::Matrix<double, 5, 1>(m.w * m.w, l2 * l2 * m.d2w * m.d2w, x[k] * m.w, t.w * t.w,
                                               l2 * t.dw * t.dw);
   }
@@ -37,12 +38,13 @@ Eigen::Matrix<double, 5, 1> highest_mode_integrals(const BeamProperties& b, int 
 // The search depends on the mode counts, the length and the shapes only, and is
 // remembered for them: a campaign finalizes the same beams once per case, and the search was
 // a tenth of reading a scenario.
-int gauss_points(const BeamProperties& b) {
+int gauss_points(const Body& body) {
+  const BeamProperties& b = body.beam;
   using Key = std::tuple<int, int, int, double, BendingShapes, double, double, double, double>;
   static std::map<Key, int> known;
   static std::mutex lock;
-  const TipBody y = bending_tip_body(b, 0), z = bending_tip_body(b, 1);
-  const Key key{b.modes_y,     b.modes_z,       b.modes_torsion, b.length,       b.bending_shapes,
+  const TipBody y = bending_tip_body(body, 0), z = bending_tip_body(body, 1);
+  const Key key{b.modes_y,     b.modes_z,       b.modes_torsion, b.length,       body.shapes,
                 y.mass_ratio, y.inertia_ratio, z.mass_ratio,    z.inertia_ratio};
   {
     const std::lock_guard<std::mutex> hold(lock);
@@ -51,7 +53,7 @@ int gauss_points(const BeamProperties& b) {
   constexpr int kMost = 90;  // within detail::kMaxPoints
   int points = kMost;
   for (int n = 6; n < kMost; n += 2) {
-    const auto a = highest_mode_integrals(b, n), c = highest_mode_integrals(b, n + 4);
+    const auto a = highest_mode_integrals(body, n), c = highest_mode_integrals(body, n + 4);
     if (((a - c).array().abs() <= 1e-12 * c.array().abs()).all()) {
       points = n;
       break;
@@ -66,15 +68,16 @@ int gauss_points(const BeamProperties& b) {
 // int_0^s phi_i' phi_j' dx of the first `count` bending modes of `plane` (0: y,
 // 1: z), by an n-point Gauss rule on [0, s] (as accurate as the beam's own rule on
 // [0, L], or more).
-MatX slope_products(const BeamProperties& b, int plane, int count, double s, int n) {
+MatX slope_products(const Body& body, int plane, int count, double s, int n) {
+  const BeamProperties& b = body.beam;
   MatX h = MatX::Zero(count, count);
   if (count == 0 || s <= 0.0) return h;
   Eigen::VectorXd x, w;
   gauss_legendre(n, 0.0, s, x, w);
   VecX slope(count);
-  const TipBody tip = bending_tip_body(b, plane);
+  const TipBody tip = bending_tip_body(body, plane);
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < count; ++i) slope[i] = bending_shape(b.bending_shapes, i + 1, x[k], b.length, tip).dw;
+    for (int i = 0; i < count; ++i) slope[i] = bending_shape(body.shapes, i + 1, x[k], b.length, tip).dw;
     h.noalias() += w[k] * slope * slope.transpose();
   }
   return h;
@@ -134,7 +137,7 @@ void foreshortening_integrals(const BeamProperties& b, BeamDiscretization& d) {
 
 void discretize(const Body& body, BeamDiscretization& d) {
   const BeamProperties& b = body.beam;
-  const int nk = gauss_points(b);
+  const int nk = gauss_points(body);
   Eigen::VectorXd w;
   gauss_legendre(nk, 0.0, b.length, d.station, w);
   const double rho = b.mass / b.length;
@@ -151,15 +154,15 @@ void discretize(const Body& body, BeamDiscretization& d) {
   d.root_twist_rate.resize(b.modes_torsion);
   // Bending block for one plane: K_ij = EI int phi_i'' phi_j'', modal mass for damping.
   auto bending = [&](int plane, int count, double ei, int offset, MatX& shape, VecX& curv) {
-    const TipBody tip = bending_tip_body(b, plane);
+    const TipBody tip = bending_tip_body(body, plane);
     MatX d2(nk, count);
     for (int k = 0; k < nk; ++k)
       for (int i = 0; i < count; ++i) {
-        const ModeValue m = bending_shape(b.bending_shapes, i + 1, d.station[k], b.length, tip);
+        const ModeValue m = bending_shape(body.shapes, i + 1, d.station[k], b.length, tip);
         shape(k, i) = m.w;
         d2(k, i) = m.d2w;
       }
-    for (int i = 0; i < count; ++i) curv[i] = bending_shape(b.bending_shapes, i + 1, 0.0, b.length, tip).d2w;
+    for (int i = 0; i < count; ++i) curv[i] = bending_shape(body.shapes, i + 1, 0.0, b.length, tip).d2w;
     d.stiffness.block(offset, offset, count, count) = ei * d2.transpose() * w.asDiagonal() * d2;
     d.damping.block(offset, offset, count, count) = modal_damping(
         d.stiffness.block(offset, offset, count, count), shape.transpose() * d.mass.asDiagonal() * shape,
@@ -187,7 +190,7 @@ void discretize(const Body& body, BeamDiscretization& d) {
       out.resize(nk, count * count);
       if (count == 0) return;  // no rows to address in an empty matrix
       for (int k = 0; k < nk; ++k)
-        out.row(k) = slope_products(b, plane, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
+        out.row(k) = slope_products(body, plane, count, d.station[k], nk).reshaped<Eigen::RowMajor>().transpose();
     };
     flatten(0, b.modes_y, d.slope_products_y);
     flatten(1, b.modes_z, d.slope_products_z);
@@ -219,20 +222,20 @@ StationModes station_modes(const Body& body, double station) {
   s.wy.resize(b.modes_y); s.dwy.resize(b.modes_y);
   s.wz.resize(b.modes_z); s.dwz.resize(b.modes_z);
   s.twist.resize(b.modes_torsion);
-  const TipBody tip_y = bending_tip_body(b, 0), tip_z = bending_tip_body(b, 1);
+  const TipBody tip_y = bending_tip_body(body, 0), tip_z = bending_tip_body(body, 1);
   for (int i = 0; i < b.modes_y; ++i) {
-    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length, tip_y);
+    const ModeValue m = bending_shape(body.shapes, i + 1, station, b.length, tip_y);
     s.wy[i] = m.w; s.dwy[i] = m.dw;
   }
   for (int i = 0; i < b.modes_z; ++i) {
-    const ModeValue m = bending_shape(b.bending_shapes, i + 1, station, b.length, tip_z);
+    const ModeValue m = bending_shape(body.shapes, i + 1, station, b.length, tip_z);
     s.wz[i] = m.w; s.dwz[i] = m.dw;
   }
   for (int i = 0; i < b.modes_torsion; ++i) s.twist[i] = torsion_mode(i + 1, station, b.length).w;
   if (b.geometric_stiffening) {
-    const int n = gauss_points(b);
-    s.hy = slope_products(b, 0, b.modes_y, station, n);
-    s.hz = slope_products(b, 1, b.modes_z, station, n);
+    const int n = gauss_points(body);
+    s.hy = slope_products(body, 0, b.modes_y, station, n);
+    s.hz = slope_products(body, 1, b.modes_z, station, n);
   }
   return s;
 }

@@ -217,10 +217,11 @@ const FittedMode& fitted_mode(BendingShapes family, int k, const TipBody& tip) {
 }  // namespace
 
 namespace {
-const std::array<std::pair<BendingShapes, const char*>, 4> kShapeNames = {{{BendingShapes::Cantilever, "cantilever"},
+const std::array<std::pair<BendingShapes, const char*>, 5> kShapeNames = {{{BendingShapes::Cantilever, "cantilever"},
                                                                           {BendingShapes::TipLoad, "tip-load"},
                                                                           {BendingShapes::Pinned, "pinned"},
-                                                                          {BendingShapes::Clamped, "clamped"}}};
+                                                                          {BendingShapes::Clamped, "clamped"},
+                                                                          {BendingShapes::Fitted, "fitted"}}};
 }  // namespace
 
 BendingShapes parse_bending_shapes(const std::string& name) {
@@ -259,6 +260,9 @@ ModeValue bending_shape(BendingShapes shapes, int k, double x, double length, co
     return {m.w, b * m.dw, b * b * m.d2w};
   }
   if (shapes == BendingShapes::Cantilever) return scaled_shape(tabulated<cantilever_constants>(k), x, length);
+  if (shapes != BendingShapes::TipLoad)
+    throw std::invalid_argument("bending_shape: the fitted shapes are a choice of Pinned or Clamped that finalize() "
+                                "makes per beam; ask for the family it resolved to");
   const double e = x / length, l2 = length * length;
   if (k == 1) return {0.5 * e * e * (3.0 - e), 1.5 * e * (2.0 - e) / length, 3.0 * (1.0 - e) / l2};
   if (k == 2) {

@@ -9,6 +9,7 @@
 
 #include "postcapture/multibody/beam_modes.hpp"
 #include "multibody/beam_discretization.hpp"
+#include "multibody/fitted_shapes.hpp"
 
 namespace postcapture {
 
@@ -103,6 +104,11 @@ void check_rigid(const std::string& where, const RigidProperties& r) {
   require_inertia(where, "inertia", r.inertia, false);
 }
 
+TipBody tip_body_ratios(const BeamProperties& beam, double mass, const Mat3& inertia, int plane) {
+  const double about = inertia(plane == 0 ? 2 : 1, plane == 0 ? 2 : 1);
+  return {mass / beam.mass, about / (beam.mass * beam.length * beam.length)};
+}
+
 void check_beam(const std::string& where, const BeamProperties& b) {
   // Every numeric field is checked, used or not: a NaN anywhere is an input error.
   for (const auto& [field, value] : {std::pair<const char*, double>{"ei_y", b.ei_y}, {"ei_z", b.ei_z}, {"gj", b.gj}})
@@ -128,17 +134,21 @@ void check_beam(const std::string& where, const BeamProperties& b) {
   require_nonnegative(where, "damping_ratio", b.damping_ratio);
   const BendingShapes shapes = b.bending_shapes;
   if (shapes != BendingShapes::Cantilever && shapes != BendingShapes::TipLoad && shapes != BendingShapes::Pinned &&
-      shapes != BendingShapes::Clamped)
-    bad(where, "bending_shapes", static_cast<int>(shapes), "must be Cantilever, TipLoad, Pinned or Clamped");
+      shapes != BendingShapes::Clamped && shapes != BendingShapes::Fitted)
+    bad(where, "bending_shapes", static_cast<int>(shapes), "must be Cantilever, TipLoad, Pinned, Clamped or Fitted");
   require_nonnegative(where, "tip_mass", b.tip_mass);
   require_inertia(where, "tip_inertia", b.tip_inertia, true);
   if (b.shape_tip_mass) require_nonnegative(where, "shape_tip_mass", *b.shape_tip_mass);
   if (b.shape_tip_inertia) require_inertia(where, "shape_tip_inertia", *b.shape_tip_inertia, true);
   if (b.load_stations < 0 || b.load_stations > BeamProperties::kMaxLoadStations)
     bad(where, "load_stations", b.load_stations, "must be from 0 to " + std::to_string(BeamProperties::kMaxLoadStations));
-  if (shapes == BendingShapes::Pinned || shapes == BendingShapes::Clamped)
+  // The tip body the shapes carry as given (a Fitted beam's own is joined by the
+  // model's at finalize, and the sum capped there).
+  const bool given = shapes == BendingShapes::Pinned || shapes == BendingShapes::Clamped;
+  if (given || shapes == BendingShapes::Fitted)
     for (int plane = 0; plane < 2; ++plane) {
-      const TipBody tip = bending_tip_body(b, plane);
+      const TipBody tip = tip_body_ratios(b, b.shape_tip_mass.value_or(given ? b.tip_mass : 0.0),
+                                          b.shape_tip_inertia.value_or(given ? b.tip_inertia : Mat3::Zero()), plane);
       const std::string limit = "the shapes are computed for tip bodies up to " +
                                 std::to_string(static_cast<int>(kMaxTipBodyRatio)) + " times the beam's";
       if (tip.mass_ratio > kMaxTipBodyRatio) bad(where, "tip_mass / mass", tip.mass_ratio, "must be <= " + limit);
@@ -174,10 +184,8 @@ void lump_welded_bodies(Model& model) {
 
 }  // namespace
 
-TipBody bending_tip_body(const BeamProperties& beam, int plane) {
-  const Mat3& inertia = beam.shape_tip_inertia.value_or(beam.tip_inertia);
-  const double about = inertia(plane == 0 ? 2 : 1, plane == 0 ? 2 : 1);
-  return {beam.shape_tip_mass.value_or(beam.tip_mass) / beam.mass, about / (beam.mass * beam.length * beam.length)};
+TipBody bending_tip_body(const Body& body, int plane) {
+  return tip_body_ratios(body.beam, body.shape_tip_mass, body.shape_tip_inertia, plane);
 }
 
 int Model::body_index(const std::string& name) const {
@@ -237,6 +245,7 @@ void finalize(Model& model) {
     b.n_modes = b.flexible ? b.beam.modes_y + b.beam.modes_z + b.beam.modes_torsion : 0;
     b.idx_modes_q = b.idx_modes_v = -1;
   }
+  resolve_bending_shapes(model);
   // Modal coordinates after all joint coordinates (the paper's elastic block b).
   const int shift = iq - iv;
   for (size_t i = 0; i < model.bodies.size(); ++i) {

@@ -95,5 +95,12 @@ struct CapturedSystem {
   int first_payload_body = 0;      // index in model.bodies of the payload's root
 };
 CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, const ImpactResult& impact);
+// Each beam keeps the shapes its own system resolved (Body::shapes and its tip
+// body), so that the modal coordinates carry over.
+
+// The combined model of a capture at the sides' poses, not finalized, every beam
+// as given (a Fitted one is fitted afresh to the combined system): the payload's
+// root first_payload_body, a fixed child of the chaser's contact frame.
+Model welded_model(const ImpactBody& chaser, const ImpactBody& payload, int& first_payload_body);
 
 }  // namespace postcapture

@@ -28,10 +28,13 @@ namespace postcapture {
 //   A beam held and loaded so is then described exactly, mode for mode, and a
 //   pinned beam's root carries no modal moment. Clamped with no tip body is
 //   Cantilever, normalized otherwise.
-enum class BendingShapes { Cantilever, TipLoad, Pinned, Clamped };
+// - Fitted (the default): Pinned on a revolute joint, Clamped on a fixed one,
+//   carrying what the beam holds at its tip (fitted_shapes.hpp); finalize()
+//   resolves it, and bending_shape() takes the resolved family only.
+enum class BendingShapes { Cantilever, TipLoad, Pinned, Clamped, Fitted };
 
 // The families by the names scenario files and Python spell them: cantilever,
-// tip-load, pinned, clamped (std::invalid_argument naming them if unknown).
+// tip-load, pinned, clamped, fitted (std::invalid_argument naming them if unknown).
 BendingShapes parse_bending_shapes(const std::string& name);
 std::string bending_shapes_name(BendingShapes shapes);
 std::vector<std::string> bending_shapes_names();  // every name parse_bending_shapes accepts

@@ -30,9 +30,11 @@ struct RigidProperties {
 
 // A uniform beam clamped at its body frame origin and extending along +x.
 // Deflection along local y and z is described by bending_shapes (beam_modes.hpp):
-// by default the clamped-free eigenfunctions normalized to a unit tip value, so a
-// modal amplitude reads as a tip deflection (m); twist about x by clamped-free
-// torsion modes, unit tip twist (rad).
+// by default the eigenfunctions of the beam as it is held (pinned on a revolute
+// joint, clamped on a fixed one) and loaded at its tip (fitted_shapes.hpp); the
+// paper's are the clamped-free ones, unit tip value, so that a modal amplitude
+// reads as a tip deflection (m). Twist about x by clamped-free torsion modes,
+// unit tip twist (rad).
 //
 // With geometric_stiffening the beam is inextensible: a point at station s of
 // the deflected beam sits at axial position s + u(s), with the foreshortening
@@ -58,21 +60,16 @@ struct BeamProperties {
   double tip_mass = 0.0;                // optional rigid tip body, kg
   Mat3 tip_inertia = Mat3::Zero();      // about the tip point, in the tip frame
   bool geometric_stiffening = true;     // foreshortening on (default); off: linear beam
-  BendingShapes bending_shapes = BendingShapes::Cantilever;  // the paper's (default), TipLoad, Pinned or Clamped
-  // The tip body the Pinned and Clamped shapes carry, if not the beam's own (a
-  // body outboard of the beam, e.g. a payload to be welded at its tip): it shapes
-  // the basis only; the dynamics take tip_mass and tip_inertia.
+  BendingShapes bending_shapes = BendingShapes::Fitted;  // default; Cantilever is the paper's
+  // The tip body the Pinned, Clamped and Fitted shapes carry, if not the beam's
+  // own (Pinned, Clamped) or what the model hangs at its tip (Fitted): it shapes
+  // the basis only; the dynamics take tip_mass, tip_inertia and the bodies.
   std::optional<double> shape_tip_mass;
   std::optional<Mat3> shape_tip_inertia;
   static constexpr int kMaxLoadStations = 100;
   int load_stations = 9;  // evenly spaced between root and tip, where loads are recovered (and at both ends)
 };
 
-// The tip body (shape_tip_mass and shape_tip_inertia where set, else tip_mass
-// and tip_inertia) that the beam's Pinned or Clamped bending shapes carry in the
-// plane of deflection along y (plane 0: turning about z) or along z (plane 1:
-// turning about y).
-TipBody bending_tip_body(const BeamProperties& beam, int plane);
 
 // A frame fixed to a material point of a body: for a flexible body it follows the
 // deformed beam at `station` (position with deflection, orientation with slopes
@@ -99,7 +96,17 @@ struct Body {
   int nq_joint = 0, nv_joint = 0;
   int idx_modes_q = -1, idx_modes_v = -1;  // first modal coordinate in q and in v;
   int n_modes = 0;                      // modes follow all joint coordinates, order y, z, torsion
+  // A beam's bending_shapes with Fitted resolved, and the tip body (mass, inertia
+  // about the tip point in the tip frame) that Pinned and Clamped shapes carry.
+  BendingShapes shapes = BendingShapes::Cantilever;
+  double shape_tip_mass = 0.0;
+  Mat3 shape_tip_inertia = Mat3::Zero();
 };
+
+// The tip body a beam's Pinned or Clamped shapes carry (the body's resolved one)
+// in the plane of deflection along y (plane 0: turning about z) or along z
+// (plane 1: turning about y), relative to the beam.
+TipBody bending_tip_body(const Body& body, int plane);
 
 // Mode values at one station of a beam (per unit modal amplitude): deflections
 // and slopes of both bending planes, and twist.
