@@ -24,7 +24,7 @@ double rel(const Vec3& a, const Vec3& b) { return (a - b).norm() / b.norm(); }
 
 TEST(Capture, CombinedSystemKeepsEveryMaterialPointAndTheMomentum) {
   std::mt19937 rng(31);
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     Model chaser_model = test::random_tree(rng);
     Model payload_model = trial % 3 == 0   ? test::rigid_payload(rng)
                           : trial % 3 == 1 ? test::appendage_payload(rng)
@@ -32,6 +32,10 @@ TEST(Capture, CombinedSystemKeepsEveryMaterialPointAndTheMomentum) {
     ImpactBody chaser = test::random_chaser(rng, chaser_model);
     // Half the trials grasp the flexible first link at mid-span.
     if (trial % 2 == 1) chaser.contact = FrameRef{1, 1.1, test::random_vec(rng, 0.3), test::random_rotation(rng)};
+    // The last two at its tip, where its fitted shapes would carry the payload
+    // in the combined system: the capture keeps the chaser's.
+    if (trial >= 6)
+      chaser.contact = FrameRef{1, chaser_model.bodies[1].beam.length, test::random_vec(rng, 0.3), test::random_rotation(rng)};
     ImpactBody payload = test::random_payload(rng, payload_model, chaser);
     if (trial >= 4) payload.q.head<3>() += test::random_vec(rng, 0.4);  // welded where they are
     const ImpactResult r = solve_impact(chaser, payload);
@@ -54,7 +58,15 @@ TEST(Capture, CombinedSystemKeepsEveryMaterialPointAndTheMomentum) {
     for (int i = 0; i < n0; ++i) expect_same_frame(ds.body[i], dc.body[i], vscale, "chaser body " + std::to_string(i));
     for (size_t i = 0; i < payload_model.bodies.size(); ++i)
       expect_same_frame(ds.body[n0 + i], dp.body[i], vscale, "payload body " + std::to_string(i));
-    // Points on the payload's beams (deformed) too.
+    // Points on both sides' beams (deformed) too.
+    for (int i = 1; i < n0; ++i) {
+      if (!chaser_model.bodies[i].flexible) continue;
+      const FrameRef f{i, 0.7 * chaser_model.bodies[i].beam.length, Vec3(0.1, 0.2, -0.1), Mat3::Identity()};
+      FrameState a, b;
+      frame_kinematics(chaser_model, dc, f, chaser.q, r.v_chaser, a);
+      frame_kinematics(s.model, ds, f, s.q, s.v, b);
+      expect_same_frame(b, a, vscale, "chaser beam point");
+    }
     for (size_t i = 1; i < payload_model.bodies.size(); ++i) {
       if (!payload_model.bodies[i].flexible) continue;
       const FrameRef f{static_cast<int>(i), 0.7 * payload_model.bodies[i].beam.length, Vec3(0.1, 0.2, -0.1), Mat3::Identity()};

@@ -55,10 +55,11 @@ inline Model random_tree(std::mt19937& rng, JointType root = JointType::Free, do
   Model m;
   add_root(m, "base", root, RigidProperties{500.0, random_vec(rng, 0.3), random_inertia(rng, 300.0)});
   auto axis = [&] { return random_vec(rng, 1.0).normalized(); };
-  // The first link bends in the pinned shapes carrying its tip body, the second
-  // in the tip-load shapes; the clamped-free modes are the shipped scenarios'.
+  // The first link bends in the default shapes (fitted: pinned, carrying the
+  // second link and the payload at its tip), the second in the tip-load shapes;
+  // the clamped-free modes are the shipped scenarios'.
   BeamProperties beam1 = random_beam(rng, 2, 2, torsion ? 1 : 0, damping, stiffening);
-  beam1.bending_shapes = BendingShapes::Pinned;
+  beam1.bending_shapes = BendingShapes::Fitted;
   const int l1 = add_beam(m, "link1", FrameRef{0, 0.0, random_vec(rng, 1.0), random_rotation(rng)},
                           JointType::Revolute, axis(), beam1);
   const int side = add_rigid_body(m, "side", FrameRef{l1, 1.2, random_vec(rng, 0.2), random_rotation(rng)},
