@@ -188,9 +188,9 @@ def test_every_case_has_one_key_and_every_linear_case_a_stiffened_twin():
     # The main cases, the rigid-impact and undamped runs, and 2..4 modes for each mode-study scenario.
     n_main = sum(len(controls) * len(cases.IMPACTS) for _, controls in cases.MAIN_CASES)
     assert len(linear) == n_main + 2 + len(cases.MODE_STUDY_SCENARIOS) * (len(cases.MODES) - 1)
-    # The tip-load shapes are run with stiffened beams only, for every mode count.
-    assert stiffened - linear == {cases.tip_load_key(name, n) for name in cases.MODE_STUDY_SCENARIOS
-                                  for n in cases.MODES}
+    # The fitted shapes are run with stiffened beams only, up to the converged count.
+    assert stiffened - linear == {cases.fitted_key(name, n) for name in cases.MODE_STUDY_SCENARIOS
+                                  for n in cases.FITTED_SHAPES}
 
 
 def test_beam_view_splits_the_runs_by_beam_model():

@@ -4,8 +4,8 @@ A case is a scenario file with an impact (hard or soft), with or without control
 and at most a few values changed (mode count, damping, bending shapes, impact
 model). Every case runs twice: with geometric stiffening (its key as below, the
 engine's default beams) and with the paper's linear beams (its key + ``LINEAR``,
-as a run's file stem marks them); the mode study in the tip-load shapes runs
-with stiffened beams only.
+as a run's file stem marks them); the mode study in the default (fitted) shapes
+runs with stiffened beams only, up to the converged count.
 """
 
 from __future__ import annotations
@@ -24,6 +24,11 @@ LINEAR = "_linear"  # key suffix of the runs with the paper's linear beams (as r
 MAIN_CASES = (("scenario1", (False,)), ("scenario2", (False, True)), ("scenario3", (False, True)))
 IMPACTS = ("hard", "soft")
 MODE_STUDY_SCENARIOS = ("scenario1", "scenario3")
+# Shapes per beam of the study in the default (fitted) shapes; the last is the
+# converged count the comparison states (4 are within 2 % of it:
+# tests/python/test_fitted_shapes.py).
+FITTED_SHAPES = (*MODES, 8)
+CONVERGED_SHAPES = FITTED_SHAPES[-1]
 
 
 @dataclass
@@ -71,14 +76,14 @@ def mode_key(scenario: str, n: int) -> str:
     return run_key(scenario, "hard", False) if n == 1 else f"{scenario}_hard_modes{n}"
 
 
-def tip_load_key(scenario: str, n: int) -> str:
-    """Run key of the hard-impact run of ``scenario`` with ``n`` tip-load shapes per beam."""
-    return f"{scenario}_hard_tip_load{n}"
+def fitted_key(scenario: str, n: int) -> str:
+    """Run key of the hard-impact run of ``scenario`` with ``n`` fitted shapes per beam."""
+    return f"{scenario}_hard_fitted{n}"
 
 
 def all_cases() -> list[CaseSpec]:
     """Every case the report needs, linear beams first, then the same stiffened,
-    then the tip-load mode study."""
+    then the mode study in the fitted shapes."""
     cases = [CaseSpec(key, scenario, impact, control) for scenario, impact, control, key in main_keys()]
     cases.append(CaseSpec("scenario1_hard_rigid_impact", "scenario1", "hard", impact_model="rigid"))
     cases.append(CaseSpec("scenario1_hard_undamped", "scenario1", "hard", damping=0.0))
@@ -86,10 +91,10 @@ def all_cases() -> list[CaseSpec]:
               for name in MODE_STUDY_SCENARIOS for n in MODES[1:]]
     linear = [replace(spec, key=spec.key + LINEAR) for spec in cases]
     stiffened = [replace(spec, geometric_stiffening=True) for spec in cases]
-    tip_load = [CaseSpec(tip_load_key(name, n), name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE,
-                         geometric_stiffening=True, bending_shapes="tip-load")
-                for name in MODE_STUDY_SCENARIOS for n in MODES]
-    return linear + stiffened + tip_load
+    fitted = [CaseSpec(fitted_key(name, n), name, "hard", modes=n, output_rate=MODE_OUTPUT_RATE,
+                       geometric_stiffening=True, bending_shapes="fitted")
+              for name in MODE_STUDY_SCENARIOS for n in FITTED_SHAPES]
+    return linear + stiffened + fitted
 
 
 def beam_view(runs: dict, stiffened: bool) -> dict:

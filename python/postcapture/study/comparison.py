@@ -18,7 +18,7 @@ from .. import pipeline
 from ..plots import DEG
 from . import beam_theory, measures, second_order, signals
 from .agreement import spread
-from .cases import MODES, mode_key, run_key
+from .cases import CONVERGED_SHAPES, MODES, fitted_key, mode_key, run_key
 from .measures import history
 from .paper import statements
 
@@ -70,7 +70,19 @@ def scenario1_root_moment(runs: dict, link: str, paper_moment: float) -> dict:
             "paper_energy": beam_theory.elastic_energy_of_moment(paper_moment, b.length, b.ei_z),
             "kinetic_before": hard.result.impact_result.kinetic_before, "share_of_bound": ours / bound,
             "most_modes": most_modes, "fall_with_modes": ours / most["peak_modal_root_moment_Nm"][link],
-            "span_with_most_modes": most["peak_span_moment_Nm"][link]}
+            "span_with_most_modes": most["peak_span_moment_Nm"][link], **converged(runs, "scenario1", link)}
+
+
+def converged(runs: dict, scenario: str, link: str | None = None) -> dict:
+    """The hard capture's peak span moment (of ``link``, or the largest of any
+    beam) converged: in CONVERGED_SHAPES fitted shapes per beam, the default basis,
+    stiffened beams ({"converged": None} in a beam model without those runs)."""
+    key = fitted_key(scenario, CONVERGED_SHAPES)
+    if key not in runs:
+        return {"converged": None}
+    moments = pipeline.summary(runs[key])["peak_span_moment_Nm"]
+    return {"converged": moments[link] if link is not None else max(moments.values()),
+            "converged_shapes": CONVERGED_SHAPES}
 
 
 def singular_jump(run_) -> dict | None:
@@ -168,7 +180,7 @@ def scenario3_root_moment(runs: dict, paper_moment: float) -> dict:
             "stiffness_ratio": boom.ei_z / srms.ei_z, "ei": boom.ei_z,
             "paper_energy": beam_theory.elastic_energy_of_moment(paper_moment, boom.length, boom.ei_z),
             "elastic_peak": float(np.max(history(hard, "elastic"))),
-            "spin_energy": 0.5 * p["payload_inertia"] * p["spin"] ** 2}
+            "spin_energy": 0.5 * p["payload_inertia"] * p["spin"] ** 2, **converged(runs, "scenario3")}
 
 
 def soft_oscillation(hard, soft) -> dict:

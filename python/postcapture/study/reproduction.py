@@ -16,7 +16,7 @@ from ..campaign.metrics import PASSAGE_MARGIN
 from ..files import write_atomically
 from ..scenario import load_scenario
 from . import render, tables
-from .cases import MODE_STUDY_SCENARIOS, all_cases, beam_view, run_key
+from .cases import CONVERGED_SHAPES, MODE_STUDY_SCENARIOS, all_cases, beam_view, run_key
 from .comparison import comparison
 from .figures import GIF_FRAMES, STIFFENED_FIGURE, figures
 from .measures import PERIOD_WINDOW, history
@@ -59,6 +59,7 @@ def report_context(all_runs: dict, figure_paths: dict, quick: bool, elapsed: flo
         "rates": tables.rate_rows(linear), "energy": tables.energy_rows(linear), "impact": tables.impact_rows(linear),
         "modes": {name: tables.mode_rows(linear, name) for name in MODE_STUDY_SCENARIOS},
         "shapes": {name: tables.shape_rows(stiffened, name) for name in MODE_STUDY_SCENARIOS},
+        "converged_shapes": CONVERGED_SHAPES,
         "tension_notes": tension_notes(linear, stiffened), "stiffening_rows": stiffening_rows(linear, stiffened),
         "reconstruction": None if reconstruction is None else reconstruction_summary(reconstruction),
     }

@@ -14,7 +14,7 @@ import numpy as np
 from .. import pipeline
 from ..plots import DEG
 from . import measures, signals
-from .cases import MODES, main_keys, mode_key, tip_load_key
+from .cases import FITTED_SHAPES, MODES, fitted_key, main_keys, mode_key
 
 
 def rate_rows(runs: dict) -> list[dict]:
@@ -80,14 +80,17 @@ def mode_rows(runs: dict, scenario: str) -> list[dict]:
 
 
 def shape_rows(runs: dict, scenario: str) -> list[dict]:
-    """Per function count, the clamped-free modes (cf) beside the tip-load shapes
-    (tl): peak tip deflections and span moments (force summation) of each link,
-    and run times."""
+    """Per function count, the clamped-free modes (cf, up to the mode study's
+    count) beside the fitted shapes (fit): each family's peak tip deflections and
+    span moments (force summation) by link, and its run time; empty and None
+    where the family was not run with that count."""
     rows = []
-    for n in MODES:
-        pair = {"cf": runs[mode_key(scenario, n)], "tl": runs[tip_load_key(scenario, n)]}
-        s = {family: pipeline.summary(r) for family, r in pair.items()}
-        rows.append({"functions": n, "tip": {f: s[f]["peak_tip_deflection_m"] for f in s},
-                     "moment": {f: s[f]["peak_span_moment_Nm"] for f in s},
-                     "elapsed": {f: r.elapsed for f, r in pair.items()}})
+    for n in FITTED_SHAPES:
+        row = {"functions": n}
+        for family, key in (("cf", mode_key(scenario, n) if n in MODES else None), ("fit", fitted_key(scenario, n))):
+            r = runs[key] if key is not None else None
+            s = pipeline.summary(r) if r is not None else {}
+            row[family] = {"tip": s.get("peak_tip_deflection_m", {}), "moment": s.get("peak_span_moment_Nm", {}),
+                           "elapsed": r.elapsed if r is not None else None}
+        rows.append(row)
     return rows
