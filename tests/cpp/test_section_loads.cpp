@@ -103,6 +103,55 @@ TEST(SectionLoads, SpinningBeamCarriesItsCentrifugalTension) {
   }
 }
 
+// A uniform beam of mass m on a free pin at the centre of mass of a floating
+// base M, at rest, the base pushed across the beam by F. The pin passes no
+// moment, so the beam turns about its centre of percussion: the acceleration
+// across it is a (1 - 3x / 2L), with a = F / (M + m / 4) that of the pin. The
+// section loads are those of that acceleration field,
+//   shear   V(s) = rho a (L - s)(L - 3s) / 4L,
+//   moment  M(s) = rho a ((L - s)^2 / 2 - 3/(2L) ((L^3 - s^3) / 3 - s (L^2 - s^2) / 2)),
+// zero at the pin and the tip and largest, m a L / 27, at s = L / 3, where the
+// shear vanishes. The beam bends only out of that plane (modes_y), so in it the
+// beam is rigid and the field exact.
+TEST(SectionLoads, BeamOnAFreePinUnderABaseAccelerationMatchesTheClosedForm) {
+  for (bool stiffening : {false, true}) {
+    Model m;
+    const double base_mass = 40.0, force = 120.0;
+    add_root(m, "base", JointType::Free, RigidProperties{base_mass, Vec3::Zero(), Mat3::Identity() * 30.0});
+    BeamProperties b;
+    b.length = 4.0;
+    b.mass = 12.0;
+    b.ei_y = b.ei_z = 800.0;
+    b.modes_y = 2;
+    b.geometric_stiffening = stiffening;
+    const int beam = add_beam(m, "boom", FrameRef{0}, JointType::Revolute, Vec3::UnitY(), b);
+    finalize(m);
+    Data d(m);
+    const VecX q = neutral_configuration(m), v = VecX::Zero(m.nv);
+    VecX f = VecX::Zero(m.nv);
+    f[2] = force;  // along z, across the beam, through the base's centre of mass
+    const VecX v_dot = forward_dynamics(m, d, q, v, f);
+    const double l = b.length, rho = b.mass / l, a = force / (base_mass + b.mass / 4.0);
+    EXPECT_NEAR(v_dot[2], a, 1e-12 * a);
+    EXPECT_NEAR(v_dot[m.bodies[beam].idx_v], 1.5 * a / l, 1e-12 * a / l);  // turning about y, the tip lagging
+    const std::vector<double> stations{0.0, 0.5, l / 3.0, 2.0, 3.1, l};
+    const std::vector<SectionLoad> span = beam_section_loads(m, d, q, v, v_dot, section_stations(m, beam, stations));
+    const double peak = b.mass * a * l / 27.0;
+    for (size_t k = 0; k < stations.size(); ++k) {
+      const double x = stations[k];
+      const double shear = rho * a * (l - x) * (l - 3.0 * x) / (4.0 * l);
+      const double moment =
+          rho * a * ((l - x) * (l - x) / 2.0 - 1.5 / l * ((l * l * l - x * x * x) / 3.0 - x * (l * l - x * x) / 2.0));
+      EXPECT_NEAR(std::abs(span[k].force.z()), std::abs(shear), 1e-10 * peak / l) << x;
+      EXPECT_NEAR(std::abs(span[k].moment.y()), std::abs(moment), 1e-10 * peak) << x;
+      EXPECT_LT(std::abs(span[k].force.x()) + std::abs(span[k].force.y()) + std::abs(span[k].moment.x()) +
+                    std::abs(span[k].moment.z()),
+                1e-10 * peak) << x;
+    }
+    EXPECT_NEAR(std::abs(span[2].moment.y()), peak, 1e-10 * peak);
+  }
+}
+
 namespace {
 
 // Base, a twisting beam with a body on a joint at mid-span and a second beam on a
