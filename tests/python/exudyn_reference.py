@@ -52,7 +52,7 @@ def _add_cable(mbs, ei, p0, p1, n_elements, mass_per_length, EI, EA,
     """Add a straight, undeformed ANCF cable from p0 to p1 (2D points, m).
 
     velocity(p, slope) -> 4 initial velocities (of position and slope) per node.
-    Returns the list of node numbers, root first.
+    Returns the lists of node numbers and of element numbers, root first.
     """
     p0 = np.asarray(p0, dtype=float)
     p1 = np.asarray(p1, dtype=float)
@@ -65,14 +65,26 @@ def _add_cable(mbs, ei, p0, p1, n_elements, mass_per_length, EI, EA,
         nodes.append(mbs.AddNode(ei.NodePoint2DSlope1(
             referenceCoordinates=[p[0], p[1], slope[0], slope[1]],
             initialVelocities=v)))
-    for i in range(n_elements):
-        mbs.AddObject(ei.ObjectANCFCable2D(
-            length=length / n_elements,
-            massPerLength=mass_per_length,
-            bendingStiffness=EI,
-            axialStiffness=EA,
-            nodeNumbers=[nodes[i], nodes[i + 1]]))
-    return nodes
+    elements = [mbs.AddObject(ei.ObjectANCFCable2D(
+        length=length / n_elements,
+        massPerLength=mass_per_length,
+        bendingStiffness=EI,
+        axialStiffness=EA,
+        nodeNumbers=[nodes[i], nodes[i + 1]])) for i in range(n_elements)]
+    return nodes, elements
+
+
+def _curvature_sensors(mbs, exu, ei, elements, length, stations):
+    """Record the curvature (1/m) at each station (m from the root) of a cable of
+    equal elements in memory."""
+    step = length / len(elements)
+    sensors = []
+    for s in stations:
+        k = min(int(s / step), len(elements) - 1)
+        sensors.append(mbs.AddSensor(ei.SensorBody(
+            bodyNumber=elements[k], localPosition=[s - k * step, 0.0, 0.0], storeInternal=True,
+            writeToFile=False, outputVariableType=exu.OutputVariableType.CurvatureLocal)))
+    return sensors
 
 
 def _coordinate_sensor(mbs, exu, ei, node):
@@ -200,7 +212,7 @@ def spinup_beam(t_out, n_elements=16, omega_s=6.0, t_spin=15.0, *,
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    nodes = _add_cable(mbs, ei, [0.0, 0.0], [length, 0.0], n_elements,
+    nodes, _ = _add_cable(mbs, ei, [0.0, 0.0], [length, 0.0], n_elements,
                        rhoA, EI, EA)
 
     # The hub is a rigid body whose position is held at the origin and whose
@@ -251,7 +263,7 @@ def spinup_beam(t_out, n_elements=16, omega_s=6.0, t_spin=15.0, *,
 # --------------------------------------------------------------------------
 
 def two_link_arm(t_out, n_elements=8, omega=0.0524, *, wrist="clamped", step=1e-3,
-                 spectral_radius=0.9):
+                 spectral_radius=0.9, load_stations=9):
     """Free planar two-link flexible arm carrying a heavy payload.
 
     Both links: L = 8.13 m, mass 20 kg (uniform), EI = 881 N m^2, EA = 1e8 N.
@@ -287,7 +299,10 @@ def two_link_arm(t_out, n_elements=8, omega=0.0524, *, wrist="clamped", step=1e-
                        (tip - root) along the root tangent turned by +90 deg,
         ``"theta1"`` : angle of link 1's root tangent from +x (rad),
         ``"theta2"`` : angle of link 2's root tangent relative to link 1's tip
-                       tangent (rad, unwrapped).
+                       tangent (rad, unwrapped);
+    and ``"peak_moment1"``, ``"peak_moment2"``: the largest bending moment EI kappa
+    (N m) of link N over every step, at its ``load_stations`` stations evenly
+    between root and tip and at both ends (as our beams' ``load_stations``).
     """
     if wrist not in ("clamped", "pinned"):
         raise ValueError(f"wrist = {wrist!r}: expected 'clamped' or 'pinned'")
@@ -305,8 +320,8 @@ def two_link_arm(t_out, n_elements=8, omega=0.0524, *, wrist="clamped", step=1e-
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    link1 = _add_cable(mbs, ei, [0.0, 0.0], elbow, n_elements, rhoA, EI, EA)
-    link2 = _add_cable(mbs, ei, elbow, [length, length], n_elements, rhoA, EI, EA,
+    link1, elements1 = _add_cable(mbs, ei, [0.0, 0.0], elbow, n_elements, rhoA, EI, EA)
+    link2, elements2 = _add_cable(mbs, ei, elbow, [length, length], n_elements, rhoA, EI, EA,
                        velocity=rigid_turn)
 
     ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
@@ -339,6 +354,8 @@ def two_link_arm(t_out, n_elements=8, omega=0.0524, *, wrist="clamped", step=1e-
 
     sensors = [_coordinate_sensor(mbs, exu, ei, n)
                for n in (link1[0], link1[-1], link2[0], link2[-1])]
+    stations = np.linspace(0.0, length, load_stations + 2)
+    curvature = [_curvature_sensors(mbs, exu, ei, e, length, stations) for e in (elements1, elements2)]
     _solve(exu, mbs, float(t_out.max()), step, spectral_radius, abs_tol=1e-5)
     histories = [_history(mbs, s) for s in sensors]
     t = histories[0][0]
@@ -360,4 +377,6 @@ def two_link_arm(t_out, n_elements=8, omega=0.0524, *, wrist="clamped", step=1e-
         "theta2": np.unwrap(slope_angle(root2) - slope_angle(tip1)),
     })
     out["t"] = t_out
+    for link, link_sensors in enumerate(curvature, 1):
+        out[f"peak_moment{link}"] = max(EI * np.abs(_history(mbs, s)[1]).max() for s in link_sensors)
     return out

@@ -91,10 +91,9 @@ BOOM = dict(length=8.13, mass=20.0, ei_y=881.0)
 OMEGA = 0.0524
 
 
-# The pinned shapes fitted to what each link carries at its tip (shape_tip_mass,
-# shape_tip_inertia): link 1 the mass of link 2 and the payload beyond its free
-# elbow; link 2 the payload, with its inertia about the tip (500 + 1000 x 1^2
-# kg m^2) where it is welded.
+# What each link carries at its tip, as the default (fitted) shapes find it: link
+# 1 the mass of link 2 and the payload beyond its free elbow; link 2 the payload,
+# with its inertia about the tip (500 + 1000 x 1^2 kg m^2) where it is welded.
 FITTED = {"link1": dict(shape_tip_mass=1020.0), "link2": {"pinned": dict(shape_tip_mass=1000.0),
                                                           "clamped": dict(shape_tip_mass=1000.0,
                                                                           shape_tip_inertia=[1500.0] * 3)}}
@@ -104,10 +103,8 @@ def arm_model(stiffening, modes, wrist, shapes="cantilever"):
     m = pc.Model()
     m.add_root("ground", pc.JointType.FIXED, pc.rigid(1.0, [1.0, 1.0, 1.0]))
     boom = dict(modes_y=modes, geometric_stiffening=stiffening, bending_shapes=shapes, **BOOM)
-    fitted = [FITTED["link1"], FITTED["link2"][wrist]] if shapes == "pinned" else [{}, {}]
-    m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(**boom, **fitted[0]))
-    m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1],
-               pc.beam(**boom, **fitted[1]))
+    m.add_beam("link1", pc.frame(0), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(**boom))
+    m.add_beam("link2", pc.frame(1, station=BOOM["length"]), pc.JointType.REVOLUTE, [0, 0, 1], pc.beam(**boom))
     joint = pc.JointType.REVOLUTE if wrist == "pinned" else pc.JointType.FIXED
     m.add_rigid_body("payload", pc.frame(2, station=BOOM["length"]), joint, [0, 0, 1],
                      pc.rigid(1000.0, [500.0, 500.0, 500.0], com=[1.0, 0.0, 0.0]))
@@ -116,7 +113,9 @@ def arm_model(stiffening, modes, wrist, shapes="cantilever"):
 
 
 def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever", rtol=1e-10):
-    """Tip deflections of both links and the shoulder and elbow angles (atol = rtol/100)."""
+    """Tip deflections of both links, the shoulder and elbow angles (atol =
+    rtol/100), and each link's bending moment by force summation, the largest of
+    its stations ("moment1", "moment2")."""
     m = arm_model(stiffening, modes, wrist, shapes)
     q = m.neutral_configuration()
     q[1] = np.pi / 2  # link 2 at right angles to link 1
@@ -126,7 +125,8 @@ def arm_run(stiffening, t, modes=6, wrist="pinned", shapes="cantilever", rtol=1e
         v[2] = 0.0  # the payload turns with link 2: no rate relative to it
     r = pc.simulate(m, q, v, t_out=t, rtol=rtol, atol=rtol / 100)
     return {"tip1": r["tip_y_link1"].values, "tip2": r["tip_y_link2"].values,
-            "theta1": r["q"].values[:, 0], "theta2": r["q"].values[:, 1]}
+            "theta1": r["q"].values[:, 0], "theta2": r["q"].values[:, 1],
+            "moment1": r["span_moment_link1"].values, "moment2": r["span_moment_link2"].values}
 
 
 def peak_errors(ours, exact):
@@ -134,7 +134,7 @@ def peak_errors(ours, exact):
     def scale(k):
         x = exact[k] - (exact[k][0] if k.startswith("theta") else 0.0)
         return np.abs(x).max()
-    return {k: np.abs(ours[k] - exact[k]).max() / scale(k) for k in ours}
+    return {k: np.abs(ours[k] - exact[k]).max() / scale(k) for k in ours if not k.startswith("moment")}
 
 
 T_ARM = np.linspace(0.0, 10.0, 201)
@@ -185,14 +185,44 @@ def test_tip_load_shapes_are_more_accurate_per_function(pinned_reference, clampe
     assert tip_load["tip2"] < 0.1 * cantilever["tip2"], (tip_load, cantilever)
 
 
+def test_the_default_shapes_find_what_each_link_carries():
+    for wrist in ("pinned", "clamped"):
+        bodies = arm_model(True, 4, wrist, "fitted").bodies
+        for link, given in (("link1", FITTED["link1"]), ("link2", FITTED["link2"][wrist])):
+            b = bodies[1 if link == "link1" else 2]
+            assert b.shapes == pc.BendingShapes.PINNED
+            assert b.shape_tip_mass == pytest.approx(given["shape_tip_mass"], rel=1e-12), (wrist, link)
+            if "shape_tip_inertia" in given:  # about the axes the link bends about (y and z)
+                assert np.diag(b.shape_tip_inertia)[1:] == pytest.approx(given["shape_tip_inertia"][1:], rel=1e-12)
+
+
+T_DENSE = np.linspace(0.0, 10.0, 2001)  # our moments' samples: 5 ms, well within the 2nd mode's period
+
+
+def test_span_moments_by_force_summation_meet_the_ancf_curvature_moments(pinned_reference, clamped_reference):
+    """The largest bending moment of each link over 10 s, ours by force summation
+    at the 11 stations, Exudyn's EI kappa of its ANCF cables at the same stations
+    (every step): with 4 default shapes per link within 2 % in both arms
+    (measured 0.7 % and 0.05 % welded, 0.7 % and 0.1 % free wrist; against 32
+    ANCF elements 0.5 %, 0.04 %, 0.5 %, 0.5 %). 4 clamped-free modes miss the
+    welded link 2 by 8 %: their shapes carry no moment at its tip."""
+    for wrist, reference in (("clamped", clamped_reference), ("pinned", pinned_reference)):
+        ours = arm_run(True, T_DENSE, 4, wrist, "fitted")
+        for link in (1, 2):
+            exact = reference[f"peak_moment{link}"]
+            assert ours[f"moment{link}"].max() == pytest.approx(exact, rel=0.02), (wrist, link, exact)
+    cantilever = arm_run(True, T_DENSE, 4, "clamped")["moment2"].max()
+    assert abs(cantilever / clamped_reference["peak_moment2"] - 1.0) > 0.05
+
+
 def test_shapes_fitted_to_the_tip_bodies_meet_the_reference_with_four_per_link(pinned_reference, clamped_reference):
-    """The pinned shapes carrying what each link holds at its tip (FITTED): with 4
+    """The default shapes, pinned and carrying what each link holds at its tip (FITTED): with 4
     per link both tips within 1 % of the reference's peak, in the welded-payload
     arm (measured 0.19 % and 0.11 %, where 4 clamped-free modes are 4.9 % and 24 %
     off) and in the free-wrist arm (measured 0.19 % and 0.34 %), and the joint
     angles within 1e-4 of their excursions."""
     for wrist, reference in (("clamped", clamped_reference), ("pinned", pinned_reference)):
-        fitted = peak_errors(arm_run(True, T_ARM, 4, wrist, "pinned"), reference)
+        fitted = peak_errors(arm_run(True, T_ARM, 4, wrist, "fitted"), reference)
         cantilever = peak_errors(arm_run(True, T_ARM, 4, wrist), reference)
         assert fitted["tip1"] < 0.01 and fitted["tip2"] < 0.01, (wrist, fitted)
         assert fitted["theta1"] < 1e-4 and fitted["theta2"] < 1e-4, (wrist, fitted)
