@@ -12,7 +12,8 @@ def load_urdf(path: str | os.PathLike, base: str = "", floating: bool = True) ->
     """The finalized Model of a URDF file: one rigid body per link with mass (a
     link without mass on a fixed joint is a frame), revolute, continuous and fixed
     joints with their origins and axes; ``base`` (default: the root link) on a
-    free joint if ``floating``, else fixed. What the model does not yet carry (joint
+    free joint if ``floating``, else fixed. A floating root link without mass
+    carries the links welded to it as one body (their composite). What the model does not yet carry (joint
     limits, damping, friction) is said per joint as a ``UserWarning``. ValueError
     names the file, the element and the parser's message."""
     robot = _core.load_urdf(os.fspath(path), base, floating)

@@ -128,3 +128,33 @@ TEST(Urdf, RefusesWhatItCannotModelNamingTheElement) {
   EXPECT_NE(error(kArm, UrdfOptions{"nowhere", true}).find("base 'nowhere': no link of that name"), std::string::npos);
   EXPECT_THROW(load_urdf("/nonexistent/arm.urdf"), std::invalid_argument);
 }
+
+// A floating arm whose root link is a massless "world" frame with the base welded
+// to it at an offset: the base body carries the welded link's mass about its own
+// centre of mass, and the arm the same dynamics as with the base as its root.
+TEST(Urdf, AMasslessFloatingRootCarriesTheLinksWeldedToIt) {
+  std::string framed = kArm;
+  const std::string robot = "<robot name=\"arm\">";
+  framed.replace(framed.find(robot), robot.size(),
+                 robot + "<link name=\"world\"/><joint name=\"mount\" type=\"fixed\"><parent link=\"world\"/>"
+                         "<child link=\"base\"/><origin xyz=\"0.3 -0.2 0.1\" rpy=\"0 0 0.4\"/></joint>");
+  const Model framed_model = parse_urdf(framed, "framed.urdf").model;
+  ASSERT_EQ(framed_model.bodies.size(), by_hand().bodies.size());
+  const RigidProperties& carried = framed_model.bodies[0].rigid;
+  EXPECT_EQ(framed_model.bodies[0].name, "world");
+  EXPECT_DOUBLE_EQ(carried.mass, 50.0);
+  EXPECT_LT((carried.com - (Vec3(0.3, -0.2, 0.1) + rpy(0, 0, 0.4) * Vec3(0.1, 0, 0.2))).norm(), 1e-14);
+  Mat3 base_inertia;
+  base_inertia << 4, 0.1, 0, 0.1, 5, 0, 0, 0, 6;
+  EXPECT_LT((carried.inertia - rpy(0, 0, 0.4) * base_inertia * rpy(0, 0, 0.4).transpose()).norm(), 1e-12);
+  // Without mass anywhere on it, a floating base is refused by name.
+  std::string weightless = framed;
+  weightless.replace(weightless.find("<mass value=\"50\"/>"), 18, "<mass value=\"0\"/>");
+  try {
+    parse_urdf(weightless, "framed.urdf");
+    FAIL() << "accepted a floating base without mass";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("framed.urdf: link 'world': a floating base needs mass"), std::string::npos)
+        << e.what();
+  }
+}

@@ -100,10 +100,13 @@ def erd_path(robot):
 
 def joint_angles_to_pin(theirs, angles_by_joint):
     """Pinocchio's q from one angle per joint (cos and sin for its unbounded
-    revolute joints, which have nq = 2)."""
+    revolute joints, which have nq = 2); a free-flyer root stays neutral."""
     q = pin.neutral(theirs)
     for j in range(1, theirs.njoints):
-        joint, angle = theirs.joints[j], angles_by_joint[theirs.names[j]]
+        joint = theirs.joints[j]
+        if joint.nq == 7:
+            continue
+        angle = angles_by_joint[theirs.names[j]]
         if joint.nq == 1:
             q[joint.idx_q] = angle
         else:
@@ -144,3 +147,57 @@ def test_urdf_arms_match_pinocchio(robot):
         c_pin = -pin.nonLinearEffects(theirs, data, q_pin, v_pin)[order]
         c_ours = pc.bias_force(ours, q_ours, rates)
         assert np.abs(c_ours - c_pin).max() <= 1e-10 * max(1.0, np.abs(c_pin).max())
+
+
+# The same URDFs on a free-floating base (Pinocchio's JointModelFreeFlyer root):
+# M, the bias forces and the forward dynamics under random joint torques, at
+# random base poses and rates. Pinocchio's base velocity is in body axes, ours
+# has the linear part in world axes: v_pin = T v_ours, T = diag(R^T, I, ...).
+@pytest.mark.parametrize("robot", ERD_ROBOTS)
+def test_free_floating_urdf_matches_pinocchio(robot):
+    import xml.etree.ElementTree as ET
+
+    path = erd_path(robot)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the joints' limits, said by the test above
+        ours = pc.load_urdf(path, floating=True)
+    theirs = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    theirs.gravity.linear[:] = 0.0
+    data = theirs.createData()
+    joint_of = {j.find("child").get("link"): j.get("name") for j in ET.parse(path).getroot().iter("joint")
+                if j.get("type") in ("revolute", "continuous")}
+    bodies = [b for b in ours.bodies if b.joint == pc.JointType.REVOLUTE]
+    assert ours.nv == theirs.nv == 6 + len(bodies)
+    order = list(range(6)) + [theirs.joints[theirs.getJointId(joint_of[b.name])].idx_v for b in bodies]
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        angles = rng.uniform(-1.5, 1.5, len(bodies))
+        quat = rng.normal(size=4)
+        quat /= np.linalg.norm(quat)
+        q_ours = np.concatenate([rng.uniform(-1, 1, 3), quat, angles])
+        q_pin = joint_angles_to_pin(theirs, {joint_of[b.name]: a for b, a in zip(bodies, angles)})
+        q_pin[:7] = q_ours[:7]  # position, then the quaternion (x, y, z, w) in both
+        rot = pin.Quaternion(quat[3], quat[0], quat[1], quat[2]).toRotationMatrix()
+        t = np.eye(ours.nv)
+        t[:3, :3] = rot.T
+        v_ours = rng.uniform(-1, 1, ours.nv)
+        v_pin = np.zeros(theirs.nv)
+        v_pin[order] = t @ v_ours
+        m_pin = pin.crba(theirs, data, q_pin)
+        m_pin = (np.triu(m_pin) + np.triu(m_pin, 1).T)[np.ix_(order, order)]
+        m_ours = pc.mass_matrix(ours, q_ours)
+        assert np.abs(m_ours - t.T @ m_pin @ t).max() <= 1e-10 * np.abs(m_pin).max()
+        tdot_v = np.zeros(ours.nv)
+        tdot_v[:3] = -np.cross(v_ours[3:6], rot.T @ v_ours[:3])
+        nle = pin.nonLinearEffects(theirs, data, q_pin, v_pin)[order]
+        expected = -t.T @ (m_pin @ tdot_v + nle)
+        c_ours = pc.bias_force(ours, q_ours, v_ours)
+        assert np.abs(c_ours - expected).max() <= 1e-10 * max(1.0, np.abs(expected).max())
+        # Forward dynamics: joint torques, no base wrench; a_pin = T v_dot + T_dot v.
+        torques = rng.uniform(-5, 5, len(bodies))
+        tau_pin = np.zeros(theirs.nv)
+        tau_pin[order[6:]] = torques
+        a_pin = pin.aba(theirs, data, q_pin, v_pin, tau_pin)[order]
+        f_ours = np.concatenate([np.zeros(6), torques])
+        a_ours = t @ pc.forward_dynamics(ours, q_ours, v_ours, f_ours) + tdot_v
+        assert np.abs(a_ours - a_pin).max() <= 1e-10 * max(1.0, np.abs(a_pin).max())

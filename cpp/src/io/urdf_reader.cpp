@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -85,10 +86,30 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
   if (base != root->name)
     fail("base '" + base + "'", "the base must be the URDF's root link '" + root->name + "' (re-rooting is not supported)");
   // A fixed base never moves, so its mass does not enter the dynamics: without an
-  // <inertial> it is the ground (given a unit mass, which no output reads).
-  if (!has_mass(*root) && options.floating)
-    fail("link '" + root->name + "'", "a floating base link needs an <inertial> with a positive mass");
-  const RigidProperties base_rigid = has_mass(*root) ? rigid(*root) : RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()};
+  // <inertial> it is the ground (given a unit mass, which no output reads). A
+  // floating base without one (a "world" or "base" frame) carries the links welded
+  // to it, as one body, as Pinocchio's free flyer does: they become its frames.
+  std::set<std::string> in_base;
+  RigidProperties base_rigid = has_mass(*root) ? rigid(*root) : RigidProperties{};
+  if (options.floating && !has_mass(*root)) {
+    std::function<void(const urdf::Link&, const Placement&)> weld = [&](const urdf::Link& link, const Placement& at) {
+      for (const urdf::JointSharedPtr& j : link.child_joints) {
+        if (j->type != urdf::Joint::FIXED) continue;
+        const urdf::Link& child = *robot->getLink(j->child_link_name);
+        const Placement mount = at.then(j->parent_to_joint_origin_transform);
+        if (has_mass(child)) {
+          base_rigid = combined(base_rigid, rigid(child), mount.offset, mount.rotation);
+          in_base.insert(child.name);
+        }
+        weld(child, mount);
+      }
+    };
+    weld(*root, Placement{0});
+    if (base_rigid.mass == 0.0)
+      fail("link '" + root->name + "'",
+           "a floating base needs mass: an <inertial> with a positive mass on it or on a link welded to it");
+  }
+  if (!options.floating && !has_mass(*root)) base_rigid = RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()};
   UrdfRobot out;
   add_root(out.model, root->name, options.floating ? JointType::Free : JointType::Fixed, base_rigid);
   // Parents before children: depth first from the root, massless fixed links folded into their parents.
@@ -99,8 +120,8 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
       const std::string where = "joint '" + j->name + "'";
       if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::FIXED)
         fail(where, joint_type(j->type) + " joints are not supported (revolute, continuous and fixed are)");
-      if (j->type == urdf::Joint::FIXED && !has_mass(child)) {
-        hang(child, mount);  // a frame, not a body
+      if (j->type == urdf::Joint::FIXED && (!has_mass(child) || in_base.count(child.name))) {
+        hang(child, mount);  // a frame, not a body (or one whose mass the base carries)
         continue;
       }
       if (!has_mass(child)) fail("link '" + child.name + "'", "a link on a moving joint needs an <inertial> with a positive mass");

@@ -168,21 +168,23 @@ void lump_welded_bodies(Model& model) {
     const Body& parent = model.bodies[b.parent];
     if (b.flexible || parent.flexible || b.joint != JointType::Fixed) continue;
     model.welded[i] = 1;
-    // The child's composite in the parent frame, then the two combined about their centre of mass.
-    const RigidProperties& c = model.composite[i];
-    RigidProperties& p = model.composite[b.parent];
-    const Mat3& rot = b.mount.rotation;
-    const Vec3 com_c = b.mount.offset + rot * c.com;
-    const double m = p.mass + c.mass;
-    const Vec3 com = (p.mass * p.com + c.mass * com_c) / m;
-    auto parallel = [](double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
-    p.inertia = p.inertia + parallel(p.mass, p.com - com) + rot * c.inertia * rot.transpose() + parallel(c.mass, com_c - com);
-    p.com = com;
-    p.mass = m;
+    model.composite[b.parent] =
+        combined(model.composite[b.parent], model.composite[i], b.mount.offset, b.mount.rotation);
   }
 }
 
 }  // namespace
+
+RigidProperties combined(const RigidProperties& body, const RigidProperties& part, const Vec3& offset,
+                         const Mat3& rotation) {
+  const Vec3 com_part = offset + rotation * part.com;
+  const double mass = body.mass + part.mass;
+  const Vec3 com = (body.mass * body.com + part.mass * com_part) / mass;
+  auto parallel = [](double m, const Vec3& d) { return m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
+  return {mass, com,
+          body.inertia + parallel(body.mass, body.com - com) + rotation * part.inertia * rotation.transpose() +
+              parallel(part.mass, com_part - com)};
+}
 
 TipBody bending_tip_body(const Body& body, int plane) {
   return tip_body_ratios(body.beam, body.shape_tip_mass, body.shape_tip_inertia, plane);

@@ -1,7 +1,9 @@
 // A robot described in URDF, read with urdfdom (the ROS parser) into a Model:
 // its links become rigid bodies with their inertials, its revolute, continuous
 // and fixed joints keep their origins and axes. A link without mass on a fixed
-// joint is a frame: its children hang from its parent at the composed pose.
+// joint is a frame: its children hang from its parent at the composed pose. A
+// floating root link without mass (a "world" frame) carries the links welded to
+// it as one body, their composite, as Pinocchio's free flyer does.
 #pragma once
 
 #include <string>

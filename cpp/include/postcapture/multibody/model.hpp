@@ -71,6 +71,11 @@ struct BeamProperties {
 };
 
 
+// One rigid body of `body` and `part` placed in its frame at (offset, rotation):
+// the total mass, the common centre of mass and the inertia about it.
+RigidProperties combined(const RigidProperties& body, const RigidProperties& part, const Vec3& offset,
+                         const Mat3& rotation);
+
 // A frame fixed to a material point of a body: for a flexible body it follows the
 // deformed beam at `station` (position with deflection, orientation with slopes
 // and twist), then the constant `offset`/`rotation` in that deformed frame.
