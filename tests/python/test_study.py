@@ -288,3 +288,36 @@ def test_markdown_is_read_into_blocks_and_written_back():
 def test_malformed_markdown_is_an_error(source, message):
     with pytest.raises(ValueError, match=message):
         Document.parse(source)
+
+
+def test_main_effects_band_each_level_and_count_the_agreeing_cases():
+    """Four reconstructions over two unknowns: the bands and counts per level are
+    those of the cases at that level, and a level with no agreeing case shows it."""
+    from types import SimpleNamespace
+
+    from postcapture.study import reconstruction as rec
+    from postcapture.study.paper import statements
+
+    paper = statements()
+    pitch, moment = paper["scenario3_pitch"].value, paper["scenario3_root_moment"].value
+    side = SimpleNamespace(key="payload.contact.offset", values=[[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]])
+    base = SimpleNamespace(key="approach.chaser_base", values=["zero-momentum", "at-rest"])
+    rows = [{"payload.contact.offset": [-5.0, 0.0, 0.0], "approach.chaser_base": "zero-momentum"},
+            {"payload.contact.offset": [-5.0, 0.0, 0.0], "approach.chaser_base": "at-rest"},
+            {"payload.contact.offset": np.array([5.0, 0.0, 0.0]), "approach.chaser_base": "zero-momentum"},
+            {"payload.contact.offset": np.array([5.0, 0.0, 0.0]), "approach.chaser_base": "at-rest"}]
+    # Pitch agrees at the first grapple side only, the moment in the zero-momentum cases only.
+    values = {"rows": rows, "pitch": np.array([pitch, -pitch, 10 * pitch, 20 * pitch]),
+              "calm": np.array([moment, 100 * moment, moment, 100 * moment])}
+    effects = rec.main_effects([side, base], values)
+    assert [e["key"] for e in effects] == [side.key, base.key]
+    first, second = effects[0]["levels"]
+    assert (first["level"], first["cases"], second["cases"]) == ("[-5, 0, 0]", 2, 2)
+    assert (first["pitch"].low, first["pitch"].high) == (-pitch, pitch)
+    assert (second["pitch"].low, second["pitch"].high) == (10 * pitch, 20 * pitch)
+    assert first["agreeing"] == {"pitch": 2, "moment": 1, "both": 1}
+    assert second["agreeing"] == {"pitch": 0, "moment": 1, "both": 0}  # ruled out by the pitch
+    zero, rest = effects[1]["levels"]
+    assert zero["agreeing"] == {"pitch": 1, "moment": 2, "both": 1}
+    assert rest["agreeing"]["moment"] == 0
+    assert (rest["calm"].low, rest["calm"].high) == (100 * moment, 100 * moment)

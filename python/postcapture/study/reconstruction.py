@@ -56,10 +56,38 @@ def consistent(values: dict) -> dict:
     return {"pitch": pitch_ok, "moment": moment_ok, "both": pitch_ok & moment_ok}
 
 
+def _level(value) -> str:
+    """A swept value as the report prints it, the same for a parameter's value
+    and for a results row's (a list and an array alike)."""
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(f"{float(x):g}" for x in value) + "]"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def main_effects(parameters, values: dict) -> list[dict]:
+    """Per unknown and per level of it: the cases at that level, the band of the
+    station pitch and of the moment away from the passages over them, and how many
+    agree with each of the paper's statements (``consistent``) and with both. A
+    statement's levels with no agreeing case rule that value out."""
+    ok = consistent(values)
+    effects = []
+    for p in parameters:
+        at = np.array([_level(r[p.key]) for r in values["rows"]])
+        levels = []
+        for level in (_level(v) for v in p.values):
+            mask = at == level
+            levels.append({"level": level, "cases": int(mask.sum()), "pitch": spread(values["pitch"][mask]),
+                           "calm": spread(values["calm"][mask]),
+                           "agreeing": {k: int((m & mask).sum()) for k, m in ok.items()}})
+        effects.append({"key": p.key, "levels": levels})
+    return effects
+
+
 def reconstruction_summary(tables: dict) -> dict:
     """What the report says of the campaign: the swept parameters, the number of
     cases, per beam model the spreads of each metric, how many cases agree with
-    the paper, and the first ten consistent with both statements."""
+    the paper, the main effects of each unknown (``main_effects``) and the first
+    ten cases consistent with both statements."""
     variant, _ = tables["linear"]
     keys = [p.key for p in variant.parameters]
     models = {}
@@ -69,6 +97,7 @@ def reconstruction_summary(tables: dict) -> dict:
         both = [r for r, good in zip(values["rows"], ok["both"]) if good][:10]
         models[name] = {"spread": {k: spread(values[k]) for k in ("pitch", "peak", "calm", "passages")},
                         "agreeing": {k: int(mask.sum()) for k, mask in ok.items()},
+                        "effects": main_effects(variant.parameters, values),
                         "both": [{"case": r["case"], "swept": [r[k] for k in keys], "pitch": r["attitude_drift_pitch"],
                                   "calm": r["calm_span_moment"]} for r in both]}
     return {"parameters": variant.parameters, "swept_keys": keys, "cases": variant.cases, "models": models,
