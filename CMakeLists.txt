@@ -173,6 +173,7 @@ if(POSTCAPTURE_TESTS)
   target_compile_options(postcapture_tests PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(postcapture_tests PRIVATE
     POSTCAPTURE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python/postcapture/scenarios"
+    POSTCAPTURE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
     POSTCAPTURE_SIM_EXE="$<TARGET_FILE:postcapture-sim>")
   add_dependencies(postcapture_tests postcapture-sim)
   include(GoogleTest)

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <string>
 
@@ -16,34 +18,14 @@ namespace {
 
 // A base, a shoulder link on a revolute joint (rpy-turned origin, oblique axis,
 // inertial frame offset and turned), a massless tool frame on a fixed joint, and
-// a wrist on a continuous joint hung from that frame.
-const char* kArm = R"(<?xml version="1.0"?>
-<robot name="arm">
-  <link name="base">
-    <inertial><origin xyz="0.1 0 0.2" rpy="0 0 0"/><mass value="50"/>
-      <inertia ixx="4" ixy="0.1" ixz="0" iyy="5" iyz="0" izz="6"/></inertial>
-  </link>
-  <joint name="shoulder" type="revolute">
-    <parent link="base"/><child link="upper"/>
-    <origin xyz="0 0 0.5" rpy="0.3 -0.2 0.7"/><axis xyz="0 0.6 0.8"/>
-    <limit lower="-2" upper="2" effort="100" velocity="0.5"/><dynamics damping="0.7" friction="0.1"/>
-  </joint>
-  <link name="upper">
-    <inertial><origin xyz="0.4 0 0" rpy="0 0.5 0"/><mass value="8"/>
-      <inertia ixx="0.3" ixy="0" ixz="0" iyy="1.2" iyz="0.05" izz="1.1"/></inertial>
-  </link>
-  <joint name="tool_mount" type="fixed">
-    <parent link="upper"/><child link="tool"/><origin xyz="0.8 0 0" rpy="0 0 1.5707963267948966"/>
-  </joint>
-  <link name="tool"/>
-  <joint name="wrist" type="continuous">
-    <parent link="tool"/><child link="hand"/><origin xyz="0 0.1 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
-  </joint>
-  <link name="hand">
-    <inertial><origin xyz="0 0 0.05"/><mass value="2"/>
-      <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.01"/></inertial>
-  </link>
-</robot>)";
+// a wrist on a continuous joint hung from that frame: tests/data/arm.urdf, which
+// the URDF fuzzer edits too.
+const std::string kArm = [] {
+  std::ifstream in(POSTCAPTURE_TEST_DATA_DIR "/arm.urdf");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}();
 
 Mat3 rpy(double r, double p, double y) {
   return (Eigen::AngleAxisd(y, Vec3::UnitZ()) * Eigen::AngleAxisd(p, Vec3::UnitY()) * Eigen::AngleAxisd(r, Vec3::UnitX()))
@@ -157,4 +139,35 @@ TEST(Urdf, AMasslessFloatingRootCarriesTheLinksWeldedToIt) {
     EXPECT_NE(std::string(e.what()).find("framed.urdf: link 'world': a floating base needs mass"), std::string::npos)
         << e.what();
   }
+}
+
+// A root link's bad inertial is named by the file and the link, as any other's.
+TEST(Urdf, ABadRootInertiaNamesTheFileAndTheLink) {
+  std::string flat = kArm;
+  flat.replace(flat.find("ixx=\"4\""), 7, "ixx=\"0\"");
+  flat.replace(flat.find("iyy=\"5\""), 7, "iyy=\"0\"");
+  try {
+    parse_urdf(flat, "arm.urdf");
+    FAIL() << "accepted a root inertia that is not positive definite";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("arm.urdf: link 'base': ", 0), 0u) << e.what();
+  }
+}
+
+// Numbers beyond 1e15 in magnitude are refused by element, as a scenario file's are.
+TEST(Urdf, RefusesHugeNumbersNamingTheElement) {
+  std::string heavy = kArm;
+  heavy.replace(heavy.find("<mass value=\"2\"/>"), 17, "<mass value=\"1e300\"/>");
+  try {
+    parse_urdf(heavy, "arm.urdf");
+    FAIL() << "accepted a mass of 1e300 kg";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("arm.urdf: link 'hand': <inertial> = 1e+300: expected finite numbers of "
+                                         "magnitude at most 1e15"),
+              std::string::npos)
+        << e.what();
+  }
+  std::string far = kArm;
+  far.replace(far.find("xyz=\"0 0 0.5\""), 13, "xyz=\"0 0 1e16\"");
+  EXPECT_THROW(parse_urdf(far, "arm.urdf"), std::invalid_argument);
 }

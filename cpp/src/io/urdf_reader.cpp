@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -80,6 +81,26 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
   auto fail = [&](const std::string& element, const std::string& why) -> void {
     throw std::invalid_argument(source + ": " + element + ": " + why);
   };
+  // Numbers a scenario file would refuse (beyond 1e15 in magnitude) are refused
+  // here too: the dynamics would lose every digit of the other bodies to them.
+  auto bounded = [&](const std::string& element, const std::string& what, std::initializer_list<double> values) {
+    for (double x : values)
+      if (!(std::abs(x) <= 1e15)) {
+        std::ostringstream os;
+        os << what << " = " << x << ": expected finite numbers of magnitude at most 1e15";
+        fail(element, os.str());
+      }
+  };
+  for (const auto& [name, link] : robot->links_)
+    if (link->inertial) {
+      const urdf::Inertial& i = *link->inertial;
+      const urdf::Vector3& o = i.origin.position;
+      bounded("link '" + name + "'", "<inertial>", {i.mass, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz, o.x, o.y, o.z});
+    }
+  for (const auto& [name, joint] : robot->joints_) {
+    const urdf::Vector3& o = joint->parent_to_joint_origin_transform.position;
+    bounded("joint '" + name + "'", "<origin> and <axis>", {o.x, o.y, o.z, joint->axis.x, joint->axis.y, joint->axis.z});
+  }
   const urdf::LinkConstSharedPtr root = robot->getRoot();
   const std::string base = options.base.empty() ? root->name : options.base;
   if (!robot->getLink(base)) fail("base '" + base + "'", "no link of that name");
@@ -111,7 +132,11 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
   }
   if (!options.floating && !has_mass(*root)) base_rigid = RigidProperties{1.0, Vec3::Zero(), Mat3::Identity()};
   UrdfRobot out;
-  add_root(out.model, root->name, options.floating ? JointType::Free : JointType::Fixed, base_rigid);
+  try {
+    add_root(out.model, root->name, options.floating ? JointType::Free : JointType::Fixed, base_rigid);
+  } catch (const std::invalid_argument& e) {
+    fail("link '" + root->name + "'", e.what());
+  }
   // Parents before children: depth first from the root, massless fixed links folded into their parents.
   std::function<void(const urdf::Link&, const Placement&)> hang = [&](const urdf::Link& link, const Placement& at) {
     for (const urdf::JointSharedPtr& j : link.child_joints) {
