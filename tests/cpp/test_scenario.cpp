@@ -438,6 +438,21 @@ TEST(ScenarioErrors, HostileValuesAreBoundedWhereTheyAreRead) {
     EXPECT_TRUE(contains(error, edit.expect)) << edit.to << "\n -> " << error;
     EXPECT_TRUE(contains(error, {"edited.toml:"})) << error;
   }
+  // The capture welds the payload's root: a contact on another of its bodies is refused where it is named.
+  {
+    std::string text = read_text(scenario_path("scenario2"));
+    const std::string contact = "[payload.contact]\nbody = \"satellite\"";
+    ASSERT_NE(text.find(contact), std::string::npos);
+    text.replace(text.find(contact), contact.size(), "[payload.contact]\nbody = \"appendage\"");
+    try {
+      pc::parse_scenario(text, "edited.toml");
+      ADD_FAILURE() << "accepted a payload contact off its root";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(contains(what, {"edited.toml:", "payload.contact.body = 'appendage'", "root body, \"satellite\""}))
+          << what;
+    }
+  }
   // A huge axis is still a direction: it normalizes without overflow.
   const std::string text = read_text(scenario_path("scenario1"));
   std::string huge = text;

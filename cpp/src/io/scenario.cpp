@@ -381,6 +381,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     q0 = std::move(sys.q0);
     Reader contact = side.table(key::contact);
     contact_frame = read_frame(contact, model, key::body, true);
+    if (!root_pose && contact_frame.body != 0)  // the payload
+      contact.fail(key::body, contact.find(key::body),
+                   "the payload's root body, \"" + model.bodies[0].name + "\" (the capture welds the root to the chaser)");
     contact.finish();
   };
 

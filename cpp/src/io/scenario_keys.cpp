@@ -149,7 +149,8 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   beam_keys(out, path(b, key::beam));
   out.push_back({path(side, key::contact), "table", "", kRequired, "The frame where the " + side + " is touched at capture."});
   out.push_back({path(side, key::contact, key::body), "string", "", kRequired,
-                 "Name of the body that carries the contact frame."});
+                 std::string("Name of the body that carries the contact frame") +
+                     (chaser ? "." : ": the root (the capture welds the payload's root to the chaser).")});
   frame_keys(out, path(side, key::contact), "body");
 }
 
