@@ -20,7 +20,7 @@ void local_mass(const Element& e, LocalMatrix& m) {
     m.block<3, 3>(0, 0).diagonal().array() += e.mass;
     m.block<3, 3>(0, 3) -= mr;
     m.block<3, 3>(3, 0) += mr;
-    m.block<3, 3>(3, 3) += e.mass * (e.arm.squaredNorm() * Mat3::Identity() - e.arm * e.arm.transpose());
+    m.block<3, 3>(3, 3) += point_inertia(e.mass, e.arm);
     return;
   }
   const auto lv = e.local.topRows<3>();

@@ -241,6 +241,8 @@ void place_payload(Scenario& s) {
 // it makes, the payload welded at the contact frame joining what their tips carry.
 // Fitted before the impact, the basis is the one the captured system keeps.
 void fit_shapes_to_the_capture(Scenario& s) {
+  auto fitted = [](const Body& b) { return b.flexible && b.beam.bending_shapes == BendingShapes::Fitted; };
+  if (std::none_of(s.chaser.bodies.begin(), s.chaser.bodies.end(), fitted)) return;  // no model to build
   int first_payload_body = 0;
   const VecX cv = VecX::Zero(s.chaser.nv), pv = VecX::Zero(s.payload.nv);
   Model welded = welded_model({&s.chaser, s.chaser_q0, cv, s.chaser_contact},
@@ -250,8 +252,7 @@ void fit_shapes_to_the_capture(Scenario& s) {
   for (size_t i = 0; i < s.chaser.bodies.size(); ++i) {
     Body& b = s.chaser.bodies[i];
     const Body& w = welded.bodies[i];
-    if (!b.flexible || b.beam.bending_shapes != BendingShapes::Fitted ||
-        (w.shape_tip_mass == b.shape_tip_mass && w.shape_tip_inertia == b.shape_tip_inertia))
+    if (!fitted(b) || (w.shape_tip_mass == b.shape_tip_mass && w.shape_tip_inertia == b.shape_tip_inertia))
       continue;
     b.beam.shape_tip_mass = w.shape_tip_mass;
     b.beam.shape_tip_inertia = w.shape_tip_inertia;

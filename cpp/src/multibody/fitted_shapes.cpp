@@ -4,11 +4,13 @@
 #include <cmath>
 #include <vector>
 
+#include "spatial/spatial.hpp"
+
 namespace postcapture {
 
 namespace {
 
-Mat3 point_inertia(double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); }
+using detail::point_inertia;
 
 double own_mass(const Body& b) { return b.flexible ? b.beam.mass + b.beam.tip_mass : b.rigid.mass; }
 

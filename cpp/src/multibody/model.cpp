@@ -10,6 +10,7 @@
 #include "postcapture/multibody/beam_modes.hpp"
 #include "multibody/beam_discretization.hpp"
 #include "multibody/fitted_shapes.hpp"
+#include "spatial/spatial.hpp"
 
 namespace postcapture {
 
@@ -180,10 +181,9 @@ RigidProperties combined(const RigidProperties& body, const RigidProperties& par
   const Vec3 com_part = offset + rotation * part.com;
   const double mass = body.mass + part.mass;
   const Vec3 com = (body.mass * body.com + part.mass * com_part) / mass;
-  auto parallel = [](double m, const Vec3& d) { return m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
   return {mass, com,
-          body.inertia + parallel(body.mass, body.com - com) + rotation * part.inertia * rotation.transpose() +
-              parallel(part.mass, com_part - com)};
+          body.inertia + detail::point_inertia(body.mass, body.com - com) +
+              rotation * part.inertia * rotation.transpose() + detail::point_inertia(part.mass, com_part - com)};
 }
 
 TipBody bending_tip_body(const Body& body, int plane) {

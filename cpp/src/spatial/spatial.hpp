@@ -14,6 +14,11 @@ inline Mat3 skew(const Vec3& a) {
   return s;
 }
 
+// Inertia of a point mass at d about the origin: m (|d|^2 I - d d^T).
+inline Mat3 point_inertia(double mass, const Vec3& d) {
+  return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+}
+
 // Base quaternion stored as (x, y, z, w) at q[3:7].
 inline Eigen::Quaterniond base_quaternion(const VecX& q) {
   return Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized();
