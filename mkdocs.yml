@@ -14,6 +14,7 @@ nav:
   - First run: first-run.md
   - Command line: command-line.md
   - Scenario files: scenario-reference.md
+  - Bring your own arm: your-arm.md
   - Vocabulary: vocabulary.md
   - Campaigns: campaigns.md
   - Equations and conventions: equations.md

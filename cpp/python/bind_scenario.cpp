@@ -58,6 +58,8 @@ void bind_scenario(py::module_& m) {
       .def_readonly("description", &Scenario::description, "The file's description ('' if none).")
       .def_readonly("source", &Scenario::source, "File path or label the scenario was read from (used in messages).")
       .def_readonly("text", &Scenario::text, "The TOML text read, before the overrides.")
+      .def_readonly("files", &Scenario::files,
+                    "The other files the scenario read (its URDFs), as opened: what its provenance hashes.")
       .def_property_readonly("overrides", [](const Scenario& s) { return to_pairs(s.overrides); },
                              "The overrides applied, in order: (key path, TOML value text) pairs.")
       .def_readonly("chaser", &Scenario::chaser, "The chaser Model (finalized; same orbit as the payload).")

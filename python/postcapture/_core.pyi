@@ -1190,6 +1190,11 @@ class Scenario:
         The file's description ('' if none).
         """
     @property
+    def files(self) -> list[str]:
+        """
+        The other files the scenario read (its URDFs), as opened: what its provenance hashes.
+        """
+    @property
     def hard(self) -> Approach:
         """
         Approach before the hard impact (approach.hard).

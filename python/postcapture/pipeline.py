@@ -24,7 +24,7 @@ import numpy as np
 
 from . import _core, results
 from .files import save_figure, write_atomically
-from .provenance import provenance
+from .provenance import files_sha256, provenance
 from .scenario import load_scenario
 
 # Output rows a run may hold in memory (the core's bound); longer runs are streamed
@@ -260,13 +260,15 @@ def resolved_root_moment(root: float, span: float) -> float:
 
 def provenance_of(run_: Run) -> dict:
     """Where a run came from: package version and commit, the scenario (file name,
-    SHA-256 of its text, overrides), the integrator as the run used it (the
+    SHA-256 of its text and of each file it read, e.g. a URDF, overrides), the
+    integrator as the run used it (the
     core's choice of the options over the file's, RK4's step as taken), the run
     options, the date."""
     s = run_.scenario
     used = run_.result.integrator_options
     return {**provenance(), "scenario": s.name, "scenario_file": Path(s.source).name,
-            "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(), "overrides": [list(o) for o in s.overrides],
+            "scenario_sha256": hashlib.sha256(s.text.encode()).hexdigest(),
+            **({"files_sha256": files_sha256(s.files)} if s.files else {}), "overrides": [list(o) for o in s.overrides],
             "integrator": {"name": _core.integrator_name(used.integrator), "rtol": used.rtol, "atol": used.atol,
                            "newton_jacobian": _core.newton_jacobian_name(used.newton_jacobian), "step_s": used.step},
             "options": {k: v for k, v in run_.options.items() if v is not None}}

@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import datetime
 import functools
+import hashlib
 import platform
 import subprocess
 from pathlib import Path
 
 from . import _core
+
+
+def files_sha256(paths) -> dict:
+    """SHA-256 of each file's bytes, by its name (a scenario's URDFs)."""
+    return {Path(f).name: hashlib.sha256(Path(f).read_bytes()).hexdigest() for f in paths}
 
 
 @functools.lru_cache(maxsize=1)

@@ -1,6 +1,8 @@
 """M and the bias forces of a rigid free-flyer with a 6-joint revolute chain and a
 welded tool against Pinocchio (an independent rigid-body implementation)."""
 
+import re
+import shutil
 import site
 import warnings
 from pathlib import Path
@@ -201,3 +203,87 @@ def test_free_floating_urdf_matches_pinocchio(robot):
         f_ours = np.concatenate([np.zeros(6), torques])
         a_ours = t @ pc.forward_dynamics(ours, q_ours, v_ours, f_ours) + tdot_v
         assert np.abs(a_ours - a_pin).max() <= 1e-10 * max(1.0, np.abs(a_pin).max())
+
+
+# The scenario of docs/your-arm.md: example-robot-data's UR10 ([chaser.urdf]) on
+# a free base, capturing a spinning payload at its tool0 frame (a massless link
+# of the file). The contact frame is Pinocchio's placement of tool0 at the
+# scenario's angles; the capture keeps the system's momentum, and the
+# uncontrolled rigid system after it keeps its momentum and kinetic energy (free
+# space). The page's campaign over it runs too.
+YOUR_ARM = Path(__file__).resolve().parents[2] / "docs" / "your-arm.md"
+
+
+def page_blocks(language):
+    """The page's code blocks in `language`, in order."""
+    return re.findall(rf"```{language}\n(.*?)```", YOUR_ARM.read_text(), re.S)
+
+
+def ur10_folder(tmp_path):
+    """The page's scenario beside a copy of the UR10's URDF, as the page says."""
+    shutil.copy(erd_path("ur_description/urdf/ur10_robot.urdf"), tmp_path / "ur10_robot.urdf")
+    (tmp_path / "ur10.toml").write_text(page_blocks("toml")[0])
+    return tmp_path
+
+
+def test_a_ur10_scenario_captures_at_pinocchios_tool_frame_and_keeps_momentum(tmp_path):
+    folder = ur10_folder(tmp_path)
+    path = str(folder / "ur10_robot.urdf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the file's joint limits, said per joint
+        s = pc.load_scenario(tmp_path / "ur10.toml")
+        run = pc.run(s)
+
+    theirs = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    data = theirs.createData()
+    q = pin.neutral(theirs)
+    q[:7] = s.chaser_q0[:7]  # position, quaternion (x, y, z, w): the same layout
+    import xml.etree.ElementTree as ET
+
+    joint_of = {j.find("child").get("link"): j.get("name") for j in ET.parse(path).getroot().findall("joint")}
+    revolute = [b for b in s.chaser.bodies if b.joint == pc.JointType.REVOLUTE]
+    assert len(revolute) == 6
+    for body in revolute:
+        q[theirs.joints[theirs.getJointId(joint_of[body.name])].idx_q] = s.chaser_q0[body.idx_q]
+    pin.framesForwardKinematics(theirs, data, q)
+    tool = data.oMf[theirs.getFrameId("tool0")]
+    ours = pc.frame_state(s.chaser, s.chaser_q0, np.zeros(s.chaser.nv), s.chaser_contact)
+    assert np.abs(ours["position"] - tool.translation).max() < 1e-12
+    assert np.abs(ours["rotation"] - tool.rotation).max() < 1e-12
+
+    chaser, payload = s.pre_impact("hard")
+    before = [sum(parts) for parts in zip(pc.momentum(chaser.model, chaser.q, chaser.v),
+                                          pc.momentum(payload.model, payload.q, payload.v))]
+    linear, angular, kinetic = run.result.linear_momentum, run.result.angular_momentum, run.result.kinetic
+    # The bodies' momenta are of the order sqrt(2 K m) (the system's total momentum is near zero).
+    mass = s.chaser.total_mass() + s.payload.total_mass()
+    scale = np.sqrt(2.0 * kinetic[0] * mass)
+    assert np.abs(linear[0] - before[0]).max() < 1e-12 * scale
+    assert np.abs(angular[0] - before[1]).max() < 1e-12 * scale
+    # Integration error (it scales with the tolerances: 1e-9 of scale at rtol 1e-12).
+    assert np.abs(linear - linear[0]).max() < 1e-8 * scale
+    assert np.abs(angular - angular[0]).max() < 1e-8 * scale
+    assert np.abs(kinetic - kinetic[0]).max() < 1e-9 * kinetic[0]
+    assert np.abs(run.result.joint_rates).max() > 1e-3  # the capture set the arm moving
+
+
+def test_the_pages_refusal_and_campaign_over_the_ur10(tmp_path):
+    campaign = pytest.importorskip("postcapture.campaign")
+    folder = ur10_folder(tmp_path)
+    # The refusal the page quotes, for a URDF joint's name in place of its link's.
+    said = re.sub(r"\s+", " ", page_blocks("text")[0].split(": ", 1)[1]).strip()
+    text = (folder / "ur10.toml").read_text().replace("forearm_link = 80.0", "elbow_joint = 80.0")
+    with pytest.raises(ValueError) as error:
+        pc.parse_scenario(text, str(folder / "ur10.toml"))
+    assert str(error.value).split(": ", 1)[1] == said
+    # Its campaign, two cases, from another working folder.
+    (folder / "ur10-campaign.toml").write_text(page_blocks("toml")[1].replace("cases = 50", "cases = 2"))
+    c = campaign.load_campaign(folder / "ur10-campaign.toml")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        outcome = campaign.run_campaign(c, tmp_path / "out", workers=1, progress=False)
+    assert outcome.complete and outcome.cases == 2 and outcome.failed == 0
+    import pyarrow.parquet as pq
+
+    rows = pq.read_table(outcome.results).to_pylist()
+    assert len({r["chaser.urdf.angles_deg.forearm_link"] for r in rows}) == 2

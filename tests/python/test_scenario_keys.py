@@ -6,6 +6,7 @@ stopped reading it, fails here.
 """
 
 import re
+from pathlib import Path
 
 import pytest
 
@@ -144,6 +145,46 @@ max_steps = 500000
 """
 
 
+# The other way to give a system: both read from a URDF file, with every key of
+# the urdf tables; the rest as in EVERY_KEY.
+ARM = Path(__file__).resolve().parent.parent / "data" / "arm.urdf"
+_SYSTEMS = EVERY_KEY[EVERY_KEY.index("[[chaser.bodies]]"):EVERY_KEY.index("[payload.initial]")]
+EVERY_URDF_KEY = EVERY_KEY.replace(_SYSTEMS, f"""
+[chaser.urdf]
+file = "{ARM}"
+joint = "free"
+position = [0.0, 0.0, 0.0]
+attitude_deg = [0.0, 0.0, 0.0]
+angles_deg = {{ upper = 30.0, hand = -20.0 }}
+
+[chaser.contact]
+body = "tool"
+station = 0.0
+offset = [0.0, 0.2, 0.0]
+rotation = {{ axis = [0.0, 0.0, 1.0], angle_deg = 0.0 }}
+
+[payload.urdf]
+file = "{ARM}"
+joint = "free"
+angles_deg = {{ upper = 10.0 }}
+
+[payload.contact]
+body = "base"
+station = 0.0
+offset = [0.0, 0.0, -0.5]
+rotation = {{ axis = [0.0, 1.0, 0.0], angle_deg = 0.0 }}
+
+""").replace('joints = ["link1", "link2"]', 'joints = ["upper", "hand"]')
+
+
+def text_and_path(key, index="[1]"):
+    """The text that has `key` and its path there: a urdf key's in EVERY_URDF_KEY
+    (a named angle as the link upper's), others' in EVERY_KEY with `index` for [*]."""
+    if ".urdf" in key.path:
+        return EVERY_URDF_KEY, key.path.replace(".*", ".upper")
+    return EVERY_KEY, key.path.replace("[*]", index)
+
+
 def table_paths():
     return [k.path for k in _core.scenario_keys()]
 
@@ -155,8 +196,8 @@ def test_table_lists_each_key_once_with_a_meaning():
         assert k.type and k.default and k.meaning, k.path
 
 
-def test_every_key_scenario_reads_exactly_the_documented_keys():
-    read = set(_core.scenario_keys_read(EVERY_KEY))
+def test_every_key_scenarios_read_exactly_the_documented_keys():
+    read = set(_core.scenario_keys_read(EVERY_KEY)) | set(_core.scenario_keys_read(EVERY_URDF_KEY))
     documented = set(table_paths())
     assert read - documented == set(), "read but not in scenario_keys()"
     assert documented - read == set(), "in scenario_keys() but not read"
@@ -172,10 +213,11 @@ def test_shipped_scenarios_read_only_documented_keys(name):
 
 def test_recording_is_off_outside_scenario_keys_read():
     # A failed read stops the recording too: the next call records only its own keys.
+    alone = set(_core.scenario_keys_read(EVERY_KEY))
     with pytest.raises(ValueError):
-        _core.scenario_keys_read(EVERY_KEY.replace("t_end = 10.0", "t_end = -1.0"))
-    _core.parse_scenario(EVERY_KEY.replace('name = "every-key"', 'name = "again"'))
-    assert set(_core.scenario_keys_read(EVERY_KEY)) == set(table_paths())
+        _core.scenario_keys_read(EVERY_URDF_KEY.replace("t_end = 10.0", "t_end = -1.0"))
+    _core.parse_scenario(EVERY_URDF_KEY.replace('name = "every-key"', 'name = "again"'))
+    assert set(_core.scenario_keys_read(EVERY_KEY)) == alone
 
 
 BOUNDED = [k for k in _core.scenario_keys() if k.high == k.high and k.type in ("number", "integer")]
@@ -197,14 +239,14 @@ def test_the_schema_bounds_and_chooses_the_keys_the_reader_validates_so():
 def test_the_reader_refuses_a_value_beyond_the_schema_bounds(key):
     """Each bound of the schema is the reader's: a value just beyond it is
     refused, naming the key and the schema's range."""
-    path = key.path.replace("[*]", "[1]")  # a body with a joint and a beam, on either side
+    text, path = text_and_path(key)  # [1]: a body with a joint and a beam, on either side
     integer = key.type == "integer"
     low, high = (f"{int(x)}" if integer else f"{x:g}" for x in (key.low, key.high))
     for beyond in (key.low - max(1.0, abs(key.low)), key.high + max(1.0, abs(key.high))):
         value = str(int(beyond)) if integer else repr(float(beyond))
         with pytest.raises(ValueError, match=rf"{re.escape(path)} = \S+: expected an? (number|integer) from "
                                              rf"{re.escape(low)} to {re.escape(high)}"):
-            _core.parse_scenario(EVERY_KEY, "every.toml", [(path, value)])
+            _core.parse_scenario(text, "every.toml", [(path, value)])
 
 
 @pytest.mark.parametrize("key", BELOW, ids=[k.path for k in BELOW])
@@ -226,6 +268,6 @@ def test_the_reader_refuses_a_string_outside_the_schema_choices(key):
     """A string outside the schema's choices is refused with the choices that
     place allows: the schema's (a root's joint: those of them a root may have)."""
     with pytest.raises(ValueError, match="expected one of") as error:
-        _core.parse_scenario(EVERY_KEY, "every.toml", [(key.path, '"no-such-choice"')])
+        _core.parse_scenario(*text_and_path(key)[:1], "every.toml", [(text_and_path(key)[1], '"no-such-choice"')])
     offered = re.findall(r'"([^"]+)"', str(error.value).split("expected one of")[1])
     assert offered and set(offered) <= set(key.choices), (offered, key.choices)

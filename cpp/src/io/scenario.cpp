@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "postcapture/impact/impact.hpp"
+#include "postcapture/io/urdf.hpp"
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
 #include "io/scenario_key_names.hpp"
@@ -45,19 +48,27 @@ Mat3 read_rotation(Reader r) {
   return detail::axis_rotation(axis, angle);
 }
 
-// A frame on a named body of `model`: body, station (beams), offset, rotation.
-FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, bool need_body, int body = -1) {
+// A frame on a named body of `model` (or of a URDF's link, `links`, which need
+// not be a body): body, station (beams), offset, rotation.
+FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, bool need_body, int body = -1,
+                    const std::map<std::string, FrameRef>& links = {}) {
   FrameRef f;
   f.body = body;
+  FrameRef link{-1};  // the named link's frame on its body
   if (need_body) {
     const std::string name = r.string(body_key);
     f.body = -1;
     for (size_t i = 0; i < model.bodies.size(); ++i)
       if (model.bodies[i].name == name) f.body = static_cast<int>(i);
+    if (const auto it = links.find(name); it != links.end()) link = it->second, f.body = link.body;
     if (f.body < 0) {
       std::string known;
-      for (const Body& b : model.bodies) known += (known.empty() ? "" : ", ") + b.name;
-      r.fail(body_key, r.find(body_key), "the name of an earlier body (one of: " + known + ")");
+      if (links.empty())
+        for (const Body& b : model.bodies) known += (known.empty() ? "" : ", ") + b.name;
+      for (const auto& [link_name, frame] : links) known += (known.empty() ? "" : ", ") + link_name;
+      r.fail(body_key, r.find(body_key),
+             std::string(links.empty() ? "the name of an earlier body" : "the name of a link of the URDF") + " (one of: " +
+                 known + ")");
     }
   }
   f.station = r.nonnegative(key::station, 0.0);
@@ -73,6 +84,7 @@ FrameRef read_frame(Reader& r, const Model& model, const std::string& body_key, 
   }
   f.offset = r.vec3(key::offset, Vec3::Zero());
   if (r.has(key::rotation)) f.rotation = read_rotation(r.table(key::rotation));
+  if (link.body >= 0) f.offset = link.offset + link.rotation * f.offset, f.rotation = link.rotation * f.rotation;
   return f;
 }
 
@@ -115,13 +127,97 @@ RigidProperties read_rigid(Reader& r) {
 struct System {
   Model model;
   VecX q0;
+  std::map<std::string, FrameRef> links;  // read from a URDF: its links as frames
 };
 
-System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
+// The root's initial position and attitude (pitch, roll, yaw), read from `r`.
+struct RootPose {
+  Vec3 position = Vec3::Zero(), attitude = Vec3::Zero();  // m, rad
+};
+
+RootPose read_root_pose(Reader& r) {
+  RootPose pose;
+  pose.position = r.vec3(key::position, Vec3::Zero());
+  Vec3& attitude = pose.attitude;
+  attitude = r.vec3(key::attitude_deg, Vec3::Zero());
+  if (const ScenarioKey& bound = r.spec(key::attitude_deg); !(attitude.cwiseAbs().maxCoeff() <= bound.high))
+    r.fail(key::attitude_deg, r.find(key::attitude_deg), "3 angles within ten turns (deg)");
+  if (const toml::node* n = r.find(key::attitude_deg); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
+    for (int i = 0; i < 3; ++i)
+      r.warn_unit(std::string(key::attitude_deg) + "[" + std::to_string(i) + "]", *n->as_array()->get(i), attitude[i],
+                  1.0 / kDeg, "rad", "deg");
+  attitude *= kDeg;
+  return pose;
+}
+
+// A free root placed at `pose`, R = Ry(pitch) Rx(roll) Rz(yaw).
+void place_root(System& s, const RootPose& pose) {
+  if (s.model.bodies[0].joint != JointType::Free) return;
+  s.q0.head<3>() = pose.position;
+  const Mat3 r = detail::axis_rotation(Vec3::UnitY(), pose.attitude[0]) *
+                 detail::axis_rotation(Vec3::UnitX(), pose.attitude[1]) *
+                 detail::axis_rotation(Vec3::UnitZ(), pose.attitude[2]);
+  const Eigen::Quaterniond quat(r);
+  s.q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
+}
+
+// A system read from a URDF file (urdf.hpp), named relative to the scenario
+// file's folder; its joints' initial angles keyed by the links they move, the
+// name a body has in the model.
+System read_urdf_system(Reader r, const Orbit& orbit, bool root_pose, std::vector<std::string>& files) {
+  const std::string file = r.string(key::file);
+  const std::filesystem::path named(file);
+  const std::string path =
+      named.is_absolute() ? file : (std::filesystem::path(r.source()).parent_path() / named).lexically_normal().string();
+  const std::string joint = r.choice(key::joint, root_pose ? std::vector<std::string>{"free", "fixed"}
+                                                           : std::vector<std::string>{"free"}, "free");
+  UrdfRobot robot;
+  try {
+    robot = load_urdf(path, {"", joint == "free"});
+  } catch (const std::invalid_argument& e) {
+    r.fail(key::file, r.find(key::file), std::string("a URDF file postcapture reads, but ") + e.what());
+  }
+  files.push_back(path);
+  for (const std::string& w : robot.warnings) r.warn(w);
+  System s{std::move(robot.model), VecX(), std::move(robot.links)};
+  s.model.orbit = orbit;
+  s.model.finalized = false;
+  finalize(s.model);
+  s.q0 = neutral_configuration(s.model);
+  if (r.has(key::angles_deg)) {
+    Reader angles = r.named_table(key::angles_deg);
+    std::string revolute;
+    for (const Body& b : s.model.bodies)
+      if (b.joint == JointType::Revolute) revolute += (revolute.empty() ? "" : ", ") + b.name;
+    for (const std::string& link : angles.keys()) {
+      const auto body = std::find_if(s.model.bodies.begin(), s.model.bodies.end(), [&](const Body& b) { return b.name == link; });
+      if (body == s.model.bodies.end() || body->joint != JointType::Revolute) {
+        const auto moves = robot.joints.find(link);
+        angles.fail(link, angles.find(link),
+                    moves != robot.joints.end()
+                        ? "an angle keyed by the link its joint moves: URDF joint '" + link + "' moves link '" +
+                              moves->second + "'"
+                        : "the name of a link on a revolute or continuous joint (one of: " + revolute + ")");
+      }
+      s.q0[body->idx_q] = angles.angle(link);
+    }
+    angles.finish();
+  }
+  if (root_pose) place_root(s, read_root_pose(r));
+  r.finish();
+  return s;
+}
+
+System read_system(Reader& sys, const Orbit& orbit, bool root_pose, std::vector<std::string>& files) {
+  if (sys.has(key::urdf)) {
+    if (sys.has(key::bodies))
+      sys.fail(key::bodies, sys.find(key::bodies), "no bodies beside a urdf table (the URDF file describes them)");
+    return read_urdf_system(sys.table(key::urdf), orbit, root_pose, files);
+  }
   System s;
   std::vector<Reader> bodies = sys.tables(key::bodies);
   std::vector<double> angles;
-  Vec3 position = Vec3::Zero(), attitude = Vec3::Zero();
+  RootPose pose;
   for (size_t i = 0; i < bodies.size(); ++i) {
     Reader& r = bodies[i];
     const std::string name = r.string(key::name);
@@ -133,16 +229,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
       if (r.has(key::beam)) r.fail(key::beam, r.find(key::beam), "a rigid root (no beam table)");
       const RigidProperties p = read_rigid(r);
       with_path(r, [&] { return add_root(s.model, name, joint == "free" ? JointType::Free : JointType::Fixed, p); });
-      if (root_pose) {
-        position = r.vec3(key::position, Vec3::Zero());
-        attitude = r.vec3(key::attitude_deg, Vec3::Zero());
-        if (const ScenarioKey& bound = r.spec(key::attitude_deg); !(attitude.cwiseAbs().maxCoeff() <= bound.high))
-          r.fail(key::attitude_deg, r.find(key::attitude_deg), "3 angles within ten turns (deg)");
-        if (const toml::node* n = r.find(key::attitude_deg); n && attitude.cwiseAbs().maxCoeff() <= 360.0 * kDeg)
-          for (int i = 0; i < 3; ++i) r.warn_unit(std::string(key::attitude_deg) + "[" + std::to_string(i) + "]", *n->as_array()->get(i),
-                                                  attitude[i], 1.0 / kDeg, "rad", "deg");
-        attitude *= kDeg;
-      }
+      if (root_pose) pose = read_root_pose(r);
     } else {
       static const toml::table kEmpty;
       Reader mount = r.has(key::mount) ? r.table(key::mount) : r.empty(key::mount);
@@ -180,14 +267,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose) {
   s.q0 = neutral_configuration(s.model);
   for (size_t i = 1; i < s.model.bodies.size(); ++i)
     if (s.model.bodies[i].joint == JointType::Revolute) s.q0[s.model.bodies[i].idx_q] = angles[i - 1];
-  if (s.model.bodies[0].joint == JointType::Free) {
-    s.q0.head<3>() = position;
-    const Mat3 r = detail::axis_rotation(Vec3::UnitY(), attitude[0]) *
-                     detail::axis_rotation(Vec3::UnitX(), attitude[1]) *
-                     detail::axis_rotation(Vec3::UnitZ(), attitude[2]);
-    const Eigen::Quaterniond quat(r);
-    s.q0.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
-  }
+  place_root(s, pose);
   return s;
 }
 
@@ -377,11 +457,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
 
   // One side of the capture: its system and the frame where it is touched.
   auto read_side = [&](Reader& side, bool root_pose, Model& model, VecX& q0, FrameRef& contact_frame) {
-    System sys = read_system(side, orbit, root_pose);
+    System sys = read_system(side, orbit, root_pose, s.files);
     model = std::move(sys.model);
     q0 = std::move(sys.q0);
     Reader contact = side.table(key::contact);
-    contact_frame = read_frame(contact, model, key::body, true);
+    contact_frame = read_frame(contact, model, key::body, true, -1, sys.links);
     if (!root_pose && contact_frame.body != 0)  // the payload
       contact.fail(key::body, contact.find(key::body),
                    "the payload's root body, \"" + model.bodies[0].name + "\" (the capture welds the root to the chaser)");

@@ -111,13 +111,23 @@ void beam_keys(std::vector<ScenarioKey>& out, const std::string& beam) {
                     .within(0, BeamProperties::kMaxLoadStations));
 }
 
+// The chaser root's initial pose, below `at` (`initial` begins each meaning).
+void root_pose_keys(std::vector<ScenarioKey>& out, const std::string& at, const std::string& initial,
+                    const std::string& origin, const std::string& root) {
+  out.push_back({path(at, key::position), "array of 3 numbers", "m", "[0, 0, 0]",
+                 initial + " position of the " + origin + " in the orbital frame."});
+  out.push_back({path(at, key::attitude_deg), "array of 3 numbers", "deg", "[0, 0, 0]",
+                 initial + " (pitch, roll, yaw) of the " + root + " relative to the orbital frame, "
+                 "R = Ry(pitch) Rx(roll) Rz(yaw)."});
+}
+
 // The keys of one system, chaser or payload (`side`); only the chaser's root has a pose.
 void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   const bool chaser = side == key::chaser;
   const std::string sys = chaser ? "The spacecraft and its manipulator" : "The captured payload";
   out.push_back({side, "table", "", kRequired, sys + ": its bodies and where it is touched."});
   const std::string b = each(path(side, key::bodies));
-  out.push_back({path(side, key::bodies), "array of tables", "", kRequired,
+  out.push_back({path(side, key::bodies), "array of tables", "", "required (without a urdf table)",
                  "The bodies of the " + side + ", parents before children; the first is the root (rigid)."});
   out.push_back({path(b, key::name), "string", "", kRequired, "Name of the body, unique within the system."});
   out.push_back({path(b, key::parent), "string", "", "required (not on the root)",
@@ -139,17 +149,29 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
   out.push_back({path(b, key::com), "array of 3 numbers", "m", "[0, 0, 0]", "Centre of mass of a rigid body, body frame."});
   out.push_back({path(b, key::inertia), "array of 3 numbers or 3 x 3 array", "kg m^2", "required (rigid bodies)",
                  "Inertia of a rigid body about its centre of mass, body axes: [Ixx, Iyy, Izz] or the full matrix."});
-  if (chaser) {
-    out.push_back({path(b, key::position), "array of 3 numbers", "m", "[0, 0, 0]",
-                   "Root only: initial position of the base origin in the orbital frame."});
-    out.push_back({path(b, key::attitude_deg), "array of 3 numbers", "deg", "[0, 0, 0]",
-                   "Root only: initial (pitch, roll, yaw) of the base relative to the orbital frame, "
-                   "R = Ry(pitch) Rx(roll) Rz(yaw)."});
-  }
+  if (chaser) root_pose_keys(out, b, "Root only: initial", "base origin", "base");
   beam_keys(out, path(b, key::beam));
+  const std::string u = path(side, key::urdf);
+  out.push_back({u, "table", "", "none (the bodies table)",
+                 "The " + side + " read from a URDF file instead of bodies: its links become rigid bodies "
+                 "with their inertials, named as the links; its revolute, continuous and fixed joints keep their "
+                 "origins and axes. A link without mass on a fixed joint is a frame of its parent."});
+  out.push_back({path(u, key::file), "string", "", kRequired,
+                 "The URDF file, relative to the scenario file's folder (or absolute)."});
+  out.push_back(ScenarioKey{path(u, key::joint), "string", "", "\"free\"",
+                            "The root link's joint: \"free\" (6 DoF, floating)" +
+                                std::string(chaser ? " or \"fixed\"" : " (the payload floats until captured)") + "."}
+                    .one_of({"free", "fixed"}));
+  out.push_back({path(u, key::angles_deg), "table", "", "all 0",
+                 "Initial joint angles, keyed by the link each joint moves (the body's name), e.g. "
+                 "{ upper_arm = 30.0 }."});
+  out.push_back({path(u, key::angles_deg, "*"), "number", "deg", "0",
+                 "Initial angle of the revolute or continuous joint that moves this link, right-handed about its "
+                 "axis."});
+  if (chaser) root_pose_keys(out, u, "Initial", "root link's origin", "root link");
   out.push_back({path(side, key::contact), "table", "", kRequired, "The frame where the " + side + " is touched at capture."});
   out.push_back({path(side, key::contact, key::body), "string", "", kRequired,
-                 std::string("Name of the body that carries the contact frame") +
+                 std::string("Name of the body that carries the contact frame (with a urdf: any link's name)") +
                      (chaser ? "." : ": the root (the capture welds the payload's root to the chaser).")});
   frame_keys(out, path(side, key::contact), "body");
 }

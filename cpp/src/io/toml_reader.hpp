@@ -123,7 +123,7 @@ class Reader {
     return x;
   }
   // The schema's entry for `key` of this table (scenario_keys.cpp).
-  const ScenarioKey& spec(const std::string& key) const { return scenario_key(key_pattern(key_path(key))); }
+  const ScenarioKey& spec(const std::string& key) const { return scenario_key(pattern(key)); }
   // An integer within the schema's bounds for `key`.
   int count(const std::string& key, int fallback) {
     const ScenarioKey& s = spec(key);
@@ -279,6 +279,22 @@ class Reader {
     if (!n.is_table()) fail(key, &n, "a table");
     return Reader(*n.as_table(), key_path(key), *source_, warnings_);
   }
+  // A table whose keys are names the file chooses (the links of a URDF), each
+  // described once in the schema as path.*; its keys, in the file's order.
+  Reader named_table(const std::string& key) {
+    Reader r = table(key);
+    r.named_ = true;
+    return r;
+  }
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (auto&& [k, v] : *table_) out.emplace_back(k.str());
+    return out;
+  }
+  // A note for the run's warnings (a URDF's joint data the model does not carry).
+  void warn(const std::string& text) const {
+    if (warnings_) warnings_->push_back(text);
+  }
   // A table that is absent: its keys' defaults apply.
   Reader empty(const std::string& key) const {
     static const toml::table kEmpty;
@@ -320,9 +336,10 @@ class Reader {
   }
 
  private:
+  std::string pattern(const std::string& key) const { return key_pattern(named_ ? key_path("*") : key_path(key)); }
   void mark(const std::string& key) {
     used_.insert(key);
-    if (keys_read) keys_read->insert(key_pattern(key_path(key)));
+    if (keys_read) keys_read->insert(pattern(key));
   }
   double to_number(const std::string& key, const toml::node& n, const std::string& expected) const {
     if (!n.is_number()) fail(key, &n, expected);
@@ -362,6 +379,7 @@ class Reader {
   const std::string* source_;
   std::vector<std::string>* warnings_;
   std::set<std::string> used_;
+  bool named_ = false;
 };
 
 }  // namespace postcapture

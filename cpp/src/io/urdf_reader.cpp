@@ -137,11 +137,13 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
   } catch (const std::invalid_argument& e) {
     fail("link '" + root->name + "'", e.what());
   }
+  out.links[root->name] = FrameRef{0};
   // Parents before children: depth first from the root, massless fixed links folded into their parents.
   std::function<void(const urdf::Link&, const Placement&)> hang = [&](const urdf::Link& link, const Placement& at) {
     for (const urdf::JointSharedPtr& j : link.child_joints) {
       const urdf::Link& child = *robot->getLink(j->child_link_name);
       const Placement mount = at.then(j->parent_to_joint_origin_transform);
+      out.links[child.name] = FrameRef{mount.body, 0.0, mount.offset, mount.rotation};
       const std::string where = "joint '" + j->name + "'";
       if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::FIXED)
         fail(where, joint_type(j->type) + " joints are not supported (revolute, continuous and fixed are)");
@@ -159,6 +161,8 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
       } catch (const std::invalid_argument& e) {
         fail(where + " (link '" + child.name + "')", e.what());
       }
+      out.links[child.name] = FrameRef{index};
+      if (!fixed) out.joints[j->name] = child.name;
       std::ostringstream unread;
       if (j->limits && j->type == urdf::Joint::REVOLUTE)
         unread << " position limits [" << j->limits->lower << ", " << j->limits->upper << "] rad,";

@@ -51,6 +51,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import _core
+from ..provenance import files_sha256
 from ..files import shipped_names, shipped_or_path
 from ..scenario import override_pairs, scenario_path, toml_value
 from . import metrics, sampling
@@ -95,7 +96,8 @@ class Campaign:
     text: str                        # its TOML text
     description: str
     scenario_name: str
-    scenario_label: str              # source label of the scenario (its file name)
+    scenario_label: str              # the scenario file's path: the reader's messages name it, its URDFs are beside it
+    scenario_files: tuple            # the other files the scenario reads (URDFs)
     scenario_text: str
     run: dict                        # run options (impact, control, t_end, ...)
     cases: int
@@ -116,10 +118,11 @@ class Campaign:
 
     @property
     def digest(self) -> str:
-        """SHA-256 of the campaign and scenario texts, the run options and the
-        held values: a resumed campaign must match."""
+        """SHA-256 of the campaign and scenario texts, the files the scenario
+        reads, the run options and the held values: a resumed campaign must match."""
         run = repr(sorted(self.run.items()))
-        return hashlib.sha256("\0".join((self.text, self.scenario_text, run, repr(self.held))).encode()).hexdigest()
+        files = repr(sorted(files_sha256(self.scenario_files).items()))
+        return hashlib.sha256("\0".join((self.text, self.scenario_text, files, run, repr(self.held))).encode()).hexdigest()
 
     def values(self, case: int) -> dict:
         """The parameter values of one case, by key path (a pure function of the
@@ -309,7 +312,7 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
         if key in c.table:
             tolerances[path] = c.number(key, "a positive number (integrator tolerance)")
             try:
-                _core.parse_scenario(scenario_text, spath.name, override_pairs({path: tolerances[path]}))
+                _core.parse_scenario(scenario_text, str(spath), override_pairs({path: tolerances[path]}))
             except ValueError as error:
                 c.fail(key, f"a tolerance the scenario reader accepts ({error})", tolerances[path])
 
@@ -346,9 +349,9 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
         c.fail("cases", f"an integer from 1 to {MAX_CASES} (the number of cases)")
     c.finish()
 
-    held = _held(top.sub("set"), assignments, parameters, tolerances, scenario_text, spath.name)
+    held = _held(top.sub("set"), assignments, parameters, tolerances, scenario_text, str(spath))
     try:
-        base_scenario = _core.parse_scenario(scenario_text, spath.name, [*override_pairs(tolerances), *held])
+        base_scenario = _core.parse_scenario(scenario_text, str(spath), [*override_pairs(tolerances), *held])
     except ValueError as error:
         raise CampaignError(f"{label}: scenario {scenario!r}: {error}") from None
     columns = _metric_columns(base_scenario, run, label)
@@ -391,7 +394,7 @@ def parse_campaign(text: str, label: str = "<campaign>", base: Path | None = Non
     top.finish()
 
     campaign = Campaign(label=label, text=text, description=description, scenario_name=str(scenario),
-                        scenario_label=spath.name, scenario_text=scenario_text, run=run, cases=cases, seed=seed,
+                        scenario_label=str(spath), scenario_files=tuple(base_scenario.files), scenario_text=scenario_text, run=run, cases=cases, seed=seed,
                         parameters=parameters, metric_families=families, allowables=tuple(allowables),
                         retain=retain, retain_count=count, retain_by=by, columns=columns, tolerances=tolerances,
                         held=held, assignments=tuple(assignments), name=name or label)

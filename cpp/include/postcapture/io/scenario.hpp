@@ -68,6 +68,7 @@ struct Scenario {
   std::string text;                   // the TOML text read (before the overrides)
   std::vector<Override> overrides;    // applied to it, in order
   std::vector<std::string> warnings;  // what the overrides make implausible (a run reports them)
+  std::vector<std::string> files;     // the other files read (URDFs), as opened
 
   Model chaser, payload;              // finalized, same orbit
   VecX chaser_q0, payload_q0;         // the payload placed so the contact frames coincide

@@ -6,6 +6,7 @@
 // it as one body, their composite, as Pinocchio's free flyer does.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct UrdfOptions {
 struct UrdfRobot {
   Model model;
   std::vector<std::string> warnings;
+  // Every link of the file as a frame of the model: a body's own frame, or where
+  // a link without a body of its own (a frame, or one welded into the base) sits.
+  std::map<std::string, FrameRef> links;
+  // Each moving joint of the file by its name: the link (body) it moves.
+  std::map<std::string, std::string> joints;
 };
 
 // std::invalid_argument naming the file (or `source`), the element and the

@@ -1,0 +1,153 @@
+"""A scenario whose chaser is a URDF file ([chaser.urdf]): the model is the
+file's, posed at the angles the scenario names by link, and the contact frame on
+a frame link is where the file's joint origins put it (composed here in numpy,
+independently of the reader). Bad input names the key, the value and why."""
+
+import hashlib
+import math
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import postcapture as pc
+from postcapture import _core
+from postcapture.pipeline import provenance_of
+
+ARM = Path(__file__).resolve().parent.parent / "data" / "arm.urdf"
+
+SCENARIO = """
+name = "urdf-arm"
+[orbit]
+free_space = true
+[chaser.urdf]
+file = "arm.urdf"
+position = [1.0, -2.0, 0.5]
+attitude_deg = [10.0, -5.0, 20.0]
+angles_deg = { upper = 30.0, hand = -20.0 }
+[chaser.contact]
+body = "tool"
+offset = [0.0, 0.2, 0.0]
+[[payload.bodies]]
+name = "satellite"
+mass = 100.0
+inertia = [10.0, 12.0, 14.0]
+[payload.contact]
+body = "satellite"
+offset = [-0.5, 0.0, 0.0]
+[payload.initial]
+spin_rate_rpm = 0.0
+[approach]
+[approach.soft]
+kind = "matched"
+[approach.hard]
+kind = "matched"
+[impact]
+model = "rigid"
+[simulation]
+t_end = 1.0
+output_rate = 10.0
+"""
+
+
+@pytest.fixture
+def folder(tmp_path):
+    """A folder with the arm's URDF and the scenario beside it."""
+    shutil.copy(ARM, tmp_path / "arm.urdf")
+    (tmp_path / "arm.toml").write_text(SCENARIO)
+    return tmp_path
+
+
+def rpy(r, p, y):
+    """URDF's fixed-axis roll-pitch-yaw: Rz(y) Ry(p) Rx(r)."""
+    def about(axis, angle):
+        a = np.asarray(axis, float) / np.linalg.norm(axis)
+        k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+    return about([0, 0, 1], y) @ about([0, 1, 0], p) @ about([1, 0, 0], r), about
+
+
+def test_the_chaser_is_the_urdf_posed_at_the_angles_named_by_link(folder, monkeypatch):
+    monkeypatch.chdir(Path("/"))  # the URDF is found beside the scenario, not in the working folder
+    s = pc.load_scenario(folder / "arm.toml")
+    assert [b.name for b in s.chaser.bodies] == ["base", "upper", "hand"]
+    assert s.files == [str(folder / "arm.urdf")]
+    with pytest.warns(UserWarning, match="not yet modelled"):
+        arm = pc.load_urdf(ARM)
+    q = s.chaser_q0
+    assert np.degrees(q[7:]) == pytest.approx([30.0, -20.0], abs=1e-12)
+    assert np.array_equal(pc.mass_matrix(s.chaser, q), pc.mass_matrix(arm, q))
+
+    # The contact frame on the massless link "tool", composed from the file: base
+    # pose (R = Ry(pitch) Rx(roll) Rz(yaw)), the shoulder's origin, its rotation
+    # about its axis, the tool mount's origin, then the scenario's offset.
+    _, about = rpy(0, 0, 0)
+    joints = {j.get("name"): j for j in ET.parse(ARM).getroot().iter("joint")}
+
+    def origin(name):
+        o = joints[name].find("origin")
+        return np.array(o.get("xyz").split(), float), rpy(*map(float, o.get("rpy").split()))[0]
+
+    pitch, roll, yaw = np.radians([10.0, -5.0, 20.0])
+    rotation = about([0, 1, 0], pitch) @ about([1, 0, 0], roll) @ about([0, 0, 1], yaw)
+    position = np.array([1.0, -2.0, 0.5])
+    shoulder_at, shoulder_rot = origin("shoulder")
+    position, rotation = position + rotation @ shoulder_at, rotation @ shoulder_rot
+    axis = np.array(joints["shoulder"].find("axis").get("xyz").split(), float)
+    rotation = rotation @ about(axis, math.radians(30.0))
+    tool_at, tool_rot = origin("tool_mount")
+    position, rotation = position + rotation @ tool_at, rotation @ tool_rot
+    position = position + rotation @ np.array([0.0, 0.2, 0.0])
+
+    contact = pc.frame_state(s.chaser, q, np.zeros(s.chaser.nv), s.chaser_contact)
+    assert np.abs(contact["position"] - position).max() < 1e-12
+    assert np.abs(contact["rotation"] - rotation).max() < 1e-12
+    # The payload is placed so that its contact frame coincides with the chaser's.
+    grapple = pc.frame_state(s.payload, s.payload_q0, np.zeros(s.payload.nv), s.payload_contact)
+    assert np.abs(grapple["position"] - position).max() < 1e-12
+    assert np.abs(grapple["rotation"] - rotation).max() < 1e-12
+
+
+def test_an_angle_override_and_the_run_provenance(folder):
+    s = pc.load_scenario(folder / "arm.toml", overrides={"chaser.urdf.angles_deg.upper": -45.0})
+    assert math.degrees(s.chaser_q0[7]) == pytest.approx(-45.0, abs=1e-12)
+    run = pc.run(s)
+    # The run says what of the file the model does not carry, and hashes the file it read.
+    assert any("joint 'shoulder'" in w and "not yet modelled" in w for w in run.result.warnings)
+    assert provenance_of(run)["files_sha256"] == {"arm.urdf": hashlib.sha256(ARM.read_bytes()).hexdigest()}
+
+
+@pytest.mark.parametrize("edit, message", [
+    (('angles_deg = { upper = 30.0, hand = -20.0 }', 'angles_deg = { shoulder = 30.0 }'),
+     r"chaser.urdf.angles_deg.shoulder = 30.0: expected an angle keyed by the link its joint moves: "
+     r"URDF joint 'shoulder' moves link 'upper'"),
+    (('angles_deg = { upper = 30.0, hand = -20.0 }', 'angles_deg = { tool = 30.0 }'),
+     r"chaser.urdf.angles_deg.tool = 30.0: expected the name of a link on a revolute or continuous joint "
+     r"\(one of: upper, hand\)"),
+    (('angles_deg = { upper = 30.0, hand = -20.0 }', 'angles_deg = { upper = 1e9 }'),
+     r"chaser.urdf.angles_deg.upper = 1e\+?0?9: expected a number from -3600 to 3600 \(deg\)"),
+    (('file = "arm.urdf"', 'file = "no-arm.urdf"'),
+     r"chaser.urdf.file = 'no-arm.urdf': expected a URDF file postcapture reads, but .*no-arm.urdf: cannot read"),
+    (('body = "tool"', 'body = "claw"'),
+     r"chaser.contact.body = 'claw': expected the name of a link of the URDF \(one of: base, hand, tool, upper\)"),
+    (('[chaser.contact]', '[[chaser.bodies]]\nname = "x"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\n[chaser.contact]'),
+     r"(?s)chaser.bodies = .*: expected no bodies beside a urdf table"),
+    (('position = [1.0, -2.0, 0.5]', 'positon = [1.0, -2.0, 0.5]'),
+     r"chaser.urdf.positon = .*: expected no such key here \(did you mean 'position'\?\)"),
+])
+def test_bad_urdf_keys_are_refused_naming_key_value_and_why(folder, edit, message):
+    (folder / "arm.toml").write_text(SCENARIO.replace(*edit))
+    with pytest.raises(ValueError, match=message):
+        pc.load_scenario(folder / "arm.toml")
+
+
+def test_a_urdf_payload_floats(folder):
+    text = SCENARIO.replace('[[payload.bodies]]\nname = "satellite"\nmass = 100.0\ninertia = [10.0, 12.0, 14.0]\n',
+                            '[payload.urdf]\nfile = "arm.urdf"\njoint = "fixed"\n').replace(
+        'body = "satellite"', 'body = "base"')
+    with pytest.raises(ValueError, match=r"payload.urdf.joint = 'fixed': expected one of \"free\""):
+        _core.parse_scenario(text, str(folder / "arm.toml"))
+    s = _core.parse_scenario(text.replace('joint = "fixed"\n', ""), str(folder / "arm.toml"))
+    assert s.payload.bodies[0].joint == pc.JointType.FREE and s.payload_contact.body == 0
