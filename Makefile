@@ -97,6 +97,13 @@ sanitize: deps
 	    build/sanitize/postcapture-sim $$f --t-end 0.5 --out /dev/null 2>/dev/null; rc=$$?; \
 	  if [ $$rc -gt 2 ]; then echo "$$f: exit status $$rc"; exit 1; fi; \
 	done; echo "fuzz sample: 300 cases clean under the sanitizers"
+	@# The same for edited URDFs, each the chaser of a scenario.
+	rm -rf build/sanitize/urdf-fuzz && $(PYTHON) tests/python/urdf_fuzz.py --seed 5 --count 300 --write build/sanitize/urdf-fuzz
+	@for f in build/sanitize/urdf-fuzz/*.toml; do \
+	  ASAN_OPTIONS=detect_leaks=1:exitcode=99 UBSAN_OPTIONS=halt_on_error=1:exitcode=99 \
+	    build/sanitize/postcapture-sim $$f --out /dev/null 2>/dev/null; rc=$$?; \
+	  if [ $$rc -gt 2 ]; then echo "$$f: exit status $$rc"; exit 1; fi; \
+	done; echo "URDF fuzz sample: 300 cases clean under the sanitizers"
 
 # The scenario-file fuzzer at length (make test runs a 1500-case sample).
 FUZZ_CASES ?= 30000

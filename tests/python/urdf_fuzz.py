@@ -13,6 +13,10 @@ with a singular or non-finite mass matrix) is a finding. Run in a child process 
 that a crash is seen as one:
 
     python urdf_fuzz.py --seed 7 --count 2000      # prints a JSON summary
+    python urdf_fuzz.py --seed 7 --count 300 --write DIR   # only writes the cases
+
+With --write, each case is DIR/case<N>.urdf and a scenario DIR/case<N>.toml whose
+chaser is that file (make sanitize runs them through the sanitized postcapture-sim).
 """
 
 from __future__ import annotations
@@ -116,13 +120,56 @@ def check(text: str, floating: bool, rng: random.Random) -> str:
     return "ok"
 
 
+# A capture whose chaser is the case's URDF, grasped at the first link of the
+# file it was edited from (a mutated name is refused at load, as a bad file is).
+SCENARIO = """name = "urdf-fuzz"
+[orbit]
+altitude_km = 400.0
+[chaser.urdf]
+file = "{file}"
+joint = "{joint}"
+[chaser.contact]
+body = "{link}"
+offset = [0.0, 0.0, -1.0]
+[[payload.bodies]]
+name = "target"
+mass = 50.0
+inertia = [5.0, 6.0, 7.0]
+[payload.contact]
+body = "target"
+offset = [0.0, 0.0, 0.5]
+[payload.initial]
+spin_rate_rpm = 0.0
+[approach]
+[approach.soft]
+kind = "matched"
+[approach.hard]
+kind = "matched"
+[impact]
+[simulation]
+t_end = 0.5
+output_rate = 10.0
+"""
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--count", type=int, default=500)
+    parser.add_argument("--write", metavar="DIR", help="write the cases (URDF and scenario) to DIR instead of running them")
     args = parser.parse_args()
     rng = random.Random(args.seed)
     texts = bases()
+    if args.write:
+        out = Path(args.write)
+        out.mkdir(parents=True, exist_ok=True)
+        for case in range(args.count):
+            text = rng.choice(texts)
+            (out / f"case{case}.urdf").write_text(mutate(text, rng))
+            joint = "free" if rng.random() < 0.5 else "fixed"
+            link = re.search(r'<link name="([^"]+)"', text).group(1)
+            (out / f"case{case}.toml").write_text(SCENARIO.format(file=f"case{case}.urdf", joint=joint, link=link))
+        return 0
     outcomes, findings = {}, []
     for case in range(args.count):
         text = mutate(rng.choice(texts), rng)
