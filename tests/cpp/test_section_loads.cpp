@@ -11,6 +11,7 @@
 
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/section_loads.hpp"
+#include "postcapture/study/beam_loads.hpp"
 #include "test_support.hpp"
 
 using namespace postcapture;
@@ -62,6 +63,85 @@ TEST(SectionLoads, JointAxisMomentIsTheJointTorque) {
         EXPECT_GT(std::abs(at_rest[1].moment.dot(m.bodies[1].axis) - f[m.bodies[1].idx_v]), 1e3 * tol);
         EXPECT_LT(loads[0].force.norm(), 1e-10 * std::max(1.0, loads[1].force.norm()));
       }
+}
+
+// The articulated-body route (I^A u_dot + p^A after the recursion) gives the
+// loads the summation over the bodies gives, to round-off: random trees with
+// welded bodies, in free space and in orbit, both beam models, under torques.
+TEST(SectionLoads, ArticulatedRootLoadsAreTheSummedOnes) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  int welded = 0;
+  for (double orbit : {0.0, 0.0011})
+    for (bool stiffening : {false, true})
+      for (int trial = 0; trial < 4; ++trial) {
+        const Model m = test::random_tree(rng, JointType::Free, 0.02, orbit, true, stiffening);
+        Data d(m);
+        VecX q, v;
+        test::random_state(m, rng, q, v);
+        VecX f = VecX::Zero(m.nv);
+        for (int k = 0; k < 6; ++k) f[k] = u(rng);
+        for (const Body& b : m.bodies)
+          if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+        const VecX v_dot = articulated_forward_dynamics(m, d, q, v, f);
+        const std::vector<SectionLoad> articulated = root_section_loads(m, d);
+        const std::vector<SectionLoad> summed = root_section_loads(m, d, q, v, v_dot);
+        const double tol = 1e-10 * moment_scale(summed);
+        for (size_t i = 0; i < m.bodies.size(); ++i) {
+          if (m.welded[i]) {
+            ++welded;
+            EXPECT_TRUE(std::isnan(articulated[i].moment.x())) << m.bodies[i].name;
+            continue;
+          }
+          EXPECT_LT((articulated[i].moment - summed[i].moment).norm(), tol) << m.bodies[i].name;
+          EXPECT_LT((articulated[i].force - summed[i].force).norm(), tol) << m.bodies[i].name;
+        }
+        // The check can fail: summed at other accelerations, the loads differ.
+        const std::vector<SectionLoad> at_rest = root_section_loads(m, d, q, v, VecX::Zero(m.nv));
+        EXPECT_GT((articulated[1].moment - at_rest[1].moment).norm(), 1e3 * tol);
+      }
+  EXPECT_GT(welded, 0);
+}
+
+// What a study reads (BeamLoadRecovery: the recursion's root loads, then the
+// stretches) is what the free functions give at the same state and torques:
+// each station's bending moments, the root's resultants and the span's peak.
+TEST(SectionLoads, RecoveryForAStudyIsTheFreeFunctions) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  for (double orbit : {0.0, 0.0011})
+    for (int trial = 0; trial < 3; ++trial) {
+      const Model m = test::random_tree(rng, JointType::Free, 0.02, orbit, true, true);
+      std::vector<int> beams;
+      for (size_t i = 0; i < m.bodies.size(); ++i)
+        if (m.bodies[i].flexible) beams.push_back(static_cast<int>(i));
+      ASSERT_FALSE(beams.empty());
+      Data d(m), e(m);
+      VecX q, v;
+      test::random_state(m, rng, q, v);
+      VecX f = VecX::Zero(m.nv);
+      for (const Body& b : m.bodies)
+        if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+      BeamLoadRecovery recovery(m, beams);
+      const std::vector<BeamLoads>& loads = recovery.at(d, q, v, f);
+      const VecX v_dot = forward_dynamics(m, e, q, v, f);
+      for (size_t j = 0; j < beams.size(); ++j) {
+        const Body& b = m.bodies[beams[j]];
+        const std::vector<SectionLoad> expected = beam_section_loads(
+            m, e, q, v, v_dot, section_stations(m, beams[j], even_stations(b.beam.length, b.beam.load_stations)));
+        ASSERT_EQ(loads[j].bending.size(), expected.size());
+        const double tol = 1e-10 * moment_scale(expected);
+        double peak = 0.0;
+        for (size_t k = 0; k < expected.size(); ++k) {
+          EXPECT_LT((loads[j].bending[k] - expected[k].moment.tail<2>()).norm(), tol) << b.name << " station " << k;
+          peak = std::max(peak, expected[k].moment.tail<2>().norm());
+        }
+        EXPECT_NEAR(loads[j].span_moment, peak, tol) << b.name;
+        const std::array<double, 6> root = section_resultants(expected[0]);
+        for (int k = 0; k < 6; ++k) EXPECT_NEAR(loads[j].root[k], root[k], tol) << b.name << " resultant " << k;
+        EXPECT_GT(peak, 1e3 * tol);  // loads to compare, not zeros
+      }
+    }
 }
 
 // A uniform beam (and a tip mass) spun about a joint axis normal to it at a steady

@@ -14,6 +14,24 @@
 
 namespace postcapture {
 
+namespace {
+
+// Each body's root wrench (orbital axes, about its root origin) in its root frame
+// axes; NaN for a welded body, whose mass its parent carries.
+std::vector<SectionLoad> in_root_axes(const Model& model, const Data& data, const std::vector<Vec3>& force,
+                                      const std::vector<Vec3>& moment) {
+  std::vector<SectionLoad> loads(model.bodies.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < loads.size(); ++i) {
+    const Mat3& r = data.body[i].rotation;
+    if (model.welded[i]) loads[i] = {Vec3::Constant(nan), Vec3::Constant(nan)};
+    else loads[i] = {r.transpose() * force[i], r.transpose() * moment[i]};
+  }
+  return loads;
+}
+
+}  // namespace
+
 std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot) {
   detail::require_finalized(model);
@@ -37,6 +55,7 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
     u_dot.head<6>() = data.body[i].jacobian * v_dot;
     if (b.n_modes > 0) u_dot.tail(b.n_modes) = v_dot.segment(b.idx_modes_v, b.n_modes);
     const Vec6 w = m.topRows<6>() * u_dot - c.head<6>();
+    data.articulated[i].acceleration = u_dot;  // as the recursion leaves it, for beam_section_loads
     force[i] = w.head<3>();
     moment[i] = w.tail<3>();
   }
@@ -48,14 +67,20 @@ std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, cons
     force[p] += force[i];
     moment[p] += moment[i] + (data.body[i].position - data.body[p].position).cross(force[i]);
   }
-  std::vector<SectionLoad> loads(n);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return in_root_axes(model, data, force, moment);
+}
+
+std::vector<SectionLoad> root_section_loads(const Model& model, const Data& articulated) {
+  detail::require_finalized(model);
+  const size_t n = model.bodies.size();
+  std::vector<Vec3> force(n), moment(n);
   for (size_t i = 0; i < n; ++i) {
-    const Mat3& r = data.body[i].rotation;
-    if (model.welded[i]) loads[i] = {Vec3::Constant(nan), Vec3::Constant(nan)};
-    else loads[i] = {r.transpose() * force[i], r.transpose() * moment[i]};
+    const ArticulatedBody& a = articulated.articulated[i];
+    const Vec6 w = a.inertia.topRows<6>() * a.acceleration + a.bias.head<6>();
+    force[i] = w.head<3>();
+    moment[i] = w.tail<3>();
   }
-  return loads;
+  return in_root_axes(model, articulated, force, moment);
 }
 
 std::array<double, 6> section_resultants(const SectionLoad& l) {
@@ -70,7 +95,34 @@ SectionStations section_stations(const Model& model, int body, const std::vector
   SectionStations out;
   out.body = body;
   out.station = stations;
-  const double rho = b.beam.mass / b.beam.length;
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  const bool stiffening = b.beam.geometric_stiffening;
+  const double rho = b.beam.mass / b.beam.length, polar_per_mass = b.beam.polar_inertia * b.beam.length / b.beam.mass;
+  // The rows of points at x with Gauss weights w (none: the stations' centres).
+  auto points = [&](const VecX& x, const VecX& w) {
+    SectionStations::Points p;
+    const Eigen::Index n = x.size();
+    p.x = x;
+    p.mass = rho * w;
+    p.mass_sum = p.mass.sum();
+    p.polar = polar_per_mass * p.mass_sum;
+    p.wy.resize(n, ny);
+    p.wz.resize(n, nz);
+    p.hy.resize(stiffening ? n : 0, ny * ny);
+    p.hz.resize(stiffening ? n : 0, nz * nz);
+    p.polar_twist = VecX::Zero(nt);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const StationModes m = station_modes(b, x[k]);
+      p.wy.row(k) = m.wy.transpose();
+      p.wz.row(k) = m.wz.transpose();
+      if (stiffening) {
+        p.hy.row(k) = Eigen::Map<const VecX>(m.hy.data(), ny * ny).transpose();
+        p.hz.row(k) = Eigen::Map<const VecX>(m.hz.data(), nz * nz).transpose();
+      }
+      if (w.size()) p.polar_twist += polar_per_mass * p.mass[k] * m.twist;
+    }
+    return p;
+  };
   // A stretch takes the beam's Gauss points in proportion to its length and three
   // more: its mode shapes vary no faster than the whole beam's (the loads then
   // meet the dynamics' beam integrals to round-off: SectionLoads tests).
@@ -83,19 +135,12 @@ SectionStations section_stations(const Model& model, int body, const std::vector
          << "': expected ascending stations from 0 to its length " << b.beam.length << " m";
       throw std::invalid_argument(os.str());
     }
-    out.at.push_back(station_modes(b, s));
-    out.mass.emplace_back();
-    out.points.emplace_back();
-    if (s > from) {
-      Eigen::VectorXd x, w;
-      gauss_legendre(static_cast<int>(std::ceil(n * (s - from) / b.beam.length)) + 3, from, s, x, w);
-      for (Eigen::Index k = 0; k < x.size(); ++k) {
-        out.mass.back().push_back(rho * w[k]);
-        out.points.back().push_back(station_modes(b, x[k]));
-      }
-    }
+    VecX x, w;
+    if (s > from) gauss_legendre(static_cast<int>(std::ceil(n * (s - from) / b.beam.length)) + 3, from, s, x, w);
+    out.stretch.push_back(points(x, w));
     from = s;
   }
+  out.centre = points(Eigen::Map<const VecX>(stations.data(), static_cast<Eigen::Index>(stations.size())), VecX());
   return out;
 }
 
@@ -111,48 +156,6 @@ std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, cons
   return beam_section_loads(model, data, q, v, v_dot, roots, stations);
 }
 
-namespace {
-
-// A point of a beam in its root frame at (q, v, v_dot): place s = (x + u, w_y, w_z),
-// rate and acceleration relative to the root (u the foreshortening, with
-// geometric stiffening).
-struct PointMotion {
-  Vec3 place, rate, accel;
-};
-
-// The amplitudes' three sums of a few modes: phi . eta, phi . eta_dot, phi . eta_ddot.
-Vec3 modal_sums(const VecX& phi, const double* eta, const double* rate, const double* accel) {
-  Vec3 out = Vec3::Zero();
-  for (Eigen::Index i = 0; i < phi.size(); ++i) out += phi[i] * Vec3(eta[i], rate[i], accel[i]);
-  return out;
-}
-
-// The foreshortening's -1/2 e^T h e, its rate and acceleration, for one plane.
-Vec3 foreshortening(const MatX& h, const double* e, const double* rate, const double* accel) {
-  double u = 0.0, u_rate = 0.0, u_accel = 0.0;
-  for (Eigen::Index i = 0; i < h.rows(); ++i) {
-    double he = 0.0, hr = 0.0, ha = 0.0;
-    for (Eigen::Index j = 0; j < h.cols(); ++j) he += h(i, j) * e[j], hr += h(i, j) * rate[j], ha += h(i, j) * accel[j];
-    u -= 0.5 * e[i] * he;
-    u_rate -= rate[i] * he;
-    u_accel -= accel[i] * he + rate[i] * hr;
-  }
-  return Vec3(u, u_rate, u_accel);
-}
-
-PointMotion point_motion(const Body& b, const StationModes& m, const VecX& q, const VecX& v, const VecX& v_dot) {
-  const int ny = b.beam.modes_y;
-  const double* e = q.data() + b.idx_modes_q;
-  const double* r = v.data() + b.idx_modes_v;
-  const double* a = v_dot.data() + b.idx_modes_v;
-  const Vec3 wy = modal_sums(m.wy, e, r, a), wz = modal_sums(m.wz, e + ny, r + ny, a + ny);
-  Vec3 u(m.station, 0.0, 0.0);
-  if (b.beam.geometric_stiffening) u += foreshortening(m.hy, e, r, a) + foreshortening(m.hz, e + ny, r + ny, a + ny);
-  return {Vec3(u[0], wy[0], wz[0]), Vec3(u[1], wy[1], wz[1]), Vec3(u[2], wy[2], wz[2])};
-}
-
-}  // namespace
-
 std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot, const std::vector<SectionLoad>& roots,
                                             const SectionStations& stations) {
@@ -166,7 +169,7 @@ std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data
   // the tidal field g0 + G s about the root, to first order as the dynamics sums a
   // beam's points: A = a0 + 2 W x v0 - g0, B = [alpha]x + [w]x [w]x + 2 [W]x [w]x - G,
   // C = 2 [w + W]x (body_dynamics.cpp, beam_inertial_bias).
-  const Vec6 acc = root.jacobian * v_dot + root.bias;
+  const Vec6 acc = data.articulated[body].acceleration.head<6>() + root.bias;
   const Vec3 big_omega(0.0, model.orbit.rate, 0.0);
   const Vec3 w = rot.transpose() * root.omega, big_w = rot.transpose() * big_omega;
   const Vec3 alpha = rot.transpose() * acc.tail<3>();
@@ -179,28 +182,56 @@ std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data
   }
   const Mat3 cm = 2.0 * detail::skew(w + big_w);
   const Vec3 ex = Vec3::UnitX(), w_inertial = w + big_w;
-  const int nt = b.beam.modes_torsion, it = b.idx_modes_v + b.beam.modes_y + b.beam.modes_z;
-  const bool twisting = detail::slices_twist(b.beam);
-  const double polar_per_mass = b.beam.polar_inertia * b.beam.length / b.beam.mass;
+  const int ny = b.beam.modes_y, nz = b.beam.modes_z, nt = b.beam.modes_torsion;
+  const int it = b.idx_modes_v + ny + nz;
+  const bool twisting = detail::slices_twist(b.beam), stiffening = b.beam.geometric_stiffening;
+  // Each mode's amplitude, rate and acceleration (y modes, then z), and each pair's
+  // products that a point's foreshortening slope products weigh: u = -1/2 e^T h e,
+  // its rate -e_dot^T h e, its acceleration -(e_ddot^T h e + e_dot^T h e_dot).
+  using Triples = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 2 * BeamProperties::kMaxModes>;
+  using PairTriples = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, BeamProperties::kMaxModes * BeamProperties::kMaxModes>;
+  Triples modal(3, ny + nz);
+  for (int i = 0; i < ny + nz; ++i)
+    modal.col(i) << q[b.idx_modes_q + i], v[b.idx_modes_v + i], v_dot[b.idx_modes_v + i];
+  PairTriples pairs_y(3, stiffening ? ny * ny : 0), pairs_z(3, stiffening ? nz * nz : 0);
+  auto pair_products = [&](int first, int n, PairTriples& out) {
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < n; ++k) {
+        const Vec3 mi = modal.col(first + i), mk = modal.col(first + k);
+        out.col(i * n + k) << -0.5 * mi[0] * mk[0], -mi[1] * mk[0], -(mi[2] * mk[0] + mi[1] * mk[1]);
+      }
+  };
+  if (stiffening) pair_products(0, ny, pairs_y), pair_products(ny, nz, pairs_z);
+  // Point k of `p` relative to the root: columns place s, rate s_dot and acceleration s_ddot.
+  auto motion = [&](const SectionStations::Points& p, Eigen::Index k) {
+    Mat3 m = Mat3::Zero();
+    m(0, 0) = p.x[k];
+    for (int i = 0; i < ny; ++i) m.row(1) += p.wy(k, i) * modal.col(i).transpose();
+    for (int i = 0; i < nz; ++i) m.row(2) += p.wz(k, i) * modal.col(ny + i).transpose();
+    for (Eigen::Index i = 0; i < pairs_y.cols(); ++i) m.row(0) += p.hy(k, i) * pairs_y.col(i).transpose();
+    for (Eigen::Index i = 0; i < pairs_z.cols(); ++i) m.row(0) += p.hz(k, i) * pairs_z.col(i).transpose();
+    return m;
+  };
   // The load carried past the stretches so far, root axes: force, and moment about the root origin.
   Vec3 force = roots[body].force, moment = roots[body].moment;
   double from = 0.0;
   std::vector<SectionLoad> out;
   for (size_t j = 0; j < stations.station.size(); ++j) {
     const double s = stations.station[j];
+    const SectionStations::Points& st = stations.stretch[j];
     // Less the stretch before this station: a point's D'Alembert force -m (a + 2 W x v - g).
-    double polar = 0.0, twist_rate = 0.0, twist_accel = 0.0;  // its slices' polar inertia and sums j theta
-    for (size_t k = 0; k < stations.points[j].size(); ++k) {
-      const StationModes& modes = stations.points[j][k];
-      const PointMotion p = point_motion(b, modes, q, v, v_dot);
-      const double mass = stations.mass[j][k];
-      const Vec3 f = -mass * (a + bm * p.place + cm * p.rate + p.accel);
+    for (Eigen::Index k = 0; k < st.x.size(); ++k) {
+      const Mat3 m = motion(st, k);
+      const Vec3 place = m.col(0);
+      const Vec3 f = -st.mass[k] * (a + bm * place + cm * m.col(1) + m.col(2));
       force += f;
-      moment += p.place.cross(f);
-      const double jk = polar_per_mass * mass;
-      polar += jk;
-      for (int i = 0; twisting && i < nt; ++i)
-        twist_rate += jk * modes.twist[i] * v[it + i], twist_accel += jk * modes.twist[i] * v_dot[it + i];
+      moment += place.cross(f);
+    }
+    const double polar = st.polar;  // its slices' polar inertia, and their sums j theta
+    double twist_rate = 0.0, twist_accel = 0.0;
+    if (twisting && polar > 0.0) {
+      twist_rate = st.polar_twist.dot(v.segment(it, nt));
+      twist_accel = st.polar_twist.dot(v_dot.segment(it, nt));
     }
     if (polar > 0.0) {
       // The slices' rotary inertia about the beam axis, I = j e_x e_x^T each, turning
@@ -226,7 +257,7 @@ std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data
       moment -= to_root * roots[c].moment + (rot.transpose() * (data.body[c].position - root.position)).cross(fc);
     }
     // From the root origin to the section's centre.
-    const Vec3 centre = point_motion(b, stations.at[j], q, v, v_dot).place;
+    const Vec3 centre = motion(stations.centre, static_cast<Eigen::Index>(j)).col(0);
     out.push_back({force, moment - centre.cross(force)});
     from = s;
   }

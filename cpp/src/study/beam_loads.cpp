@@ -15,8 +15,9 @@ BeamLoadRecovery::BeamLoadRecovery(const Model& model, const std::vector<int>& f
 const std::vector<BeamLoads>& BeamLoadRecovery::at(Data& data, const VecX& q, const VecX& v, const VecX& f) {
   if (stations_.empty()) return loads_;
   const VecX& applied = f.size() ? f : none_;
-  const VecX v_dot = forward_dynamics(model_, data, q, v, applied);
-  const std::vector<SectionLoad> roots = root_section_loads(model_, data, q, v, v_dot);
+  // The recursion's articulated quantities give the root loads as a by-product.
+  const VecX& v_dot = articulated_forward_dynamics(model_, data, q, v, applied);
+  const std::vector<SectionLoad> roots = root_section_loads(model_, data);
   for (size_t j = 0; j < stations_.size(); ++j) {
     const std::vector<SectionLoad> loads = beam_section_loads(model_, data, q, v, v_dot, roots, stations_[j]);
     BeamLoads& out = loads_[j];

@@ -31,9 +31,16 @@ struct SectionLoad {
 // controllers apply): a joint's torque is part of its section's load, and a
 // modal entry of f, a load spread over a beam, would be missed. A body
 // welded to a rigid parent has its mass lumped into the parent's (model.hpp): its
-// entry is NaN. Runs forward kinematics itself.
+// entry is NaN. Runs forward kinematics itself, and leaves each body's local
+// accelerations u_dot in data.articulated[i].acceleration, as the recursion does.
 std::vector<SectionLoad> root_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot);
+
+// The same from what articulated_forward_dynamics (dynamics.hpp) leaves in `data`
+// at the state and forces it was given: the wrench across a body's root is its
+// articulated inertia times its accelerations plus its articulated bias,
+// I^A u_dot + p^A (Featherstone), so the bodies are not summed again.
+std::vector<SectionLoad> root_section_loads(const Model& model, const Data& articulated);
 
 // A section load as six resultants in the signs of the modal outputs
 // (outputs.hpp's root_moment): axial force (positive in tension), shear along y
@@ -45,11 +52,21 @@ std::array<double, 6> section_resultants(const SectionLoad& load);
 // values the recovery needs there and at the Gauss points between them (as many
 // per stretch as the beam has): made once, since mode values cost more than loads.
 struct SectionStations {
+  // Points of the beam, a row each, so that a stretch's sums are short loops:
+  // their places along the beam, masses (Gauss points), mode values and
+  // foreshortening slope products (StationModes' hy, hz, entry i * modes + j;
+  // none without geometric stiffening); and the slices' polar inertia, summed
+  // and times each torsion mode.
+  struct Points {
+    double mass_sum = 0.0, polar = 0.0;  // kg, kg m^2
+    VecX x, mass;                        // m, kg
+    MatX wy, wz, hy, hz;
+    VecX polar_twist;                    // kg m^2 per unit amplitude
+  };
   int body = -1;
-  std::vector<double> station;              // m from the root, ascending, within [0, length]
-  std::vector<StationModes> at;             // per station
-  std::vector<std::vector<double>> mass;    // per station: the Gauss points of the stretch before it
-  std::vector<std::vector<StationModes>> points;
+  std::vector<double> station;  // m from the root, ascending, within [0, length]
+  Points centre;                // the stations' centres (no masses)
+  std::vector<Points> stretch;  // per station: the Gauss points of the stretch before it (none before the root)
 };
 SectionStations section_stations(const Model& model, int body, const std::vector<double>& stations);
 
@@ -65,8 +82,9 @@ std::vector<double> even_stations(double length, int interior);
 // inertia is taken as the dynamics takes it.
 std::vector<SectionLoad> beam_section_loads(const Model& model, Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot, const SectionStations& stations);
-// The same from the root loads at (q, v, v_dot) (root_section_loads, which leaves
-// data's kinematics at that state), for several beams at one state.
+// The same from the root loads at (q, v, v_dot) (either root_section_loads, which
+// leave data's kinematics and accelerations at that state), for several beams at
+// one state.
 std::vector<SectionLoad> beam_section_loads(const Model& model, const Data& data, const VecX& q, const VecX& v,
                                             const VecX& v_dot, const std::vector<SectionLoad>& roots,
                                             const SectionStations& stations);
