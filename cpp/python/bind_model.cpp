@@ -46,7 +46,8 @@ py::tuple model_state(const Model& md) {
   py::list bodies;
   for (const Body& b : md.bodies)
     bodies.append(py::make_tuple(b.name, static_cast<int>(b.joint), b.axis, frame_state(b.mount), b.flexible,
-                                 rigid_state(b.rigid), beam_state(b.beam)));
+                                 rigid_state(b.rigid), beam_state(b.beam),
+                                 py::make_tuple(b.losses.damping, b.losses.friction, b.losses.friction_rate)));
   return py::make_tuple(md.orbit.rate, md.orbit.radius, bodies, md.finalized);
 }
 Model model_from(const py::tuple& t) {
@@ -59,6 +60,9 @@ Model model_from(const py::tuple& t) {
     if (md.bodies.empty()) add_root(md, name, joint, rigid_from(b[5].cast<py::tuple>()));
     else if (b[4].cast<bool>()) add_beam(md, name, mount, joint, b[2].cast<Vec3>(), beam_from(b[6].cast<py::tuple>()));
     else add_rigid_body(md, name, mount, joint, b[2].cast<Vec3>(), rigid_from(b[5].cast<py::tuple>()));
+    const py::tuple l = b[7].cast<py::tuple>();
+    set_joint_losses(md, static_cast<int>(md.bodies.size()) - 1,
+                     {l[0].cast<double>(), l[1].cast<double>(), l[2].cast<double>()});
   }
   set_orbit(md, {t[0].cast<double>(), t[1].cast<double>()});
   if (t[3].cast<bool>()) finalize(md);
@@ -151,6 +155,20 @@ void bind_model(py::module_& m) {
       .def(py::pickle([](const Orbit& o) { return py::make_tuple(o.rate, o.radius); },
                       [](const py::tuple& t) { return Orbit{t[0].cast<double>(), t[1].cast<double>()}; }));
 
+  py::class_<JointLosses>(m, "JointLosses",
+                          "A revolute joint's losses: a torque -(damping w + friction tanh(w / friction_rate)) "
+                          "against its rate w.")
+      .def(py::init([](double damping, double friction, double friction_rate) {
+             return JointLosses{damping, friction, friction_rate};
+           }),
+           py::arg("damping") = 0.0, py::arg("friction") = 0.0, py::arg("friction_rate") = 1e-3,
+           "Losses of damping (N m s/rad), friction (N m) and friction_rate (rad/s); validated by "
+           "Model.set_joint_losses.")
+      .def_readwrite("damping", &JointLosses::damping, "Viscous damping, N m s/rad.")
+      .def_readwrite("friction", &JointLosses::friction, "Coulomb friction torque, N m.")
+      .def_readwrite("friction_rate", &JointLosses::friction_rate, "Rate below which the friction fades (tanh), rad/s.")
+      .def("torque", &JointLosses::torque, py::arg("rate"), "The losses' torque at the joint rate, N m.");
+
   py::class_<Body>(m, "Body", "One body of a Model (read-only; Model.add_* builds them) and where its coordinates sit.")
       .def_readonly("name", &Body::name, "Name, unique within the model.")
       .def_readonly("parent", &Body::parent, "Index of the parent body, -1 for the root.")
@@ -160,6 +178,7 @@ void bind_model(py::module_& m) {
       .def_readonly("flexible", &Body::flexible, "True for a beam body (beam used), False for a rigid one (rigid used).")
       .def_readonly("rigid", &Body::rigid, "Mass properties of a rigid body (RigidProperties).")
       .def_readonly("beam", &Body::beam, "Properties of a beam body (BeamProperties).")
+      .def_readonly("losses", &Body::losses, "Its revolute joint's losses (JointLosses; Model.set_joint_losses).")
       .def_readonly("idx_q", &Body::idx_q, "First index of the joint's coordinates in q (free: 7, revolute: 1; -1 if none).")
       .def_readonly("idx_v", &Body::idx_v, "First index of the joint's rates in v (free: 6, revolute: 1; -1 if none).")
       .def_readonly("idx_modes_q", &Body::idx_modes_q, "First modal amplitude in q (m or rad at the tip; -1 if rigid).")
@@ -198,5 +217,8 @@ void bind_model(py::module_& m) {
            "Add a beam body (along its local +x, clamped at its joint frame) jointed at mount; returns its index.\n"
            "ValueError for an invalid beam (non-positive length or mass, a mode without its stiffness, ...).")
       .def("set_orbit", &set_orbit, py::arg("orbit"), "Set the circular reference orbit (Orbit; rate 0: free space).")
+      .def("set_joint_losses", &set_joint_losses, py::arg("body"), py::arg("losses"),
+           "Set the losses (JointLosses) of the revolute joint of the body at index body; ValueError if it is not\n"
+           "revolute or a value is negative (friction_rate: not positive) or not finite.")
       .def(py::pickle(&model_state, &model_from));
 }

@@ -19,6 +19,7 @@ from ._core import (  # noqa: F401
     FrameRef,
     IntegrationError,
     IntegratorOptions,
+    JointLosses,
     JointType,
     Integrator,
     Model,

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'UrdfRobot', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'load_urdf', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'parse_urdf', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointLosses', 'JointType', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'UrdfRobot', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'load_urdf', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'parse_urdf', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -375,6 +375,42 @@ class Orbit:
     @rate.setter
     def rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class JointLosses:
+    """
+    A revolute joint's losses: a torque -(damping w + friction tanh(w / friction_rate)) against its rate w.
+    """
+    def __init__(self, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, friction: typing.SupportsFloat | typing.SupportsIndex = 0.0, friction_rate: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> None:
+        """
+        Losses of damping (N m s/rad), friction (N m) and friction_rate (rad/s); validated by Model.set_joint_losses.
+        """
+    def torque(self, rate: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        The losses' torque at the joint rate, N m.
+        """
+    @property
+    def damping(self) -> float:
+        """
+        Viscous damping, N m s/rad.
+        """
+    @damping.setter
+    def damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction torque, N m.
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction_rate(self) -> float:
+        """
+        Rate below which the friction fades (tanh), rad/s.
+        """
+    @friction_rate.setter
+    def friction_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class Body:
     """
     One body of a Model (read-only; Model.add_* builds them) and where its coordinates sit.
@@ -418,6 +454,11 @@ class Body:
     def joint(self) -> JointType:
         """
         Joint to the parent (JointType).
+        """
+    @property
+    def losses(self) -> JointLosses:
+        """
+        Its revolute joint's losses (JointLosses; Model.set_joint_losses).
         """
     @property
     def mount(self) -> FrameRef:
@@ -495,6 +536,11 @@ class Model:
     def neutral_configuration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         q with the root at the origin, identity attitude, zero joint angles and modal amplitudes.
+        """
+    def set_joint_losses(self, body: typing.SupportsInt | typing.SupportsIndex, losses: JointLosses) -> None:
+        """
+        Set the losses (JointLosses) of the revolute joint of the body at index body; ValueError if it is not
+        revolute or a value is negative (friction_rate: not positive) or not finite.
         """
     def set_orbit(self, orbit: Orbit) -> None:
         """

@@ -42,6 +42,7 @@ Model by_hand() {
   const Mat3 turn = rpy(0, 0.5, 0);
   const int upper = add_rigid_body(m, "upper", FrameRef{0, 0.0, Vec3(0, 0, 0.5), rpy(0.3, -0.2, 0.7)}, JointType::Revolute,
                                    Vec3(0, 0.6, 0.8), RigidProperties{8.0, Vec3(0.4, 0, 0), turn * upper_inertia * turn.transpose()});
+  set_joint_losses(m, upper, JointLosses{0.7, 0.1});  // <dynamics damping="0.7" friction="0.1"/>
   // The tool frame folded into the wrist's mount: (0.8, 0, 0), turned 90 deg about z, then (0, 0.1, 0).
   const Mat3 tool = rpy(0, 0, M_PI / 2);
   add_rigid_body(m, "hand", FrameRef{upper, 0.0, Vec3(0.8, 0, 0) + tool * Vec3(0, 0.1, 0), tool}, JointType::Revolute,
@@ -74,7 +75,9 @@ TEST(Urdf, ArmIsTheModelBuiltByHand) {
   ASSERT_EQ(robot.warnings.size(), 1u);
   EXPECT_NE(robot.warnings[0].find("arm.urdf: joint 'shoulder': position limits [-2, 2] rad"), std::string::npos)
       << robot.warnings[0];
-  EXPECT_NE(robot.warnings[0].find("damping 0.7"), std::string::npos) << robot.warnings[0];
+  EXPECT_EQ(robot.warnings[0].find("damping"), std::string::npos) << robot.warnings[0];  // modelled: the losses
+  EXPECT_EQ(robot.model.bodies[1].losses.damping, 0.7);
+  EXPECT_EQ(robot.model.bodies[1].losses.friction, 0.1);
   // A fixed root.
   EXPECT_EQ(parse_urdf(kArm, "arm.urdf", UrdfOptions{"", false}).model.bodies[0].joint, JointType::Fixed);
 }

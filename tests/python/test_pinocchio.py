@@ -85,7 +85,8 @@ def test_mass_matrix_and_bias_match_pinocchio(seed):
 
 # URDFs this project did not write (example-robot-data: three arms and a
 # quadruped's branched tree), read by our URDF import and by Pinocchio's
-# buildModelFromUrdf: the same M and bias forces at random states.
+# buildModelFromUrdf: the same M and bias forces at random states, the bias with
+# the joints' <dynamics> losses as Pinocchio reads them (nonzero in xarm7).
 ERD_ROBOTS = ("ur_description/urdf/ur10_robot.urdf", "kinova_description/robots/kinova.urdf",
               "xarm_description/urdf/xarm7.urdf", "solo_description/robots/solo12.urdf")
 
@@ -98,6 +99,14 @@ def erd_path(robot):
         if path.is_file():
             return str(path)
     pytest.skip("example-robot-data is not installed")
+
+
+def pin_losses(theirs, v_pin):
+    """The joints' losses at Pinocchio's rates, from the <dynamics> damping and
+    friction as Pinocchio read them (model.damping, model.friction; its
+    algorithms leave them out): -(damping w + friction tanh(w / 1e-3)), our
+    default regularization."""
+    return -(theirs.damping * v_pin + theirs.friction * np.tanh(v_pin / 1e-3))
 
 
 def joint_angles_to_pin(theirs, angles_by_joint):
@@ -146,7 +155,7 @@ def test_urdf_arms_match_pinocchio(robot):
         m_pin = (np.triu(m_pin) + np.triu(m_pin, 1).T)[np.ix_(order, order)]
         m_ours = pc.mass_matrix(ours, q_ours)
         assert np.abs(m_ours - m_pin).max() <= 1e-10 * np.abs(m_pin).max()
-        c_pin = -pin.nonLinearEffects(theirs, data, q_pin, v_pin)[order]
+        c_pin = (-pin.nonLinearEffects(theirs, data, q_pin, v_pin) + pin_losses(theirs, v_pin))[order]
         c_ours = pc.bias_force(ours, q_ours, rates)
         assert np.abs(c_ours - c_pin).max() <= 1e-10 * max(1.0, np.abs(c_pin).max())
 
@@ -192,14 +201,14 @@ def test_free_floating_urdf_matches_pinocchio(robot):
         tdot_v = np.zeros(ours.nv)
         tdot_v[:3] = -np.cross(v_ours[3:6], rot.T @ v_ours[:3])
         nle = pin.nonLinearEffects(theirs, data, q_pin, v_pin)[order]
-        expected = -t.T @ (m_pin @ tdot_v + nle)
+        expected = -t.T @ (m_pin @ tdot_v + nle - pin_losses(theirs, v_pin)[order])
         c_ours = pc.bias_force(ours, q_ours, v_ours)
         assert np.abs(c_ours - expected).max() <= 1e-10 * max(1.0, np.abs(expected).max())
         # Forward dynamics: joint torques, no base wrench; a_pin = T v_dot + T_dot v.
         torques = rng.uniform(-5, 5, len(bodies))
         tau_pin = np.zeros(theirs.nv)
         tau_pin[order[6:]] = torques
-        a_pin = pin.aba(theirs, data, q_pin, v_pin, tau_pin)[order]
+        a_pin = pin.aba(theirs, data, q_pin, v_pin, tau_pin + pin_losses(theirs, v_pin))[order]
         f_ours = np.concatenate([np.zeros(6), torques])
         a_ours = t @ pc.forward_dynamics(ours, q_ours, v_ours, f_ours) + tdot_v
         assert np.abs(a_ours - a_pin).max() <= 1e-10 * max(1.0, np.abs(a_pin).max())

@@ -39,6 +39,7 @@ joint = "revolute"
 axis = [0.0, 1.0, 0.0]
 mount = { station = 0.0, offset = [0.0, 0.0, 2.45], rotation = { axis = [0.0, 1.0, 0.0], angle_deg = 0.0 } }
 angle_deg = -60.0
+losses = { damping = 0.5, friction = 0.1, friction_rate = 0.001 }
 [chaser.bodies.beam]
 length = 8.13
 mass = 20.0
@@ -87,6 +88,7 @@ joint = "revolute"
 axis = [0.0, 0.0, 1.0]
 mount = { offset = [0.0, 0.0, 1.0], rotation = { axis = [1.0, 0.0, 0.0], angle_deg = 90.0 } }
 angle_deg = 0.0
+losses = { damping = 0.01 }
 [payload.bodies.beam]
 length = 2.0
 mass = 5.0
@@ -254,7 +256,7 @@ def test_the_reader_refuses_a_value_below_the_schema_bound(key):
     """A key bounded below by the schema refuses -1 (and 0 where the bound is
     open), naming the key, the bound and the schema's unit; where the reader
     asks for more (ei_y > 0 on a beam with modes_y), the stricter bound."""
-    rigid = "bodies[*]." in key.path and not key.path.split("bodies[*].")[1].startswith(("beam.", "mount."))
+    rigid = "bodies[*]." in key.path and not key.path.split("bodies[*].")[1].startswith(("beam.", "mount.", "losses."))
     path = key.path.replace("[*]", "[0]" if rigid else "[1]")  # the root is rigid, body 1 a jointed beam
     expected = "a positive number" if key.low_open else "(a positive number|a number >= 0)"
     for value in ("-1.0", "0.0") if key.low_open else ("-1.0",):

@@ -138,6 +138,7 @@ const VecX& articulated_forward_dynamics(const Model& model, Data& data, const V
                                  "' is not positive definite");
       // L^-1 (f_w - E^T p) and the projection P^T = K L^-T (rows: u's first six).
       for (int k = 0; k < nj; ++k) a.joint_force[k] = f.size() ? f[b.idx_v + k] : 0.0;
+      if (b.losses.any()) a.joint_force[0] += b.losses.torque(v[b.idx_v]);
       for (int k = 0; k < nm; ++k) a.joint_force[nj + k] = f.size() ? f[b.idx_modes_v + k] : 0.0;
       joint_transpose_times(e, a.bias.head<6>(), bias_w.head(nj));
       bias_w.segment(nj, nm) = a.bias.tail(nm);

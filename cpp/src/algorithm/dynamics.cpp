@@ -69,6 +69,9 @@ void evaluate(const Model& model, Data& data, const VecX& q, const VecX& v, MatX
     detail::body_dynamics(model, data, b, q, v, m ? &ml : nullptr, c ? &cl : nullptr, scratch);
     assemble(model, b, data.body[i], ml, cl, data.scratch.jacobian, m, c);
   }
+  if (c)
+    for (const Body& b : model.bodies)
+      if (b.losses.any()) (*c)[b.idx_v] += b.losses.torque(v[b.idx_v]);
   if (m)
     for (Eigen::Index col = 1; col < m->cols(); ++col)
       for (Eigen::Index row = 0; row < col; ++row) (*m)(row, col) = (*m)(col, row);

@@ -73,10 +73,9 @@ Model welded_model(const ImpactBody& chaser, const ImpactBody& payload, int& fir
     const Body& b = pm.bodies[i];
     FrameRef f = b.mount;
     f.body += n0;
-    if (b.flexible)
-      add_beam(m, unique_name(b.name), f, b.joint, b.axis, b.beam);
-    else
-      add_rigid_body(m, unique_name(b.name), f, b.joint, b.axis, b.rigid);
+    const int added = b.flexible ? add_beam(m, unique_name(b.name), f, b.joint, b.axis, b.beam)
+                                 : add_rigid_body(m, unique_name(b.name), f, b.joint, b.axis, b.rigid);
+    set_joint_losses(m, added, b.losses);
   }
   set_orbit(m, cm.orbit);
   return m;

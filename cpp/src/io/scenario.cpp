@@ -251,12 +251,22 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose, std::vector<
       const std::string joint = r.choice(key::joint, {"revolute", "fixed"}, "");
       const Vec3 axis = joint == "revolute" ? r.direction(key::axis) : Vec3::UnitZ();
       const JointType jt = joint == "revolute" ? JointType::Revolute : JointType::Fixed;
+      int added = -1;
       if (r.has(key::beam)) {
         const BeamProperties beam = read_beam(r.table(key::beam));
-        with_path(r, [&] { return add_beam(s.model, name, frame, jt, axis, beam); });
+        added = with_path(r, [&] { return add_beam(s.model, name, frame, jt, axis, beam); });
       } else {
         const RigidProperties p = read_rigid(r);
-        with_path(r, [&] { return add_rigid_body(s.model, name, frame, jt, axis, p); });
+        added = with_path(r, [&] { return add_rigid_body(s.model, name, frame, jt, axis, p); });
+      }
+      if (r.has(key::losses)) {
+        if (jt != JointType::Revolute)
+          r.fail(key::losses, r.find(key::losses), "no losses on a fixed joint (they act on a revolute joint's rate)");
+        Reader l = r.table(key::losses);
+        const JointLosses losses{l.nonnegative(key::damping, 0.0), l.nonnegative(key::friction, 0.0),
+                                 l.within(key::friction_rate, JointLosses().friction_rate)};
+        l.finish();
+        set_joint_losses(s.model, added, losses);
       }
       angles.push_back(jt == JointType::Revolute ? r.angle(key::angle_deg, 0.0) : 0.0);
     }

@@ -141,6 +141,16 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
                  "Revolute joint axis in the joint (mount) frame (any nonzero length; normalized)."});
   out.push_back({path(b, key::angle_deg), "number", "deg", "0",
                  "Initial angle of a revolute joint, right-handed about its axis, from the mount frame."});
+  const std::string losses = path(b, key::losses);
+  out.push_back({losses, "table", "", "none (an ideal joint)",
+                 "The revolute joint's losses (bearings, gearbox): a torque -(damping w + friction tanh(w / "
+                 "friction_rate)) against its rate w, internal to the system."});
+  out.push_back(ScenarioKey{path(losses, key::damping), "number", "N m s/rad", "0", "Viscous damping."}.nonnegative());
+  out.push_back(ScenarioKey{path(losses, key::friction), "number", "N m", "0", "Coulomb friction torque."}.nonnegative());
+  out.push_back(ScenarioKey{path(losses, key::friction_rate), "number", "rad/s", number(JointLosses().friction_rate),
+                            "Joint rate below which the friction fades smoothly (tanh regularization); smaller is "
+                            "closer to dry friction and stiffer to integrate."}
+                    .within(1e-9, 1e3));
   out.push_back({path(b, key::mount), "table", "", "the parent's frame origin",
                  "Where on the parent the joint frame sits (station, offset, rotation)."});
   frame_keys(out, path(b, key::mount), "parent");

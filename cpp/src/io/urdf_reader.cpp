@@ -147,6 +147,8 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
       const std::string where = "joint '" + j->name + "'";
       if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::FIXED)
         fail(where, joint_type(j->type) + " joints are not supported (revolute, continuous and fixed are)");
+      if (j->type == urdf::Joint::FIXED && j->dynamics && (j->dynamics->damping != 0.0 || j->dynamics->friction != 0.0))
+        fail(where + " <dynamics>", "damping and friction on a fixed joint (it has no rate for them to act on)");
       if (j->type == urdf::Joint::FIXED && (!has_mass(child) || in_base.count(child.name))) {
         hang(child, mount);  // a frame, not a body (or one whose mass the base carries)
         continue;
@@ -163,13 +165,20 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& source, const Ur
       }
       out.links[child.name] = FrameRef{index};
       if (!fixed) out.joints[j->name] = child.name;
+      // <dynamics>: the joint's viscous damping and Coulomb friction, its losses.
+      if (j->dynamics && (j->dynamics->damping != 0.0 || j->dynamics->friction != 0.0)) {
+        bounded(where, "<dynamics>", {j->dynamics->damping, j->dynamics->friction});
+        try {
+          set_joint_losses(out.model, index, {j->dynamics->damping, j->dynamics->friction});
+        } catch (const std::invalid_argument& e) {
+          fail(where + " <dynamics>", e.what());
+        }
+      }
       std::ostringstream unread;
       if (j->limits && j->type == urdf::Joint::REVOLUTE)
         unread << " position limits [" << j->limits->lower << ", " << j->limits->upper << "] rad,";
       if (j->limits && (j->limits->effort > 0.0 || j->limits->velocity > 0.0))
         unread << " effort limit " << j->limits->effort << " N m, velocity limit " << j->limits->velocity << " rad/s,";
-      if (j->dynamics && (j->dynamics->damping != 0.0 || j->dynamics->friction != 0.0))
-        unread << " damping " << j->dynamics->damping << " N m s, friction " << j->dynamics->friction << " N m,";
       if (!unread.str().empty()) {
         std::string text = unread.str();
         text.pop_back();

@@ -224,6 +224,19 @@ int add_beam(Model& model, const std::string& name, const FrameRef& mount, Joint
   return push_body(model, b);
 }
 
+void set_joint_losses(Model& model, int body, const JointLosses& losses) {
+  if (body < 0 || body >= static_cast<int>(model.bodies.size()))
+    throw std::invalid_argument("set_joint_losses: no body " + std::to_string(body));
+  const Body& b = model.bodies[static_cast<size_t>(body)];
+  const std::string where = "body '" + b.name + "' joint losses";
+  if (b.joint != JointType::Revolute && losses.any())
+    throw std::invalid_argument(where + ": its joint is not revolute (losses act on a revolute joint's rate)");
+  require_nonnegative(where, "damping", losses.damping);
+  require_nonnegative(where, "friction", losses.friction);
+  require_positive(where, "friction_rate", losses.friction_rate);
+  model.bodies[static_cast<size_t>(body)].losses = losses;
+}
+
 void set_orbit(Model& model, const Orbit& orbit) {
   require_nonnegative("orbit", "rate", orbit.rate);
   require_positive("orbit", "radius", orbit.radius);

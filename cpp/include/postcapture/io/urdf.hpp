@@ -1,6 +1,7 @@
 // A robot described in URDF, read with urdfdom (the ROS parser) into a Model:
 // its links become rigid bodies with their inertials, its revolute, continuous
-// and fixed joints keep their origins and axes. A link without mass on a fixed
+// and fixed joints keep their origins and axes, and a joint's <dynamics> damping
+// and friction become its losses (JointLosses). A link without mass on a fixed
 // joint is a frame: its children hang from its parent at the composed pose. A
 // floating root link without mass (a "world" frame) carries the links welded to
 // it as one body, their composite, as Pinocchio's free flyer does.
@@ -20,8 +21,8 @@ struct UrdfOptions {
 };
 
 // The model (finalized) and what of the file it does not carry: each joint's
-// position, effort and velocity limits and its damping and friction, which the
-// model does not yet model, one line per joint.
+// position, effort and velocity limits, which the model does not yet model, one
+// line per joint.
 struct UrdfRobot {
   Model model;
   std::vector<std::string> warnings;

@@ -3,6 +3,8 @@
 // base in a circular reference orbit. Algorithms read a Model and write a Data.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <array>
 #include <optional>
@@ -86,6 +88,18 @@ struct FrameRef {
   Mat3 rotation = Mat3::Identity();
 };
 
+// The losses of a revolute joint (its bearings, its gearbox): a torque against
+// the joint rate w, -(damping w + friction tanh(w / friction_rate)), Coulomb
+// friction regularized below friction_rate so that the dynamics stay smooth. It
+// is internal to the system, so momentum is kept and energy dissipated.
+struct JointLosses {
+  double damping = 0.0;         // N m s/rad, viscous
+  double friction = 0.0;        // N m, Coulomb
+  double friction_rate = 1e-3;  // rad/s
+  bool any() const { return damping != 0.0 || friction != 0.0; }
+  double torque(double rate) const { return -(damping * rate + friction * std::tanh(rate / friction_rate)); }
+};
+
 struct Body {
   std::string name;
   int parent = -1;                      // index of the parent body, -1 for the root
@@ -95,6 +109,7 @@ struct Body {
   bool flexible = false;
   RigidProperties rigid;                // used when !flexible
   BeamProperties beam;                  // used when flexible
+  JointLosses losses;                   // a revolute joint's (set_joint_losses)
 
   // Filled by finalize(): where this body's coordinates sit in q and v.
   int idx_q = -1, idx_v = -1;           // joint coordinates (Free: 7 in q, 6 in v)
@@ -200,6 +215,9 @@ int add_rigid_body(Model& model, const std::string& name, const FrameRef& mount,
 int add_beam(Model& model, const std::string& name, const FrameRef& mount, JointType joint,
              const Vec3& axis, const BeamProperties& beam);
 void set_orbit(Model& model, const Orbit& orbit);
+// The losses of body `body`'s joint, which must be revolute: damping and friction
+// >= 0, friction_rate > 0, all finite.
+void set_joint_losses(Model& model, int body, const JointLosses& losses);
 
 // Index coordinates and precompute beam quadrature and modal matrices. Called by
 // every algorithm's entry point if needed; idempotent.
