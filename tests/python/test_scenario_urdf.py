@@ -134,6 +134,8 @@ def test_an_angle_override_and_the_run_provenance(folder):
      r"chaser.contact.body = 'claw': expected the name of a link of the URDF \(one of: base, hand, tool, upper\)"),
     (('[chaser.contact]', '[[chaser.bodies]]\nname = "x"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\n[chaser.contact]'),
      r"(?s)chaser.bodies = .*: expected no bodies beside a urdf table"),
+    (('file = "arm.urdf"', 'file = "arm.urdf"\njoint = "fixed"'),
+     r"chaser.urdf.position = .*: expected none for a fixed root \(it stays at the orbital frame's origin\)"),
     (('position = [1.0, -2.0, 0.5]', 'positon = [1.0, -2.0, 0.5]'),
      r"chaser.urdf.positon = .*: expected no such key here \(did you mean 'position'\?\)"),
 ])

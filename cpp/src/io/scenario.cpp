@@ -130,13 +130,16 @@ struct System {
   std::map<std::string, FrameRef> links;  // read from a URDF: its links as frames
 };
 
-// The root's initial position and attitude (pitch, roll, yaw), read from `r`.
+// The root's initial position and attitude (pitch, roll, yaw), read from `r`;
+// none for a fixed root, which stays at the orbital frame's origin.
 struct RootPose {
   Vec3 position = Vec3::Zero(), attitude = Vec3::Zero();  // m, rad
 };
 
-RootPose read_root_pose(Reader& r) {
+RootPose read_root_pose(Reader& r, bool fixed) {
   RootPose pose;
+  for (const char* k : {key::position, key::attitude_deg})
+    if (fixed && r.has(k)) r.fail(k, r.find(k), "none for a fixed root (it stays at the orbital frame's origin)");
   pose.position = r.vec3(key::position, Vec3::Zero());
   Vec3& attitude = pose.attitude;
   attitude = r.vec3(key::attitude_deg, Vec3::Zero());
@@ -203,7 +206,7 @@ System read_urdf_system(Reader r, const Orbit& orbit, bool root_pose, std::vecto
     }
     angles.finish();
   }
-  if (root_pose) place_root(s, read_root_pose(r));
+  if (root_pose) place_root(s, read_root_pose(r, joint == "fixed"));
   r.finish();
   return s;
 }
@@ -229,7 +232,7 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose, std::vector<
       if (r.has(key::beam)) r.fail(key::beam, r.find(key::beam), "a rigid root (no beam table)");
       const RigidProperties p = read_rigid(r);
       with_path(r, [&] { return add_root(s.model, name, joint == "free" ? JointType::Free : JointType::Fixed, p); });
-      if (root_pose) pose = read_root_pose(r);
+      if (root_pose) pose = read_root_pose(r, joint == "fixed");
     } else {
       static const toml::table kEmpty;
       Reader mount = r.has(key::mount) ? r.table(key::mount) : r.empty(key::mount);

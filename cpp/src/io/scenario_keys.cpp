@@ -115,10 +115,10 @@ void beam_keys(std::vector<ScenarioKey>& out, const std::string& beam) {
 void root_pose_keys(std::vector<ScenarioKey>& out, const std::string& at, const std::string& initial,
                     const std::string& origin, const std::string& root) {
   out.push_back({path(at, key::position), "array of 3 numbers", "m", "[0, 0, 0]",
-                 initial + " position of the " + origin + " in the orbital frame."});
+                 initial + " position of the " + origin + " in the orbital frame (a free root's only)."});
   out.push_back({path(at, key::attitude_deg), "array of 3 numbers", "deg", "[0, 0, 0]",
                  initial + " (pitch, roll, yaw) of the " + root + " relative to the orbital frame, "
-                 "R = Ry(pitch) Rx(roll) Rz(yaw)."});
+                 "R = Ry(pitch) Rx(roll) Rz(yaw) (a free root's only)."});
 }
 
 // The keys of one system, chaser or payload (`side`); only the chaser's root has a pose.
