@@ -12,6 +12,7 @@
 #include "postcapture/algorithm/kinematics.hpp"
 #include "postcapture/io/scenario.hpp"
 #include "postcapture/io/urdf.hpp"
+#include "test_support.hpp"
 
 using namespace postcapture;
 
@@ -30,11 +31,6 @@ std::string scenario(const std::string& angles) {
          "[simulation]\nt_end = 1.0\noutput_rate = 10.0\n";
 }
 
-Mat3 rpy(double r, double p, double y) {
-  return (Eigen::AngleAxisd(y, Vec3::UnitZ()) * Eigen::AngleAxisd(p, Vec3::UnitY()) *
-          Eigen::AngleAxisd(r, Vec3::UnitX()))
-      .toRotationMatrix();
-}
 
 }  // namespace
 
@@ -50,8 +46,8 @@ TEST(ScenarioUrdf, ChaserIsTheFileAtTheNamedAnglesWithTheContactOnAFrameLink) {
   EXPECT_EQ(mass_matrix(s.chaser, a, s.chaser_q0), mass_matrix(arm, b, s.chaser_q0));
   // tests/data/arm.urdf: the shoulder at (0, 0, 0.5), rpy (0.3, -0.2, 0.7), axis (0, 0.6, 0.8);
   // the tool frame at (0.8, 0, 0), rpy (0, 0, pi/2) on the upper arm; then the contact's offset.
-  const Mat3 shoulder = rpy(0.3, -0.2, 0.7) * Eigen::AngleAxisd(30.0 * M_PI / 180.0, Vec3(0, 0.6, 0.8)).toRotationMatrix();
-  const Mat3 tool = shoulder * rpy(0, 0, M_PI / 2);
+  const Mat3 shoulder = test::rpy(0.3, -0.2, 0.7) * Eigen::AngleAxisd(30.0 * M_PI / 180.0, Vec3(0, 0.6, 0.8)).toRotationMatrix();
+  const Mat3 tool = shoulder * test::rpy(0, 0, M_PI / 2);
   const Vec3 position = Vec3(0, 0, 0.5) + shoulder * Vec3(0.8, 0, 0) + tool * Vec3(0, 0.2, 0);
   Data d(s.chaser);
   const VecX v = VecX::Zero(s.chaser.nv);

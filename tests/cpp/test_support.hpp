@@ -2,11 +2,18 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <random>
 
 #include "postcapture/multibody/model.hpp"
 
 namespace postcapture::test {
+
+// URDF's roll-pitch-yaw: Rz(y) Ry(p) Rx(r).
+inline Mat3 rpy(double r, double p, double y) {
+  return (Eigen::AngleAxisd(y, Vec3::UnitZ()) * Eigen::AngleAxisd(p, Vec3::UnitY()) * Eigen::AngleAxisd(r, Vec3::UnitX()))
+      .toRotationMatrix();
+}
 
 inline Mat3 random_rotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -11,6 +11,7 @@
 
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/io/urdf.hpp"
+#include "test_support.hpp"
 
 using namespace postcapture;
 
@@ -27,10 +28,6 @@ const std::string kArm = [] {
   return text.str();
 }();
 
-Mat3 rpy(double r, double p, double y) {
-  return (Eigen::AngleAxisd(y, Vec3::UnitZ()) * Eigen::AngleAxisd(p, Vec3::UnitY()) * Eigen::AngleAxisd(r, Vec3::UnitX()))
-      .toRotationMatrix();
-}
 
 Model by_hand() {
   Model m;
@@ -39,12 +36,12 @@ Model by_hand() {
   add_root(m, "base", JointType::Free, RigidProperties{50.0, Vec3(0.1, 0, 0.2), base_inertia});
   Mat3 upper_inertia;
   upper_inertia << 0.3, 0, 0, 0, 1.2, 0.05, 0, 0.05, 1.1;
-  const Mat3 turn = rpy(0, 0.5, 0);
-  const int upper = add_rigid_body(m, "upper", FrameRef{0, 0.0, Vec3(0, 0, 0.5), rpy(0.3, -0.2, 0.7)}, JointType::Revolute,
+  const Mat3 turn = test::rpy(0, 0.5, 0);
+  const int upper = add_rigid_body(m, "upper", FrameRef{0, 0.0, Vec3(0, 0, 0.5), test::rpy(0.3, -0.2, 0.7)}, JointType::Revolute,
                                    Vec3(0, 0.6, 0.8), RigidProperties{8.0, Vec3(0.4, 0, 0), turn * upper_inertia * turn.transpose()});
   set_joint_losses(m, upper, JointLosses{0.7, 0.1});  // <dynamics damping="0.7" friction="0.1"/>
   // The tool frame folded into the wrist's mount: (0.8, 0, 0), turned 90 deg about z, then (0, 0.1, 0).
-  const Mat3 tool = rpy(0, 0, M_PI / 2);
+  const Mat3 tool = test::rpy(0, 0, M_PI / 2);
   add_rigid_body(m, "hand", FrameRef{upper, 0.0, Vec3(0.8, 0, 0) + tool * Vec3(0, 0.1, 0), tool}, JointType::Revolute,
                  Vec3::UnitX(), RigidProperties{2.0, Vec3(0, 0, 0.05), Vec3(0.02, 0.03, 0.01).asDiagonal()});
   finalize(m);
@@ -128,10 +125,10 @@ TEST(Urdf, AMasslessFloatingRootCarriesTheLinksWeldedToIt) {
   const RigidProperties& carried = framed_model.bodies[0].rigid;
   EXPECT_EQ(framed_model.bodies[0].name, "world");
   EXPECT_DOUBLE_EQ(carried.mass, 50.0);
-  EXPECT_LT((carried.com - (Vec3(0.3, -0.2, 0.1) + rpy(0, 0, 0.4) * Vec3(0.1, 0, 0.2))).norm(), 1e-14);
+  EXPECT_LT((carried.com - (Vec3(0.3, -0.2, 0.1) + test::rpy(0, 0, 0.4) * Vec3(0.1, 0, 0.2))).norm(), 1e-14);
   Mat3 base_inertia;
   base_inertia << 4, 0.1, 0, 0.1, 5, 0, 0, 0, 6;
-  EXPECT_LT((carried.inertia - rpy(0, 0, 0.4) * base_inertia * rpy(0, 0, 0.4).transpose()).norm(), 1e-12);
+  EXPECT_LT((carried.inertia - test::rpy(0, 0, 0.4) * base_inertia * test::rpy(0, 0, 0.4).transpose()).norm(), 1e-12);
   // Without mass anywhere on it, a floating base is refused by name.
   std::string weightless = framed;
   weightless.replace(weightless.find("<mass value=\"50\"/>"), 18, "<mass value=\"0\"/>");
