@@ -25,6 +25,17 @@ double moment_scale(const std::vector<SectionLoad>& loads) {
   return s;
 }
 
+// Random generalized forces: base entries from `first_base` to 5 (6: none) and
+// every revolute joint's torque, uniform in +-50.
+VecX random_forces(const Model& m, std::mt19937& rng, int first_base) {
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  VecX f = VecX::Zero(m.nv);
+  for (int k = first_base; k < 6; ++k) f[k] = u(rng);
+  for (const Body& b : m.bodies)
+    if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+  return f;
+}
+
 }  // namespace
 
 // About each revolute joint's axis the section moment is the torque applied
@@ -33,7 +44,6 @@ double moment_scale(const std::vector<SectionLoad>& loads) {
 // torques, in free space and in orbit, with damping and both beam models.
 TEST(SectionLoads, JointAxisMomentIsTheJointTorque) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-50.0, 50.0);
   for (double orbit : {0.0, 0.0011})
     for (bool stiffening : {false, true})
       for (int trial = 0; trial < 3; ++trial) {
@@ -41,10 +51,7 @@ TEST(SectionLoads, JointAxisMomentIsTheJointTorque) {
         Data d(m);
         VecX q, v;
         test::random_state(m, rng, q, v);
-        VecX f = VecX::Zero(m.nv);
-        for (int k = 3; k < 6; ++k) f[k] = u(rng);  // a torque on the base
-        for (const Body& b : m.bodies)
-          if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+        const VecX f = random_forces(m, rng, 3);  // joint torques and a torque on the base
         const VecX v_dot = forward_dynamics(m, d, q, v, f);
         const std::vector<SectionLoad> loads = root_section_loads(m, d, q, v, v_dot);
         const double tol = 1e-10 * moment_scale(loads);
@@ -70,7 +77,6 @@ TEST(SectionLoads, JointAxisMomentIsTheJointTorque) {
 // welded bodies, in free space and in orbit, both beam models, under torques.
 TEST(SectionLoads, ArticulatedRootLoadsAreTheSummedOnes) {
   std::mt19937 rng(23);
-  std::uniform_real_distribution<double> u(-50.0, 50.0);
   int welded = 0;
   for (double orbit : {0.0, 0.0011})
     for (bool stiffening : {false, true})
@@ -79,10 +85,7 @@ TEST(SectionLoads, ArticulatedRootLoadsAreTheSummedOnes) {
         Data d(m);
         VecX q, v;
         test::random_state(m, rng, q, v);
-        VecX f = VecX::Zero(m.nv);
-        for (int k = 0; k < 6; ++k) f[k] = u(rng);
-        for (const Body& b : m.bodies)
-          if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+        const VecX f = random_forces(m, rng, 0);
         const VecX v_dot = articulated_forward_dynamics(m, d, q, v, f);
         const std::vector<SectionLoad> articulated = root_section_loads(m, d);
         const std::vector<SectionLoad> summed = root_section_loads(m, d, q, v, v_dot);
@@ -108,7 +111,6 @@ TEST(SectionLoads, ArticulatedRootLoadsAreTheSummedOnes) {
 // each station's bending moments, the root's resultants and the span's peak.
 TEST(SectionLoads, RecoveryForAStudyIsTheFreeFunctions) {
   std::mt19937 rng(29);
-  std::uniform_real_distribution<double> u(-50.0, 50.0);
   for (double orbit : {0.0, 0.0011})
     for (int trial = 0; trial < 3; ++trial) {
       const Model m = test::random_tree(rng, JointType::Free, 0.02, orbit, true, true);
@@ -119,9 +121,7 @@ TEST(SectionLoads, RecoveryForAStudyIsTheFreeFunctions) {
       Data d(m), e(m);
       VecX q, v;
       test::random_state(m, rng, q, v);
-      VecX f = VecX::Zero(m.nv);
-      for (const Body& b : m.bodies)
-        if (b.joint == JointType::Revolute) f[b.idx_v] = u(rng);
+      const VecX f = random_forces(m, rng, 6);
       BeamLoadRecovery recovery(m, beams);
       const std::vector<BeamLoads>& loads = recovery.at(d, q, v, f);
       const VecX v_dot = forward_dynamics(m, e, q, v, f);
