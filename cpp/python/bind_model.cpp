@@ -51,7 +51,9 @@ py::tuple model_state(const Model& md) {
                                  rigid_state(b.rigid), beam_state(b.beam),
                                  py::make_tuple(b.losses.damping, b.losses.friction, b.losses.friction_rate),
                                  py::make_tuple(b.motor_of, d.gear_ratio, d.rotor_inertia, d.stiffness, d.damping,
-                                                d.backlash)));
+                                                d.backlash),
+                                 b.brake ? py::object(py::make_tuple(b.brake->release_time, b.brake->slip_torque))
+                                         : py::object(py::none())));
   }
   return py::make_tuple(md.orbit.rate, md.orbit.radius, bodies, md.finalized);
 }
@@ -73,6 +75,10 @@ Model model_from(const py::tuple& t) {
     const py::tuple l = b[7].cast<py::tuple>();
     set_joint_losses(md, static_cast<int>(md.bodies.size()) - 1,
                      {l[0].cast<double>(), l[1].cast<double>(), l[2].cast<double>()});
+    if (!b[9].is_none()) {
+      const py::tuple k = b[9].cast<py::tuple>();
+      set_joint_brake(md, static_cast<int>(md.bodies.size()) - 1, {k[0].cast<double>(), k[1].cast<double>()});
+    }
   }
   set_orbit(md, {t[0].cast<double>(), t[1].cast<double>()});
   if (t[3].cast<bool>()) finalize(md);
@@ -202,6 +208,17 @@ void bind_model(py::module_& m) {
            "The spring and damper's torque on the link at a twist (motor angle / gear_ratio - link angle, rad)\n"
            "and its rate, N m.");
 
+  py::class_<JointBrake>(m, "JointBrake",
+                         "A brake on a revolute joint: it holds the joint from capture until release_time unless the "
+                         "torque to hold reaches slip_torque; then the joint slips against that friction torque until "
+                         "its rate is back to zero.")
+      .def(py::init([](double release_time, double slip_torque) { return JointBrake{release_time, slip_torque}; }),
+           py::arg("release_time") = INFINITY, py::arg("slip_torque") = INFINITY,
+           "A brake released at release_time (s after capture; inf: never) that slips beyond slip_torque (N m; inf:\n"
+           "never); validated by Model.set_joint_brake.")
+      .def_readwrite("release_time", &JointBrake::release_time, "When it lets go, s after capture (inf: never).")
+      .def_readwrite("slip_torque", &JointBrake::slip_torque, "The most it holds, N m (inf: any torque).");
+
   py::class_<Body>(m, "Body", "One body of a Model (read-only; Model.add_* builds them) and where its coordinates sit.")
       .def_readonly("name", &Body::name, "Name, unique within the model.")
       .def_readonly("parent", &Body::parent, "Index of the parent body, -1 for the root.")
@@ -214,6 +231,7 @@ void bind_model(py::module_& m) {
       .def_readonly("losses", &Body::losses, "Its revolute joint's losses (JointLosses; Model.set_joint_losses).")
       .def_readonly("drive", &Body::drive, "Its flexible joint's drive (JointDrive), if motor >= 0.")
       .def_readonly("motor", &Body::motor, "Index of the motor body of its drive (Model.add_joint_drive), -1 if none.")
+      .def_readonly("brake", &Body::brake, "Its joint's brake (JointBrake; Model.set_joint_brake), or None.")
       .def_readonly("motor_of", &Body::motor_of, "For a drive's motor, the index of the body it drives; -1 otherwise.")
       .def_readonly("idx_q", &Body::idx_q, "First index of the joint's coordinates in q (free: 7, revolute: 1; -1 if none).")
       .def_readonly("idx_v", &Body::idx_v, "First index of the joint's rates in v (free: 6, revolute: 1; -1 if none).")
@@ -261,5 +279,9 @@ void bind_model(py::module_& m) {
       .def("set_joint_losses", &set_joint_losses, py::arg("body"), py::arg("losses"),
            "Set the losses (JointLosses) of the revolute joint of the body at index body; ValueError if it is not\n"
            "revolute or a value is negative (friction_rate: not positive) or not finite.")
+      .def("set_joint_brake", &set_joint_brake, py::arg("body"), py::arg("brake"),
+           "Put a brake (JointBrake) on the revolute joint of the body at index body; ValueError if the joint is\n"
+           "not revolute or has a drive, or a time or torque is not positive. A run (run_scenario) holds the joint\n"
+           "as a fixed one while the brake holds.")
       .def(py::pickle(&model_state, &model_from));
 }

@@ -207,7 +207,10 @@ void bind_scenario(py::module_& m) {
                     "Per joint: the smallest |sin(angle)| observed (for an elbow: how near the arm came to a "
                     "singular configuration).")
       .def_readonly("t_min_abs_sin", &Extremes::t_min_abs_sin, "Per joint: the time of min_abs_sin, s.")
-      .def_readonly("applied_work", &Extremes::applied_work, "Work of the applied torques, J (integrated with the state).")
+      .def_readonly("applied_work", &Extremes::applied_work,
+                    "Work of the controller's torques, J (integrated with the state).")
+      .def_readonly("brake_work", &Extremes::brake_work,
+                    "Work of the slipping brakes' friction, J (<= 0: a loss, as the joints' losses are).")
       .def_readonly("peak_joint_rate", &Extremes::peak_joint_rate, "Per joint: max |rate|, rad/s.")
       .def_readonly("peak_deflection_per_length", &Extremes::peak_deflection_per_length,
                     "Per flexible body: peak tip deflection over length.")
@@ -232,10 +235,21 @@ void bind_scenario(py::module_& m) {
         "The largest span moment (N m) over the output intervals of t (the envelope's rows) lying wholly more than "
         "margin s from every time of avoid; NaN if none is left.");
 
+  py::class_<BrakeEvent>(m, "BrakeEvent", "A brake's change in a run, from the continuous solution (root finding).")
+      .def_readonly("time", &BrakeEvent::time, "When, s after capture.")
+      .def_readonly("joint", &BrakeEvent::joint, "The braked joint's body.")
+      .def_readonly("what", &BrakeEvent::what,
+                    "'released' (its release time), 'slipped' (the torque to hold reached its slip torque) or 'held' "
+                    "(a slip stopped)")
+      .def("__repr__", [](const BrakeEvent& e) {
+        return "BrakeEvent(time=" + std::to_string(e.time) + ", joint='" + e.joint + "', what='" + e.what + "')";
+      });
+
   py::class_<RunResult>(m, "RunResult", "One capture run: impact, combined system, trajectory and histories.")
       .def_readonly("extremes", &RunResult::extremes, "Peaks and crossings of the continuous solution.")
       .def_readonly("limits", &RunResult::limits,
                     "The controller's limits met (LimitCounts; no coordinates without control).")
+      .def_readonly("brake_events", &RunResult::brake_events, "The brakes' changes (BrakeEvent), in time order.")
       .def_readonly("complete", &RunResult::complete, "False if interrupted (the histories end at the last output reached).")
       .def_readonly("rows", &RunResult::rows, "Output rows of the whole run (all chunks of a streamed one).")
       .def_readonly("solver", &RunResult::solver, "What the integration took (SolverStats), over all chunks.")

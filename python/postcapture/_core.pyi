@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'ElasticMode', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointDrive', 'JointLosses', 'JointType', 'LimitCounts', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'UrdfBeam', 'UrdfRobot', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'elastic_modes', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'load_urdf', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'parse_urdf', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
+__all__: list[str] = ['Approach', 'ApproachKind', 'BeamProperties', 'BendingShapes', 'Body', 'BrakeEvent', 'CapturedSystem', 'ContactModel', 'ControllerConfig', 'ElasticMode', 'Extremes', 'FeedbackLinearization', 'FrameRef', 'ImpactBody', 'ImpactOptions', 'ImpactResult', 'IntegrationError', 'Integrator', 'IntegratorOptions', 'JointBrake', 'JointDrive', 'JointLosses', 'JointType', 'LimitCounts', 'MAX_JOINT_TURNS', 'Model', 'NewtonJacobian', 'Orbit', 'ROWS_MAX', 'RigidProperties', 'RunResult', 'Scenario', 'ScenarioKey', 'SolverStats', 'UrdfBeam', 'UrdfRobot', 'base_pitch_roll_yaw', 'bending_shapes_name', 'bending_shapes_names', 'bias_force', 'capture', 'configuration_rate', 'derive_history', 'elastic_modes', 'energies', 'forward_dynamics', 'forward_kinematics', 'frame_jacobian', 'frame_state', 'history_table', 'integrate_configuration', 'integrator_name', 'integrator_names', 'load_scenario', 'load_urdf', 'mass_matrix', 'momentum', 'newton_jacobian_name', 'newton_jacobian_names', 'parse_bending_shapes', 'parse_integrator', 'parse_newton_jacobian', 'parse_override', 'parse_scenario', 'parse_urdf', 'root_moment', 'run_option_specs', 'run_scenario', 'run_scenario_to_csv', 'run_stem', 'scenario_keys', 'scenario_keys_read', 'shipped_scenarios', 'simulate', 'simulate_closed_loop', 'solve_impact', 'solve_impact_paper_eq16', 'solve_impact_paper_eq21', 'span_moment_away_from', 'tip_deflection']
 class JointType:
     """
     How a body is attached to its parent; the root is FREE or FIXED.
@@ -470,6 +470,31 @@ class JointDrive:
     @stiffness.setter
     def stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class JointBrake:
+    """
+    A brake on a revolute joint: it holds the joint from capture until release_time unless the torque to hold reaches slip_torque; then the joint slips against that friction torque until its rate is back to zero.
+    """
+    def __init__(self, release_time: typing.SupportsFloat | typing.SupportsIndex = ..., slip_torque: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        """
+        A brake released at release_time (s after capture; inf: never) that slips beyond slip_torque (N m; inf:
+        never); validated by Model.set_joint_brake.
+        """
+    @property
+    def release_time(self) -> float:
+        """
+        When it lets go, s after capture (inf: never).
+        """
+    @release_time.setter
+    def release_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slip_torque(self) -> float:
+        """
+        The most it holds, N m (inf: any torque).
+        """
+    @slip_torque.setter
+    def slip_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class Body:
     """
     One body of a Model (read-only; Model.add_* builds them) and where its coordinates sit.
@@ -483,6 +508,11 @@ class Body:
     def beam(self) -> BeamProperties:
         """
         Properties of a beam body (BeamProperties).
+        """
+    @property
+    def brake(self) -> JointBrake | None:
+        """
+        Its joint's brake (JointBrake; Model.set_joint_brake), or None.
         """
     @property
     def drive(self) -> JointDrive:
@@ -617,6 +647,12 @@ class Model:
     def neutral_configuration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         q with the root at the origin, identity attitude, zero joint angles and modal amplitudes.
+        """
+    def set_joint_brake(self, body: typing.SupportsInt | typing.SupportsIndex, brake: JointBrake) -> None:
+        """
+        Put a brake (JointBrake) on the revolute joint of the body at index body; ValueError if the joint is
+        not revolute or has a drive, or a time or torque is not positive. A run (run_scenario) holds the joint
+        as a fixed one while the brake holds.
         """
     def set_joint_losses(self, body: typing.SupportsInt | typing.SupportsIndex, losses: JointLosses) -> None:
         """
@@ -1519,12 +1555,17 @@ class Extremes:
     @property
     def applied_work(self) -> float:
         """
-        Work of the applied torques, J (integrated with the state).
+        Work of the controller's torques, J (integrated with the state).
         """
     @property
     def attitude_excursion(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         Max |pitch, roll, yaw - initial|, rad.
+        """
+    @property
+    def brake_work(self) -> float:
+        """
+        Work of the slipping brakes' friction, J (<= 0: a loss, as the joints' losses are).
         """
     @property
     def flexible_bodies(self) -> list[int]:
@@ -1666,6 +1707,27 @@ class LimitCounts:
         """
         Time at the torque limit, s.
         """
+class BrakeEvent:
+    """
+    A brake's change in a run, from the continuous solution (root finding).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def joint(self) -> str:
+        """
+        The braked joint's body.
+        """
+    @property
+    def time(self) -> float:
+        """
+        When, s after capture.
+        """
+    @property
+    def what(self) -> str:
+        """
+        'released' (its release time), 'slipped' (the torque to hold reached its slip torque) or 'held' (a slip stopped)
+        """
 class RunResult:
     """
     One capture run: impact, combined system, trajectory and histories.
@@ -1688,6 +1750,11 @@ class RunResult:
     def base_torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Torque applied to the base, body axes, N m (N x 3).
+        """
+    @property
+    def brake_events(self) -> list[BrakeEvent]:
+        """
+        The brakes' changes (BrakeEvent), in time order.
         """
     @property
     def columns(self) -> list[str]:

@@ -238,9 +238,10 @@ def joint_names(run_: Run) -> list[str]:
 
 
 def control_work(run_: Run) -> float:
-    """Work done by the applied torques, J: base torque times base angular velocity
-    (body axes) plus joint torques times joint rates, integrated by the
-    integrator beside the state, along its steps."""
+    """Work done by the controller's torques, J: base torque times base angular
+    velocity (body axes) plus joint torques times joint rates, integrated by the
+    integrator beside the state, along its steps (a slipping brake's friction is
+    not in it: it is a loss, ``Extremes.brake_work``)."""
     return float(run_.result.extremes.applied_work)
 
 
@@ -351,7 +352,10 @@ def _summary(run_: Run) -> dict:
             "final": float(jacobi[-1]),
             "control_work": work,
             "dissipated": float(jacobi[0] - jacobi[-1] + work),
+            "brake_work": float(e.brake_work),  # the slipping brakes' share of the dissipated
         },
+        # The brakes' changes, at the times root finding put them (RunResult.brake_events).
+        "brake_events": [{"time_s": float(b.time), "joint": b.joint, "what": b.what} for b in r.brake_events],
         "singular_crossings": singular_crossings(run_),
         # The controller's limits, from the continuous solution (RunResult.limits).
         "control_limits": {c: {"peak_torque_demand_Nm": float(r.limits.peak_demand[k]),

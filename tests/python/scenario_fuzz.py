@@ -130,6 +130,13 @@ def flexible_joints(text: str) -> str:
     return text.replace("enabled = false", "enabled = true\ntorque_limit = 20.0\nrate_limit = 0.05", 1)
 
 
+def braked_hinge(text: str) -> str:
+    """Scenario 2 with the payload's hinge braked, slipping and holding again and
+    released at 5 s: a start that exercises the brakes' reader, phases and events."""
+    return text.replace("[payload.contact]", "[payload.bodies.brake]\nrelease_time = 5.0\nslip_torque = 0.3\n\n"
+                                             "[payload.contact]", 1)
+
+
 def shipped_text(name: str) -> str:
     """A shipped scenario's text, its URDFs named by their paths beside it (the
     edited copies are read under another name, from elsewhere)."""
@@ -138,9 +145,10 @@ def shipped_text(name: str) -> str:
 
 
 def starts() -> list[str]:
-    """The texts the edits start from: the shipped scenarios, and scenario 2 with flexible joints."""
+    """The texts the edits start from: the shipped scenarios, and scenario 2 with
+    flexible joints and with a braked hinge."""
     texts = [shipped_text(n) for n in shipped_scenarios()]
-    return texts + [flexible_joints(shipped_text("scenario2"))]
+    return texts + [flexible_joints(shipped_text("scenario2")), braked_hinge(shipped_text("scenario2"))]
 
 
 def main(argv=None) -> int:

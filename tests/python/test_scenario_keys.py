@@ -69,6 +69,7 @@ mount = { station = 8.13 }
 angle_deg = 74.0
 mass = 20.0
 inertia = [0.1, 110.0, 110.0]
+brake = { release_time = 1.0, slip_torque = 50.0 }
 
 [chaser.contact]
 body = "link2"
@@ -100,6 +101,15 @@ tip_inertia = [0.01, 0.01, 0.01]
 bending_shapes = "clamped"
 shape_tip_mass = 0.5
 shape_tip_inertia = [0.01, 0.02, 0.02]
+
+[[payload.bodies]]
+name = "latch"
+parent = "satellite"
+joint = "revolute"
+axis = [0.0, 1.0, 0.0]
+mass = 1.0
+inertia = [0.01, 0.01, 0.01]
+brake = { release_time = 2.0, slip_torque = 5.0 }
 
 [payload.contact]
 body = "satellite"
@@ -166,6 +176,7 @@ position = [0.0, 0.0, 0.0]
 attitude_deg = [0.0, 0.0, 0.0]
 angles_deg = {{ upper = 30.0, hand = -20.0 }}
 drives = {{ upper = {{ gear_ratio = 160.0, rotor_inertia = 1e-4, stiffness = 3.0e4, damping = 20.0 }} }}
+brakes = {{ hand = {{ release_time = 1.0, slip_torque = 50.0 }} }}
 
 [chaser.urdf.beams.upper]
 {_URDF_BEAM}
@@ -180,6 +191,7 @@ file = "{ARM}"
 joint = "free"
 angles_deg = {{ upper = 10.0 }}
 drives = {{ upper = {{ gear_ratio = 100.0, rotor_inertia = 1e-4, stiffness = 1.0e4 }} }}
+brakes = {{ hand = {{ release_time = 2.0 }} }}
 
 [payload.urdf.beams.upper]
 {_URDF_BEAM}
@@ -194,10 +206,11 @@ rotation = {{ axis = [0.0, 1.0, 0.0], angle_deg = 0.0 }}
 
 def text_and_path(key, index="[1]"):
     """The text that has `key` and its path there: a urdf key's in EVERY_URDF_KEY
-    (a named angle as the link upper's), others' in EVERY_KEY with `index` for [*]."""
+    (a named angle as the link upper's, a brake as the hand's), others' in
+    EVERY_KEY with `index` for [*] (a brake's: [2], the braked bodies)."""
     if ".urdf" in key.path:
-        return EVERY_URDF_KEY, key.path.replace(".*", ".upper")
-    return EVERY_KEY, key.path.replace("[*]", index)
+        return EVERY_URDF_KEY, key.path.replace("brakes.*", "brakes.hand").replace(".*", ".upper")
+    return EVERY_KEY, key.path.replace("[*]", "[2]" if ".brake." in key.path else index)
 
 
 def table_paths():

@@ -112,6 +112,14 @@ pc_status create(Scenario (*load)(const std::string&, const std::string&), const
   return guarded(what, PC_ERR_SCENARIO, [&] {
     auto sim = std::make_unique<pc_sim>();
     sim->scenario = load(arg, what);
+    // pc_step applies the caller's torques to ideal joints; a brake's holding and
+    // slipping are a run's (run_scenario), which switches models at its events.
+    for (const Model* m : {&sim->scenario.chaser, &sim->scenario.payload})
+      for (const Body& b : m->bodies)
+        if (b.brake)
+          throw std::invalid_argument(sim->scenario.source + ": body '" + b.name +
+                                      "' has a brake, which the C API's step does not model (a run does: "
+                                      "postcapture-sim); remove its brake table to step it here");
     to_pre_impact(*sim);
     *out = sim.release();
     return ok();

@@ -7,35 +7,10 @@
 #include "impact/contact.hpp"
 #include "postcapture/impact/impact.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
+#include "postcapture/multibody/joint_lock.hpp"
 #include "spatial/spatial.hpp"
 
 namespace postcapture {
-
-namespace {
-
-// Copies one body's joint and modal coordinates from its own system into the combined one.
-void copy_coordinates(const Body& from, const VecX& q, const VecX& v, const Body& to, CapturedSystem& out) {
-  if (to.nq_joint > 0) {
-    out.q.segment(to.idx_q, to.nq_joint) = q.segment(from.idx_q, from.nq_joint);
-    out.v.segment(to.idx_v, to.nv_joint) = v.segment(from.idx_v, from.nv_joint);
-  }
-  if (to.n_modes > 0) {
-    out.q.segment(to.idx_modes_q, to.n_modes) = q.segment(from.idx_modes_q, from.n_modes);
-    out.v.segment(to.idx_modes_v, to.n_modes) = v.segment(from.idx_modes_v, from.n_modes);
-  }
-}
-
-// A beam as its own system resolved its shapes: the modal coordinates copied
-// over keep their meaning, whatever the combined system would fit.
-BeamProperties kept_shapes(const Body& body) {
-  BeamProperties b = body.beam;
-  b.bending_shapes = body.shapes;
-  b.shape_tip_mass = body.shape_tip_mass;
-  b.shape_tip_inertia = body.shape_tip_inertia;
-  return b;
-}
-
-}  // namespace
 
 Model welded_model(const ImpactBody& chaser, const ImpactBody& payload, int& first_payload_body) {
   const Model& cm = *chaser.model;
@@ -77,6 +52,7 @@ Model welded_model(const ImpactBody& chaser, const ImpactBody& payload, int& fir
                       : b.flexible    ? add_beam(m, unique_name(b.name), f, b.joint, b.axis, b.beam)
                                       : add_rigid_body(m, unique_name(b.name), f, b.joint, b.axis, b.rigid);
     set_joint_losses(m, added, b.losses);
+    if (b.brake) set_joint_brake(m, added, *b.brake);
   }
   set_orbit(m, cm.orbit);
   return m;
@@ -103,16 +79,16 @@ CapturedSystem capture(const ImpactBody& chaser, const ImpactBody& payload, cons
   const Model& pm = *payload.model;
   const int n0 = static_cast<int>(cm.bodies.size());
   for (int i = 0; i < n0; ++i)
-    if (m.bodies[i].flexible) m.bodies[i].beam = kept_shapes(cm.bodies[i]);
+    if (m.bodies[i].flexible) m.bodies[i].beam = resolved_beam(cm.bodies[i]);
   for (int i = 0; i < static_cast<int>(pm.bodies.size()); ++i)
-    if (m.bodies[n0 + i].flexible) m.bodies[n0 + i].beam = kept_shapes(pm.bodies[i]);
+    if (m.bodies[n0 + i].flexible) m.bodies[n0 + i].beam = resolved_beam(pm.bodies[i]);
   finalize(m);
 
   out.q = VecX::Zero(m.nq);
   out.v = VecX::Zero(m.nv);
-  for (int i = 0; i < n0; ++i) copy_coordinates(cm.bodies[i], chaser.q, impact.v_chaser, m.bodies[i], out);
+  for (int i = 0; i < n0; ++i) copy_body_coordinates(cm.bodies[i], chaser.q, impact.v_chaser, m.bodies[i], out.q, out.v);
   for (int i = 0; i < static_cast<int>(pm.bodies.size()); ++i)
-    copy_coordinates(pm.bodies[i], payload.q, impact.v_payload, m.bodies[n0 + i], out);
+    copy_body_coordinates(pm.bodies[i], payload.q, impact.v_payload, m.bodies[n0 + i], out.q, out.v);
   return out;
 }
 

@@ -175,6 +175,21 @@ JointDrive read_drive(Reader d) {
   return drive;
 }
 
+// A brake's table: a time and a torque, each positive and either omitted (never:
+// held the whole run, never slipping).
+JointBrake read_brake(Reader b) {
+  JointBrake brake;
+  auto positive_or_never = [&](const char* key, double& value) {
+    const std::string expected = "a positive number" + Reader::in_unit(b.spec(key)) + ", or no " + key + " for never";
+    value = b.number(key, INFINITY, expected);
+    if (!(value > 0.0)) b.fail(key, b.find(key), expected);
+  };
+  positive_or_never(key::release_time, brake.release_time);
+  positive_or_never(key::slip_torque, brake.slip_torque);
+  b.finish();
+  return brake;
+}
+
 // The body a URDF system's table keys by `link` (the link its joint moves), which
 // must turn on a revolute joint (and not be a drive's motor); `what` the table
 // holds, for the message.
@@ -281,6 +296,15 @@ System read_urdf_system(Reader r, const Orbit& orbit, bool root_pose, Scenario& 
     }
     drives.finish();
   }
+  if (r.has(key::brakes)) {
+    Reader brakes = r.named_table(key::brakes);
+    for (const std::string& link : brakes.keys()) {
+      const int body = revolute_link(brakes, link, robot, s.model, "a brake");
+      const JointBrake brake = read_brake(brakes.table(link));
+      with_path(brakes, [&] { set_joint_brake(s.model, body, brake); return body; });
+    }
+    brakes.finish();
+  }
   s.model.finalized = false;
   finalize(s.model);
   s.q0 = neutral_configuration(s.model);
@@ -364,6 +388,12 @@ System read_system(Reader& sys, const Orbit& orbit, bool root_pose, Scenario& sc
         const JointDrive drive = read_drive(r.table(key::drive));
         with_path(r, [&] { return add_joint_drive(s.model, added, drive); });
         angles.push_back(drive.gear_ratio * angles.back());  // the motor's, the spring relaxed
+      }
+      if (r.has(key::brake)) {
+        if (jt != JointType::Revolute)
+          r.fail(key::brake, r.find(key::brake), "no brake on a fixed joint (a brake holds a revolute joint)");
+        const JointBrake brake = read_brake(r.table(key::brake));
+        with_path(r, [&] { set_joint_brake(s.model, added, brake); return added; });
       }
     }
     r.finish();

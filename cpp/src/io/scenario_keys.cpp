@@ -3,6 +3,7 @@
 // The paths are built from the key names of scenario_key_names.hpp, which the
 // reader asks for too. tests/python/test_scenario_keys.py checks that this table
 // and the reader agree; the docs site's reference is generated from it.
+#include <array>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -121,6 +122,32 @@ void root_pose_keys(std::vector<ScenarioKey>& out, const std::string& at, const 
                  "R = Ry(pitch) Rx(roll) Rz(yaw) (a free root's only)."});
 }
 
+// A joint brake's (JointBrake) keys, in a body's table or a URDF's brakes.
+void brake_keys(std::vector<ScenarioKey>& out, const std::string& brake) {
+  out.push_back(ScenarioKey{path(brake, key::release_time), "number", "s", "never (held the whole run)",
+                            "When the brake lets go, after capture; until then it holds the joint (the joint is "
+                            "fixed at its angle, through the impact too)."}
+                    .positive());
+  out.push_back(ScenarioKey{path(brake, key::slip_torque), "number", "N m", "never (it holds any torque)",
+                            "The most the brake holds: beyond it the joint slips against this friction torque, and "
+                            "the brake holds again where the slip stops. Needs a CVODE integrator (its root "
+                            "finding locates both)."}
+                    .positive());
+}
+
+// A URDF system's table of joint models keyed by the link each joint moves
+// (drives, brakes): the table (its default and meaning), an entry's (`entry`)
+// and an entry's keys, as a body's table has them (`keys`).
+void per_link_keys(std::vector<ScenarioKey>& out, const std::string& urdf, const char* table,
+                   const std::string& default_value, const std::string& meaning,
+                   const std::array<std::string, 2>& entry,
+                   void (*keys)(std::vector<ScenarioKey>&, const std::string&)) {
+  out.push_back({path(urdf, table), "table", "", default_value, meaning});
+  const std::string each = path(urdf, table, "*");
+  out.push_back({each, "table", "", entry[0], entry[1]});
+  keys(out, each);
+}
+
 // A flexible joint's (JointDrive) keys, in a body's table or a URDF's drives.
 void drive_keys(std::vector<ScenarioKey>& out, const std::string& drive) {
   out.push_back(ScenarioKey{path(drive, key::gear_ratio), "number", "", kRequired, "Motor turns per link turn."}
@@ -176,6 +203,11 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
                  "and axis, geared to the link through a torsional spring and damper. Its angle starts at "
                  "gear_ratio times angle_deg (the spring relaxed); control.joints then drives the motor."});
   drive_keys(out, drive);
+  const std::string brake = path(b, key::brake);
+  out.push_back({brake, "table", "", "none (the joint is never held)",
+                 "A brake on the revolute joint (an ideal one: not with a drive), holding it from capture. A "
+                 "controlled joint has none."});
+  brake_keys(out, brake);
   out.push_back({path(b, key::mount), "table", "", "the parent's frame origin",
                  "Where on the parent the joint frame sits (station, offset, rotation)."});
   frame_keys(out, path(b, key::mount), "parent");
@@ -207,13 +239,16 @@ void system_keys(std::vector<ScenarioKey>& out, const std::string& side) {
                  "The beam's direction in the link frame (any nonzero length). The beam's z axis is the link's "
                  "joint axis made perpendicular to it, so bending along y turns about that axis."});
   beam_keys(out, boom);
-  out.push_back({path(u, key::drives), "table", "", "none (ideal joints)",
-                 "Flexible joints, keyed by the link each joint moves, e.g. { upper_arm = { gear_ratio = 100.0, "
-                 "rotor_inertia = 0.02, stiffness = 2.0e5 } }: the keys of bodies[*].drive."});
-  const std::string each = path(u, key::drives, "*");
-  out.push_back({each, "table", "", "none (an ideal joint)",
-                 "The drive of the revolute or continuous joint that moves this link."});
-  drive_keys(out, each);
+  per_link_keys(out, u, key::drives, "none (ideal joints)",
+                "Flexible joints, keyed by the link each joint moves, e.g. { upper_arm = { gear_ratio = 100.0, "
+                "rotor_inertia = 0.02, stiffness = 2.0e5 } }: the keys of bodies[*].drive.",
+                {"none (an ideal joint)", "The drive of the revolute or continuous joint that moves this link."},
+                drive_keys);
+  per_link_keys(out, u, key::brakes, "none",
+                "Brakes, keyed by the link each joint moves, e.g. { wrist_roll = { release_time = 2.0 } }: the "
+                "keys of bodies[*].brake.",
+                {"none (the joint is never held)", "The brake of the revolute or continuous joint that moves this link."},
+                brake_keys);
   out.push_back({path(u, key::angles_deg), "table", "", "all 0",
                  "Initial joint angles, keyed by the link each joint moves (the body's name), e.g. "
                  "{ upper_arm = 30.0 }."});

@@ -224,10 +224,19 @@ int add_beam(Model& model, const std::string& name, const FrameRef& mount, Joint
   return push_body(model, b);
 }
 
-void set_joint_losses(Model& model, int body, const JointLosses& losses) {
+namespace {
+
+// Body `body` of the model, for the joint-model setter `setter`.
+const Body& joint_of(const Model& model, int body, const char* setter) {
   if (body < 0 || body >= static_cast<int>(model.bodies.size()))
-    throw std::invalid_argument("set_joint_losses: no body " + std::to_string(body));
-  const Body& b = model.bodies[static_cast<size_t>(body)];
+    throw std::invalid_argument(std::string(setter) + ": no body " + std::to_string(body));
+  return model.bodies[static_cast<size_t>(body)];
+}
+
+}  // namespace
+
+void set_joint_losses(Model& model, int body, const JointLosses& losses) {
+  const Body& b = joint_of(model, body, "set_joint_losses");
   const std::string where = "body '" + b.name + "' joint losses";
   if (b.joint != JointType::Revolute && losses.any())
     throw std::invalid_argument(where + ": its joint is not revolute (losses act on a revolute joint's rate)");
@@ -238,9 +247,7 @@ void set_joint_losses(Model& model, int body, const JointLosses& losses) {
 }
 
 int add_joint_drive(Model& model, int body, const JointDrive& drive) {
-  if (body < 0 || body >= static_cast<int>(model.bodies.size()))
-    throw std::invalid_argument("add_joint_drive: no body " + std::to_string(body));
-  const Body& link = model.bodies[static_cast<size_t>(body)];
+  const Body& link = joint_of(model, body, "add_joint_drive");
   const std::string where = "body '" + link.name + "' drive";
   if (link.joint != JointType::Revolute)
     throw std::invalid_argument(where + ": its joint is not revolute (a drive turns a revolute joint)");
@@ -263,6 +270,27 @@ int add_joint_drive(Model& model, int body, const JointDrive& drive) {
   driven.drive = drive;
   driven.motor = index;
   return index;
+}
+
+void set_joint_brake(Model& model, int body, const JointBrake& brake) {
+  const Body& b = joint_of(model, body, "set_joint_brake");
+  const std::string where = "body '" + b.name + "' brake";
+  if (b.joint != JointType::Revolute)
+    throw std::invalid_argument(where + ": its joint is not revolute (a brake holds a revolute joint)");
+  if (b.motor >= 0 || b.motor_of >= 0)
+    throw std::invalid_argument(where + ": the joint is flexible (a drive's brake would hold its motor, which is not "
+                                        "modelled); brake an ideal joint");
+  if (!(brake.release_time > 0.0)) bad(where, "release_time", brake.release_time, "must be positive (s after capture)");
+  if (!(brake.slip_torque > 0.0)) bad(where, "slip_torque", brake.slip_torque, "must be positive");
+  model.bodies[static_cast<size_t>(body)].brake = brake;
+}
+
+BeamProperties resolved_beam(const Body& body) {
+  BeamProperties b = body.beam;
+  b.bending_shapes = body.shapes;
+  b.shape_tip_mass = body.shape_tip_mass;
+  b.shape_tip_inertia = body.shape_tip_inertia;
+  return b;
 }
 
 void set_orbit(Model& model, const Orbit& orbit) {

@@ -69,14 +69,17 @@ struct Rhs {
   const ClosedLoopLaw* closed_loop;  // if set, the accelerations come with `force`'s f from it
   const int n_motion;  // nq + nv; the work, with a force law, follows
   const int n_state;   // CVODE's state: the motion, and the work with a force law
+  const StopEvents& stop;
+  VecX g;              // the stop events' values
   Data data;
   VecX q, v, f, qdot, v_dot;
   StateJacobian jacobian;
   bool elastic = false;  // NewtonJacobian::Elastic, else Structured (when CVODE asks)
   std::exception_ptr error;
   std::string cvode_message;
-  Rhs(const Model& m, const ForceLaw& fl, const ClosedLoopLaw* cl)
-      : model(m), force(fl), closed_loop(cl), n_motion(m.nq + m.nv), n_state(n_motion + (fl ? 1 : 0)), data(m),
+  Rhs(const Model& m, const ForceLaw& fl, const ClosedLoopLaw* cl, const StopEvents& se)
+      : model(m), force(fl), closed_loop(cl), n_motion(m.nq + m.nv), n_state(n_motion + (fl ? 1 : 0)), stop(se),
+        g(se.count), data(m),
         q(m.nq), v(m.nv), f(m.nv), qdot(m.nq), v_dot(m.nv), jacobian(m) {}
 
   int jacobian_at(double t, const double* y, double* jac) {
@@ -113,7 +116,25 @@ struct Rhs {
       return -1;  // unrecoverable
     }
   }
+
+  int events(double t, const double* y, double* gout) {
+    try {
+      q = Eigen::Map<const VecX>(y, model.nq);
+      v = Eigen::Map<const VecX>(y + model.nq, model.nv);
+      normalize_configuration(model, q);
+      stop.values(t, q, v, g);
+      Eigen::Map<VecX>(gout, stop.count) = g;
+      return 0;
+    } catch (...) {
+      error = std::current_exception();
+      return -1;
+    }
+  }
 };
+
+int cvode_events(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {
+  return static_cast<Rhs*>(user)->events(t, N_VGetArrayPointer(y), gout);
+}
 
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<Rhs*>(user)->eval(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
@@ -291,7 +312,8 @@ void check_rk4_step(const Model& model, const VecX& q0, const VecX& t_out, doubl
 // `closed_loop` (or null) the same law with the accelerations it causes.
 Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                      const IntegratorOptions& o, const ForceLaw& force, const ClosedLoopLaw* closed_loop,
-                     const std::function<void(double)>& progress, const StepObserver& observer) {
+                     const std::function<void(double)>& progress, const StepObserver& observer,
+                     const StopEvents& stop) {
   if (!model.finalized) throw std::logic_error("simulate: model not finalized");
   check_state(model, q0, v0);
   check_options(o);
@@ -308,12 +330,16 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
        << " steps: expected at most " << IntegratorLimits::rk4_steps_max;
     throw std::invalid_argument(os.str());
   }
+  if (stop.count < 0 || (stop.count > 0 && !stop.values))
+    throw std::invalid_argument("simulate: stop events need a count >= 0 and, if any, their values");
+  if (o.integrator == Integrator::RK4 && stop.count > 0)
+    throw std::invalid_argument("simulate: stop events need CVODE's root finding (cvode_adams or cvode_bdf), not RK4");
   if (o.integrator == Integrator::RK4) {
     check_rk4_step(model, q0, t_out, o.step);
     return simulate_rk4(model, q0, v0, t_out, o, force, closed_loop, progress, observer);
   }
 
-  Rhs rhs(model, force, closed_loop);
+  Rhs rhs(model, force, closed_loop, stop);
   Cvode cv;
   const int n = rhs.n_state;
   check_flag(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
@@ -340,6 +366,11 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
   }
 
   if (o.max_step > 0.0) check_flag(CVodeSetMaxStep(cv.mem, o.max_step), "CVodeSetMaxStep");
+  std::vector<int> root_direction(static_cast<size_t>(stop.count), -1), roots(static_cast<size_t>(stop.count));
+  if (stop.count > 0) {
+    check_flag(CVodeRootInit(cv.mem, stop.count, cvode_events), "CVodeRootInit");
+    check_flag(CVodeSetRootDirection(cv.mem, root_direction.data()), "CVodeSetRootDirection");
+  }
   // Newton iterations with a dense Jacobian for both methods: on these systems
   // they take far fewer right-hand sides than fixed-point iteration, whose rate
   // of convergence the modal frequencies limit.
@@ -400,10 +431,24 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
           throw IntegrationError(t, flag_name(flag) +
                                         (rhs.cvode_message.empty() ? "" : " (" + rhs.cvode_message + ")"));
         }
-        if (observer) {
-          load(cv.y);  // the step's end: CVODE's solution itself, what its dense output gives there
-          observer(t, q, v);
+        if (observer || flag == CV_ROOT_RETURN) load(cv.y);  // the step's end (or the root): CVODE's solution itself
+        if (observer) observer(t, q, v);
+        if (flag == CV_ROOT_RETURN) {
+          check_flag(CVodeGetRootInfo(cv.mem, roots.data()), "CVodeGetRootInfo");
+          for (int i = 0; i < stop.count; ++i)
+            if (roots[static_cast<size_t>(i)] != 0) tr.events.push_back(i);
+          tr.t_stop = t;
+          tr.q_stop = q;
+          tr.v_stop = v;
+          tr.work_stop = work;
+          break;
         }
+      }
+      if (!tr.events.empty()) {
+        tr = Trajectory{tr.t.head(filled), tr.q.topRows(filled), tr.v.topRows(filled),
+                        tr.work.head(std::min<Eigen::Index>(filled, tr.work.size())), true, tr.stats,
+                        tr.events, tr.t_stop, tr.q_stop, tr.v_stop, tr.work_stop};
+        break;
       }
       state_at(t_out[k]);
       record(tr, k, q, v, work, filled, progress);
@@ -450,17 +495,19 @@ IntegrationError::IntegrationError(double t, const std::string& reason)
 
 Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                     const IntegratorOptions& o, const ForceLaw& force,
-                    const std::function<void(double)>& progress, const StepObserver& observer) {
-  return integrate(model, q0, v0, t_out, o, force, nullptr, progress, observer);
+                    const std::function<void(double)>& progress, const StepObserver& observer,
+                    const StopEvents& stop) {
+  return integrate(model, q0, v0, t_out, o, force, nullptr, progress, observer, stop);
 }
 
 Trajectory simulate_closed_loop(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                                 const IntegratorOptions& o, const ClosedLoopLaw& law,
-                                const std::function<void(double)>& progress, const StepObserver& observer) {
+                                const std::function<void(double)>& progress, const StepObserver& observer,
+                                const StopEvents& stop) {
   if (!law) throw std::invalid_argument("simulate_closed_loop: the closed-loop law is empty");
   VecX v_dot(model.nv);
   const ForceLaw force = [&](double t, const VecX& q, const VecX& v, VecX& f) { law(t, q, v, f, v_dot); };
-  return integrate(model, q0, v0, t_out, o, force, &law, progress, observer);
+  return integrate(model, q0, v0, t_out, o, force, &law, progress, observer, stop);
 }
 
 Rk4Workspace::Rk4Workspace(const Model& model)

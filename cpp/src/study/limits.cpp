@@ -3,10 +3,11 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace postcapture {
 
-LimitTracker::LimitTracker(const FeedbackLinearization& controller) : controller_(controller) {
+LimitTracker::LimitTracker(const FeedbackLinearization& controller) : controller_(&controller) {
   const ControllerConfig& c = controller.config();
   const Model& m = controller.model();
   if (c.control_attitude) counts_.coordinates = {"base_x", "base_y", "base_z"};
@@ -24,6 +25,12 @@ LimitTracker::LimitTracker(const FeedbackLinearization& controller) : controller
   counts_.rate_limited_time = VecX::Zero(n);
   counts_.torque_limited_entries.assign(static_cast<size_t>(n), 0);
   counts_.rate_limited_entries.assign(static_cast<size_t>(n), 0);
+}
+
+void LimitTracker::follow(const FeedbackLinearization& controller) {
+  if (controller.size() != controller_->size())
+    throw std::logic_error("LimitTracker::follow: a controller of other coordinates");
+  controller_ = &controller;
 }
 
 void LimitTracker::track(double t0, double t1, double g0, double g1, bool first, double& time, int& entries) {
@@ -46,10 +53,10 @@ void LimitTracker::track(double t0, double t1, double g0, double g1, bool first,
 
 void LimitTracker::observe(double t) {
   if (started_ && !(t > t_)) return;
-  const VecX& torque = controller_.torque_margin();
-  const VecX& rate = controller_.rate_margin();
-  counts_.peak_demand = counts_.peak_demand.cwiseMax(controller_.demand().cwiseAbs());
-  for (Eigen::Index k = 0; k < controller_.size(); ++k) {
+  const VecX& torque = controller_->torque_margin();
+  const VecX& rate = controller_->rate_margin();
+  counts_.peak_demand = counts_.peak_demand.cwiseMax(controller_->demand().cwiseAbs());
+  for (Eigen::Index k = 0; k < controller_->size(); ++k) {
     const size_t i = static_cast<size_t>(k);
     // A margin of -inf (no limit) never changes sign.
     if (std::isfinite(counts_.torque_limit[k]))

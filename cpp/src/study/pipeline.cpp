@@ -5,11 +5,14 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
+#include "postcapture/control/brake.hpp"
 #include "postcapture/control/control.hpp"
+#include "postcapture/multibody/joint_lock.hpp"
 #include "postcapture/study/envelope.hpp"
 #include "postcapture/algorithm/dynamics.hpp"
 #include "postcapture/algorithm/kinematics.hpp"
@@ -20,21 +23,24 @@ namespace postcapture {
 
 namespace {
 
-ControllerConfig controller_config(const Scenario& s, const CapturedSystem& sys) {
+// The controller of the captured system `model` (or of it with braked joints
+// held: the same bodies), returning the joints to their angles in q_capture, the
+// state at capture in its coordinates.
+ControllerConfig controller_config(const Scenario& s, const Model& model, const VecX& q_capture) {
   ControllerConfig c;
   c.control_attitude = s.control.attitude;
   c.theta_desired.resize(static_cast<Eigen::Index>(s.control.joints.size()));
   for (size_t k = 0; k < s.control.joints.size(); ++k) {
     const std::string& name = s.control.joints[k];
     int idx = -1;
-    for (size_t i = 0; i < sys.model.bodies.size(); ++i)
-      if (sys.model.bodies[i].name == name || sys.model.bodies[i].name == "payload." + name) idx = static_cast<int>(i);
+    for (size_t i = 0; i < model.bodies.size(); ++i)
+      if (model.bodies[i].name == name || model.bodies[i].name == "payload." + name) idx = static_cast<int>(i);
     if (idx < 0) throw std::invalid_argument(s.source + ": control.joints: no body '" + name + "' in the captured system");
     c.joints.push_back(idx);
     // The paper returns the joints to their values at capture.
-    c.theta_desired[static_cast<Eigen::Index>(k)] = sys.q[sys.model.bodies[idx].idx_q];
+    c.theta_desired[static_cast<Eigen::Index>(k)] = q_capture[model.bodies[idx].idx_q];
   }
-  c.attitude_desired = sys.q.segment<4>(3);
+  c.attitude_desired = q_capture.segment<4>(3);
   c.frequency = s.control.frequency;
   c.damping = s.control.damping;
   c.torque_limit = s.control.torque_limit;
@@ -42,6 +48,54 @@ ControllerConfig controller_config(const Scenario& s, const CapturedSystem& sys)
   return c;
 }
 
+// The bodies of a system whose joints have brakes.
+std::vector<int> braked_bodies(const Model& model) {
+  std::vector<int> out;
+  for (size_t i = 0; i < model.bodies.size(); ++i)
+    if (model.bodies[i].brake) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+// A state of a model locked from another (LockedCoordinates) in the other's
+// coordinates: q over the other's (which holds the locked joints' angles), the
+// locked joints' rates zero.
+void unlocked_state(const LockedCoordinates& map, const VecX& q_locked, const VecX& v_locked, VecX& q, VecX& v) {
+  v.setZero();
+  for (size_t i = 0; i < map.q.size(); ++i) q[map.q[i]] = q_locked[static_cast<Eigen::Index>(i)];
+  for (size_t i = 0; i < map.v.size(); ++i) v[map.v[i]] = v_locked[static_cast<Eigen::Index>(i)];
+}
+
+// A state (or, with q empty, a generalized force as v) of a model in a model
+// locked from it.
+void locked_state(const LockedCoordinates& map, const VecX& q, const VecX& v, VecX& q_locked, VecX& v_locked) {
+  for (size_t i = 0; i < map.q.size() && q.size(); ++i) q_locked[static_cast<Eigen::Index>(i)] = q[map.q[i]];
+  for (size_t i = 0; i < map.v.size(); ++i) v_locked[static_cast<Eigen::Index>(i)] = v[map.v[i]];
+}
+
+// Both sides as they meet the impact: their braked joints held (fixed at their
+// angles), the scenario itself if neither has a brake.
+Scenario held_at_capture(const Scenario& s) {
+  Scenario held = s;
+  auto lock = [](Model& model, VecX& q0, const std::vector<int>& braked) {
+    if (braked.empty()) return;
+    const Model locked = locked_model(model, q0, braked);
+    VecX q(locked.nq), v(locked.nv);
+    locked_state(locked_coordinates(model, locked), q0, VecX::Zero(model.nv), q, v);
+    model = locked;
+    q0 = q;
+  };
+  lock(held.chaser, held.chaser_q0, braked_bodies(s.chaser));
+  lock(held.payload, held.payload_q0, braked_bodies(s.payload));
+  return held;
+}
+
+// A side's pre-impact state or impact result in its own model's coordinates,
+// from those of the side with its braked joints held.
+ImpactBody unheld_side(const ImpactBody& held, const Model& model, const VecX& q0) {
+  ImpactBody out{&model, q0, VecX::Zero(model.nv), held.contact};
+  unlocked_state(locked_coordinates(model, *held.model), held.q, held.v, out.q, out.v);
+  return out;
+}
 
 }  // namespace
 
@@ -68,29 +122,23 @@ void check_rk4_step(const Scenario& s, const RunResult& r, double h, std::vector
 }
 
 // The per-output histories of r.trajectory: energies and outputs, joint angles and
-// rates, and the torques the controller (if any) applies.
-void derive_outputs(const Model& m, std::optional<FeedbackLinearization>& controller, RunResult& r) {
+// rates, and the torques applied (`applied`, a row per output; empty: none), the
+// controller's and the brakes'.
+void derive_outputs(const Model& m, const MatX& applied, RunResult& r) {
   r.joints = revolute_bodies(m);
   const Eigen::Index nt = r.trajectory.t.size(), nj = static_cast<Eigen::Index>(r.joints.size());
   r.joint_angles.resize(nt, nj);
   r.joint_rates.resize(nt, nj);
   r.base_torque = MatX::Zero(nt, 3);
   r.joint_torque = MatX::Zero(nt, nj);
-  VecX f = VecX::Zero(m.nv);
-  MatX applied;  // at the outputs, for the section loads' accelerations
-  if (controller) applied.resize(nt, m.nv);
   for (Eigen::Index k = 0; k < nt; ++k) {
-    const VecX q = r.trajectory.q.row(k).transpose(), v = r.trajectory.v.row(k).transpose();
     for (Eigen::Index j = 0; j < nj; ++j) {
-      r.joint_angles(k, j) = q[m.bodies[r.joints[j]].idx_q];
-      r.joint_rates(k, j) = v[m.bodies[r.joints[j]].idx_v];
+      r.joint_angles(k, j) = r.trajectory.q(k, m.bodies[r.joints[j]].idx_q);
+      r.joint_rates(k, j) = r.trajectory.v(k, m.bodies[r.joints[j]].idx_v);
     }
-    if (!controller) continue;
-    // The law is a function of the state alone, so re-evaluating it logs the torques applied.
-    (*controller)(r.trajectory.t[k], q, v, f);
-    applied.row(k) = f.transpose();
-    if (m.bodies[0].joint == JointType::Free) r.base_torque.row(k) = f.segment<3>(3).transpose();
-    for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = f[m.bodies[r.joints[j]].idx_v];
+    if (!applied.size()) continue;
+    if (m.bodies[0].joint == JointType::Free) r.base_torque.row(k) = applied.row(k).segment<3>(3);
+    for (Eigen::Index j = 0; j < nj; ++j) r.joint_torque(k, j) = applied(k, m.bodies[r.joints[j]].idx_v);
   }
   r.history = derive_history(m, r.trajectory, applied);
 }
@@ -117,6 +165,15 @@ std::string provenance(const Scenario& s, const RunResult& r, const IntegratorOp
   return os.str();
 }
 
+// One stretch of a run over which the same brakes hold: the captured system with
+// their joints locked (or the system itself, none held), where its coordinates
+// sit in the system's, and its controller.
+struct Phase {
+  Model model;
+  LockedCoordinates map;
+  std::optional<FeedbackLinearization> controller;
+};
+
 // The whole run in one chunk (no sink), or in chunks handed to `sink`.
 RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   RunResult r;
@@ -140,80 +197,231 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
   if (streamed && o.chunk_rows < 2)
     throw std::invalid_argument("chunk_rows = " + std::to_string(o.chunk_rows) + ": expected at least 2 outputs per chunk");
 
-  const PreImpact pre = pre_impact_state(s, r.impact);
+  for (const Model* side : {&s.chaser, &s.payload})
+    for (const Body& b : side->bodies) {
+      if (!b.brake) continue;
+      if (std::isfinite(b.brake->slip_torque) && io.integrator == Integrator::RK4)
+        throw std::invalid_argument(s.source + ": body '" + b.name + "': a brake with a slip_torque slips and holds at "
+                                    "events that CVODE's root finding locates: integrator cvode_adams or cvode_bdf, "
+                                    "not rk4");
+      if (r.control && std::find(s.control.joints.begin(), s.control.joints.end(), b.name) != s.control.joints.end())
+        throw std::invalid_argument(s.source + ": control.joints: '" + b.name +
+                                    "' has a brake, which would hold it against the controller (a controlled "
+                                    "joint's brake is not modelled); brake the joints the controller leaves");
+    }
+  // The impact meets the braked joints held; the run goes on in the whole system,
+  // a held joint's coordinates its angle at capture and zero rate.
+  const bool braked = !braked_bodies(s.chaser).empty() || !braked_bodies(s.payload).empty();
+  const Scenario held = braked ? held_at_capture(s) : Scenario{};
+  const Scenario& met = braked ? held : s;
+  const PreImpact pre = pre_impact_state(met, r.impact);
   ImpactOptions impact_options = s.impact_options;
   impact_options.flexible_chaser = flexible_impact_model(r.impact_model);
   r.impact_result = solve_impact(pre.chaser, pre.payload, impact_options);
+  const CapturedSystem held_system = capture(pre.chaser, pre.payload, r.impact_result);
+  const ImpactBody chaser = braked ? unheld_side(pre.chaser, s.chaser, s.chaser_q0) : pre.chaser;
+  const ImpactBody payload = braked ? unheld_side(pre.payload, s.payload, s.payload_q0) : pre.payload;
+  if (braked) {
+    ImpactBody after_chaser = pre.chaser, after_payload = pre.payload;
+    after_chaser.v = r.impact_result.v_chaser;
+    after_payload.v = r.impact_result.v_payload;
+    r.impact_result.v_chaser = unheld_side(after_chaser, s.chaser, s.chaser_q0).v;
+    r.impact_result.v_payload = unheld_side(after_payload, s.payload, s.payload_q0).v;
+    r.system = capture(chaser, payload, r.impact_result);
+  } else {
+    r.system = held_system;
+  }
   for (const Body& b : s.chaser.bodies)
-    if (b.joint == JointType::Revolute && std::abs(pre.chaser.v[b.idx_v]) > Envelope::joint_rate)
-      r.warnings.push_back(envelope_warning("the approach asks joint '" + b.name + "' for", std::abs(pre.chaser.v[b.idx_v]),
+    if (b.joint == JointType::Revolute && std::abs(chaser.v[b.idx_v]) > Envelope::joint_rate)
+      r.warnings.push_back(envelope_warning("the approach asks joint '" + b.name + "' for", std::abs(chaser.v[b.idx_v]),
                                     "rad/s before the impact: the arm is near a singular configuration"));
   if (r.impact_result.condition_number > Envelope::impact_condition)
     r.warnings.push_back(envelope_warning("the impact problem's condition number is", r.impact_result.condition_number,
                                   ": the contact Jacobian is nearly singular (arm near a singular configuration)"));
-  r.system = capture(pre.chaser, pre.payload, r.impact_result);
   const Model& m = r.system.model;
   if (io.integrator == Integrator::RK4) check_rk4_step(s, r, io.step, r.warnings);
+
+  BrakeSet brakes(m);
 
   // Output times k / rate, k = 0..n, with t_end as the last one.
   const long n = std::max(1L, static_cast<long>(std::ceil(t_end * rate - 1e-9)));
   auto output_time = [&](long k) { return std::min(t_end, static_cast<double>(k) / rate); };
   const long chunk = streamed ? o.chunk_rows : n + 1;
 
-  std::optional<FeedbackLinearization> controller;
-  std::optional<LimitTracker> limits;
-  ClosedLoopLaw closed_loop;
-  if (r.control) {
-    controller.emplace(m, controller_config(s, r.system));
-    limits.emplace(*controller);
-    closed_loop = [&](double t, const VecX& q, const VecX& v, VecX& f, VecX& v_dot) {
-      controller->closed_loop(t, q, v, f, v_dot);
-    };
+  // The phase of the brakes as they are at the state (q, v) of the system: at
+  // capture the held system the impact met, later the system with the held
+  // joints locked where they are.
+  // (The controller holds its model by reference: a phase stays where it is made.)
+  auto make_phase = [&](const VecX& q, bool at_capture) {
+    const std::vector<int> h = brakes.held();
+    auto p = std::make_unique<Phase>();
+    p->model = at_capture ? held_system.model : h.empty() ? m : locked_model(m, q, h);
+    p->map = locked_coordinates(m, p->model);
+    if (r.control) {
+      VecX q_capture(p->model.nq), v_unused(p->model.nv);
+      locked_state(p->map, r.system.q, r.system.v, q_capture, v_unused);
+      p->controller.emplace(p->model, controller_config(s, p->model, q_capture));
+    }
+    return p;
+  };
+  VecX q = r.system.q, v = r.system.v;  // the system's state at time t
+  double t = 0.0;
+  Data brake_data(m);
+  VecX f_phase, f(m.nv);  // applied forces, in the phase's coordinates and in the system's
+  // The forces applied at a phase state (q_phase, v_phase) = (q, v) in the
+  // system's coordinates: the controller's and the slipping brakes', and with
+  // `holding` the held brakes' torques.
+  std::unique_ptr<Phase> phase = make_phase(q, true);
+  auto applied_at = [&](double time, const VecX& q_phase, const VecX& v_phase, bool holding) {
+    f.setZero();
+    if (phase->controller) {
+      f_phase.resize(phase->model.nv);
+      (*phase->controller)(time, q_phase, v_phase, f_phase);
+      for (size_t i = 0; i < phase->map.v.size(); ++i) f[phase->map.v[i]] = f_phase[static_cast<Eigen::Index>(i)];
+    }
+    brakes.add_slip_torques(m, f);
+    if (holding) {
+      const std::vector<int> h = brakes.held();
+      const VecX tau = holding_torques(m, brake_data, q, v, f, h);
+      for (size_t k = 0; k < h.size(); ++k) f[m.bodies[static_cast<size_t>(h[k])].idx_v] += tau[static_cast<Eigen::Index>(k)];
+    }
+  };
+  if (!brakes.empty()) {  // a brake too weak to hold at capture slips from the start
+    applied_at(0.0, held_system.q, held_system.v, false);
+    const std::vector<BrakeEvent> changes = brakes.update(0.0, brake_data, q, v, f, {});
+    r.brake_events = changes;
+    if (!changes.empty()) phase = make_phase(q, false);
   }
+  std::optional<LimitTracker> limits;
+  if (phase->controller) limits.emplace(*phase->controller);
+  const bool forces = r.control || !brakes.empty();
+
   // Peaks and crossings from every point the integrator observes, with the
-  // torques the controller applies there; the per-output envelope only when the
-  // outputs are all kept.
+  // torques applied there; the per-output envelope only when the outputs are all kept.
   VecX all_outputs;
   if (!streamed) {
     all_outputs.resize(n + 1);
     for (long k = 0; k <= n; ++k) all_outputs[k] = output_time(k);
   }
   ExtremesTracker tracker(m, all_outputs);
-  VecX applied = VecX::Zero(m.nv);
   const VecX none;
   long steps_to_poll = 0;
-  const StepObserver observe = [&](double t, const VecX& q, const VecX& v) {
-    if (controller) {
-      (*controller)(t, q, v, applied);
-      limits->observe(t);
-    }
-    tracker.observe(t, q, v, controller ? applied : none);
+  const StepObserver observe = [&](double time, const VecX& q_phase, const VecX& v_phase) {
+    unlocked_state(phase->map, q_phase, v_phase, q, v);
+    if (forces) applied_at(time, q_phase, v_phase, true);
+    if (limits) limits->observe(time);
+    tracker.observe(time, q, v, forces ? f : none);
     if (o.interrupted && --steps_to_poll <= 0) {
       steps_to_poll = o.poll_steps;
       if (o.interrupted()) throw Interrupted();
     }
   };
-  VecX q = r.system.q, v = r.system.v;
-  double work = 0.0;  // of the controller, over the chunks so far
+  double work = 0.0, brake_work = 0.0;  // of the applied forces and of the brakes among them, over the run so far
   for (long first = 0;;) {
-    const long last = std::min(n, first + chunk - 1);
-    VecX t_out(last - first + 1);
-    for (long k = first; k <= last; ++k) t_out[k - first] = output_time(k);
-    r.trajectory = closed_loop ? simulate_closed_loop(m, q, v, t_out, io, closed_loop, {}, observe)
-                               : simulate(m, q, v, t_out, io, {}, {}, observe);
-    if (const VecX& w = r.trajectory.work; w.size()) work += w[w.size() - 1];
+    const long last = std::min(n, first + chunk - 1), rows = last - first + 1;
+    Trajectory out{VecX(rows), MatX(rows, m.nq), MatX(rows, m.nv)};
+    MatX applied = forces ? MatX(rows, m.nv) : MatX();
+    for (long k = first; k <= last; ++k) out.t[k - first] = output_time(k);
+    if (forces) out.work = VecX::Zero(rows);
+    double chunk_work = 0.0;  // of the applied forces, from the chunk's start to the segment's
+    auto record = [&](long row, const VecX& q_phase, const VecX& v_phase, double segment_work) {
+      unlocked_state(phase->map, q_phase, v_phase, q, v);
+      out.q.row(row) = q.transpose();
+      out.v.row(row) = v.transpose();
+      if (forces) out.work[row] = chunk_work + segment_work;
+      if (forces) applied_at(out.t[row], q_phase, v_phase, true), applied.row(row) = f.transpose();
+    };
+    VecX q_phase(phase->model.nq), v_phase(phase->model.nv);
+    locked_state(phase->map, q, v, q_phase, v_phase);
+    record(0, q_phase, v_phase, 0.0);
+    long next = 1;  // the next output row to fill
+    bool complete = true;
+    while (next < rows) {
+      // To the next output, release or event, in the phase's model.
+      const double t_stop = std::min(out.t[rows - 1], brakes.next_release(t));
+      std::vector<double> times{t};
+      std::vector<long> row_of{-1};
+      for (long k = next; k < rows && out.t[k] <= t_stop; ++k) times.push_back(out.t[k]), row_of.push_back(k);
+      if (times.back() < t_stop) times.push_back(t_stop), row_of.push_back(-1);
+      const VecX t_out = Eigen::Map<const VecX>(times.data(), static_cast<Eigen::Index>(times.size()));
+      StopEvents events;
+      if (brakes.can_slip())
+        events = {static_cast<int>(brakes.bodies().size()), [&](double time, const VecX& qp, const VecX& vp, VecX& g) {
+                    unlocked_state(phase->map, qp, vp, q, v);
+                    applied_at(time, qp, vp, false);
+                    brakes.event_values(brake_data, q, v, f, g);
+                  }};
+      const VecX q_start = q;
+      Trajectory tr;
+      if (phase->controller && !brakes.slipping()) {
+        const ClosedLoopLaw law = [&](double time, const VecX& qp, const VecX& vp, VecX& fp, VecX& v_dot) {
+          phase->controller->closed_loop(time, qp, vp, fp, v_dot);
+        };
+        tr = simulate_closed_loop(phase->model, q_phase, v_phase, t_out, io, law, {}, observe, events);
+      } else if (forces && (phase->controller || brakes.slipping())) {
+        // The controller does not know the slip's friction: it meets it as a disturbance.
+        const ForceLaw law = [&](double time, const VecX& qp, const VecX& vp, VecX& fp) {
+          unlocked_state(phase->map, qp, vp, q, v);
+          applied_at(time, qp, vp, false);
+          for (size_t i = 0; i < phase->map.v.size(); ++i) fp[static_cast<Eigen::Index>(i)] = f[phase->map.v[i]];
+        };
+        tr = simulate(phase->model, q_phase, v_phase, t_out, io, law, {}, observe, events);
+      } else {
+        tr = simulate(phase->model, q_phase, v_phase, t_out, io, {}, {}, observe, events);
+      }
+      out.stats += tr.stats;
+      for (Eigen::Index j = 1; j < tr.t.size(); ++j)
+        if (row_of[static_cast<size_t>(j)] >= 0) {
+          record(row_of[static_cast<size_t>(j)], tr.q.row(j).transpose(), tr.v.row(j).transpose(),
+                 tr.work.size() ? tr.work[j] : 0.0);
+          next = row_of[static_cast<size_t>(j)] + 1;
+        }
+      if (!tr.complete) {
+        complete = false;
+        break;
+      }
+      const bool stopped = !tr.events.empty();
+      if (stopped) {
+        t = tr.t_stop, q_phase = tr.q_stop, v_phase = tr.v_stop;
+        if (tr.work.size()) chunk_work += tr.work_stop;
+      } else {
+        t = times.back(), q_phase = tr.q.bottomRows<1>().transpose(), v_phase = tr.v.bottomRows<1>().transpose();
+        if (tr.work.size()) chunk_work += tr.work[tr.work.size() - 1];
+      }
+      unlocked_state(phase->map, q_phase, v_phase, q, v);
+      brake_work += brakes.slip_work(q_start, q);
+      if (!brakes.empty()) {
+        applied_at(t, q_phase, v_phase, false);
+        std::vector<BrakeEvent> changes = brakes.update(t, brake_data, q, v, f, tr.events);
+        if (!changes.empty()) {
+          for (BrakeEvent& e : changes) r.brake_events.push_back(std::move(e));
+          phase = make_phase(q, false);
+          if (limits) limits->follow(*phase->controller);
+          q_phase.resize(phase->model.nq), v_phase.resize(phase->model.nv);
+          locked_state(phase->map, q, v, q_phase, v_phase);
+          unlocked_state(phase->map, q_phase, v_phase, q, v);  // the rates of joints held again: zero
+        }
+      }
+      if (next < rows && out.t[next] == t) record(next++, q_phase, v_phase, 0.0);  // an event at an output
+    }
+    if (!complete) {
+      out = Trajectory{out.t.head(next), out.q.topRows(next), out.v.topRows(next),
+                       out.work.head(std::min<Eigen::Index>(next, out.work.size())), false, out.stats};
+      if (forces) applied.conservativeResize(next, Eigen::NoChange);
+    }
+    work += chunk_work;
+    r.trajectory = std::move(out);
     r.solver += r.trajectory.stats;
-    r.complete = r.trajectory.complete;
+    r.complete = complete;
     r.rows = first + r.trajectory.t.size();
-    derive_outputs(m, controller, r);
+    derive_outputs(m, applied, r);
     if (sink) sink(r, first == 0);
     if (!r.complete || last == n) break;
-    q = r.trajectory.q.bottomRows<1>().transpose();
-    v = r.trajectory.v.bottomRows<1>().transpose();
     first = last;
   }
   r.extremes = tracker.result();
-  r.extremes.applied_work = work;
+  r.extremes.applied_work = work - brake_work;
+  r.extremes.brake_work = brake_work;
   if (limits) {
     r.limits = limits->result();
     for (std::string& w : limit_warnings(r.limits)) r.warnings.push_back(std::move(w));

@@ -129,6 +129,18 @@ struct JointDrive {
   double torque(double twist, double twist_rate) const { return stiffness * engaged(twist) + damping * twist_rate; }
 };
 
+// A brake on a revolute joint (a spring-set brake, as space manipulators carry):
+// it holds the joint from capture until release_time, unless the torque it must
+// hold reaches slip_torque; the joint then slips against a friction torque of
+// slip_torque opposing its rate, and the brake holds again where the rate comes
+// back to zero with less than slip_torque to hold. It never acts on a moving
+// joint but through that friction, so it adds no impulse: momentum is kept across
+// every change, and energy is lost only by the slip's friction.
+struct JointBrake {
+  double release_time = INFINITY;  // s after capture; inf: held for the whole run
+  double slip_torque = INFINITY;   // N m; inf: never slips
+};
+
 struct Body {
   std::string name;
   int parent = -1;                      // index of the parent body, -1 for the root
@@ -144,6 +156,7 @@ struct Body {
   JointDrive drive;
   int motor = -1;
   int motor_of = -1;
+  std::optional<JointBrake> brake;      // set_joint_brake
 
   // Filled by finalize(): where this body's coordinates sit in q and v.
   int idx_q = -1, idx_v = -1;           // joint coordinates (Free: 7 in q, 6 in v)
@@ -258,6 +271,16 @@ void set_joint_losses(Model& model, int body, const JointLosses& losses);
 // times the link's when the spring is relaxed. A body has at most one drive, and a
 // motor none. backlash >= 0 (less than a radian: a dead band, not a free joint).
 int add_joint_drive(Model& model, int body, const JointDrive& drive);
+
+// Puts a brake on body `body`'s joint, which must be revolute and not flexible (a
+// drive's brake would hold its motor, which is not modelled): release_time > 0,
+// slip_torque > 0 (either may be infinite, not NaN).
+void set_joint_brake(Model& model, int body, const JointBrake& brake);
+
+// A beam's properties with the shapes its model resolved (Body::shapes and its
+// tip body), so that another model built from it gives its modal coordinates the
+// same meaning, whatever that model would fit.
+BeamProperties resolved_beam(const Body& body);
 
 // Index coordinates and precompute beam quadrature and modal matrices. Called by
 // every algorithm's entry point if needed; idempotent.

@@ -102,6 +102,15 @@ struct SolverStats {
   SolverStats& operator+=(const SolverStats& o);
 };
 
+// Values whose sign changes stop an integration, by CVODE's root finding (not
+// RK4's): `values` writes `count` of them at (t, q, v); the integration stops
+// where one goes from > 0 to <= 0 (one that starts at zero counts once it has
+// left it).
+struct StopEvents {
+  int count = 0;
+  std::function<void(double t, const VecX& q, const VecX& v, VecX& g)> values;
+};
+
 struct Trajectory {
   VecX t;                      // output times
   MatX q, v;                   // rows: times
@@ -110,6 +119,12 @@ struct Trajectory {
   VecX work{};
   bool complete = true;        // false: stopped by an Interrupted, rows up to the last output reached
   SolverStats stats{};
+  // Stopped by a StopEvents: the events met (their indices) and the state where
+  // (t_stop, and the work to there); the rows end at the last output before it.
+  std::vector<int> events{};
+  double t_stop = 0.0;
+  VecX q_stop{}, v_stop{};
+  double work_stop = 0.0;
 };
 
 // Failure with the time reached and the integrator's reason.
@@ -134,10 +149,12 @@ using StepObserver = std::function<void(double t, const VecX& q, const VecX& v)>
 
 // Integrates from (t_out[0], q0, v0) and records the state at every t_out
 // (increasing). `force` may be empty (no applied forces). `progress`, if set, is
-// called after each output with the fraction done; `observer`, if set, as above.
+// called after each output with the fraction done; `observer`, if set, as above;
+// `stop`, if it has events, ends the integration at the first met.
 Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                     const IntegratorOptions& options, const ForceLaw& force = {},
-                    const std::function<void(double)>& progress = {}, const StepObserver& observer = {});
+                    const std::function<void(double)>& progress = {}, const StepObserver& observer = {},
+                    const StopEvents& stop = {});
 
 // simulate() under a closed-loop law: CVODE's right-hand sides and RK4's stages
 // take its v_dot; the Newton Jacobian's differences of the applied forces see it
@@ -145,7 +162,7 @@ Trajectory simulate(const Model& model, const VecX& q0, const VecX& v0, const Ve
 Trajectory simulate_closed_loop(const Model& model, const VecX& q0, const VecX& v0, const VecX& t_out,
                                 const IntegratorOptions& options, const ClosedLoopLaw& law,
                                 const std::function<void(double)>& progress = {},
-                                const StepObserver& observer = {});
+                                const StepObserver& observer = {}, const StopEvents& stop = {});
 
 // One classical RK4 step of size dt in place (no allocation after the first call
 // with a given workspace). The quaternion is renormalized after the step. If

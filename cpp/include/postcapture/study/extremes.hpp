@@ -39,7 +39,8 @@ struct Extremes {
   // |sin(angle)| with its time.
   std::vector<std::vector<double>> straight_times, folded_times;
   VecX min_abs_sin, t_min_abs_sin;
-  double applied_work = 0.0;         // J: the applied torques' work (set by run_scenario from Trajectory::work)
+  double applied_work = 0.0;         // J: the controller's torques' work (set by run_scenario from Trajectory::work)
+  double brake_work = 0.0;           // J: the slipping brakes' friction work (<= 0; a loss, as the joints' are)
   // The validity envelope: the largest joint rate (rad/s) and tip deflection per
   // length of each flexible body, and the largest rise of the Jacobi integral over
   // its initial value (J) with its time.

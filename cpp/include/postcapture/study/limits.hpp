@@ -28,12 +28,15 @@ class LimitTracker {
   // The controller's state at time t (increasing; a repeated time is skipped):
   // call it right after the controller was evaluated at that time's state.
   void observe(double t);
+  // Goes on with `controller`, of the same coordinates (the same system with other
+  // joints braked): the counts go on across the change.
+  void follow(const FeedbackLinearization& controller);
   const LimitCounts& result() const { return counts_; }
 
  private:
   // One limit's margin at the last observed point, and what it has added up.
   static void track(double t0, double t1, double g0, double g1, bool first, double& time, int& entries);
-  const FeedbackLinearization& controller_;
+  const FeedbackLinearization* controller_;
   LimitCounts counts_;
   double t_ = 0.0;
   VecX torque_margin_, rate_margin_;

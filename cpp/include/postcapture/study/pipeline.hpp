@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "postcapture/control/brake.hpp"
 #include "postcapture/study/extremes.hpp"
 #include "postcapture/study/history.hpp"
 #include "postcapture/study/limits.hpp"
@@ -48,6 +49,7 @@ struct RunResult {
   History history;                          // attitude, energies, momenta, tips, root moments
   Extremes extremes;                        // peaks and crossings of the continuous solution
   LimitCounts limits;                       // the controller's limits met (no coordinates without control)
+  std::vector<BrakeEvent> brake_events;     // the brakes' changes (released, slipped, held), in time order
   std::vector<int> joints;                  // revolute bodies of system.model
   MatX joint_angles, joint_rates;           // N x joints, rad, rad/s
   MatX base_torque;                         // N x 3, applied to the base, body axes, N m

@@ -1,0 +1,244 @@
+// Joint brakes (JointBrake): a held brake is the fixed joint, bit for bit; its
+// holding torque is the closed form of a two-link arm and the fixed joint's
+// section moment; a release and a slip keep the momentum, and a slip's friction
+// work is the energy lost; the events come from root finding and do not move
+// with the output rate; what a brake cannot do is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "postcapture/control/brake.hpp"
+#include "postcapture/io/scenario.hpp"
+#include "postcapture/multibody/joint_lock.hpp"
+#include "postcapture/postcapture.h"
+#include "postcapture/study/pipeline.hpp"
+
+namespace pc = postcapture;
+using pc::Vec3;
+using pc::VecX;
+
+namespace {
+
+std::string scenario2_text() {
+  std::ifstream in(std::string(POSTCAPTURE_SCENARIO_DIR) + "/scenario2.toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Scenario 2 with `edit` replacing the one `from`.
+std::string edited(std::string text, const std::string& from, const std::string& edit) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "not unique: " << from;
+  return text.replace(at, from.size(), edit);
+}
+
+// Scenario 2 with a brake table (its keys) on the payload's appendage hinge.
+std::string braked(const std::string& brake_keys) {
+  return edited(scenario2_text(), "[payload.contact]", "[payload.bodies.brake]\n" + brake_keys + "\n[payload.contact]");
+}
+
+// The appendage's hinge in scenario2.toml.
+const char kHinge[] = "joint = \"revolute\"\naxis = [0.0, 1.0, 0.0]\nmount = { offset = [1.0, 0.0, 0.0] }\nangle_deg = 0.0";
+
+// In free space with the beams undamped: momentum kept, energy lost only by a slip.
+std::string in_free_space(const std::string& text) { return edited(text, "altitude_km = 400.0", "free_space = true"); }
+// (Tolerances tight enough that the integration's own drift sits below the checks.)
+const std::vector<pc::Override> kConservative = {{"simulation.rtol", "1e-11"},
+                                                 {"simulation.atol", "1e-13"},
+                                                 {"chaser.bodies[*].beam.damping_ratio", "0.0"},
+                                                 {"payload.bodies[*].beam.damping_ratio", "0.0"}};
+
+pc::RunOptions sampled(double t_end, double rate) {
+  pc::RunOptions o;
+  o.t_end = t_end;
+  o.output_rate = rate;
+  return o;
+}
+
+int joint_column(const pc::RunResult& r, const std::string& body) {
+  for (size_t j = 0; j < r.joints.size(); ++j)
+    if (r.system.model.bodies[static_cast<size_t>(r.joints[j])].name == body) return static_cast<int>(j);
+  ADD_FAILURE() << "no joint " << body;
+  return 0;
+}
+
+double energy(const pc::RunResult& r, Eigen::Index k) { return r.history.kinetic[k] + r.history.elastic[k]; }
+
+void expect_momentum_kept(const pc::RunResult& r, double rel) {
+  const Eigen::Index n = r.trajectory.t.size();
+  const double p = r.history.linear_momentum.row(0).norm(), h = r.history.angular_momentum.row(0).norm();
+  for (Eigen::Index k = 1; k < n; ++k) {
+    EXPECT_LT((r.history.linear_momentum.row(k) - r.history.linear_momentum.row(0)).norm(), rel * p) << k;
+    EXPECT_LT((r.history.angular_momentum.row(k) - r.history.angular_momentum.row(0)).norm(), rel * h) << k;
+  }
+}
+
+}  // namespace
+
+// Two rods on a fixed base in free space, at rest, the elbow held, a torque T at
+// the shoulder: the arm turns as one body, a1 = T / M11, and the elbow holds
+// M21 a1 (row 2 of M a = f + e2 tau with a2 = 0), with for rods of mass m_i,
+// length l_i about their joints (com at l_i / 2, I_i = m_i l_i^2 / 12):
+// M11 = I1 + m1 l1^2/4 + I2 + m2 (l1^2 + l2^2/4 + l1 l2 cos q2), M21 = I2 + m2 (l2^2/4 + l1 l2 cos q2 / 2).
+TEST(Brake, HoldingTorqueOfATwoLinkArmIsTheClosedForm) {
+  const double m1 = 3.0, l1 = 2.0, m2 = 1.5, l2 = 1.2, q2 = 0.7, torque = 5.0;
+  pc::Model m;
+  pc::add_root(m, "base", pc::JointType::Fixed, {10.0, Vec3::Zero(), pc::Mat3::Identity()});
+  auto rod = [](double mass, double l) {
+    return pc::RigidProperties{mass, Vec3(l / 2, 0, 0), pc::Mat3(Vec3(1e-3, mass * l * l / 12, mass * l * l / 12).asDiagonal())};
+  };
+  pc::add_rigid_body(m, "upper", {0, 0.0, Vec3::Zero(), pc::Mat3::Identity()}, pc::JointType::Revolute, Vec3::UnitZ(), rod(m1, l1));
+  const int elbow = pc::add_rigid_body(m, "fore", {1, 0.0, Vec3(l1, 0, 0), pc::Mat3::Identity()}, pc::JointType::Revolute,
+                                       Vec3::UnitZ(), rod(m2, l2));
+  pc::finalize(m);
+  VecX q = VecX::Zero(m.nq), v = VecX::Zero(m.nv), f = VecX::Zero(m.nv);
+  q[1] = q2;
+  f[0] = torque;
+  pc::Data d(m);
+  const VecX tau = pc::holding_torques(m, d, q, v, f, {elbow});
+  const double i1 = m1 * l1 * l1 / 12, i2 = m2 * l2 * l2 / 12;
+  const double m11 = i1 + m1 * l1 * l1 / 4 + i2 + m2 * (l1 * l1 + l2 * l2 / 4 + l1 * l2 * std::cos(q2));
+  const double m21 = i2 + m2 * (l2 * l2 / 4 + l1 * l2 * std::cos(q2) / 2);
+  ASSERT_EQ(tau.size(), 1);
+  EXPECT_NEAR(tau[0], m21 * torque / m11, 1e-12 * torque);
+}
+
+// A brake that never lets go is the fixed joint: the same model, the same steps,
+// the same numbers (the hinge's angle at capture is 0, so the locked mount is the
+// file's mount exactly). Its holding torque is the fixed joint's root moment
+// about the hinge axis by force summation.
+TEST(Brake, HeldBrakeIsTheFixedJointBitForBit) {
+  const pc::Scenario braked_s = pc::parse_scenario(braked(""), "braked.toml");
+  const pc::Scenario fixed_s = pc::parse_scenario(
+      edited(scenario2_text(), kHinge, "joint = \"fixed\"\nmount = { offset = [1.0, 0.0, 0.0] }"),
+      "fixed.toml");
+  const pc::RunResult b = pc::run_scenario(braked_s, sampled(10.0, 10.0));
+  const pc::RunResult x = pc::run_scenario(fixed_s, sampled(10.0, 10.0));
+  EXPECT_TRUE(b.brake_events.empty());
+  const pc::LockedCoordinates map = pc::locked_coordinates(b.system.model, x.system.model);
+  ASSERT_EQ(b.trajectory.t.size(), x.trajectory.t.size());
+  EXPECT_EQ(b.solver.steps, x.solver.steps);
+  const int hinge = joint_column(b, "appendage");
+  const int body = b.system.model.body_index("appendage");
+  int flexible = 0;
+  while (x.history.flexible_bodies[static_cast<size_t>(flexible)] != body) ++flexible;
+  double peak = 0.0;
+  for (Eigen::Index k = 0; k < b.trajectory.t.size(); ++k) {
+    for (size_t i = 0; i < map.q.size(); ++i)
+      ASSERT_EQ(b.trajectory.q(k, map.q[i]), x.trajectory.q(k, static_cast<Eigen::Index>(i))) << "t " << k << " q " << i;
+    for (size_t i = 0; i < map.v.size(); ++i)
+      ASSERT_EQ(b.trajectory.v(k, map.v[i]), x.trajectory.v(k, static_cast<Eigen::Index>(i))) << "t " << k << " v " << i;
+    EXPECT_EQ(b.joint_angles(k, hinge), 0.0);
+    EXPECT_EQ(b.joint_rates(k, hinge), 0.0);
+    peak = std::max(peak, std::abs(b.joint_torque(k, hinge)));
+  }
+  ASSERT_GT(peak, 1e-3);  // the hinge is loaded
+  // The bending moment turning about the hinge axis (body y) is the one toward z (column 5).
+  for (Eigen::Index k = 0; k < b.trajectory.t.size(); ++k)
+    EXPECT_NEAR(std::abs(b.joint_torque(k, hinge)), std::abs(x.history.section_root[static_cast<size_t>(flexible)](k, 5)),
+                1e-8 * peak)
+        << "t = " << b.trajectory.t[k];
+}
+
+// Released between outputs, the hinge is still at 0 until then and swings after;
+// the release, like the holding, does no work and no impulse.
+TEST(Brake, ReleaseKeepsMomentumAndEnergy) {
+  const pc::Scenario s = pc::parse_scenario(in_free_space(braked("release_time = 2.55")), "braked.toml", kConservative);
+  const pc::RunResult r = pc::run_scenario(s, sampled(8.0, 10.0));
+  ASSERT_EQ(r.brake_events.size(), 1u);
+  EXPECT_EQ(r.brake_events[0].time, 2.55);
+  EXPECT_EQ(r.brake_events[0].joint, "appendage");
+  EXPECT_EQ(r.brake_events[0].what, "released");
+  const int hinge = joint_column(r, "appendage");
+  double swing = 0.0;
+  for (Eigen::Index k = 0; k < r.trajectory.t.size(); ++k) {
+    if (r.trajectory.t[k] <= 2.55) EXPECT_EQ(r.joint_angles(k, hinge), 0.0) << r.trajectory.t[k];
+    else swing = std::max(swing, std::abs(r.joint_angles(k, hinge)));
+    if (r.trajectory.t[k] > 2.55) EXPECT_EQ(r.joint_torque(k, hinge), 0.0);
+  }
+  EXPECT_GT(swing, 1e-3);
+  expect_momentum_kept(r, 1e-9);
+  for (Eigen::Index k = 1; k < r.trajectory.t.size(); ++k) EXPECT_NEAR(energy(r, k), energy(r, 0), 1e-7 * energy(r, 0));
+}
+
+// A brake weaker than the hinge's load slips and holds again where the slip
+// stops: the torque while slipping is the slip torque, while held within it; the
+// energy lost is the friction's work; the momentum is kept; and the events, from
+// root finding on the continuous solution, do not move with the output rate.
+TEST(Brake, SlipLosesTheFrictionWorkAndHoldsAgain) {
+  const pc::RunResult held = pc::run_scenario(pc::parse_scenario(in_free_space(braked("")), "braked.toml", kConservative), sampled(8.0, 10.0));
+  const int hinge = joint_column(held, "appendage");
+  const double peak = held.joint_torque.col(hinge).cwiseAbs().maxCoeff();
+  std::ostringstream keys;
+  keys.precision(17);
+  keys << "slip_torque = " << 0.5 * peak;
+  const double slip = 0.5 * peak;
+  const pc::Scenario s = pc::parse_scenario(in_free_space(braked(keys.str())), "braked.toml", kConservative);
+  const pc::RunResult r = pc::run_scenario(s, sampled(8.0, 10.0));
+  ASSERT_GE(r.brake_events.size(), 2u);
+  EXPECT_EQ(r.brake_events[0].what, "slipped");
+  bool held_again = false;
+  for (const pc::BrakeEvent& e : r.brake_events) held_again |= e.what == "held";
+  EXPECT_TRUE(held_again);
+  for (Eigen::Index k = 0; k < r.trajectory.t.size(); ++k) {
+    const double tau = r.joint_torque(k, hinge), rate = r.joint_rates(k, hinge);
+    EXPECT_LE(std::abs(tau), slip * (1 + 1e-9)) << r.trajectory.t[k];
+    if (rate != 0.0) EXPECT_EQ(tau, -std::copysign(slip, rate)) << r.trajectory.t[k];  // slipping: friction against the rate
+  }
+  expect_momentum_kept(r, 1e-9);
+  // The work integrated with the state (Trajectory::work, the applied forces')
+  // is the energy's change, and at the end the friction's exact -slip |angle
+  // slipped| (Extremes::brake_work); no controller, no other work.
+  const double scale = energy(r, 0);
+  const Eigen::Index last = r.trajectory.t.size() - 1;
+  EXPECT_LT(r.extremes.brake_work, -1e-3 * scale);  // the slip takes energy out
+  EXPECT_NEAR(r.trajectory.work[last], r.extremes.brake_work, 1e-7 * scale);
+  EXPECT_NEAR(r.extremes.applied_work, 0.0, 1e-7 * scale);
+  for (Eigen::Index k = 1; k <= last; ++k)
+    EXPECT_NEAR(energy(r, k) - energy(r, 0), r.trajectory.work[k], 1e-7 * scale) << r.trajectory.t[k];
+
+  const pc::RunResult fine = pc::run_scenario(s, sampled(8.0, 50.0));
+  ASSERT_EQ(fine.brake_events.size(), r.brake_events.size());
+  for (size_t i = 0; i < r.brake_events.size(); ++i) {
+    EXPECT_EQ(fine.brake_events[i].what, r.brake_events[i].what);
+    EXPECT_NEAR(fine.brake_events[i].time, r.brake_events[i].time, 1e-9) << i;
+  }
+}
+
+TEST(Brake, WhatABrakeCannotDoIsRefused) {
+  auto error = [](const std::string& text, const pc::RunOptions& o = {}) -> std::string {
+    try {
+      pc::run_scenario(pc::parse_scenario(text, "bad.toml"), o);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_NE(error(braked("release_time = -1.0")).find("release_time"), std::string::npos);
+  EXPECT_NE(error(braked("slip_torque = 0.0")).find("slip_torque"), std::string::npos);
+  EXPECT_NE(error(braked("slip_torques = 1.0")).find("slip_torques"), std::string::npos);
+  pc::RunOptions rk4;
+  rk4.integrator = pc::Integrator::RK4;
+  rk4.t_end = 1.0;
+  EXPECT_NE(error(braked("slip_torque = 1.0"), rk4).find("root finding"), std::string::npos);
+  const std::string braked_elbow = edited(scenario2_text(), "angle_deg = 74.0\n", "angle_deg = 74.0\nbrake = { release_time = 1.0 }\n");
+  pc::RunOptions on;
+  on.control = true;
+  on.t_end = 1.0;
+  const std::string controlled = error(braked_elbow, on);
+  EXPECT_NE(controlled.find("control.joints: 'link2' has a brake"), std::string::npos) << controlled;
+  const std::string on_fixed = error(edited(braked(""), kHinge, "joint = \"fixed\"\nmount = { offset = [1.0, 0.0, 0.0] }"));
+  EXPECT_NE(on_fixed.find("no brake on a fixed joint"), std::string::npos) << on_fixed;
+
+  // The C API steps ideal joints only.
+  pc_sim* sim = nullptr;
+  EXPECT_EQ(pc_create_from_string(braked("release_time = 1.0").c_str(), &sim), PC_ERR_SCENARIO);
+  EXPECT_NE(std::string(pc_last_error()).find("has a brake"), std::string::npos) << pc_last_error();
+  EXPECT_EQ(sim, nullptr);
+}
