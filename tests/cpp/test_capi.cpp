@@ -437,3 +437,71 @@ TEST(CApi, AFlexibleJointsMotorIsDrivenAndItsSpringLoadsTheLink) {
   EXPECT_NEAR(out[5], spring, 1e-9 * std::abs(spring));
   pc_destroy(sim);
 }
+
+// The scenario's torque limits bound pc_step's inputs: a torque beyond its limit
+// is applied at the limit, exactly as a torque given at the limit, and each such
+// step is counted; a drive's motor is limited motor side (its link's limit over
+// the gear ratio).
+TEST(CApi, TorquesBeyondTheirLimitsAreAppliedAtTheLimitAndCounted) {
+  std::ifstream in(scenario_path("scenario1"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string toml = text.str();
+  const std::string joints = "joints = [\"link1\", \"link2\", \"end_effector\"]";
+  ASSERT_NE(toml.find(joints), std::string::npos);
+  std::string limited = toml;
+  limited.replace(limited.find(joints), joints.size(), "joints = [\"link1\", \"link2\"]\ntorque_limit = [100.0, 200.0, 300.0, 5.0, 7.0]");
+  pc_sim *a = nullptr, *b = nullptr;
+  ASSERT_EQ(pc_create_from_string(limited.c_str(), &a), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_create_from_string(toml.c_str(), &b), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_capture(a, "hard", nullptr), PC_OK);
+  ASSERT_EQ(pc_capture(b, "hard", nullptr), PC_OK);
+  pc_sizes n{};
+  ASSERT_EQ(pc_get_sizes(a, &n), PC_OK);
+  ASSERT_EQ(n.n_joints, 3);
+  std::vector<double> limits(n.n_joints);
+  double base_limits[3];
+  ASSERT_EQ(pc_get_torque_limits(a, limits.data(), limits.size(), base_limits), PC_OK);
+  EXPECT_EQ(limits, (std::vector<double>{5.0, 7.0, INFINITY}));  // link1, link2, the uncontrolled end effector
+  EXPECT_EQ(base_limits[0], 100.0);
+  EXPECT_EQ(base_limits[2], 300.0);
+  const std::vector<double> asked{-50.0, 3.0, 20.0}, at_limit{-5.0, 3.0, 20.0};
+  const double base_asked[3] = {0.0, 250.0, -400.0}, base_at_limit[3] = {0.0, 200.0, -300.0};
+  for (int k = 0; k < 40; ++k) {
+    ASSERT_EQ(pc_step(a, 1e-3, asked.data(), asked.size(), base_asked), PC_OK);
+    ASSERT_EQ(pc_step(b, 1e-3, at_limit.data(), at_limit.size(), base_at_limit), PC_OK);
+  }
+  std::vector<double> qa(n.nq), va(n.nv), qb(n.nq), vb(n.nv);
+  ASSERT_EQ(pc_get_state(a, qa.data(), qa.size(), va.data(), va.size()), PC_OK);
+  ASSERT_EQ(pc_get_state(b, qb.data(), qb.size(), vb.data(), vb.size()), PC_OK);
+  EXPECT_EQ(qa, qb);
+  EXPECT_EQ(va, vb);
+  std::vector<long> steps(n.n_joints);
+  long base_steps[3];
+  ASSERT_EQ(pc_get_saturated_steps(a, steps.data(), steps.size(), base_steps), PC_OK);
+  EXPECT_EQ(steps, (std::vector<long>{40, 0, 0}));
+  EXPECT_EQ(base_steps[0], 0);
+  EXPECT_EQ(base_steps[1], 40);
+  EXPECT_EQ(base_steps[2], 40);
+  EXPECT_EQ(pc_get_saturated_steps(a, steps.data(), 2, base_steps), PC_ERR_ARGUMENT);
+  pc_destroy(a);
+  pc_destroy(b);
+
+  // A drive's motor: link1's limit of 5 N m, link side, over the gear ratio 100.
+  std::string driven = limited;
+  const std::string marker = "[[chaser.bodies]]\nname = \"link1\"";
+  driven.insert(driven.find(marker) + marker.size(), "\ndrive = { gear_ratio = 100.0, rotor_inertia = 0.02, stiffness = 2.0e5 }");
+  pc_sim* d = nullptr;
+  ASSERT_EQ(pc_create_from_string(driven.c_str(), &d), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_capture(d, "hard", nullptr), PC_OK) << pc_last_error();
+  ASSERT_EQ(pc_get_sizes(d, &n), PC_OK);
+  limits.assign(n.n_joints, 0.0);
+  ASSERT_EQ(pc_get_torque_limits(d, limits.data(), limits.size(), base_limits), PC_OK);
+  for (int j = 0; j < n.n_joints; ++j) {
+    const char* name = nullptr;
+    pc_joint_name(d, j, &name);
+    if (std::string(name) == "link1_motor") EXPECT_EQ(limits[j], 0.05);
+    if (std::string(name) == "link1") EXPECT_EQ(limits[j], 5.0);
+  }
+  pc_destroy(d);
+}

@@ -74,6 +74,16 @@ pc_status pc_flexible_name(const pc_sim* sim, int i, const char** name);
  * for none), base_torque 3 entries (N m, base body axes; NULL for none). */
 pc_status pc_step(pc_sim* sim, double dt, const double* joint_torques, size_t n_joint_torques,
                   const double* base_torque);
+/* The torque limits pc_step saturates its inputs at (after pc_capture; INFINITY:
+ * none): per joint the smaller of its URDF <limit effort> and the scenario's
+ * control.torque_limit if the joint is controlled there (a drive's motor: its
+ * link's over the gear ratio, motor side), and per base axis
+ * control.torque_limit if the attitude is. A torque beyond its limit is applied
+ * at the limit, with its sign. */
+pc_status pc_get_torque_limits(const pc_sim* sim, double* joint_limits, size_t n, double base_limits[3]);
+/* How many pc_step calls since pc_capture had each joint's and each base axis's
+ * torque cut to its limit. */
+pc_status pc_get_saturated_steps(const pc_sim* sim, long* joint_steps, size_t n, long base_steps[3]);
 
 pc_status pc_get_time(const pc_sim* sim, double* t); /* s since capture */
 /* q: base position (orbital frame), base quaternion (x, y, z, w), joint angles,

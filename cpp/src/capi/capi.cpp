@@ -37,6 +37,12 @@ struct pc_sim {
   double t = 0.0;
   Outputs outputs;                       // of the current model
   ForceLaw force;                        // returns f; set once, so pc_step does not allocate
+  // The torque limits of the captured system's joints (in outputs' order) and
+  // base axes, and the steps that met them.
+  VecX joint_limit;
+  Vec3 base_limit = Vec3::Constant(INFINITY);
+  std::vector<long> joint_saturated;
+  std::array<long, 3> base_saturated{};
 
   const Model& model() const { return system ? system->model : scenario.chaser; }
 };
@@ -73,6 +79,29 @@ pc_status guarded(const char* where, pc_status code, F&& f) {
   } catch (...) {
     return fail(PC_ERR_INTERNAL, std::string(where) + ": unknown error");
   }
+}
+
+// The torque limits of the captured model's joints `joints` (pc_get_torque_limits):
+// a link's by its name; a drive's motor takes its link's over the gear ratio
+// (its torque is motor side).
+VecX joint_torque_limits(const Scenario& s, const Model& m, const std::vector<int>& joints) {
+  const size_t first = s.control.attitude ? 3 : 0;
+  auto link_limit = [&](const std::string& name) {
+    double limit = INFINITY;
+    for (const auto& [link, limits] : s.joint_limits)
+      if (name == link || name == "payload." + link) limit = limits.effort;
+    for (size_t k = 0; k < s.control.joints.size() && !s.control.torque_limit.empty(); ++k)
+      if (name == s.control.joints[k] || name == "payload." + s.control.joints[k])
+        limit = std::min(limit, s.control.torque_limit[first + k]);
+    return limit;
+  };
+  VecX out(static_cast<Eigen::Index>(joints.size()));
+  for (size_t j = 0; j < joints.size(); ++j) {
+    const Body& b = m.bodies[static_cast<size_t>(joints[j])];
+    const Body& link = b.motor_of >= 0 ? m.bodies[static_cast<size_t>(b.motor_of)] : b;
+    out[static_cast<Eigen::Index>(j)] = link_limit(link.name) / (b.motor_of >= 0 ? link.drive.gear_ratio : 1.0);
+  }
+  return out;
 }
 
 Outputs outputs_of(const Model& m) {
@@ -205,6 +234,11 @@ pc_status pc_capture(pc_sim* sim, const char* impact, const char* impact_model) 
     VecX f = VecX::Zero(m.nv), q = captured->q, v = captured->v, q_saved = q, v_saved = v;
     forward_dynamics(m, rk4->data, q, v, f);
     Outputs outputs = outputs_of(m);
+    VecX joint_limit = joint_torque_limits(s, m, outputs.joints);
+    Vec3 base_limit = Vec3::Constant(INFINITY);
+    if (s.control.attitude && !s.control.torque_limit.empty())
+      base_limit = Eigen::Map<const Vec3>(s.control.torque_limit.data());
+    std::vector<long> joint_saturated(outputs.joints.size(), 0);
     ForceLaw force = [sim](double, const VecX&, const VecX&, VecX& out) { out = sim->f; };
     sim->system = std::move(captured);  // the model moves with its heap storage: rk4 stays valid
     sim->rk4 = std::move(rk4);
@@ -216,6 +250,10 @@ pc_status pc_capture(pc_sim* sim, const char* impact, const char* impact_model) 
     sim->t = 0.0;
     sim->outputs = std::move(outputs);
     sim->force = std::move(force);
+    sim->joint_limit = std::move(joint_limit);
+    sim->base_limit = base_limit;
+    sim->joint_saturated = std::move(joint_saturated);
+    sim->base_saturated = {};
     return ok();
   });
 }
@@ -276,9 +314,18 @@ pc_status pc_step(pc_sim* sim, double dt, const double* joint_torques, size_t n_
     if (m.bodies[0].joint != JointType::Free)
       return fail(PC_ERR_ARGUMENT, "pc_step: base_torque given but the base is fixed (pass NULL)");
   }
+  // The actuators deliver at most their limits; the counts say when they were asked more.
+  auto saturated = [](double torque, double limit, long& count) {
+    if (std::abs(torque) <= limit) return torque;
+    ++count;
+    return std::copysign(limit, torque);
+  };
   sim->f.setZero();
-  if (base_torque) sim->f.segment<3>(3) = Eigen::Map<const Vec3>(base_torque);
-  for (size_t k = 0; k < n_joint_torques; ++k) sim->f[m.bodies[sim->outputs.joints[k]].idx_v] = joint_torques[k];
+  for (int k = 0; k < 3 && base_torque; ++k)
+    sim->f[3 + k] = saturated(base_torque[k], sim->base_limit[k], sim->base_saturated[static_cast<size_t>(k)]);
+  for (size_t k = 0; k < n_joint_torques; ++k)
+    sim->f[m.bodies[sim->outputs.joints[k]].idx_v] =
+        saturated(joint_torques[k], sim->joint_limit[static_cast<Eigen::Index>(k)], sim->joint_saturated[k]);
   sim->q_saved = sim->q;
   sim->v_saved = sim->v;
   // A step too large for the system's fastest mode makes the RK4 stages diverge:
@@ -332,6 +379,26 @@ pc_status pc_get_tip_deflections(const pc_sim* sim, double* out, size_t n) {
 
 pc_status pc_get_root_moments(const pc_sim* sim, double* out, size_t n) {
   return flexible_out(sim, "pc_get_root_moments", out, n, root_moment);
+}
+
+pc_status pc_get_torque_limits(const pc_sim* sim, double* joint_limits, size_t n, double base_limits[3]) {
+  if (!sim || !base_limits) return fail(PC_ERR_NULL, "pc_get_torque_limits: NULL argument");
+  if (!sim->system) return fail(PC_ERR_PHASE, "pc_get_torque_limits: not captured yet (call pc_capture first)");
+  if (const pc_status s = copy_out("pc_get_torque_limits", sim->joint_limit, joint_limits, n); s != PC_OK) return s;
+  for (int k = 0; k < 3; ++k) base_limits[k] = sim->base_limit[k];
+  return ok();
+}
+
+pc_status pc_get_saturated_steps(const pc_sim* sim, long* joint_steps, size_t n, long base_steps[3]) {
+  if (!sim || !base_steps) return fail(PC_ERR_NULL, "pc_get_saturated_steps: NULL argument");
+  if (!sim->system) return fail(PC_ERR_PHASE, "pc_get_saturated_steps: not captured yet (call pc_capture first)");
+  if (n > 0 && !joint_steps) return fail(PC_ERR_NULL, "pc_get_saturated_steps: joint_steps is NULL");
+  if (n != sim->joint_saturated.size())
+    return fail(PC_ERR_ARGUMENT, "pc_get_saturated_steps: buffer holds " + std::to_string(n) + " values, expected " +
+                                     std::to_string(sim->joint_saturated.size()));
+  std::copy(sim->joint_saturated.begin(), sim->joint_saturated.end(), joint_steps);
+  std::copy(sim->base_saturated.begin(), sim->base_saturated.end(), base_steps);
+  return ok();
 }
 
 pc_status pc_get_section_loads(const pc_sim* sim, int i, double station, double out[6]) {

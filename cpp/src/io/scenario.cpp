@@ -694,6 +694,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     r.finish();
   }
   s.control = top.has(key::control) ? read_control(top.table(key::control), s, joint_limits) : ControlSpec{};
+  s.joint_limits = std::move(joint_limits);
   read_simulation(top.table(key::simulation), s);
   top.finish();
   return s;

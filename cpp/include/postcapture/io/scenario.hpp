@@ -12,6 +12,7 @@
 
 #include "postcapture/control/control.hpp"
 #include "postcapture/impact/impact.hpp"
+#include "postcapture/io/urdf.hpp"
 #include "postcapture/solver/integrate.hpp"
 #include "postcapture/solver/integrator_names.hpp"
 #include "postcapture/multibody/model.hpp"
@@ -89,6 +90,9 @@ struct Scenario {
   ImpactOptions impact_options;
 
   ControlSpec control;
+  // The joints' actuator limits a URDF gives (<limit effort velocity>), by the
+  // link each joint moves, both sides' (as control.joints names them).
+  std::map<std::string, UrdfJointLimits> joint_limits;
 
   double t_end = 0.0;                 // s
   double output_rate = 0.0;           // Hz
