@@ -22,6 +22,13 @@ namespace {
 
 std::string scenario_path(const std::string& name) { return std::string(POSTCAPTURE_SCENARIO_DIR) + "/" + name + ".toml"; }
 
+std::string scenario_text(const std::string& name) {
+  std::ifstream in(scenario_path(name));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 struct Sim {
   pc_sim* p = nullptr;
   explicit Sim(const std::string& name) { EXPECT_EQ(pc_create_from_file(scenario_path(name).c_str(), &p), PC_OK) << pc_last_error(); }
@@ -394,10 +401,7 @@ TEST(CApi, EveryFailingCallLeavesTheHandleUnchanged) {
 // spring and damper's torque k d + c d_dot about the joint's axis, d = motor /
 // gear_ratio - link.
 TEST(CApi, AFlexibleJointsMotorIsDrivenAndItsSpringLoadsTheLink) {
-  std::ifstream in(scenario_path("scenario1"));
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string toml = text.str();
+  std::string toml = scenario_text("scenario1");
   const std::string marker = "[[chaser.bodies]]\nname = \"link1\"";
   const size_t at = toml.find(marker);
   ASSERT_NE(at, std::string::npos);
@@ -443,10 +447,7 @@ TEST(CApi, AFlexibleJointsMotorIsDrivenAndItsSpringLoadsTheLink) {
 // step is counted; a drive's motor is limited motor side (its link's limit over
 // the gear ratio).
 TEST(CApi, TorquesBeyondTheirLimitsAreAppliedAtTheLimitAndCounted) {
-  std::ifstream in(scenario_path("scenario1"));
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string toml = text.str();
+  std::string toml = scenario_text("scenario1");
   const std::string joints = "joints = [\"link1\", \"link2\", \"end_effector\"]";
   ASSERT_NE(toml.find(joints), std::string::npos);
   std::string limited = toml;
