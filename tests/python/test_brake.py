@@ -14,6 +14,7 @@ import pytest
 
 import postcapture as pc
 from postcapture import _core, pipeline
+from postcapture.campaign import metrics
 
 ARM = Path(__file__).resolve().parent.parent / "data" / "arm.urdf"
 
@@ -82,6 +83,13 @@ def test_a_run_summary_lists_the_brakes_changes_and_their_work_as_a_loss():
     assert all(e["joint"] == "appendage" for e in summary["brake_events"])
     energy = summary["energy_J"]
     assert energy["brake_work"] < 0.0 and energy["control_work"] == pytest.approx(0.0, abs=1e-9)
+    # A campaign keeps the slips and their work.
+    values = metrics.evaluate(run.result, atol=1e-10)
+    assert {c.name for c in metrics.columns(run.result) if c.family == "brakes"} == {"brake_slips_appendage", "brake_work"}
+    assert values["brake_slips_appendage"] == sum(e["what"] == "slipped" for e in summary["brake_events"]) >= 1
+    assert values["brake_work"] == energy["brake_work"]
+    assert not [c for c in metrics.columns(held.result) if c.family == "brakes" and c.name != "brake_slips_appendage"
+                and c.name != "brake_work"]
     # In free space, with no other loss, the energy lost is the slip's friction work
     # (to the integration's drift: the held run's is about 1e-8 of the energy).
     assert energy["dissipated"] == pytest.approx(-energy["brake_work"], abs=1e-7 * energy["initial"])

@@ -23,6 +23,7 @@ energy_dissipated     impact_energy_loss, energy_dissipated (after)      J
 straight_arm          straight_arm_passages, first_straight_arm_s        1, s
 control_limits        peak_torque_demand_<coord>,                        N m, s
                       torque_limited_time_<coord>, rate_limited_time_<coord>
+brakes                brake_slips_<braked joint>, brake_work             1, J
 ====================  =================================================  ========
 
 The moments are bending moments by force summation (the D'Alembert forces of
@@ -39,7 +40,9 @@ Jacobi integral over the run plus the work of the applied torques;
 ``first_straight_arm_s`` is NaN if the elbow never straightens.
 ``control_limits`` (``RunResult.limits``) is the torque the controller demanded
 before saturation and the time each coordinate spent at its torque and its rate
-limit (0 without one).
+limit (0 without one). ``brakes`` (``RunResult.brake_events``, in runs with
+brakes) counts the times each brake slipped and gives the slips' friction work
+(``Extremes.brake_work``, <= 0).
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ from .. import _core, pipeline
 
 FAMILIES = ("peak_span_moment", "peak_root_moment", "calm_span_moment", "peak_modal_moment", "peak_tip_deflection",
             "attitude_excursion", "attitude_drift", "peak_joint_torque", "peak_base_torque", "contact_impulse",
-            "energy_dissipated", "straight_arm", "control_limits")
+            "energy_dissipated", "straight_arm", "control_limits", "brakes")
 ANGLES = ("pitch", "roll", "yaw")
 PASSAGE_MARGIN = 2.0  # s, around a passage through the straight or folded arm
 
@@ -90,7 +93,15 @@ def columns(result) -> tuple:
         out += [Column(f"peak_torque_demand_{c}", "control_limits", "N m"),
                 Column(f"torque_limited_time_{c}", "control_limits", "s"),
                 Column(f"rate_limited_time_{c}", "control_limits", "s")]
+    braked = braked_joints(result)
+    out += [Column(f"brake_slips_{j}", "brakes", "1") for j in braked]
+    out += [Column("brake_work", "brakes", "J")] if braked else []
     return tuple(out)
+
+
+def braked_joints(result) -> list:
+    """The names of the captured system's braked joints (their bodies), in model order."""
+    return [b.name for b in result.system.model.bodies if b.brake is not None]
 
 
 def calm_span_moment(result, margin: float = PASSAGE_MARGIN) -> float:
@@ -143,4 +154,9 @@ def evaluate(result, atol: float) -> dict:
         out[f"peak_torque_demand_{c}"] = float(lim.peak_demand[k])
         out[f"torque_limited_time_{c}"] = float(lim.torque_limited_time[k])
         out[f"rate_limited_time_{c}"] = float(lim.rate_limited_time[k])
+    braked = braked_joints(result)
+    for j in braked:
+        out[f"brake_slips_{j}"] = float(sum(b.joint == j and b.what == "slipped" for b in result.brake_events))
+    if braked:
+        out["brake_work"] = float(e.brake_work)
     return pipeline._zeroed(out)
