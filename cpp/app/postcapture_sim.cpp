@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
                             : out == "-" ? pc::run_scenario_to_csv(s, o, std::cout)
                                          : pc::run_scenario_to_csv(s, o, output_path(out, stem, ".csv"));
     for (const std::string& w : r.warnings) std::cerr << "postcapture-sim: warning: " << w << "\n";
+    for (const pc::BrakeEvent& e : r.brake_events)
+      std::cerr << "postcapture-sim: brake of joint '" << e.joint << "' " << e.what << " at t = " << e.time << " s\n";
     if (!r.complete) {
       std::cerr << "postcapture-sim: interrupted at t = " << r.trajectory.t[r.trajectory.t.size() - 1]
                 << " s; the output holds the rows reached" << (npy ? "" : " and says it is incomplete") << "\n";

@@ -212,6 +212,8 @@ def _run(args) -> int:
         print(p)
     for w in r.warnings:
         print(f"postcapture run: warning: {w}", file=sys.stderr)
+    for e in r.brake_events:  # the same lines as postcapture-sim's
+        print(f"postcapture run: brake of joint '{e.joint}' {e.what} at t = {e.time:g} s", file=sys.stderr)
     if interrupted is not None:
         print(f"postcapture run: {interrupted}; the files hold what was reached (summary: complete = false)",
               file=sys.stderr)

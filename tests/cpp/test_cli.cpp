@@ -226,3 +226,15 @@ TEST(RunOptionSpecs, SetTheFieldsTheyNameAndRefuseWhatTheSpecRefuses) {
   EXPECT_EQ(error("impact", "medium"), "impact = medium: expected one of soft, hard");
   EXPECT_EQ(error("speed", "1"), "run option 'speed': no such option");
 }
+
+// The brakes' changes go to stderr, one line each, as the run found them.
+TEST(Cli, SaysWhatTheBrakesDid) {
+  std::string text = read_text(scenario_path("scenario2"));
+  text.replace(text.find("[payload.contact]"), 17, "[payload.bodies.brake]\nrelease_time = 2.5\n[payload.contact]");
+  const std::string toml = temp_path("braked.toml"), err = temp_path("braked_err.txt");
+  std::ofstream(toml) << text;
+  EXPECT_EQ(run(toml + " --t-end 4 --out " + temp_path("braked.csv") + " 2> " + err), 0) << read_text(err);
+  EXPECT_NE(read_text(err).find("postcapture-sim: brake of joint 'appendage' released at t = 2.5 s"), std::string::npos)
+      << read_text(err);
+  for (const std::string& f : {toml, err, temp_path("braked.csv")}) std::remove(f.c_str());
+}

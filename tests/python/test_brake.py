@@ -7,6 +7,8 @@ momentum kept and the energy lost the friction's work) is in tests/cpp/test_brak
 import json
 import math
 import pickle
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -103,3 +105,14 @@ def test_a_run_summary_lists_the_brakes_changes_and_their_work_as_a_loss():
 def test_a_bad_brake_table_is_refused_naming_the_key(brakes, message):
     with pytest.raises(ValueError, match=message):
         _core.parse_scenario(arm_scenario(brakes), "arm.toml")
+
+
+def test_postcapture_run_says_what_the_brakes_did(tmp_path):
+    scenario = tmp_path / "braked.toml"
+    scenario.write_text(braked_scenario2("release_time = 2.5"))
+    done = subprocess.run([sys.executable, "-m", "postcapture", "run", str(scenario), "--t-end", "4",
+                           "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "postcapture run: brake of joint 'appendage' released at t = 2.5 s" in done.stderr
+    summary = json.loads(next((tmp_path / "out").glob("*.json")).read_text())
+    assert summary["brake_events"] == [{"time_s": 2.5, "joint": "appendage", "what": "released"}]
