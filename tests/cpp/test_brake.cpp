@@ -242,3 +242,35 @@ TEST(Brake, WhatABrakeCannotDoIsRefused) {
   EXPECT_NE(std::string(pc_last_error()).find("has a brake"), std::string::npos) << pc_last_error();
   EXPECT_EQ(sim, nullptr);
 }
+
+// Streamed in chunks (the integrator restarting at each), the brakes change at
+// the same times, and the controller, acting on the other joints, does work that
+// with the slip's accounts for the energy's change.
+TEST(Brake, StreamedAndControlledRunsKeepTheBrakesAccount) {
+  const pc::Scenario s =
+      pc::parse_scenario(in_free_space(braked("slip_torque = 0.3\nrelease_time = 6.5")), "braked.toml", kConservative);
+  const pc::RunResult whole = pc::run_scenario(s, sampled(8.0, 10.0));
+  pc::RunOptions o = sampled(8.0, 10.0);
+  o.chunk_rows = 7;
+  int chunks = 0;
+  const pc::RunResult streamed = pc::run_scenario(s, o, [&](const pc::RunResult&, bool) { ++chunks; });
+  EXPECT_GT(chunks, 5);
+  ASSERT_GE(whole.brake_events.size(), 3u);
+  ASSERT_EQ(streamed.brake_events.size(), whole.brake_events.size());
+  for (size_t i = 0; i < whole.brake_events.size(); ++i) {
+    EXPECT_EQ(streamed.brake_events[i].what, whole.brake_events[i].what);
+    EXPECT_NEAR(streamed.brake_events[i].time, whole.brake_events[i].time, 1e-6) << i;
+  }
+  EXPECT_EQ(whole.brake_events.back().what, "released");
+  EXPECT_NEAR(streamed.extremes.brake_work, whole.extremes.brake_work, 1e-6 * std::abs(whole.extremes.brake_work));
+
+  pc::RunOptions on = sampled(8.0, 10.0);
+  on.control = true;
+  const pc::RunResult c = pc::run_scenario(s, on);
+  ASSERT_FALSE(c.brake_events.empty());
+  EXPECT_GT(std::abs(c.extremes.applied_work), 1e-3 * energy(c, 0));
+  EXPECT_LT(c.extremes.brake_work, 0.0);
+  const Eigen::Index last = c.trajectory.t.size() - 1;
+  EXPECT_NEAR(energy(c, last) - energy(c, 0), c.extremes.applied_work + c.extremes.brake_work, 1e-7 * energy(c, 0));
+  EXPECT_FALSE(c.limits.coordinates.empty());
+}
