@@ -214,7 +214,7 @@ void bind_model(py::module_& m) {
                          "its rate is back to zero.")
       .def(py::init([](double release_time, double slip_torque) { return JointBrake{release_time, slip_torque}; }),
            py::arg("release_time") = INFINITY, py::arg("slip_torque") = INFINITY,
-           "A brake released at release_time (s after capture; inf: never) that slips beyond slip_torque (N m; inf:\n"
+           "A brake released at release_time (s after capture, 0: at capture; inf: never) that slips beyond slip_torque (N m; inf:\n"
            "never); validated by Model.set_joint_brake.")
       .def_readwrite("release_time", &JointBrake::release_time, "When it lets go, s after capture (inf: never).")
       .def_readwrite("slip_torque", &JointBrake::slip_torque, "The most it holds, N m (inf: any torque).");

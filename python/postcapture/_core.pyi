@@ -476,7 +476,7 @@ class JointBrake:
     """
     def __init__(self, release_time: typing.SupportsFloat | typing.SupportsIndex = ..., slip_torque: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
         """
-        A brake released at release_time (s after capture; inf: never) that slips beyond slip_torque (N m; inf:
+        A brake released at release_time (s after capture, 0: at capture; inf: never) that slips beyond slip_torque (N m; inf:
         never); validated by Model.set_joint_brake.
         """
     @property

@@ -274,3 +274,23 @@ TEST(Brake, StreamedAndControlledRunsKeepTheBrakesAccount) {
   EXPECT_NEAR(energy(c, last) - energy(c, 0), c.extremes.applied_work + c.extremes.brake_work, 1e-7 * energy(c, 0));
   EXPECT_FALSE(c.limits.coordinates.empty());
 }
+
+// Released at capture (release_time = 0), the brake held the hinge through the
+// impact only: the hinge leaves the impact at rest, where the unbraked hinge
+// leaves it turning, and swings after; momentum and energy are kept from there.
+TEST(Brake, ReleasedAtCaptureHeldTheJointThroughTheImpactOnly) {
+  const pc::RunResult r =
+      pc::run_scenario(pc::parse_scenario(in_free_space(braked("release_time = 0.0")), "braked.toml", kConservative),
+                       sampled(8.0, 10.0));
+  const pc::RunResult free =
+      pc::run_scenario(pc::parse_scenario(in_free_space(scenario2_text()), "free.toml", kConservative), sampled(8.0, 10.0));
+  ASSERT_EQ(r.brake_events.size(), 1u);
+  EXPECT_EQ(r.brake_events[0].time, 0.0);
+  EXPECT_EQ(r.brake_events[0].what, "released");
+  const int hinge = joint_column(r, "appendage");
+  EXPECT_EQ(r.joint_rates(0, hinge), 0.0);
+  EXPECT_GT(std::abs(free.joint_rates(0, hinge)), 1e-4);
+  EXPECT_GT(r.joint_rates.col(hinge).cwiseAbs().maxCoeff(), 1e-4);
+  expect_momentum_kept(r, 1e-9);
+  for (Eigen::Index k = 1; k < r.trajectory.t.size(); ++k) EXPECT_NEAR(energy(r, k), energy(r, 0), 1e-7 * energy(r, 0));
+}

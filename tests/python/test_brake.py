@@ -54,7 +54,7 @@ def test_the_builder_refuses_a_brake_it_cannot_model():
         m.set_joint_brake(fixed, _core.JointBrake(1.0))
     with pytest.raises(ValueError, match="body 'arm' brake: the joint is flexible"):
         m.set_joint_brake(driven, _core.JointBrake())
-    with pytest.raises(ValueError, match="release_time = -1 must be positive"):
+    with pytest.raises(ValueError, match="release_time = -1 must be >= 0"):
         m.set_joint_brake(hinge, _core.JointBrake(release_time=-1.0))
     with pytest.raises(ValueError, match="slip_torque = nan must be positive"):
         m.set_joint_brake(hinge, _core.JointBrake(slip_torque=math.nan))
@@ -98,7 +98,8 @@ def test_a_run_summary_lists_the_brakes_changes_and_their_work_as_a_loss():
 
 
 @pytest.mark.parametrize("brakes, message", [
-    ("upper = { release_time = 0.0 }", r"brakes\.upper\.release_time = 0(\.0)?: expected a positive number \(s\)"),
+    ("hand = { release_time = -1.0 }", r"brakes\.hand\.release_time = -1(\.0)?: expected a number >= 0 \(s\)"),
+    ("hand = { slip_torque = 0.0 }", r"brakes\.hand\.slip_torque = 0(\.0)?: expected a positive number \(N m\)"),
     ("tool = { release_time = 1.0 }", r"brakes: .*tool.*a brake keyed by the link its joint moves|brakes\.tool"),
     ("hand = { release = 1.0 }", r"release"),
 ])

@@ -175,17 +175,18 @@ JointDrive read_drive(Reader d) {
   return drive;
 }
 
-// A brake's table: a time and a torque, each positive and either omitted (never:
-// held the whole run, never slipping).
+// A brake's table: a time (>= 0) and a torque (> 0), either omitted for never
+// (held the whole run, never slipping).
 JointBrake read_brake(Reader b) {
   JointBrake brake;
-  auto positive_or_never = [&](const char* key, double& value) {
-    const std::string expected = "a positive number" + Reader::in_unit(b.spec(key)) + ", or no " + key + " for never";
+  auto or_never = [&](const char* key, double& value, bool zero) {
+    const std::string expected =
+        (zero ? "a number >= 0" : "a positive number") + Reader::in_unit(b.spec(key)) + ", or no " + key + " for never";
     value = b.number(key, INFINITY, expected);
-    if (!(value > 0.0)) b.fail(key, b.find(key), expected);
+    if (!(zero ? value >= 0.0 : value > 0.0)) b.fail(key, b.find(key), expected);
   };
-  positive_or_never(key::release_time, brake.release_time);
-  positive_or_never(key::slip_torque, brake.slip_torque);
+  or_never(key::release_time, brake.release_time, true);
+  or_never(key::slip_torque, brake.slip_torque, false);
   b.finish();
   return brake;
 }

@@ -126,8 +126,9 @@ void root_pose_keys(std::vector<ScenarioKey>& out, const std::string& at, const 
 void brake_keys(std::vector<ScenarioKey>& out, const std::string& brake) {
   out.push_back(ScenarioKey{path(brake, key::release_time), "number", "s", "never (held the whole run)",
                             "When the brake lets go, after capture; until then it holds the joint (the joint is "
-                            "fixed at its angle, through the impact too)."}
-                    .positive());
+                            "fixed at its angle, through the impact too). 0: it lets go at capture, having held the "
+                            "arm through the impact."}
+                    .nonnegative());
   out.push_back(ScenarioKey{path(brake, key::slip_torque), "number", "N m", "never (it holds any torque)",
                             "The most the brake holds: beyond it the joint slips against this friction torque, and "
                             "the brake holds again where the slip stops. Needs a CVODE integrator (its root "

@@ -280,7 +280,7 @@ void set_joint_brake(Model& model, int body, const JointBrake& brake) {
   if (b.motor >= 0 || b.motor_of >= 0)
     throw std::invalid_argument(where + ": the joint is flexible (a drive's brake would hold its motor, which is not "
                                         "modelled); brake an ideal joint");
-  if (!(brake.release_time > 0.0)) bad(where, "release_time", brake.release_time, "must be positive (s after capture)");
+  if (!(brake.release_time >= 0.0)) bad(where, "release_time", brake.release_time, "must be >= 0 (s after capture)");
   if (!(brake.slip_torque > 0.0)) bad(where, "slip_torque", brake.slip_torque, "must be positive");
   model.bodies[static_cast<size_t>(body)].brake = brake;
 }

@@ -130,7 +130,8 @@ struct JointDrive {
 };
 
 // A brake on a revolute joint (a spring-set brake, as space manipulators carry):
-// it holds the joint from capture until release_time, unless the torque it must
+// it holds the joint through the impact and from capture until release_time (0:
+// released at capture, having held the arm through the impact), unless the torque it must
 // hold reaches slip_torque; the joint then slips against a friction torque of
 // slip_torque opposing its rate, and the brake holds again where the rate comes
 // back to zero with less than slip_torque to hold. It never acts on a moving
@@ -273,7 +274,7 @@ void set_joint_losses(Model& model, int body, const JointLosses& losses);
 int add_joint_drive(Model& model, int body, const JointDrive& drive);
 
 // Puts a brake on body `body`'s joint, which must be revolute and not flexible (a
-// drive's brake would hold its motor, which is not modelled): release_time > 0,
+// drive's brake would hold its motor, which is not modelled): release_time >= 0,
 // slip_torque > 0 (either may be infinite, not NaN).
 void set_joint_brake(Model& model, int body, const JointBrake& brake);
 
