@@ -65,10 +65,9 @@ void unlocked_state(const LockedCoordinates& map, const VecX& q_locked, const Ve
   for (size_t i = 0; i < map.v.size(); ++i) v[map.v[i]] = v_locked[static_cast<Eigen::Index>(i)];
 }
 
-// A state (or, with q empty, a generalized force as v) of a model in a model
-// locked from it.
+// A state of a model in a model locked from it.
 void locked_state(const LockedCoordinates& map, const VecX& q, const VecX& v, VecX& q_locked, VecX& v_locked) {
-  for (size_t i = 0; i < map.q.size() && q.size(); ++i) q_locked[static_cast<Eigen::Index>(i)] = q[map.q[i]];
+  for (size_t i = 0; i < map.q.size(); ++i) q_locked[static_cast<Eigen::Index>(i)] = q[map.q[i]];
   for (size_t i = 0; i < map.v.size(); ++i) v_locked[static_cast<Eigen::Index>(i)] = v[map.v[i]];
 }
 

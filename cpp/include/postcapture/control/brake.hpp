@@ -35,7 +35,6 @@ class BrakeSet {
   explicit BrakeSet(const Model& model);
   bool empty() const { return bodies_.empty(); }
   const std::vector<int>& bodies() const { return bodies_; }  // the braked bodies, model order
-  BrakeState state(size_t k) const { return state_[k]; }
   std::vector<int> held() const;  // the bodies whose brakes hold
   // Whether any brake could slip (a finite slip torque): its events need root finding.
   bool can_slip() const;
