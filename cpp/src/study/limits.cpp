@@ -28,7 +28,8 @@ LimitTracker::LimitTracker(const FeedbackLinearization& controller) : controller
 }
 
 void LimitTracker::follow(const FeedbackLinearization& controller) {
-  if (controller.size() != controller_->size())
+  // (The controller followed so far may be gone: only the counts are read.)
+  if (controller.size() != static_cast<Eigen::Index>(counts_.coordinates.size()))
     throw std::logic_error("LimitTracker::follow: a controller of other coordinates");
   controller_ = &controller;
 }

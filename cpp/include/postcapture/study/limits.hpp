@@ -29,7 +29,8 @@ class LimitTracker {
   // call it right after the controller was evaluated at that time's state.
   void observe(double t);
   // Goes on with `controller`, of the same coordinates (the same system with other
-  // joints braked): the counts go on across the change.
+  // joints braked), the one followed so far possibly destroyed: the counts go on
+  // across the change.
   void follow(const FeedbackLinearization& controller);
   const LimitCounts& result() const { return counts_; }
 
