@@ -444,10 +444,13 @@ Trajectory integrate(const Model& model, const VecX& q0, const VecX& v0, const V
           break;
         }
       }
-      if (!tr.events.empty()) {
-        tr = Trajectory{tr.t.head(filled), tr.q.topRows(filled), tr.v.topRows(filled),
-                        tr.work.head(std::min<Eigen::Index>(filled, tr.work.size())), true, tr.stats,
-                        tr.events, tr.t_stop, tr.q_stop, tr.v_stop, tr.work_stop};
+      if (!tr.events.empty()) {  // the rows reached, the stop's state kept
+        Trajectory stopped = truncated(tr, filled);
+        stopped.complete = true;
+        stopped.events = std::move(tr.events);
+        stopped.t_stop = tr.t_stop, stopped.q_stop = std::move(tr.q_stop), stopped.v_stop = std::move(tr.v_stop);
+        stopped.work_stop = tr.work_stop;
+        tr = std::move(stopped);
         break;
       }
       state_at(t_out[k]);

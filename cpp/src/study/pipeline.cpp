@@ -360,7 +360,6 @@ RunResult run(const Scenario& s, const RunOptions& o, const ChunkSink& sink) {
       } else if (forces && (phase->controller || brakes.slipping())) {
         // The controller does not know the slip's friction: it meets it as a disturbance.
         const ForceLaw law = [&](double time, const VecX& qp, const VecX& vp, VecX& fp) {
-          unlocked_state(phase->map, qp, vp, q, v);
           applied_at(time, qp, vp, false);
           for (size_t i = 0; i < phase->map.v.size(); ++i) fp[static_cast<Eigen::Index>(i)] = f[phase->map.v[i]];
         };
